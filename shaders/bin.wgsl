@@ -1,0 +1,60 @@
+// Passes "bin_count", "bin_scan", "bin_scatter": counting sort of all particles into grid
+// cells (integer atomics only). The order inside a cell is not deterministic, and need not be:
+// neighbour lists are sorted by particle id afterwards.
+
+@compute @workgroup_size(WORKGROUP_SIZE)
+fn bin_count(@builtin(global_invocation_id) gid: vec3<u32>) {
+    let i = gid.x;
+    if (i >= params.n_total) {
+        return;
+    }
+    let cell = cell_index(cell_coords(pos[i].xyz));
+    cell_of[i] = cell;
+    cell_rank[i] = atomicAdd(&cell_count[cell], 1u);
+}
+
+const SCAN_THREADS: u32 = 256u;
+var<workgroup> scan_partial: array<u32, 256>;
+
+// One workgroup: each thread sums a contiguous chunk of cells, the chunk sums are scanned in
+// shared memory, then each thread writes its chunk's exclusive prefix.
+@compute @workgroup_size(256)
+fn bin_scan(@builtin(local_invocation_id) lid: vec3<u32>) {
+    let t = lid.x;
+    let n = params.n_cells;
+    let chunk = (n + SCAN_THREADS - 1u) / SCAN_THREADS;
+    let start = min(t * chunk, n);
+    let end = min(start + chunk, n);
+    var sum = 0u;
+    for (var c = start; c < end; c = c + 1u) {
+        sum = sum + atomicLoad(&cell_count[c]);
+    }
+    scan_partial[t] = sum;
+    workgroupBarrier();
+    for (var offset = 1u; offset < SCAN_THREADS; offset = offset * 2u) {
+        var add = 0u;
+        if (t >= offset) {
+            add = scan_partial[t - offset];
+        }
+        workgroupBarrier();
+        scan_partial[t] = scan_partial[t] + add;
+        workgroupBarrier();
+    }
+    var running = scan_partial[t] - sum;
+    for (var c = start; c < end; c = c + 1u) {
+        cell_start[c] = running;
+        running = running + atomicLoad(&cell_count[c]);
+    }
+    if (t == SCAN_THREADS - 1u) {
+        cell_start[n] = scan_partial[t];
+    }
+}
+
+@compute @workgroup_size(WORKGROUP_SIZE)
+fn bin_scatter(@builtin(global_invocation_id) gid: vec3<u32>) {
+    let i = gid.x;
+    if (i >= params.n_total) {
+        return;
+    }
+    cell_sorted[cell_start[cell_of[i]] + cell_rank[i]] = i;
+}

@@ -1,0 +1,77 @@
+// Shared structs of every kiln pass. Mirrored by `src/gpu/params.rs` and
+// `src/laws/pair.rs`; `tests/shader_layout.rs` checks sizes and offsets against naga.
+
+// Run-constant parameters of the step (uniform).
+struct StepParams {
+    gravity: vec3<f32>,        // [m/s^2]
+    dt: f32,                   // time step [s]
+    grid_origin: vec3<f32>,    // lower corner of the cell grid [m]
+    n_cells: u32,
+    cell_size: vec3<f32>,      // cell edges [m] (each >= largest contact range + skin)
+    period_z: f32,             // period of z when periodic_z == 1 [m]
+    grid_dims: vec3<u32>,      // cells along x, y, z
+    periodic_z: u32,
+    n_free: u32,               // integrated particles: 0..n_free
+    n_total: u32,              // free + wall particles
+    n_body_types: u32,         // species + 1 (the wall)
+    skin: f32,                 // neighbour-list skin [m]
+}
+
+// Per-step values (uniform, one 256-byte entry per step of a batch, dynamic offset).
+struct StepClock {
+    wall_cos: f32,             // cos of the container angle after this step
+    wall_sin: f32,             // sin of the same (the angle is clockwise positive)
+    wall_omega: f32,           // container angular velocity after this step [rad/s]
+    _pad: f32,
+}
+
+// Constants of a contact between two body types (species or wall).
+struct PairParams {
+    e_star: f32,               // E*, eq. 2.5 [Pa]
+    g_star: f32,               // G* [Pa]
+    mu: f32,                   // friction coefficient
+    yield_pressure: f32,       // p_y [Pa], read when plastic == 1
+    plastic: u32,
+    damping: f32,              // c0 E*/(1-nu^2), eq. 2.32 [Pa s]
+    _pad: vec2<f32>,
+}
+
+// Reduced statistics of one batch (see reduce.wgsl).
+struct Reduced {
+    kinetic_translational: f32, // [J], free particles, half-step velocities
+    kinetic_rotational: f32,    // [J]
+    mass: f32,                  // [kg]
+    com_x: f32,                 // mass-weighted sums of x and y [kg m]
+    com_y: f32,
+    max_overlap: f32,           // [m]
+    max_displacement: f32,      // since the last neighbour-list build, all particles [m]
+    max_speed: f32,             // all particles [m/s]
+    contacts: u32,              // contacts with positive overlap
+    non_finite: u32,            // particles with a non-finite position or velocity
+    first_non_finite: u32,      // smallest such particle id (n_total when none)
+    _pad: u32,
+}
+
+// Minimum image of a separation vector along the periodic axis.
+fn minimum_image(d: vec3<f32>) -> vec3<f32> {
+    var r = d;
+    if (params.periodic_z == 1u) {
+        r.z = r.z - params.period_z * round(r.z / params.period_z);
+    }
+    return r;
+}
+
+fn pair_index(a: u32, b: u32) -> u32 {
+    return a * params.n_body_types + b;
+}
+
+// Contact slots are stored slot-major (slot s of every free particle, then slot s + 1), so that
+// neighbouring threads touch neighbouring addresses. The slot after the last is a sink for
+// writes to wall particles, which have no lists; nothing reads it.
+fn slot_index(i: u32, s: u32) -> u32 {
+    return s * params.n_free + i;
+}
+
+fn spare_slot() -> u32 {
+    return MAX_NEIGHBORS * params.n_free;
+}

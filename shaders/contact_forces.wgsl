@@ -1,0 +1,55 @@
+// Pass "contact_forces": each free particle evaluates the contacts it owns (listed neighbours
+// with a higher id, walls included; they follow the lower ids in its sorted list) and writes
+// each contact's effect into both particles' slots: its own, and the partner's slot that lists
+// it. Every slot is written by exactly one thread, so `integrate` can sum a particle's slots in
+// a fixed order without float atomics.
+
+@compute @workgroup_size(WORKGROUP_SIZE)
+fn contact_forces(@builtin(global_invocation_id) gid: vec3<u32>) {
+    let i = gid.x;
+    if (i >= params.n_free) {
+        return;
+    }
+    let pi = pos[i];
+    let vi = vel[i].xyz;
+    let wi = omega[i].xyz;
+    let bi = body[i];
+    let count = nbr_count[i];
+    for (var s = nbr_first_owned[i]; s < count; s = s + 1u) {
+        let slot = slot_index(i, s);
+        let j = nbr[slot];
+        let other = partner[slot];
+        let pj = pos[j];
+        let d = minimum_image(pj.xyz - pi.xyz);
+        let dist = length(d);
+        let overlap = pi.w + pj.w - dist;
+        if (!in_contact(overlap) && hist_b[slot].x == 0.0) {
+            slot_force[slot] = vec4<f32>(0.0);
+            slot_torque[slot] = vec4<f32>(0.0);
+            slot_force[other] = vec4<f32>(0.0);
+            slot_torque[other] = vec4<f32>(0.0);
+            continue;
+        }
+        let n = d / dist;
+        let lever_i = pi.w - 0.5 * overlap;
+        let lever_j = pj.w - 0.5 * overlap;
+        let u_i = vi + cross(wi, lever_i * n);
+        let u_j = vel[j].xyz + cross(omega[j].xyz, -lever_j * n);
+        let geo = ContactGeometry(n, overlap, pi.w * pj.w / (pi.w + pj.w), u_i - u_j);
+        let ha = hist_a[slot];
+        let hb = hist_b[slot];
+        let history = ContactHistory(hb.x, TangentialState(ha.xyz, ha.w, hb.y > 0.5));
+        let result = contact_force(geo, pairs[pair_index(bi, body[j])], history, params.dt);
+        let h = result.history;
+        hist_a[slot] = vec4<f32>(h.tangential.force, h.tangential.reversal);
+        hist_b[slot] = vec4<f32>(h.eta_max, select(0.0, 1.0, h.tangential.increasing), 0.0, 0.0);
+        // w: the overlap (statistics) and, in the owner's torque slot, 1 per open contact.
+        let shown = max(overlap, 0.0);
+        let open = select(0.0, 1.0, in_contact(overlap));
+        let tpl = result.out.torque_per_lever;
+        slot_force[slot] = vec4<f32>(result.out.force, shown);
+        slot_torque[slot] = vec4<f32>(lever_i * tpl, open);
+        slot_force[other] = vec4<f32>(-result.out.force, shown);
+        slot_torque[other] = vec4<f32>(lever_j * tpl, 0.0);
+    }
+}

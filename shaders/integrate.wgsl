@@ -1,0 +1,66 @@
+// Pass "integrate": each free particle sums its slots' forces and torques in slot order
+// (deterministic), then takes a leapfrog step of translation, rotation and orientation.
+// Wall particles are placed on the rotating container instead.
+
+fn quat_mul(a: vec4<f32>, b: vec4<f32>) -> vec4<f32> {
+    // (x, y, z, w) storage, w the scalar part.
+    return vec4<f32>(
+        a.w * b.xyz + b.w * a.xyz + cross(a.xyz, b.xyz),
+        a.w * b.w - dot(a.xyz, b.xyz),
+    );
+}
+
+@compute @workgroup_size(WORKGROUP_SIZE)
+fn integrate(@builtin(global_invocation_id) gid: vec3<u32>) {
+    let i = gid.x;
+    if (i >= params.n_total) {
+        return;
+    }
+    if (i >= params.n_free) {
+        // Kinematic wall particle: rigid rotation of its reference position, clockwise.
+        let r = wall_ref[i - params.n_free].xyz;
+        let c = clock.wall_cos;
+        let s = clock.wall_sin;
+        let x = vec3<f32>(c * r.x + s * r.y, -s * r.x + c * r.y, r.z);
+        pos[i] = vec4<f32>(x, pos[i].w);
+        vel[i] = vec4<f32>(clock.wall_omega * x.y, -clock.wall_omega * x.x, 0.0, 0.0);
+        omega[i] = vec4<f32>(0.0, 0.0, -clock.wall_omega, 0.0);
+        return;
+    }
+    var force = vec3<f32>(0.0);
+    var torque = vec3<f32>(0.0);
+    // Each listed slot of i holds its contact's effect on i (written by the contact's owner);
+    // summed in slot order, so the result is deterministic.
+    var contacts = 0.0;
+    var deepest = 0.0;
+    let count = nbr_count[i];
+    for (var s = 0u; s < count; s = s + 1u) {
+        let f = slot_force[slot_index(i, s)];
+        let t = slot_torque[slot_index(i, s)];
+        force = force + f.xyz;
+        torque = torque + t.xyz;
+        contacts = contacts + t.w;
+        deepest = max(deepest, f.w);
+    }
+    contact_stats[i] = vec2<f32>(contacts, deepest);
+    let v = vel[i];
+    let w = omega[i];
+    let dt = params.dt;
+    let v_new = v.xyz + (force * v.w + params.gravity) * dt;   // eq. 2.1
+    let w_new = w.xyz + torque * w.w * dt;                     // eq. 2.2 (isotropic sphere)
+    var x_new = pos[i].xyz + v_new * dt;
+    if (params.periodic_z == 1u) {
+        x_new.z = x_new.z - params.period_z * floor(x_new.z / params.period_z);
+    }
+    pos[i] = vec4<f32>(x_new, pos[i].w);
+    vel[i] = vec4<f32>(v_new, v.w);
+    omega[i] = vec4<f32>(w_new, w.w);
+    // Orientation: exact rotation by |w| dt about w (space frame), q' = dq * q, then renormalised
+    // (replaces eq. 2.42, whose signs the text lost).
+    let angle = length(w_new) * dt;
+    if (angle > 0.0) {
+        let axis = w_new / length(w_new);
+        let dq = vec4<f32>(axis * sin(0.5 * angle), cos(0.5 * angle));
+        quat[i] = normalize(quat_mul(dq, quat[i]));
+    }
+}

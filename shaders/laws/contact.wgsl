@@ -1,0 +1,57 @@
+// One contact in the fixed sub-model order: geometry -> normal -> damping -> tangential -> torque.
+// Mirror of src/laws/contact.rs.
+
+struct ContactHistory {
+    eta_max: f32,                 // largest overlap so far [m]
+    tangential: TangentialState,
+}
+
+struct ContactGeometry {
+    normal: vec3<f32>,            // unit normal from i to j
+    overlap: f32,                 // [m]
+    r_star: f32,                  // eq. 2.6 [m]
+    relative_velocity: vec3<f32>, // of i's surface relative to j's at the contact [m/s]
+}
+
+struct ContactOutput {
+    force: vec3<f32>,             // total force on i [N]
+    torque_per_lever: vec3<f32>,  // n x F_t [N]
+    contact_radius: f32,          // [m]
+}
+
+struct ContactResult {
+    out: ContactOutput,
+    history: ContactHistory,
+}
+
+fn empty_history() -> ContactHistory {
+    return ContactHistory(0.0, TangentialState(vec3<f32>(0.0), 0.0, true));
+}
+
+fn in_contact(overlap: f32) -> bool {
+    return overlap > 0.0;
+}
+
+fn contact_force(geo: ContactGeometry, pair: PairParams, history: ContactHistory, dt: f32) -> ContactResult {
+    if (!in_contact(geo.overlap)) {
+        return ContactResult(ContactOutput(vec3<f32>(0.0), vec3<f32>(0.0), 0.0), empty_history());
+    }
+    let n = geo.normal;
+    // Normal (eqs. 2.3-2.9).
+    let eta_max = max(history.eta_max, geo.overlap);
+    let normal = thornton_normal(geo.overlap, eta_max, pair.e_star, geo.r_star, pair.plastic == 1u, pair.yield_pressure);
+    // Damping (eq. 2.32), never turning a non-adhesive contact attractive.
+    let approach_speed = dot(geo.relative_velocity, n);
+    let damping = pair.damping * 2.0 * normal.contact_radius * approach_speed;
+    let normal_force = max(normal.force + damping, 0.0);
+    // Tangential (eqs. 2.10-2.13), limit from the elastic-plastic force alone.
+    let slip = (geo.relative_velocity - n * approach_speed) * dt;
+    let k_t0 = 8.0 * pair.g_star * normal.contact_radius;
+    let limit = pair.mu * normal.force;
+    var carried = history.tangential;
+    carried.force = project_tangential(history.tangential.force, n);
+    let tangential = walton_braun_tangential(carried, slip, limit, k_t0);
+    let force = -n * normal_force + tangential.force;
+    let out = ContactOutput(force, cross(n, tangential.force), normal.contact_radius);
+    return ContactResult(out, ContactHistory(eta_max, tangential));
+}

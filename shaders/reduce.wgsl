@@ -1,0 +1,89 @@
+// Passes "reduce_partial" and "reduce_final": the batch statistics, reduced in a fixed tree
+// order (deterministic) so the host reads back one small struct.
+
+const REDUCE_THREADS: u32 = 256u;
+var<workgroup> scratch: array<Reduced, 256>;
+
+fn is_finite_vec(v: vec3<f32>) -> bool {
+    let bits = bitcast<vec3<u32>>(v) & vec3<u32>(0x7f800000u);
+    return all(bits != vec3<u32>(0x7f800000u));
+}
+
+fn combine(a: Reduced, b: Reduced) -> Reduced {
+    var r: Reduced;
+    r.kinetic_translational = a.kinetic_translational + b.kinetic_translational;
+    r.kinetic_rotational = a.kinetic_rotational + b.kinetic_rotational;
+    r.mass = a.mass + b.mass;
+    r.com_x = a.com_x + b.com_x;
+    r.com_y = a.com_y + b.com_y;
+    r.max_overlap = max(a.max_overlap, b.max_overlap);
+    r.max_displacement = max(a.max_displacement, b.max_displacement);
+    r.max_speed = max(a.max_speed, b.max_speed);
+    r.contacts = a.contacts + b.contacts;
+    r.non_finite = a.non_finite + b.non_finite;
+    r.first_non_finite = min(a.first_non_finite, b.first_non_finite);
+    r._pad = 0u;
+    return r;
+}
+
+fn empty_reduced() -> Reduced {
+    return Reduced(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0u, 0u, 0xffffffffu, 0u);
+}
+
+fn tree_reduce(t: u32) {
+    for (var stride = REDUCE_THREADS / 2u; stride > 0u; stride = stride / 2u) {
+        workgroupBarrier();
+        if (t < stride) {
+            scratch[t] = combine(scratch[t], scratch[t + stride]);
+        }
+    }
+    workgroupBarrier();
+}
+
+@compute @workgroup_size(256)
+fn reduce_partial(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(local_invocation_id) lid: vec3<u32>, @builtin(workgroup_id) wid: vec3<u32>) {
+    let i = gid.x;
+    var r = empty_reduced();
+    if (i < params.n_total) {
+        let p = pos[i];
+        let v = vel[i];
+        let w = omega[i];
+        r.max_displacement = length(minimum_image(p.xyz - pos_build[i].xyz));
+        r.max_speed = length(v.xyz);
+        if (!is_finite_vec(p.xyz) || !is_finite_vec(v.xyz) || !is_finite_vec(w.xyz)) {
+            r.non_finite = 1u;
+            r.first_non_finite = i;
+        }
+        if (i < params.n_free) {
+            let m = 1.0 / v.w;
+            r.kinetic_translational = 0.5 * m * dot(v.xyz, v.xyz);
+            r.kinetic_rotational = 0.5 / w.w * dot(w.xyz, w.xyz);
+            r.mass = m;
+            r.com_x = m * p.x;
+            r.com_y = m * p.y;
+            let cs = contact_stats[i];
+            r.contacts = u32(cs.x);
+            r.max_overlap = cs.y;
+        }
+    }
+    scratch[lid.x] = r;
+    tree_reduce(lid.x);
+    if (lid.x == 0u) {
+        partials[wid.x] = scratch[0];
+    }
+}
+
+@compute @workgroup_size(256)
+fn reduce_final(@builtin(local_invocation_id) lid: vec3<u32>) {
+    let n = arrayLength(&partials);
+    var r = empty_reduced();
+    // Fixed strided order per thread, then the fixed tree.
+    for (var k = lid.x; k < n; k = k + REDUCE_THREADS) {
+        r = combine(r, partials[k]);
+    }
+    scratch[lid.x] = r;
+    tree_reduce(lid.x);
+    if (lid.x == 0u) {
+        reduced = scratch[0];
+    }
+}

@@ -1,0 +1,153 @@
+//! `kiln bench`: throughput of the rotating drums the peer codes run (../shared/peers):
+//! 4 mm spheres, ρ = 1000 kg/m³, E = 30 MPa, ν = 0.3, μ = 0.35, half full, 5 rpm, periodic
+//! along the axis, dt = 1e-5 s. Same protocol as the peers: settle with the drum at rest
+//! (untimed), then rotate and time the production steps.
+
+use std::path::Path;
+use std::time::Instant;
+
+use crate::gpu::{GpuContext, GpuSimulation};
+use crate::scene::{parse_scene, Scene};
+use crate::setup::initial_particles;
+use crate::state::SimState;
+
+/// Command-line options of `kiln bench`.
+#[derive(Clone, Debug, clap::Args)]
+pub struct BenchArgs {
+    /// Cases to run: d40 (40 d across, 4 d long), d80 (80 d, 4 d), d80l16 (80 d, 16 d).
+    #[arg(long, value_delimiter = ',', default_values_t = vec!["d40".to_string(), "d80".to_string(), "d80l16".to_string()])]
+    pub cases: Vec<String>,
+    /// Settling steps before timing (drum at rest).
+    #[arg(long, default_value_t = 20000)]
+    pub settle: u64,
+    /// Timed production steps (drum rotating).
+    #[arg(long, default_value_t = 5000)]
+    pub steps: u64,
+    /// Also time each pass on its own after the production run.
+    #[arg(long)]
+    pub profile: bool,
+}
+
+/// The scenario text of a bench drum.
+pub fn drum_scene_text(diameter_d: u32, length_d: u32, settle_steps: u64, steps: u64) -> String {
+    let dt = 1.0e-5;
+    format!(
+        r#"
+name = "bench_d{diameter_d}_l{length_d}"
+[[material]]
+name = "peer"
+young = 3.0e7
+poisson = 0.3
+density = 1000.0
+friction = 0.35
+yield_stress = 2.0e6
+damping = 2.0e-5
+[[species]]
+name = "bead"
+material = "peer"
+radius = 0.002
+[container]
+kind = "tumbler"
+shape = "circle"
+diameter_d = {diameter_d}
+length_d = {length_d}
+rpm = 5.0
+[fill]
+level = 0.5
+[time]
+dt = {dt:e}
+settle = {settle:e}
+duration = {duration:e}
+stats_interval = {duration:e}
+"#,
+        settle = settle_steps as f64 * dt,
+        duration = steps as f64 * dt,
+    )
+}
+
+fn case_geometry(name: &str) -> Option<(u32, u32)> {
+    match name {
+        "d40" => Some((40, 4)),
+        "d80" => Some((80, 4)),
+        "d80l16" => Some((80, 16)),
+        _ => None,
+    }
+}
+
+/// One measured case.
+#[derive(Clone, Debug)]
+pub struct BenchResult {
+    pub case: String,
+    pub particles: usize,
+    pub wall_particles: usize,
+    pub steps: u64,
+    pub dt: f64,
+    pub seconds: f64,
+    pub rebuilds: u64,
+    pub contacts_per_particle: f64,
+}
+
+impl BenchResult {
+    pub fn particle_steps_per_second(&self) -> f64 {
+        self.particles as f64 * self.steps as f64 / self.seconds
+    }
+}
+
+/// Settles and then times one drum.
+pub fn bench_case(ctx: &GpuContext, scene: &Scene, profile: bool) -> Result<BenchResult, Box<dyn std::error::Error>> {
+    let particles = initial_particles(scene)?;
+    let state = SimState { step: 0, particles, contacts: Vec::new() };
+    let mut sim = GpuSimulation::new(ctx, scene, &state);
+    let settle = scene.time.settle_steps;
+    sim.advance_to(settle)?;
+    let rebuilds_before = sim.counters().rebuilds;
+    let start = Instant::now();
+    sim.advance_to(scene.time.total_steps)?;
+    let seconds = start.elapsed().as_secs_f64();
+    let n_free = state.particles.n_free;
+    let result = BenchResult {
+        case: scene.name.clone(),
+        particles: n_free,
+        wall_particles: state.particles.len() - n_free,
+        steps: scene.time.total_steps - settle,
+        dt: scene.time.dt,
+        seconds,
+        rebuilds: sim.counters().rebuilds - rebuilds_before,
+        contacts_per_particle: 2.0 * sim.reduced().contacts as f64 / n_free as f64,
+    };
+    if profile {
+        for (pass, secs) in sim.profile_passes(200)? {
+            println!("    {pass:<16} {:>9.1} us/call  {:>6.3} us/particle", secs * 1e6, secs * 1e6 / n_free as f64);
+        }
+    }
+    Ok(result)
+}
+
+/// Runs the requested cases and prints a table.
+pub fn run_bench(args: &BenchArgs) -> Result<(), Box<dyn std::error::Error>> {
+    let ctx = GpuContext::new()?;
+    println!("kiln bench on {}", ctx.describe());
+    println!("protocol: {} settling steps (untimed), {} timed steps at 5 rpm, dt = 1e-5 s", args.settle, args.steps);
+    println!("{:<14} {:>7} {:>6} {:>7} {:>8} {:>9} {:>14} {:>9} {:>10}", "case", "N", "walls", "steps", "dt [s]", "wall [s]", "p-steps/s", "rebuilds", "contacts/p");
+    let mut results: Vec<BenchResult> = Vec::new();
+    for case in &args.cases {
+        let (d, l) = case_geometry(case).ok_or_else(|| format!("unknown bench case \"{case}\"; known: d40, d80, d80l16"))?;
+        let text = drum_scene_text(d, l, args.settle, args.steps);
+        let scene = parse_scene(&text, Path::new(&format!("<bench {case}>")))?;
+        let r = bench_case(&ctx, &scene, args.profile)?;
+        println!(
+            "{:<14} {:>7} {:>6} {:>7} {:>8.0e} {:>9.2} {:>14.3e} {:>9} {:>10.2}",
+            case, r.particles, r.wall_particles, r.steps, r.dt, r.seconds, r.particle_steps_per_second(), r.rebuilds, r.contacts_per_particle
+        );
+        results.push(r);
+    }
+    if let (Some(first), Some(last)) = (results.first(), results.last()) {
+        if results.len() > 1 {
+            let cost = |r: &BenchResult| r.seconds / (r.particles as f64 * r.steps as f64);
+            println!("cost per particle-step: {:.3} us ({}) -> {:.3} us ({}), ratio {:.2}", cost(first) * 1e6, first.case, cost(last) * 1e6, last.case, cost(last) / cost(first));
+        }
+    }
+    println!("peers on this machine (../shared/peers/README.md, 2 MPI ranks): LIGGGHTS 5.7e6 (D40), 5.5e6 (D80); LAMMPS 3.7e6-5.7e6 (D40)");
+    println!("to run a peer side by side: bash scripts/peer_bench.sh d40");
+    Ok(())
+}

@@ -1,0 +1,184 @@
+//! The CPU reference: the same contact laws (`crate::laws`) and the same leapfrog step as the
+//! GPU, in f64, over all pairs (no neighbour lists), for small systems. Tests compare the GPU
+//! against it.
+
+use std::collections::BTreeMap;
+
+use glam::{DQuat, DVec3};
+
+use crate::laws::{contact_force, ContactGeometry, ContactHistory};
+use crate::model::Model;
+use crate::scene::Scene;
+use crate::state::{PairHistory, SimState};
+use crate::stats::Stats;
+
+/// A scene stepped on the CPU in double precision.
+pub struct CpuSimulation {
+    scene: Scene,
+    model: Model,
+    state: SimState,
+    history: BTreeMap<(u32, u32), ContactHistory>,
+    contacts: u64,
+    max_overlap: f64,
+}
+
+/// The result of one evaluated pair, for tests that follow a single contact.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct PairRecord {
+    pub overlap: f64,
+    pub force: DVec3,
+    pub contact_radius: f64,
+}
+
+impl CpuSimulation {
+    pub fn new(scene: &Scene, state: &SimState) -> Self {
+        let model = Model::new(scene, &state.particles);
+        let history = state
+            .contacts
+            .iter()
+            .map(|c| {
+                let tangential = crate::laws::tangential::TangentialState { force: c.tangential_force, reversal: c.reversal, increasing: c.increasing };
+                ((c.i, c.j), ContactHistory { eta_max: c.eta_max, tangential })
+            })
+            .collect();
+        CpuSimulation { scene: scene.clone(), model, state: state.clone(), history, contacts: 0, max_overlap: 0.0 }
+    }
+
+    pub fn state(&self) -> &SimState {
+        &self.state
+    }
+
+    fn minimum_image(&self, mut d: DVec3) -> DVec3 {
+        if let Some(p) = self.model.period_z {
+            d.z -= p * (d.z / p).round();
+        }
+        d
+    }
+
+    /// Takes one step; returns the record of pair (0, 1) (useful for two-particle rigs).
+    pub fn step(&mut self) -> PairRecord {
+        let p = &self.state.particles;
+        let (n, n_free) = (p.len(), p.n_free);
+        let dt = self.scene.time.dt;
+        let mut force = vec![DVec3::ZERO; n_free];
+        let mut torque = vec![DVec3::ZERO; n_free];
+        let mut record = PairRecord::default();
+        let (mut contacts, mut deepest) = (0u64, 0.0f64);
+        for i in 0..n_free {
+            for j in i + 1..n {
+                let d = self.minimum_image(p.position[j] - p.position[i]);
+                let dist = d.length();
+                let overlap = p.radius[i] + p.radius[j] - dist;
+                let key = (i as u32, j as u32);
+                let old = self.history.get(&key).copied();
+                if overlap <= 0.0 && old.is_none() {
+                    continue;
+                }
+                let nrm = d / dist;
+                let lever_i = p.radius[i] - 0.5 * overlap;
+                let lever_j = p.radius[j] - 0.5 * overlap;
+                let u_i = p.velocity[i] + p.omega[i].cross(nrm * lever_i);
+                let u_j = p.velocity[j] + p.omega[j].cross(-nrm * lever_j);
+                let r_star = p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]);
+                let geo = ContactGeometry { normal: nrm, overlap, r_star, relative_velocity: u_i - u_j };
+                let pair = self.model.pair(p.body[i], p.body[j]);
+                let (out, hist) = contact_force(&geo, pair, &old.unwrap_or_default(), dt);
+                if crate::laws::contact::in_contact(overlap) {
+                    self.history.insert(key, hist);
+                    contacts += 1;
+                    deepest = deepest.max(overlap);
+                } else {
+                    self.history.remove(&key);
+                }
+                if i == 0 && j == 1 {
+                    record = PairRecord { overlap, force: out.force, contact_radius: out.contact_radius };
+                }
+                force[i] += out.force;
+                torque[i] += out.torque_per_lever * lever_i;
+                if j < n_free {
+                    force[j] -= out.force;
+                    torque[j] += out.torque_per_lever * lever_j;
+                }
+            }
+        }
+        self.contacts = contacts;
+        self.max_overlap = deepest;
+        self.integrate(&force, &torque);
+        record
+    }
+
+    fn integrate(&mut self, force: &[DVec3], torque: &[DVec3]) {
+        let dt = self.scene.time.dt;
+        let g = self.scene.gravity;
+        let next = self.state.step + 1;
+        let period = self.model.period_z;
+        let p = &mut self.state.particles;
+        for i in 0..p.n_free {
+            let (inv_m, inv_i) = self.model.inverse[i];
+            p.velocity[i] += (force[i] * inv_m + g) * dt; // eq. 2.1
+            p.omega[i] += torque[i] * inv_i * dt; // eq. 2.2
+            p.position[i] += p.velocity[i] * dt;
+            if let Some(l) = period {
+                p.position[i].z -= l * (p.position[i].z / l).floor();
+            }
+            let w = p.omega[i];
+            let angle = w.length() * dt;
+            if angle > 0.0 {
+                let dq = DQuat::from_axis_angle(w / w.length(), angle);
+                p.orientation[i] = (dq * p.orientation[i]).normalize();
+            }
+        }
+        let angle = self.scene.container_angle(next);
+        let omega = self.scene.container_omega(next);
+        let (c, s) = (angle.cos(), angle.sin());
+        for k in 0..p.wall_reference.len() {
+            let r = p.wall_reference[k];
+            let x = DVec3::new(c * r.x + s * r.y, -s * r.x + c * r.y, r.z);
+            let i = p.n_free + k;
+            p.position[i] = x;
+            p.velocity[i] = DVec3::new(omega * x.y, -omega * x.x, 0.0);
+            p.omega[i] = DVec3::new(0.0, 0.0, -omega);
+        }
+        self.state.step = next;
+    }
+
+    /// Runs until `target` steps have been taken.
+    pub fn advance_to(&mut self, target: u64) {
+        while self.state.step < target {
+            self.step();
+        }
+    }
+
+    /// Statistics at the current step.
+    pub fn stats(&self) -> Stats {
+        let p = &self.state.particles;
+        let mut s = Stats { step: self.state.step, time: self.state.step as f64 * self.scene.time.dt, ..Default::default() };
+        let mut mass = 0.0;
+        for i in 0..p.n_free {
+            let (inv_m, inv_i) = self.model.inverse[i];
+            let m = 1.0 / inv_m;
+            s.kinetic_translational += 0.5 * m * p.velocity[i].length_squared();
+            s.kinetic_rotational += 0.5 / inv_i * p.omega[i].length_squared();
+            s.com_x += m * p.position[i].x;
+            s.com_y += m * p.position[i].y;
+            mass += m;
+        }
+        s.com_x /= mass;
+        s.com_y /= mass;
+        s.max_speed = p.velocity.iter().map(|v| v.length()).fold(0.0, f64::max);
+        s.contacts = self.contacts;
+        s.max_overlap = self.max_overlap;
+        s
+    }
+
+    /// The full state with the open contacts' histories.
+    pub fn snapshot(&self) -> SimState {
+        let mut st = self.state.clone();
+        st.contacts = self
+            .history
+            .iter()
+            .map(|(&(i, j), h)| PairHistory { i, j, eta_max: h.eta_max, tangential_force: h.tangential.force, reversal: h.tangential.reversal, increasing: h.tangential.increasing })
+            .collect();
+        st
+    }
+}

@@ -1,0 +1,50 @@
+//! Host mirrors of the structs in `shaders/common.wgsl` (same names, same field order).
+//! `tests/shader_layout.rs` checks sizes and offsets against naga's reflection of the WGSL.
+
+use bytemuck::{Pod, Zeroable};
+
+/// Run-constant parameters of the step. Units in the WGSL comments.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct StepParams {
+    pub gravity: [f32; 3],
+    pub dt: f32,
+    pub grid_origin: [f32; 3],
+    pub n_cells: u32,
+    pub cell_size: [f32; 3],
+    pub period_z: f32,
+    pub grid_dims: [u32; 3],
+    pub periodic_z: u32,
+    pub n_free: u32,
+    pub n_total: u32,
+    pub n_body_types: u32,
+    pub skin: f32,
+}
+
+/// Per-step values: the container's pose after the step.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct StepClock {
+    pub wall_cos: f32,
+    pub wall_sin: f32,
+    pub wall_omega: f32,
+    pub _pad: f32,
+}
+
+/// Reduced statistics read back after each batch.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct Reduced {
+    pub kinetic_translational: f32,
+    pub kinetic_rotational: f32,
+    pub mass: f32,
+    pub com_x: f32,
+    pub com_y: f32,
+    pub max_overlap: f32,
+    pub max_displacement: f32,
+    pub max_speed: f32,
+    pub contacts: u32,
+    pub non_finite: u32,
+    pub first_non_finite: u32,
+    pub _pad: u32,
+}

@@ -1,0 +1,392 @@
+//! The GPU simulation: records batches of steps into one submission, rebuilds neighbour lists
+//! only when particles may have crossed half the skin, and reads back reduced statistics.
+//!
+//! One step is two passes, `contact_forces` then `integrate`. A rebuild is `bin_count`,
+//! `bin_scan`, `bin_scatter`, `build_neighbors`, `carry_history` and four buffer copies.
+//! Forces do not depend on when lists were rebuilt (pairs out of contact contribute exact
+//! zeros), so a run's results are the same however its batches fall.
+
+use std::collections::HashMap;
+
+use glam::{DQuat, DVec3, Vec4};
+
+use super::context::{GpuContext, GpuError};
+use super::kernels::{GpuKernels, KernelConstants, REDUCE_THREADS, WORKGROUP_SIZE};
+use super::params::{Reduced, StepClock, StepParams};
+use super::state::GpuState;
+use crate::model::Model;
+use crate::scene::Scene;
+use crate::state::{PairHistory, SimState};
+
+/// Longest batch of steps recorded into one submission.
+pub const MAX_BATCH: u64 = 256;
+
+/// Why a GPU run stopped.
+#[derive(Debug, thiserror::Error)]
+pub enum StepError {
+    #[error(transparent)]
+    Gpu(#[from] GpuError),
+    #[error("a particle has {found} neighbours within the skin but lists hold {capacity}; the packing is denser than kiln sizes lists for (overlaps far too large?)")]
+    NeighborOverflow { found: u32, capacity: u32 },
+    #[error("particle {particle} has a non-finite position or velocity at step {step} ({count} particles affected); the time step is probably too large for the contact stiffness")]
+    NonFinite { particle: u32, count: u32, step: u64 },
+}
+
+/// Counters of the neighbour-list machinery.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct ListCounters {
+    /// Neighbour-list rebuilds so far.
+    pub rebuilds: u64,
+    /// Batch ends at which some particle had moved more than half the skin since the last
+    /// rebuild, so a contact could have been missed (should stay 0).
+    pub skin_violations: u64,
+}
+
+/// A scene running on the GPU.
+pub struct GpuSimulation<'a> {
+    ctx: &'a GpuContext,
+    kernels: GpuKernels,
+    state: GpuState,
+    scene: Scene,
+    model: Model,
+    bind_groups: HashMap<&'static str, wgpu::BindGroup>,
+    clock: wgpu::Buffer,
+    clock_group: wgpu::BindGroup,
+    clock_stride: u64,
+    readback: wgpu::Buffer,
+    step: u64,
+    rebuild_due: bool,
+    last: Reduced,
+    counters: ListCounters,
+}
+
+impl<'a> GpuSimulation<'a> {
+    /// Uploads `state` and compiles the kernels for `scene`.
+    pub fn new(ctx: &'a GpuContext, scene: &Scene, state: &SimState) -> Self {
+        let model = Model::new(scene, &state.particles);
+        let g = &model.grid;
+        let params = StepParams {
+            gravity: scene.gravity.as_vec3().to_array(),
+            dt: scene.time.dt as f32,
+            grid_origin: g.origin.as_vec3().to_array(),
+            n_cells: g.dims.iter().product(),
+            cell_size: g.cell_size.as_vec3().to_array(),
+            period_z: model.period_z.unwrap_or(0.0) as f32,
+            grid_dims: g.dims,
+            periodic_z: model.period_z.is_some() as u32,
+            n_free: state.particles.n_free as u32,
+            n_total: state.particles.len() as u32,
+            n_body_types: model.n_body_types as u32,
+            skin: model.skin as f32,
+        };
+        let inverse: Vec<(f32, f32)> = model.inverse.iter().map(|&(a, b)| (a as f32, b as f32)).collect();
+        let device = &ctx.device;
+        let gpu_state = GpuState::new(device, &params, &model.pairs, state, &inverse, model.max_neighbors);
+        let kernels = GpuKernels::new(device, KernelConstants { max_neighbors: model.max_neighbors });
+        let bind_groups = super::kernels::KERNELS
+            .iter()
+            .map(|spec| {
+                let entries: Vec<_> = super::kernels::file_bindings(spec)
+                    .into_iter()
+                    .enumerate()
+                    .filter(|(_, (name, _))| spec.bindings.iter().any(|(n, _)| n == name))
+                    .map(|(b, (name, _))| wgpu::BindGroupEntry { binding: b as u32, resource: gpu_state.buffer(name).as_entire_binding() })
+                    .collect();
+                let group = device.create_bind_group(&wgpu::BindGroupDescriptor { label: Some(spec.entry), layout: &kernels.get(spec.entry).layout, entries: &entries });
+                (spec.entry, group)
+            })
+            .collect();
+        let clock_stride = (std::mem::size_of::<StepClock>() as u64).next_multiple_of(ctx.limits.min_uniform_buffer_offset_alignment as u64);
+        let clock = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("clock"),
+            size: clock_stride * MAX_BATCH,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let clock_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("clock"),
+            layout: &kernels.clock_layout,
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
+                    buffer: &clock,
+                    offset: 0,
+                    size: wgpu::BufferSize::new(std::mem::size_of::<StepClock>() as u64),
+                }),
+            }],
+        });
+        let readback = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("readback"),
+            size: 64,
+            usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        GpuSimulation {
+            ctx,
+            kernels,
+            state: gpu_state,
+            scene: scene.clone(),
+            model,
+            bind_groups,
+            clock,
+            clock_group,
+            clock_stride,
+            readback,
+            step: state.step,
+            rebuild_due: true,
+            last: Reduced::default(),
+            counters: ListCounters::default(),
+        }
+    }
+
+    /// Steps taken since the start of the run.
+    pub fn step(&self) -> u64 {
+        self.step
+    }
+
+    /// Statistics reduced at the end of the last batch.
+    pub fn reduced(&self) -> &Reduced {
+        &self.last
+    }
+
+    /// Neighbour-list counters.
+    pub fn counters(&self) -> ListCounters {
+        self.counters
+    }
+
+    /// The derived run constants.
+    pub fn model(&self) -> &Model {
+        &self.model
+    }
+
+    fn dispatch(&self, pass: &mut wgpu::ComputePass<'_>, entry: &'static str, threads: u32, per_group: u32) {
+        pass.set_pipeline(&self.kernels.get(entry).pipeline);
+        pass.set_bind_group(0, &self.bind_groups[entry], &[]);
+        pass.dispatch_workgroups(threads.div_ceil(per_group).max(1), 1, 1);
+    }
+
+    fn queue_rebuild(&self, encoder: &mut wgpu::CommandEncoder) {
+        encoder.clear_buffer(self.state.buffer("cell_count"), 0, None);
+        {
+            let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("rebuild"), timestamp_writes: None });
+            let (n_free, n_total) = (self.state.n_free, self.state.n_total);
+            self.dispatch(&mut pass, "bin_count", n_total, WORKGROUP_SIZE);
+            self.dispatch(&mut pass, "bin_scan", 1, 1);
+            self.dispatch(&mut pass, "bin_scatter", n_total, WORKGROUP_SIZE);
+            self.dispatch(&mut pass, "build_neighbors", n_free, WORKGROUP_SIZE);
+            self.dispatch(&mut pass, "carry_history", n_free, WORKGROUP_SIZE);
+        }
+        for (from, to) in [("nbr_new", "nbr"), ("nbr_count_new", "nbr_count"), ("hist_a_new", "hist_a"), ("hist_b_new", "hist_b"), ("pos", "pos_build")] {
+            let (a, b) = (self.state.buffer(from), self.state.buffer(to));
+            encoder.copy_buffer_to_buffer(a, 0, b, 0, a.size().min(b.size()));
+        }
+    }
+
+    /// Clock entries for steps `self.step+1 ..= self.step+count`.
+    fn write_clock(&self, count: u64) {
+        let stride = self.clock_stride as usize;
+        let mut bytes = vec![0u8; stride * count as usize];
+        for k in 0..count {
+            let after = self.step + k + 1;
+            let angle = self.scene.container_angle(after);
+            let c = StepClock { wall_cos: angle.cos() as f32, wall_sin: angle.sin() as f32, wall_omega: self.scene.container_omega(after) as f32, _pad: 0.0 };
+            let at = k as usize * stride;
+            bytes[at..at + std::mem::size_of::<StepClock>()].copy_from_slice(bytemuck::bytes_of(&c));
+        }
+        self.ctx.queue.write_buffer(&self.clock, 0, &bytes);
+    }
+
+    /// Runs one batch of `count` steps, then reduces and reads back the statistics.
+    fn run_batch(&mut self, count: u64) -> Result<(), StepError> {
+        debug_assert!(count >= 1 && count <= MAX_BATCH);
+        self.write_clock(count);
+        let device = &self.ctx.device;
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("batch") });
+        let rebuilt = self.rebuild_due;
+        if rebuilt {
+            encoder.clear_buffer(self.state.buffer("flags"), 0, None);
+            self.queue_rebuild(&mut encoder);
+            self.counters.rebuilds += 1;
+        }
+        {
+            let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("steps"), timestamp_writes: None });
+            let (n_free, n_total) = (self.state.n_free, self.state.n_total);
+            let contact = &self.kernels.get("contact_forces").pipeline;
+            let integrate = &self.kernels.get("integrate").pipeline;
+            let groups_free = n_free.div_ceil(WORKGROUP_SIZE).max(1);
+            let groups_total = n_total.div_ceil(WORKGROUP_SIZE).max(1);
+            for k in 0..count {
+                pass.set_pipeline(contact);
+                pass.set_bind_group(0, &self.bind_groups["contact_forces"], &[]);
+                pass.dispatch_workgroups(groups_free, 1, 1);
+                pass.set_pipeline(integrate);
+                pass.set_bind_group(0, &self.bind_groups["integrate"], &[]);
+                pass.set_bind_group(1, &self.clock_group, &[(k * self.clock_stride) as u32]);
+                pass.dispatch_workgroups(groups_total, 1, 1);
+            }
+            self.dispatch(&mut pass, "reduce_partial", n_total, REDUCE_THREADS);
+            self.dispatch(&mut pass, "reduce_final", 1, 1);
+        }
+        encoder.copy_buffer_to_buffer(self.state.buffer("reduced"), 0, &self.readback, 0, 48);
+        encoder.copy_buffer_to_buffer(self.state.buffer("flags"), 0, &self.readback, 48, 16);
+        self.ctx.queue.submit([encoder.finish()]);
+        let bytes = read_buffer(self.ctx, &self.readback, 0, 64)?;
+        self.last = *bytemuck::from_bytes::<Reduced>(&bytes[..48]);
+        let overflow: u32 = *bytemuck::from_bytes(&bytes[48..52]);
+        self.step += count;
+        if rebuilt && overflow > 0 {
+            return Err(StepError::NeighborOverflow { found: overflow, capacity: self.state.max_neighbors });
+        }
+        if self.last.non_finite > 0 {
+            return Err(StepError::NonFinite { particle: self.last.first_non_finite, count: self.last.non_finite, step: self.step });
+        }
+        let half_skin = 0.5 * self.model.skin;
+        let moved = self.last.max_displacement as f64;
+        if moved > half_skin {
+            self.counters.skin_violations += 1;
+        }
+        // Rebuild before the next batch unless every particle surely stays within half the
+        // skin through it: speeds may double, and gravity adds its share.
+        let next_span = self.predicted_span(MAX_BATCH);
+        self.rebuild_due = moved + next_span > half_skin;
+        Ok(())
+    }
+
+    /// Largest distance a particle can plausibly move in `steps` steps from now [m].
+    fn predicted_span(&self, steps: u64) -> f64 {
+        let t = steps as f64 * self.scene.time.dt;
+        (2.0 * self.last.max_speed as f64 + self.scene.gravity.length() * t) * t
+    }
+
+    /// Longest batch that keeps the lists valid after a fresh rebuild or with the current one.
+    fn safe_batch(&self) -> u64 {
+        let half_skin = 0.5 * self.model.skin;
+        let moved = if self.rebuild_due { 0.0 } else { self.last.max_displacement as f64 };
+        let mut steps = MAX_BATCH;
+        while steps > 1 && moved + self.predicted_span(steps) > half_skin {
+            steps /= 2;
+        }
+        steps
+    }
+
+    /// Advances until `target` steps have been taken (statistics are those at `target`).
+    pub fn advance_to(&mut self, target: u64) -> Result<(), StepError> {
+        while self.step < target {
+            let count = self.safe_batch().min(target - self.step);
+            self.run_batch(count)?;
+        }
+        Ok(())
+    }
+
+    /// Downloads the full state (particles and open contacts).
+    pub fn read_state(&self) -> Result<SimState, StepError> {
+        let read4 = |name: &str| -> Result<Vec<Vec4>, StepError> {
+            let b = self.state.buffer(name);
+            Ok(bytemuck::cast_slice(&read_buffer(self.ctx, b, 0, b.size())?).to_vec())
+        };
+        let read_u32 = |name: &str| -> Result<Vec<u32>, StepError> {
+            let b = self.state.buffer(name);
+            Ok(bytemuck::cast_slice(&read_buffer(self.ctx, b, 0, b.size())?).to_vec())
+        };
+        let n = self.state.n_total as usize;
+        let (pos, vel, omega, quat) = (read4("pos")?, read4("vel")?, read4("omega")?, read4("quat")?);
+        let (nbr, count) = (read_u32("nbr")?, read_u32("nbr_count")?);
+        let (hist_a, hist_b) = (read4("hist_a")?, read4("hist_b")?);
+        let radius_of = |i: usize| pos[i].w as f64;
+        let v3 = |v: Vec4| DVec3::new(v.x as f64, v.y as f64, v.z as f64);
+        let mut particles = crate::state::Particles {
+            n_free: self.state.n_free as usize,
+            position: (0..n).map(|i| v3(pos[i])).collect(),
+            velocity: (0..n).map(|i| v3(vel[i])).collect(),
+            omega: (0..n).map(|i| v3(omega[i])).collect(),
+            orientation: (0..n).map(|i| DQuat::from_xyzw(quat[i].x as f64, quat[i].y as f64, quat[i].z as f64, quat[i].w as f64)).collect(),
+            radius: (0..n).map(radius_of).collect(),
+            body: read_u32("body")?[..n].to_vec(),
+            wall_reference: Vec::new(),
+        };
+        particles.wall_reference = read4("wall_ref")?[..n - particles.n_free].iter().map(|v| v3(*v)).collect();
+        let mut contacts = Vec::new();
+        for i in 0..particles.n_free {
+            for s in 0..count[i] as usize {
+                let slot = s * particles.n_free + i; // slot-major, as slot_index() in common.wgsl
+                let j = nbr[slot];
+                if j as usize > i && hist_b[slot].x > 0.0 {
+                    contacts.push(PairHistory {
+                        i: i as u32,
+                        j,
+                        eta_max: hist_b[slot].x as f64,
+                        tangential_force: v3(hist_a[slot]),
+                        reversal: hist_a[slot].w as f64,
+                        increasing: hist_b[slot].y > 0.5,
+                    });
+                }
+            }
+        }
+        Ok(SimState { step: self.step, particles, contacts })
+    }
+}
+
+/// Copies `size` bytes of `buffer` from `offset` to the host (the buffer must be COPY_SRC, or
+/// MAP_READ itself).
+pub(crate) fn read_buffer(ctx: &GpuContext, buffer: &wgpu::Buffer, offset: u64, size: u64) -> Result<Vec<u8>, GpuError> {
+    let staging;
+    let target = if buffer.usage().contains(wgpu::BufferUsages::MAP_READ) {
+        buffer
+    } else {
+        staging = ctx.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("staging"),
+            size,
+            usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let mut encoder = ctx.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("download") });
+        encoder.copy_buffer_to_buffer(buffer, offset, &staging, 0, size);
+        ctx.queue.submit([encoder.finish()]);
+        &staging
+    };
+    let range = if std::ptr::eq(target, buffer) { offset..offset + size } else { 0..size };
+    let (tx, rx) = std::sync::mpsc::channel();
+    target.map_async(wgpu::MapMode::Read, range.clone(), move |r| {
+        let _ = tx.send(r);
+    });
+    ctx.device.poll(wgpu::PollType::Wait { submission_index: None, timeout: None }).map_err(|e| GpuError::Readback(e.to_string()))?;
+    rx.recv().map_err(|e| GpuError::Readback(e.to_string()))?.map_err(|e| GpuError::Readback(e.to_string()))?;
+    let bytes = target.get_mapped_range(range).map_err(|e| GpuError::Readback(format!("{e:?}")))?.to_vec();
+    target.unmap();
+    Ok(bytes)
+}
+
+impl GpuSimulation<'_> {
+    /// Times each pass on its own (`calls` dispatches per submission, waited for), after a
+    /// rebuild. For profiling only: it advances the state without the step's pairing of passes.
+    pub fn profile_passes(&mut self, calls: u32) -> Result<Vec<(&'static str, f64)>, StepError> {
+        let mut out = Vec::new();
+        let time = |sim: &Self, label: &'static str, record: &dyn Fn(&Self, &mut wgpu::CommandEncoder)| -> Result<(&'static str, f64), StepError> {
+            let mut encoder = sim.ctx.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some(label) });
+            record(sim, &mut encoder);
+            let start = std::time::Instant::now();
+            sim.ctx.queue.submit([encoder.finish()]);
+            sim.ctx.device.poll(wgpu::PollType::Wait { submission_index: None, timeout: None }).map_err(|e| GpuError::Readback(e.to_string()))?;
+            Ok((label, start.elapsed().as_secs_f64()))
+        };
+        let (label, secs) = time(self, "rebuild", &|sim, enc| sim.queue_rebuild(enc))?;
+        out.push((label, secs));
+        self.write_clock(1);
+        for (entry, threads) in [("contact_forces", self.state.n_free), ("integrate", self.state.n_total), ("reduce_partial", self.state.n_total)] {
+            let (label, secs) = time(self, entry, &|sim, enc| {
+                let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some(entry), timestamp_writes: None });
+                for _ in 0..calls {
+                    pass.set_pipeline(&sim.kernels.get(entry).pipeline);
+                    pass.set_bind_group(0, &sim.bind_groups[entry], &[]);
+                    if entry == "integrate" {
+                        pass.set_bind_group(1, &sim.clock_group, &[0]);
+                    }
+                    let per = if entry == "reduce_partial" { REDUCE_THREADS } else { WORKGROUP_SIZE };
+                    pass.dispatch_workgroups(threads.div_ceil(per).max(1), 1, 1);
+                }
+            })?;
+            out.push((label, secs / calls as f64));
+        }
+        Ok(out)
+    }
+}

@@ -1,0 +1,116 @@
+//! The `kiln` command line.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+
+use clap::{Parser, Subcommand};
+
+use kiln::gpu::GpuContext;
+use kiln::run::{run_scene, RunOptions};
+use kiln::scene::load_scene;
+
+#[derive(Parser)]
+#[command(name = "kiln", version, about = "GPU particle dynamics for fine, adhesive, heated powders")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run a scenario: statistics to <output>/stats.csv, the final state to <output>/state.json.
+    Run {
+        /// Scenario file (TOML).
+        scenario: PathBuf,
+        /// Continue from a state file written by an earlier run of the same scenario.
+        #[arg(long)]
+        resume: Option<PathBuf>,
+        /// Stop after this many steps in total (the state is written, and can be resumed).
+        #[arg(long)]
+        stop_at_step: Option<u64>,
+        /// Override the output folder.
+        #[arg(long)]
+        output: Option<PathBuf>,
+        /// Run even if the time step exceeds the stability limit (risks overlap runaway and NaN).
+        #[arg(long)]
+        unsafe_dt: bool,
+        /// No progress bar.
+        #[arg(long)]
+        quiet: bool,
+    },
+    /// Validate a scenario and print what it describes, without running it.
+    Check { scenario: PathBuf },
+    /// Print the GPU adapter, its backend and limits.
+    Info,
+    /// Throughput of the peers' rotating drums (particle-steps per second).
+    Bench(kiln::bench::BenchArgs),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match execute(cli.command) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn execute(command: Command) -> Result<(), Box<dyn std::error::Error>> {
+    match command {
+        Command::Run { scenario, resume, stop_at_step, output, unsafe_dt, quiet } => {
+            let mut scene = load_scene(&scenario)?;
+            if let Some(out) = output {
+                scene.output = out;
+            }
+            kiln::run::check_time_step(&scene, unsafe_dt)?;
+            let ctx = GpuContext::new()?;
+            let interrupt = Arc::new(AtomicBool::new(false));
+            let flag = interrupt.clone();
+            ctrlc::set_handler(move || flag.store(true, Ordering::Relaxed))?;
+            eprintln!("kiln: {} on {}", scene.name, ctx.describe());
+            let opts = RunOptions { resume, stop_at_step, interrupt: Some(interrupt), progress: !quiet, allow_unsafe_dt: unsafe_dt };
+            let s = run_scene(&ctx, &scene, &opts)?;
+            let rate = s.particles as f64 * (s.steps as f64) / s.wall_seconds.max(1e-9);
+            println!(
+                "{}: {} steps ({} s simulated), {} particles, {:.1} s wall, {:.3e} particle-steps/s, {} list rebuilds{}",
+                if s.complete { "done" } else { "stopped" },
+                s.steps,
+                s.steps as f64 * scene.time.dt,
+                s.particles,
+                s.wall_seconds,
+                rate,
+                s.rebuilds,
+                if s.skin_violations > 0 { format!(", WARNING {} skin violations", s.skin_violations) } else { String::new() }
+            );
+            println!("statistics: {}\nstate:      {}", s.stats_path.display(), s.state_path.display());
+            if !s.complete {
+                println!("resume with: kiln run {} --resume {}", scenario.display(), s.state_path.display());
+            }
+        }
+        Command::Check { scenario } => {
+            let scene = load_scene(&scenario)?;
+            let particles = kiln::setup::initial_particles(&scene)?;
+            let t = &scene.time;
+            println!("{}: {} free particles, {} wall particles", scene.name, particles.n_free, particles.len() - particles.n_free);
+            println!("dt = {:.3e} s (limit {:.3e} s), {} steps ({} settling), statistics every {} steps", t.dt, t.dt_limit, t.total_steps, t.settle_steps, t.stats_every);
+            kiln::run::check_time_step(&scene, false)?;
+        }
+        Command::Info => {
+            let ctx = GpuContext::new()?;
+            println!("adapter: {}", ctx.describe());
+            let l = &ctx.limits;
+            println!("max storage buffers per stage: {}", l.max_storage_buffers_per_shader_stage);
+            println!("max storage binding size: {} MiB", l.max_storage_buffer_binding_size / (1 << 20));
+            println!("max buffer size: {} MiB", l.max_buffer_size / (1 << 20));
+            println!("max workgroups per dimension: {}", l.max_compute_workgroups_per_dimension);
+            println!("max invocations per workgroup: {}", l.max_compute_invocations_per_workgroup);
+            println!("min uniform offset alignment: {}", l.min_uniform_buffer_offset_alignment);
+        }
+        Command::Bench(args) => kiln::bench::run_bench(&args)?,
+    }
+    Ok(())
+}

@@ -1,0 +1,113 @@
+//! Run constants derived once from a scene and its particles, shared by the CPU reference and
+//! the GPU: the pair table, masses, the periodic axis, the neighbour grid.
+
+use glam::DVec3;
+
+use crate::laws::PairParams;
+use crate::scene::{Container, Scene};
+use crate::state::Particles;
+
+/// Neighbour-list skin as a fraction of the largest diameter (LIGGGHTS/LAMMPS drums use d/4).
+pub const SKIN_FRACTION: f64 = 0.25;
+
+/// The cell grid for neighbour search.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Grid {
+    pub origin: DVec3,
+    pub cell_size: DVec3,
+    pub dims: [u32; 3],
+}
+
+/// Derived constants of a run.
+#[derive(Clone, Debug)]
+pub struct Model {
+    /// Pair constants, `n_body_types × n_body_types`, row-major.
+    pub pairs: Vec<PairParams>,
+    /// Species + 1 (the wall).
+    pub n_body_types: usize,
+    /// Period of z [m] when the container is periodic along its axis.
+    pub period_z: Option<f64>,
+    /// Verlet skin [m].
+    pub skin: f64,
+    pub grid: Grid,
+    /// Per particle: inverse mass [1/kg] and inverse moment of inertia [1/(kg m²)]; zero for walls.
+    pub inverse: Vec<(f64, f64)>,
+    /// Neighbour-list capacity per particle.
+    pub max_neighbors: u32,
+}
+
+impl Model {
+    pub fn new(scene: &Scene, particles: &Particles) -> Self {
+        let n_species = scene.species.len();
+        let wall_material = match scene.container {
+            Container::Tumbler { wall_material, .. } | Container::Box { wall_material, .. } => wall_material,
+            Container::Collision { .. } => scene.species[0].material,
+        };
+        let material_of = |b: usize| if b < n_species { scene.species[b].material } else { wall_material };
+        let n_body_types = n_species + 1;
+        let mut pairs = Vec::with_capacity(n_body_types * n_body_types);
+        for a in 0..n_body_types {
+            for b in 0..n_body_types {
+                pairs.push(PairParams::from_materials(&scene.materials[material_of(a)], &scene.materials[material_of(b)]));
+            }
+        }
+        let inverse = (0..particles.len())
+            .map(|i| {
+                if i >= particles.n_free {
+                    return (0.0, 0.0);
+                }
+                let r = particles.radius[i];
+                let m = scene.materials[material_of(particles.body[i] as usize)].density * 4.0 / 3.0 * std::f64::consts::PI * r.powi(3);
+                (1.0 / m, 1.0 / (0.4 * m * r * r))
+            })
+            .collect();
+        let r_max = scene.max_radius();
+        let r_min = scene.species.iter().map(|s| s.radius).fold(f64::INFINITY, f64::min);
+        let skin = SKIN_FRACTION * 2.0 * r_max;
+        let reach = 2.0 * r_max + skin;
+        let period_z = match scene.container {
+            Container::Tumbler { length, .. } | Container::Box { length, .. } => Some(length),
+            Container::Collision { .. } => None,
+        };
+        let grid = grid_for(scene, particles, reach, period_z);
+        // Within 1.25 d a dense random packing has about 10 neighbours, the initial lattice 12,
+        // plus wall particles; a large particle among small ones has up to (r_max/r_min)² more.
+        let ratio = (r_max / r_min).max(1.0);
+        let max_neighbors = ((24.0 * ratio * ratio).ceil() as u32).clamp(24, 256);
+        Model { pairs, n_body_types, period_z, skin, grid, inverse, max_neighbors }
+    }
+
+    /// Pair constants of two body types.
+    pub fn pair(&self, a: u32, b: u32) -> &PairParams {
+        &self.pairs[a as usize * self.n_body_types + b as usize]
+    }
+}
+
+fn grid_for(scene: &Scene, particles: &Particles, reach: f64, period_z: Option<f64>) -> Grid {
+    // Bounds of the initial particles (walls included) with two reaches of margin, which
+    // covers a rotating container (its walls sweep a circle no wider than its bounding square).
+    let mut lo = DVec3::splat(f64::INFINITY);
+    let mut hi = DVec3::splat(f64::NEG_INFINITY);
+    for p in &particles.position {
+        lo = lo.min(*p);
+        hi = hi.max(*p);
+    }
+    if let Container::Tumbler { diameter, .. } = scene.container {
+        let h = diameter / 2.0 + 2.0 * scene.max_radius();
+        lo = lo.min(DVec3::new(-h, -h, lo.z));
+        hi = hi.max(DVec3::new(h, h, hi.z));
+    }
+    lo -= DVec3::splat(2.0 * reach);
+    hi += DVec3::splat(2.0 * reach);
+    let count = |extent: f64| ((extent / reach).floor() as u32).max(1);
+    let mut dims = [count(hi.x - lo.x), count(hi.y - lo.y), count(hi.z - lo.z)];
+    let mut cell_size = DVec3::new((hi.x - lo.x) / dims[0] as f64, (hi.y - lo.y) / dims[1] as f64, (hi.z - lo.z) / dims[2] as f64);
+    if let Some(period) = period_z {
+        // Cells tile the period exactly; with fewer than 3 of them the neighbour scan visits
+        // only the distinct ones (see neighbors.wgsl).
+        dims[2] = ((period / reach).floor() as u32).max(1);
+        cell_size.z = period / dims[2] as f64;
+        lo.z = 0.0;
+    }
+    Grid { origin: lo, cell_size, dims }
+}

@@ -1,0 +1,135 @@
+//! The scenario file as written by users (TOML, serde). Every table refuses unknown keys.
+//! Validation into SI-unit [`super::Scene`] happens in `validate.rs`.
+
+use serde::{Deserialize, Serialize};
+
+/// Top level of a scenario file.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct SceneFile {
+    pub name: String,
+    #[serde(default)]
+    pub description: String,
+    pub material: Vec<MaterialFile>,
+    pub species: Vec<SpeciesFile>,
+    pub container: ContainerFile,
+    #[serde(default)]
+    pub fill: FillFile,
+    pub time: TimeFile,
+    #[serde(default)]
+    pub output: OutputFile,
+    /// Gravity vector [m/s²]; default (0, −9.81, 0), none for a collision rig.
+    pub gravity: Option<[f64; 3]>,
+}
+
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct MaterialFile {
+    pub name: String,
+    /// Young's modulus E [Pa].
+    pub young: f64,
+    /// Poisson ratio ν [-].
+    pub poisson: f64,
+    /// Density ρ [kg/m³].
+    pub density: f64,
+    /// Friction coefficient μ [-].
+    pub friction: f64,
+    /// Yield stress (limiting contact pressure) σ_y [Pa]; absent = elastic.
+    pub yield_stress: Option<f64>,
+    /// Contact damping constant c_0 of eq. 2.32 [s]; default 0.
+    pub damping: Option<f64>,
+}
+
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct SpeciesFile {
+    pub name: String,
+    pub material: String,
+    /// Particle radius [m].
+    pub radius: f64,
+    /// Share of the bed by volume (normalised over species); default equal shares.
+    pub share: Option<f64>,
+}
+
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum ContainerFile {
+    /// A drum rotating about z, periodic along z.
+    Tumbler {
+        /// circle | square | ellipse
+        shape: String,
+        /// Inner diameter (circle), side (square) or major axis (ellipse), in particle diameters
+        /// of the largest species.
+        diameter_d: f64,
+        /// Minor/major axis ratio of an ellipse, B̄ [-].
+        aspect: Option<f64>,
+        /// Axial (periodic) length in particle diameters.
+        length_d: f64,
+        /// Rotation rate [rpm], clockwise seen from +z.
+        rpm: f64,
+        /// Material of the wall particles; default the first material.
+        wall_material: Option<String>,
+    },
+    /// An open-topped box (floor and two side walls), periodic along z.
+    Box {
+        width_d: f64,
+        height_d: f64,
+        length_d: f64,
+        wall_material: Option<String>,
+    },
+    /// Two particles colliding in free space.
+    Collision {
+        /// Relative impact speed [m/s].
+        speed: f64,
+        /// Angle between the relative velocity and the line of centres [degrees].
+        angle_deg: Option<f64>,
+        /// Initial surface gap, as a fraction of the smaller radius; default 0.01.
+        gap: Option<f64>,
+    },
+}
+
+#[derive(Clone, Debug, Default, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct FillFile {
+    /// Fraction of the container volume the bed occupies, f [-].
+    pub level: Option<f64>,
+    /// mixed | left_right | core_periphery | bottom_top
+    pub arrangement: Option<String>,
+    /// Solid fraction assumed for the bed when counting particles; default 0.6.
+    pub packing: Option<f64>,
+    /// Lattice jitter as a fraction of the largest diameter; default 0.01.
+    pub jitter: Option<f64>,
+    /// Seed of the fill's random numbers; default 1.
+    pub seed: Option<u64>,
+}
+
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct TimeFile {
+    /// Time step [s], or "auto".
+    pub dt: DtFile,
+    /// Fraction of the Hertz contact time used by dt = "auto"; default 0.05.
+    pub dt_fraction: Option<f64>,
+    /// Settling time with the container at rest [s]; default 0.
+    pub settle: Option<f64>,
+    /// Simulated time after settling [s] (give this or `revolutions`).
+    pub duration: Option<f64>,
+    /// Drum revolutions after settling (tumblers only).
+    pub revolutions: Option<f64>,
+    /// Statistics interval [s].
+    pub stats_interval: f64,
+}
+
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(untagged)]
+pub enum DtFile {
+    Seconds(f64),
+    Keyword(String),
+}
+
+#[derive(Clone, Debug, Default, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct OutputFile {
+    /// Output folder; default `out/<name>`.
+    pub folder: Option<String>,
+}

@@ -1,0 +1,150 @@
+//! Scene: the validated, SI-unit description of a run, built from a scenario file.
+//!
+//! Data flows one way: TOML ([`file::SceneFile`]) → [`Scene`] (this module) → the fill
+//! (`crate::setup`) → a simulation.
+
+pub mod file;
+mod validate;
+
+use std::path::PathBuf;
+
+use glam::DVec3;
+
+pub use validate::{load_scene, parse_scene, SceneError};
+
+/// Mechanical properties of one material, SI units.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Material {
+    pub name: String,
+    /// Young's modulus E [Pa].
+    pub young: f64,
+    /// Poisson ratio ν [-].
+    pub poisson: f64,
+    /// Density ρ [kg/m³].
+    pub density: f64,
+    /// Friction coefficient μ [-].
+    pub friction: f64,
+    /// Limiting contact pressure σ_y [Pa]; `None` = elastic.
+    pub yield_stress: Option<f64>,
+    /// Contact damping constant c_0 of eq. 2.32 [s].
+    pub damping: f64,
+}
+
+/// One particle species.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Species {
+    pub name: String,
+    /// Index into [`Scene::materials`].
+    pub material: usize,
+    /// Radius [m].
+    pub radius: f64,
+    /// Share of the bed by volume, normalised to sum to 1.
+    pub share: f64,
+}
+
+/// Cross-section of a tumbler.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Shape {
+    Circle,
+    Square,
+    /// Ellipse with minor/major axis ratio B̄ (the vertical axis is the minor one at rest).
+    Ellipse { aspect: f64 },
+}
+
+/// The container and its motion.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Container {
+    Tumbler {
+        shape: Shape,
+        /// Inner diameter (circle), side (square) or major axis (ellipse) [m].
+        diameter: f64,
+        /// Periodic axial length [m].
+        length: f64,
+        /// Angular velocity [rad/s], positive = clockwise seen from +z.
+        omega: f64,
+        /// Index of the wall particles' material.
+        wall_material: usize,
+    },
+    Box { width: f64, height: f64, length: f64, wall_material: usize },
+    Collision {
+        /// Relative impact speed [m/s].
+        speed: f64,
+        /// Impact angle from the line of centres [rad].
+        angle: f64,
+        /// Initial surface gap [m].
+        gap: f64,
+    },
+}
+
+/// How species are placed in the initial bed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Arrangement {
+    Mixed,
+    LeftRight,
+    CorePeriphery,
+    BottomTop,
+}
+
+/// Initial fill.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Fill {
+    /// Fraction of the container volume occupied by the bed.
+    pub level: f64,
+    pub arrangement: Arrangement,
+    /// Solid fraction used to count particles.
+    pub packing: f64,
+    /// Lattice jitter as a fraction of the largest diameter.
+    pub jitter: f64,
+    pub seed: u64,
+}
+
+/// Time control of a run.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TimeControl {
+    /// Time step [s].
+    pub dt: f64,
+    /// The stability limit that `dt` was checked against [s] (Hertz contact time / 10).
+    pub dt_limit: f64,
+    /// Steps with the container at rest.
+    pub settle_steps: u64,
+    /// Total steps (settling included).
+    pub total_steps: u64,
+    /// Steps between statistics rows.
+    pub stats_every: u64,
+}
+
+/// A validated scene.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Scene {
+    pub name: String,
+    pub materials: Vec<Material>,
+    pub species: Vec<Species>,
+    pub container: Container,
+    pub fill: Fill,
+    pub gravity: DVec3,
+    pub time: TimeControl,
+    pub output: PathBuf,
+}
+
+impl Scene {
+    /// Radius of the largest species [m].
+    pub fn max_radius(&self) -> f64 {
+        self.species.iter().map(|s| s.radius).fold(0.0, f64::max)
+    }
+
+    /// Angular velocity of the container at time `t` [rad/s] (zero while settling).
+    pub fn container_omega(&self, step: u64) -> f64 {
+        match self.container {
+            Container::Tumbler { omega, .. } if step >= self.time.settle_steps => omega,
+            _ => 0.0,
+        }
+    }
+
+    /// Rotation angle of the container after `step` steps [rad] (clockwise positive).
+    pub fn container_angle(&self, step: u64) -> f64 {
+        match self.container {
+            Container::Tumbler { omega, .. } => omega * step.saturating_sub(self.time.settle_steps) as f64 * self.time.dt,
+            _ => 0.0,
+        }
+    }
+}

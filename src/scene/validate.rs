@@ -1,0 +1,240 @@
+//! Validation of a scenario file into a [`Scene`]: units converted once, every range checked,
+//! errors naming the file, the key and the allowed range.
+
+use std::path::{Path, PathBuf};
+
+use glam::DVec3;
+
+use super::file::{ContainerFile, DtFile, SceneFile};
+use super::{Arrangement, Container, Fill, Material, Scene, Shape, Species, TimeControl};
+use crate::laws::timestep::hertz_contact_time;
+
+/// Why a scenario was refused.
+#[derive(Debug, thiserror::Error)]
+pub enum SceneError {
+    #[error("cannot read scenario {path}: {source}")]
+    Io { path: PathBuf, source: std::io::Error },
+    #[error("{path}: {message}")]
+    Parse { path: PathBuf, message: String },
+    #[error("{path}: `{key}` = {value}: {reason}")]
+    Invalid { path: PathBuf, key: String, value: String, reason: String },
+}
+
+/// Reads and validates a scenario file.
+pub fn load_scene(path: &Path) -> Result<Scene, SceneError> {
+    let text = std::fs::read_to_string(path).map_err(|source| SceneError::Io { path: path.to_owned(), source })?;
+    parse_scene(&text, path)
+}
+
+/// Parses and validates scenario text; `path` is used in messages and to resolve the output folder.
+pub fn parse_scene(text: &str, path: &Path) -> Result<Scene, SceneError> {
+    let file: SceneFile = toml::from_str(text).map_err(|e| SceneError::Parse { path: path.to_owned(), message: e.to_string() })?;
+    Checker { path }.scene(file)
+}
+
+struct Checker<'a> {
+    path: &'a Path,
+}
+
+impl Checker<'_> {
+    fn bad(&self, key: impl Into<String>, value: impl std::fmt::Display, reason: impl Into<String>) -> SceneError {
+        SceneError::Invalid { path: self.path.to_owned(), key: key.into(), value: value.to_string(), reason: reason.into() }
+    }
+
+    /// Checks `lo < value < hi` (open bounds where `open`), naming the key on failure.
+    fn range(&self, key: &str, value: f64, lo: f64, hi: f64, what: &str) -> Result<f64, SceneError> {
+        if value.is_finite() && value > lo && value < hi {
+            Ok(value)
+        } else {
+            Err(self.bad(key, value, format!("must be {what}")))
+        }
+    }
+
+    fn material_index(&self, key: &str, name: &str, materials: &[Material]) -> Result<usize, SceneError> {
+        materials.iter().position(|m| m.name == name).ok_or_else(|| {
+            let known: Vec<_> = materials.iter().map(|m| m.name.as_str()).collect();
+            self.bad(key, format!("\"{name}\""), format!("no such material; defined: {}", known.join(", ")))
+        })
+    }
+
+    fn scene(&self, f: SceneFile) -> Result<Scene, SceneError> {
+        if f.material.is_empty() {
+            return Err(self.bad("material", "[]", "at least one [[material]] is needed"));
+        }
+        let mut materials = Vec::new();
+        for (i, m) in f.material.iter().enumerate() {
+            let k = |field: &str| format!("material[{i}].{field}");
+            materials.push(Material {
+                name: m.name.clone(),
+                young: self.range(&k("young"), m.young, 0.0, f64::INFINITY, "a positive modulus in Pa")?,
+                poisson: self.range(&k("poisson"), m.poisson, -1.0, 0.5, "in (-1, 0.5)")?,
+                density: self.range(&k("density"), m.density, 0.0, f64::INFINITY, "a positive density in kg/m3")?,
+                friction: self.range(&k("friction"), m.friction, -1e-300, f64::INFINITY, ">= 0")?,
+                yield_stress: match m.yield_stress {
+                    Some(y) => Some(self.range(&k("yield_stress"), y, 0.0, f64::INFINITY, "a positive stress in Pa (omit it for an elastic material)")?),
+                    None => None,
+                },
+                damping: match m.damping {
+                    Some(c) => self.range(&k("damping"), c, -1e-300, f64::INFINITY, ">= 0 seconds")?,
+                    None => 0.0,
+                },
+            });
+        }
+        if f.species.is_empty() {
+            return Err(self.bad("species", "[]", "at least one [[species]] is needed"));
+        }
+        let mut species = Vec::new();
+        for (i, s) in f.species.iter().enumerate() {
+            let k = |field: &str| format!("species[{i}].{field}");
+            species.push(Species {
+                name: s.name.clone(),
+                material: self.material_index(&k("material"), &s.material, &materials)?,
+                radius: self.range(&k("radius"), s.radius, 0.0, f64::INFINITY, "a positive radius in m")?,
+                share: match s.share {
+                    Some(v) => self.range(&k("share"), v, 0.0, f64::INFINITY, "a positive share of the bed volume")?,
+                    None => 1.0,
+                },
+            });
+        }
+        let total: f64 = species.iter().map(|s| s.share).sum();
+        species.iter_mut().for_each(|s| s.share /= total);
+        let d = 2.0 * species.iter().map(|s| s.radius).fold(0.0, f64::max);
+
+        let container = self.container(&f.container, d, &materials)?;
+        let fill = self.fill(&f.fill, &container)?;
+        let gravity = match f.gravity {
+            Some(g) if g.iter().all(|c| c.is_finite()) => DVec3::from(g),
+            Some(g) => return Err(self.bad("gravity", format!("{g:?}"), "must be three finite numbers in m/s2")),
+            None if matches!(container, Container::Collision { .. }) => DVec3::ZERO,
+            None => DVec3::new(0.0, -9.81, 0.0),
+        };
+        let time = self.time(&f, &materials, &species, &container, gravity)?;
+        let output = match &f.output.folder {
+            Some(folder) => PathBuf::from(folder),
+            None => PathBuf::from("out").join(&f.name),
+        };
+        Ok(Scene { name: f.name, materials, species, container, fill, gravity, time, output })
+    }
+
+    fn container(&self, c: &ContainerFile, d: f64, materials: &[Material]) -> Result<Container, SceneError> {
+        let wall = |key: &str, name: &Option<String>| match name {
+            Some(n) => self.material_index(key, n, materials),
+            None => Ok(0),
+        };
+        Ok(match c {
+            ContainerFile::Tumbler { shape, diameter_d, aspect, length_d, rpm, wall_material } => {
+                let shape = match (shape.as_str(), aspect) {
+                    ("circle", None) => Shape::Circle,
+                    ("square", None) => Shape::Square,
+                    ("ellipse", Some(a)) => Shape::Ellipse { aspect: self.range("container.aspect", *a, 0.0, 1.0 + 1e-12, "in (0, 1]")? },
+                    ("ellipse", None) => return Err(self.bad("container.aspect", "(missing)", "an ellipse needs aspect = minor/major axis ratio in (0, 1]")),
+                    ("circle" | "square", Some(a)) => return Err(self.bad("container.aspect", a, "only an ellipse takes an aspect ratio")),
+                    (other, _) => return Err(self.bad("container.shape", format!("\"{other}\""), "must be one of circle, square, ellipse")),
+                };
+                Container::Tumbler {
+                    shape,
+                    diameter: d * self.range("container.diameter_d", *diameter_d, 4.0, 1e5, "in particle diameters, > 4")?,
+                    length: d * self.range("container.length_d", *length_d, 2.999, 1e5, "in particle diameters, >= 3 (the periodic axis needs 3 cells)")?,
+                    omega: self.range("container.rpm", *rpm, -1e-300, 1e4, "in rpm, >= 0")? * std::f64::consts::TAU / 60.0,
+                    wall_material: wall("container.wall_material", wall_material)?,
+                }
+            }
+            ContainerFile::Box { width_d, height_d, length_d, wall_material } => Container::Box {
+                width: d * self.range("container.width_d", *width_d, 1.0, 1e5, "in particle diameters, > 1")?,
+                height: d * self.range("container.height_d", *height_d, 1.0, 1e5, "in particle diameters, > 1")?,
+                length: d * self.range("container.length_d", *length_d, 2.999, 1e5, "in particle diameters, >= 3")?,
+                wall_material: wall("container.wall_material", wall_material)?,
+            },
+            ContainerFile::Collision { speed, angle_deg, gap } => Container::Collision {
+                speed: self.range("container.speed", *speed, 0.0, 1e4, "a positive speed in m/s")?,
+                angle: self.range("container.angle_deg", angle_deg.unwrap_or(0.0), -1e-9, 90.0, "in [0, 90) degrees")?.to_radians(),
+                gap: self.range("container.gap", gap.unwrap_or(0.01), 0.0, 10.0, "in (0, 10) radii")? * d / 2.0,
+            },
+        })
+    }
+
+    fn fill(&self, f: &super::file::FillFile, container: &Container) -> Result<Fill, SceneError> {
+        let needs_level = !matches!(container, Container::Collision { .. });
+        let level = match (f.level, needs_level) {
+            (Some(l), true) => self.range("fill.level", l, 0.0, 1.0, "in (0, 1)")?,
+            (None, true) => return Err(self.bad("fill.level", "(missing)", "a fill level in (0, 1) is needed for this container")),
+            (_, false) => 0.0,
+        };
+        let arrangement = match f.arrangement.as_deref().unwrap_or("mixed") {
+            "mixed" => Arrangement::Mixed,
+            "left_right" => Arrangement::LeftRight,
+            "core_periphery" => Arrangement::CorePeriphery,
+            "bottom_top" => Arrangement::BottomTop,
+            other => return Err(self.bad("fill.arrangement", format!("\"{other}\""), "must be one of mixed, left_right, core_periphery, bottom_top")),
+        };
+        Ok(Fill {
+            level,
+            arrangement,
+            packing: self.range("fill.packing", f.packing.unwrap_or(0.6), 0.0, 0.74, "a solid fraction in (0, 0.74)")?,
+            jitter: self.range("fill.jitter", f.jitter.unwrap_or(0.01), -1e-300, 0.05, "in [0, 0.05) diameters (larger jitter makes initial overlaps)")?,
+            seed: f.seed.unwrap_or(1),
+        })
+    }
+
+    fn time(&self, f: &SceneFile, materials: &[Material], species: &[Species], container: &Container, g: DVec3) -> Result<TimeControl, SceneError> {
+        let t = &f.time;
+        // Characteristic impact speed: the rig's, or a fall across the container, or the wall's.
+        let v = match *container {
+            Container::Collision { speed, .. } => speed,
+            Container::Tumbler { diameter, omega, .. } => (2.0 * g.length() * diameter).sqrt().max(omega * diameter / 2.0),
+            Container::Box { height, .. } => (2.0 * g.length() * height).sqrt(),
+        }
+        .max(0.01);
+        let contact_time = contact_time(materials, species, container, v);
+        let dt_limit = contact_time / 10.0;
+        let dt = match &t.dt {
+            DtFile::Seconds(s) => self.range("time.dt", *s, 0.0, f64::INFINITY, "a positive time step in s, or \"auto\"")?,
+            DtFile::Keyword(k) if k == "auto" => contact_time * self.range("time.dt_fraction", t.dt_fraction.unwrap_or(0.05), 0.0, 0.1 + 1e-12, "in (0, 0.1] of the Hertz contact time")?,
+            DtFile::Keyword(k) => return Err(self.bad("time.dt", format!("\"{k}\""), "must be a time step in s or \"auto\"")),
+        };
+        let settle = self.range("time.settle", t.settle.unwrap_or(0.0), -1e-300, f64::INFINITY, ">= 0 s")?;
+        let run = match (t.duration, t.revolutions, container) {
+            (Some(d), None, _) => self.range("time.duration", d, 0.0, f64::INFINITY, "> 0 s")?,
+            (None, Some(r), Container::Tumbler { omega, .. }) if *omega > 0.0 => self.range("time.revolutions", r, 0.0, f64::INFINITY, "> 0")? * std::f64::consts::TAU / omega,
+            (None, Some(r), _) => return Err(self.bad("time.revolutions", r, "only a rotating tumbler counts revolutions; give time.duration")),
+            (Some(_), Some(_), _) => return Err(self.bad("time.duration", "(with time.revolutions)", "give one of duration or revolutions")),
+            (None, None, _) => return Err(self.bad("time.duration", "(missing)", "give time.duration [s] or time.revolutions")),
+        };
+        let stats = self.range("time.stats_interval", t.stats_interval, 0.0, f64::INFINITY, "> 0 s")?;
+        let steps = |s: f64| (s / dt).round() as u64;
+        Ok(TimeControl {
+            dt,
+            dt_limit,
+            settle_steps: steps(settle),
+            total_steps: steps(settle + run).max(1),
+            stats_every: steps(stats).max(1),
+        })
+    }
+}
+
+/// Shortest Hertz contact time over all species pairs and species–wall pairs at speed `v`.
+pub(crate) fn contact_time(materials: &[Material], species: &[Species], container: &Container, v: f64) -> f64 {
+    let wall_material = match container {
+        Container::Tumbler { wall_material, .. } | Container::Box { wall_material, .. } => Some(*wall_material),
+        Container::Collision { .. } => None,
+    };
+    let wall_radius = species.iter().map(|s| s.radius).fold(0.0, f64::max);
+    let mut bodies: Vec<(usize, f64)> = species.iter().map(|s| (s.material, s.radius)).collect();
+    if let Some(w) = wall_material {
+        bodies.push((w, wall_radius));
+    }
+    let mut best = f64::INFINITY;
+    for (i, &(ma, ra)) in bodies.iter().enumerate() {
+        for &(mb, rb) in &bodies[..=i.min(species.len() - 1)] {
+            let (a, b) = (&materials[ma], &materials[mb]);
+            let e_star = 1.0 / ((1.0 - a.poisson.powi(2)) / a.young + (1.0 - b.poisson.powi(2)) / b.young);
+            let mass = |m: &Material, r: f64| m.density * 4.0 / 3.0 * std::f64::consts::PI * r.powi(3);
+            let (m1, m2) = (mass(a, ra), mass(b, rb));
+            // A wall particle is immovable: the effective mass is the free particle's.
+            let m_star = if i >= species.len() { m2 } else { m1 * m2 / (m1 + m2) };
+            let r_star = ra * rb / (ra + rb);
+            best = best.min(hertz_contact_time(m_star, r_star, e_star, v));
+        }
+    }
+    best
+}

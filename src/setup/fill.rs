@@ -1,0 +1,189 @@
+//! The initial bed: a jittered body-centred lattice inside the container, the lowest sites
+//! taken first, then species assigned by the scene's arrangement.
+
+use glam::{DQuat, DVec3};
+
+use super::walls::{box_wall, tumbler_wall};
+use super::SplitMix;
+use crate::scene::{Arrangement, Container, Scene, Shape};
+use crate::state::Particles;
+
+/// Why a fill could not be built.
+#[derive(Debug, thiserror::Error)]
+pub enum FillError {
+    #[error("the container holds only {sites} lattice sites but fill.level asks for {wanted} particles; lower fill.level or enlarge the container")]
+    TooFull { sites: usize, wanted: usize },
+}
+
+/// Whether `p` (container frame) lies inside the cross-section with `margin` to spare.
+fn inside(container: &Container, p: DVec3, margin: f64) -> bool {
+    match *container {
+        Container::Tumbler { shape, diameter, .. } => {
+            let h = diameter / 2.0 - margin;
+            match shape {
+                Shape::Circle => p.x * p.x + p.y * p.y <= h * h,
+                Shape::Square => p.x.abs() <= h && p.y.abs() <= h,
+                Shape::Ellipse { aspect } => {
+                    let b = aspect * diameter / 2.0 - margin;
+                    (p.x / h).powi(2) + (p.y / b).powi(2) <= 1.0
+                }
+            }
+        }
+        Container::Box { width, height, .. } => p.x.abs() <= width / 2.0 - margin && p.y >= margin && p.y <= height - margin,
+        Container::Collision { .. } => true,
+    }
+}
+
+/// Volume of the container's interior [m³].
+fn container_volume(container: &Container) -> f64 {
+    match *container {
+        Container::Tumbler { shape, diameter, length, .. } => {
+            let area = match shape {
+                Shape::Circle => std::f64::consts::PI * diameter * diameter / 4.0,
+                Shape::Square => diameter * diameter,
+                Shape::Ellipse { aspect } => std::f64::consts::PI * aspect * diameter * diameter / 4.0,
+            };
+            area * length
+        }
+        Container::Box { width, height, length, .. } => width * height * length,
+        Container::Collision { .. } => 0.0,
+    }
+}
+
+/// Builds the initial particles of a scene (free particles at rest, then wall particles).
+pub fn initial_particles(scene: &Scene) -> Result<Particles, FillError> {
+    let r_max = scene.max_radius();
+    let d = 2.0 * r_max;
+    let wall_body = scene.species.len() as u32;
+    let (free, species) = match scene.container {
+        Container::Collision { speed, angle, gap } => return Ok(collision_pair(scene, speed, angle, gap)),
+        ref c => lattice_fill(scene, c, d)?,
+    };
+    let walls = match scene.container {
+        Container::Tumbler { shape, diameter, length, .. } => tumbler_wall(shape, diameter, length, r_max),
+        Container::Box { width, height, length, .. } => box_wall(width, height, length, r_max),
+        Container::Collision { .. } => Vec::new(),
+    };
+    let n_free = free.len();
+    let mut radius: Vec<f64> = species.iter().map(|&s| scene.species[s as usize].radius).collect();
+    radius.extend(std::iter::repeat_n(r_max, walls.len()));
+    let mut body = species;
+    body.extend(std::iter::repeat_n(wall_body, walls.len()));
+    let mut position = free;
+    position.extend(walls.iter().copied());
+    let n = position.len();
+    Ok(Particles {
+        n_free,
+        position,
+        velocity: vec![DVec3::ZERO; n],
+        omega: vec![DVec3::ZERO; n],
+        orientation: vec![DQuat::IDENTITY; n],
+        radius,
+        body,
+        wall_reference: walls,
+    })
+}
+
+fn lattice_fill(scene: &Scene, container: &Container, d: f64) -> Result<(Vec<DVec3>, Vec<u32>), FillError> {
+    let length = match *container {
+        Container::Tumbler { length, .. } | Container::Box { length, .. } => length,
+        Container::Collision { .. } => unreachable!("collision rigs have no lattice"),
+    };
+    // Count: fill level × volume × packing / mean particle volume (shares are by volume).
+    let vol = |r: f64| 4.0 / 3.0 * std::f64::consts::PI * r.powi(3);
+    let bed_volume = scene.fill.level * container_volume(container) * scene.fill.packing;
+    let counts: Vec<usize> = scene.species.iter().map(|s| (bed_volume * s.share / vol(s.radius)).round() as usize).collect();
+    let wanted: usize = counts.iter().sum();
+
+    // Body-centred lattice: square a × a in the cross-section, an even number of layers along
+    // z with alternate layers shifted by (a/2, a/2); nearest neighbours at ≥ 1.05 d.
+    let n_layers = (2.0 * (length / (1.333 * d)).round()).max(2.0) as usize;
+    let dz = length / n_layers as f64;
+    let a = (2.0 * ((1.051 * d).powi(2) - dz * dz).max(0.0)).sqrt().max(1.15 * d);
+    let (lo, hi) = match *container {
+        Container::Tumbler { diameter, .. } => (DVec3::new(-diameter / 2.0, -diameter / 2.0, 0.0), DVec3::new(diameter / 2.0, diameter / 2.0, 0.0)),
+        Container::Box { width, height, .. } => (DVec3::new(-width / 2.0, 0.0, 0.0), DVec3::new(width / 2.0, height, 0.0)),
+        Container::Collision { .. } => unreachable!(),
+    };
+    let n_x = ((hi.x - lo.x) / a).ceil() as i64 + 1;
+    let n_y = ((hi.y - lo.y) / a).ceil() as i64 + 1;
+    let mut sites = Vec::new();
+    for k in 0..n_layers {
+        let off = if k % 2 == 1 { 0.5 * a } else { 0.0 };
+        let z = (k as f64 + 0.5) * dz;
+        for i in -n_x..=n_x {
+            for j in -n_y..=n_y {
+                let p = DVec3::new(i as f64 * a + off, j as f64 * a + off, z);
+                if p.x >= lo.x && p.x <= hi.x && p.y >= lo.y && p.y <= hi.y && inside(container, p, 0.55 * d) {
+                    sites.push(p);
+                }
+            }
+        }
+    }
+    if sites.len() < wanted {
+        return Err(FillError::TooFull { sites: sites.len(), wanted });
+    }
+    sites.sort_by(|p, q| (p.y, p.x, p.z).partial_cmp(&(q.y, q.x, q.z)).unwrap_or(std::cmp::Ordering::Equal));
+    sites.truncate(wanted);
+    let mut rng = SplitMix(scene.fill.seed);
+    for p in &mut sites {
+        p.x += rng.symmetric() * scene.fill.jitter * d;
+        p.y += rng.symmetric() * scene.fill.jitter * d;
+    }
+    let species = assign_species(scene, &sites, &counts, &mut rng);
+    Ok((sites, species))
+}
+
+/// Species per site: sites are ordered by the arrangement's key and handed out species by species.
+fn assign_species(scene: &Scene, sites: &[DVec3], counts: &[usize], rng: &mut SplitMix) -> Vec<u32> {
+    let mut order: Vec<usize> = (0..sites.len()).collect();
+    let key = |i: usize| -> f64 {
+        let p = sites[i];
+        match scene.fill.arrangement {
+            Arrangement::Mixed => 0.0,
+            Arrangement::LeftRight => p.x,
+            Arrangement::BottomTop => p.y,
+            Arrangement::CorePeriphery => {
+                let c = sites.iter().fold(DVec3::ZERO, |s, q| s + *q) / sites.len() as f64;
+                (p.x - c.x).hypot(p.y - c.y)
+            }
+        }
+    };
+    if scene.fill.arrangement == Arrangement::Mixed {
+        for k in (1..order.len()).rev() {
+            let m = (rng.next_u64() % (k as u64 + 1)) as usize;
+            order.swap(k, m);
+        }
+    } else {
+        let keys: Vec<f64> = (0..sites.len()).map(key).collect();
+        order.sort_by(|&p, &q| keys[p].partial_cmp(&keys[q]).unwrap_or(std::cmp::Ordering::Equal).then(p.cmp(&q)));
+    }
+    let mut species = vec![0u32; sites.len()];
+    let mut next = 0;
+    for (s, &c) in counts.iter().enumerate() {
+        for &site in &order[next..next + c] {
+            species[site] = s as u32;
+        }
+        next += c;
+    }
+    species
+}
+
+/// Two particles approaching along x: the first species on the left, the last on the right,
+/// relative velocity at `angle` from the line of centres.
+fn collision_pair(scene: &Scene, speed: f64, angle: f64, gap: f64) -> Particles {
+    let (s1, s2) = (0u32, scene.species.len() as u32 - 1);
+    let (r1, r2) = (scene.species[0].radius, scene.species[s2 as usize].radius);
+    let half = 0.5 * (r1 + r2 + gap);
+    let v_rel = DVec3::new(angle.cos(), angle.sin(), 0.0) * speed;
+    Particles {
+        n_free: 2,
+        position: vec![DVec3::new(-half, 0.0, 0.0), DVec3::new(half, 0.0, 0.0)],
+        velocity: vec![v_rel * 0.5, -v_rel * 0.5],
+        omega: vec![DVec3::ZERO; 2],
+        orientation: vec![DQuat::IDENTITY; 2],
+        radius: vec![r1, r2],
+        body: vec![s1, s2],
+        wall_reference: Vec::new(),
+    }
+}

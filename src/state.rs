@@ -1,0 +1,62 @@
+//! The host-side state of a simulation (f64), shared by the CPU reference, GPU upload and
+//! download, and the state file.
+
+use glam::{DQuat, DVec3};
+use serde::{Deserialize, Serialize};
+
+/// All particles of a scene: free particles first (`0..n_free`), then kinematic wall particles.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Particles {
+    /// Number of free (integrated) particles; the rest are wall particles.
+    pub n_free: usize,
+    /// Centre positions [m].
+    pub position: Vec<DVec3>,
+    /// Velocities [m/s] (at the half step after the last full step: leapfrog).
+    pub velocity: Vec<DVec3>,
+    /// Angular velocities [rad/s] (half step, as `velocity`).
+    pub omega: Vec<DVec3>,
+    /// Orientations (unit quaternions, body → world).
+    pub orientation: Vec<DQuat>,
+    /// Radii [m].
+    pub radius: Vec<f64>,
+    /// Body type: the species index for free particles, `n_species` for wall particles.
+    pub body: Vec<u32>,
+    /// Wall particle positions at container angle 0, in the container frame [m].
+    pub wall_reference: Vec<DVec3>,
+}
+
+impl Particles {
+    /// Total number of particles, walls included.
+    pub fn len(&self) -> usize {
+        self.position.len()
+    }
+    /// Whether there are no particles at all.
+    pub fn is_empty(&self) -> bool {
+        self.position.is_empty()
+    }
+}
+
+/// One contact's history, keyed by the particle pair (i < j), as stored in state files.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PairHistory {
+    pub i: u32,
+    pub j: u32,
+    /// Largest overlap so far [m].
+    pub eta_max: f64,
+    /// Tangential force on i [N].
+    pub tangential_force: DVec3,
+    /// Signed load-reversal force T* [N].
+    pub reversal: f64,
+    /// Whether the tangential force was last increasing.
+    pub increasing: bool,
+}
+
+/// Everything needed to continue a run.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SimState {
+    /// Steps taken since the start of the run.
+    pub step: u64,
+    pub particles: Particles,
+    /// Histories of the contacts open at `step`, sorted by (i, j).
+    pub contacts: Vec<PairHistory>,
+}

@@ -1,0 +1,54 @@
+//! Reduced statistics of a simulation at one step, written as CSV rows.
+
+use std::io::Write;
+
+/// What the host learns about a simulation at a statistics step.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Stats {
+    pub step: u64,
+    /// Simulated time [s].
+    pub time: f64,
+    /// Translational kinetic energy of the free particles [J] (half-step velocities).
+    pub kinetic_translational: f64,
+    /// Rotational kinetic energy [J].
+    pub kinetic_rotational: f64,
+    /// Contacts with positive overlap.
+    pub contacts: u64,
+    /// Largest overlap [m].
+    pub max_overlap: f64,
+    /// Centre of mass of the free particles, x and y [m].
+    pub com_x: f64,
+    pub com_y: f64,
+    /// Largest particle speed [m/s].
+    pub max_speed: f64,
+}
+
+/// CSV header matching [`Stats::write_csv_row`].
+pub const CSV_HEADER: &str = "step,time_s,kinetic_translational_J,kinetic_rotational_J,contacts,max_overlap_m,com_x_m,com_y_m,max_speed_m_per_s";
+
+impl Stats {
+    /// One CSV row (full precision, so that identical runs give identical files).
+    pub fn write_csv_row(&self, out: &mut impl Write) -> std::io::Result<()> {
+        writeln!(
+            out,
+            "{},{:e},{:e},{:e},{},{:e},{:e},{:e},{:e}",
+            self.step, self.time, self.kinetic_translational, self.kinetic_rotational, self.contacts, self.max_overlap, self.com_x, self.com_y, self.max_speed
+        )
+    }
+
+    /// From the GPU's reduced struct.
+    pub fn from_reduced(step: u64, dt: f64, r: &crate::gpu::params::Reduced) -> Self {
+        let mass = (r.mass as f64).max(f64::MIN_POSITIVE);
+        Stats {
+            step,
+            time: step as f64 * dt,
+            kinetic_translational: r.kinetic_translational as f64,
+            kinetic_rotational: r.kinetic_rotational as f64,
+            contacts: r.contacts as u64,
+            max_overlap: r.max_overlap as f64,
+            com_x: r.com_x as f64 / mass,
+            com_y: r.com_y as f64 / mass,
+            max_speed: r.max_speed as f64,
+        }
+    }
+}
