@@ -56,7 +56,9 @@ impl Model {
                 if i >= particles.n_free {
                     return (0.0, 0.0);
                 }
-                let r = particles.radius[i];
+                // From the species, not the particle's stored radius (a state file stores the
+                // GPU's f32 radius), so a resumed run gets bit-identical masses.
+                let r = scene.species[particles.body[i] as usize].radius;
                 let m = scene.materials[material_of(particles.body[i] as usize)].density * 4.0 / 3.0 * std::f64::consts::PI * r.powi(3);
                 (1.0 / m, 1.0 / (0.4 * m * r * r))
             })

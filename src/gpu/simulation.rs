@@ -20,6 +20,8 @@ use crate::state::{PairHistory, SimState};
 
 /// Longest batch of steps recorded into one submission.
 pub const MAX_BATCH: u64 = 256;
+/// Shortest batch worth running on old lists; below it the lists are rebuilt first.
+const MIN_BATCH: u64 = 8;
 
 /// Why a GPU run stopped.
 #[derive(Debug, thiserror::Error)]
@@ -134,7 +136,8 @@ impl<'a> GpuSimulation<'a> {
             readback,
             step: state.step,
             rebuild_due: true,
-            last: Reduced::default(),
+            // The first batch is sized from the uploaded speeds (a resumed bed is moving).
+            last: Reduced { max_speed: state.particles.velocity.iter().map(|v| v.length()).fold(0.0, f64::max) as f32, ..Default::default() },
             counters: ListCounters::default(),
         }
     }
@@ -245,10 +248,8 @@ impl<'a> GpuSimulation<'a> {
         if moved > half_skin {
             self.counters.skin_violations += 1;
         }
-        // Rebuild before the next batch unless every particle surely stays within half the
-        // skin through it: speeds may double, and gravity adds its share.
-        let next_span = self.predicted_span(MAX_BATCH);
-        self.rebuild_due = moved + next_span > half_skin;
+        // Keep the lists while a worthwhile batch still fits within half the skin.
+        self.rebuild_due = self.safe_steps(moved) < MIN_BATCH;
         Ok(())
     }
 
@@ -258,15 +259,22 @@ impl<'a> GpuSimulation<'a> {
         (2.0 * self.last.max_speed as f64 + self.scene.gravity.length() * t) * t
     }
 
-    /// Longest batch that keeps the lists valid after a fresh rebuild or with the current one.
-    fn safe_batch(&self) -> u64 {
+    /// Longest batch (≤ MAX_BATCH) after which no particle has plausibly moved more than half the
+    /// skin since the lists were built, given `moved` so far: speeds may double within a batch,
+    /// and gravity adds its share.
+    fn safe_steps(&self, moved: f64) -> u64 {
         let half_skin = 0.5 * self.model.skin;
-        let moved = if self.rebuild_due { 0.0 } else { self.last.max_displacement as f64 };
         let mut steps = MAX_BATCH;
         while steps > 1 && moved + self.predicted_span(steps) > half_skin {
-            steps /= 2;
+            steps = steps * 3 / 4;
         }
         steps
+    }
+
+    /// Length of the next batch.
+    fn safe_batch(&self) -> u64 {
+        let moved = if self.rebuild_due { 0.0 } else { self.last.max_displacement as f64 };
+        self.safe_steps(moved)
     }
 
     /// Advances until `target` steps have been taken (statistics are those at `target`).
@@ -276,6 +284,12 @@ impl<'a> GpuSimulation<'a> {
             self.run_batch(count)?;
         }
         Ok(())
+    }
+
+    /// Downloads one named GPU buffer as raw bytes (diagnostics and tests).
+    pub fn download(&self, name: &str) -> Result<Vec<u8>, StepError> {
+        let b = self.state.buffer(name);
+        Ok(read_buffer(self.ctx, b, 0, b.size())?)
     }
 
     /// Downloads the full state (particles and open contacts).

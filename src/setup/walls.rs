@@ -43,7 +43,7 @@ pub fn tumbler_wall(shape: Shape, diameter: f64, length: f64, wall_radius: f64) 
             Shape::Ellipse { aspect } => DVec3::new(half * phi.cos(), aspect * half * phi.sin(), 0.0),
             Shape::Square => {
                 // Perimeter of the square walked at constant speed, counter-clockwise from (h, -h).
-                let u = 4.0 * t;
+                let u = 4.0 * t.fract(); // t = 1 closes the loop at t = 0
                 let (side, f) = (u.floor() as i32, u.fract() * 2.0 - 1.0);
                 match side {
                     0 => DVec3::new(half, f * half, 0.0),
@@ -65,7 +65,7 @@ pub fn tumbler_wall(shape: Shape, diameter: f64, length: f64, wall_radius: f64) 
             let shift = if row % 2 == 1 { 0.5 } else { 0.0 };
             let (q, nq) = if shift > 0.0 {
                 let (p2, n2) = ring[(m + 1) % ring.len()];
-                (p.lerp(p2, 0.5), (n + n2).normalize())
+                (p.lerp(p2, 0.5), (n + n2).try_normalize().unwrap_or(n))
             } else {
                 (p, n)
             };

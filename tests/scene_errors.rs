@@ -1,0 +1,102 @@
+//! Bad scenario input is refused at load with the file, the key and the allowed range.
+
+mod common;
+
+use std::path::Path;
+
+use kiln::scene::parse_scene;
+
+const GOOD: &str = r#"
+name = "ok"
+[[material]]
+name = "m"
+young = 1.0e7
+poisson = 0.3
+density = 1000.0
+friction = 0.35
+[[species]]
+name = "s"
+material = "m"
+radius = 0.001
+[container]
+kind = "tumbler"
+shape = "circle"
+diameter_d = 10
+length_d = 3
+rpm = 10
+[fill]
+level = 0.4
+[time]
+dt = 1.0e-5
+duration = 0.01
+stats_interval = 0.001
+"#;
+
+fn refused(from: &str, to: &str) -> String {
+    let text = GOOD.replacen(from, to, 1);
+    assert_ne!(text, GOOD, "the test edit `{from}` did not apply");
+    match parse_scene(&text, Path::new("scenarios/bad.toml")) {
+        Ok(_) => panic!("`{to}` was accepted"),
+        Err(e) => e.to_string(),
+    }
+}
+
+#[test]
+fn the_good_scene_loads() {
+    parse_scene(GOOD, Path::new("good.toml")).unwrap();
+}
+
+#[test]
+fn negative_radius_is_refused_with_key_and_range() {
+    let msg = refused("radius = 0.001", "radius = -0.001");
+    assert!(msg.contains("scenarios/bad.toml") && msg.contains("species[0].radius") && msg.contains("positive"), "{msg}");
+}
+
+#[test]
+fn poisson_ratio_of_one_half_is_refused() {
+    let msg = refused("poisson = 0.3", "poisson = 0.5");
+    assert!(msg.contains("material[0].poisson") && msg.contains("(-1, 0.5)"), "{msg}");
+}
+
+#[test]
+fn fill_level_outside_unit_interval_is_refused() {
+    let msg = refused("level = 0.4", "level = 1.2");
+    assert!(msg.contains("fill.level") && msg.contains("(0, 1)"), "{msg}");
+}
+
+#[test]
+fn unknown_key_is_refused_with_its_name_and_line() {
+    let msg = refused("friction = 0.35", "friction = 0.35\nfrixion = 0.2");
+    assert!(msg.contains("frixion") && msg.contains("line"), "{msg}");
+}
+
+#[test]
+fn unknown_material_names_the_known_ones() {
+    let msg = refused("material = \"m\"", "material = \"steel\"");
+    assert!(msg.contains("species[0].material") && msg.contains("defined: m"), "{msg}");
+}
+
+#[test]
+fn time_step_above_the_stability_limit_is_refused_with_the_limit() {
+    let scene = common::scene(&GOOD.replace("dt = 1.0e-5", "dt = 1.0e-3"));
+    let err = kiln::run::check_time_step(&scene, false).unwrap_err().to_string();
+    assert!(err.contains("stability limit") && err.contains(&format!("{:.3e}", scene.time.dt_limit)) && err.contains("--unsafe-dt"), "{err}");
+    // The explicit override lets it through.
+    kiln::run::check_time_step(&scene, true).unwrap();
+}
+
+#[test]
+fn every_shipped_scenario_loads_and_fills() {
+    let mut seen = 0;
+    for entry in std::fs::read_dir("scenarios").unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_some_and(|e| e == "toml") {
+            let scene = kiln::scene::load_scene(&path).unwrap_or_else(|e| panic!("{e}"));
+            kiln::run::check_time_step(&scene, false).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+            let p = kiln::setup::initial_particles(&scene).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+            assert!(p.n_free >= 2, "{}", path.display());
+            seen += 1;
+        }
+    }
+    assert!(seen >= 4);
+}
