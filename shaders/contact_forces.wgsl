@@ -15,21 +15,39 @@ fn contact_forces(@builtin(global_invocation_id) gid: vec3<u32>) {
     let wi = omega[i].xyz;
     let bi = body[i];
     let count = nbr_count[i];
+    // First pass: geometry of every owned neighbour; pairs out of contact get zero slots (and a
+    // cleared history) right away, the touching ones are queued. On SIMD hardware the law then
+    // runs as many times as the busiest lane has contacts, not neighbours.
+    var touching: array<u32, MAX_NEIGHBORS>;
+    var n_touching = 0u;
     for (var s = nbr_first_owned[i]; s < count; s = s + 1u) {
         let slot = slot_index(i, s);
+        let pj = pos[nbr[slot]];
+        let d = minimum_image(pj.xyz - pi.xyz);
+        if (in_contact(pi.w + pj.w - length(d))) {
+            touching[n_touching] = slot;
+            n_touching = n_touching + 1u;
+        } else {
+            let other = partner[slot];
+            slot_force[slot] = vec4<f32>(0.0);
+            slot_torque[slot] = vec4<f32>(0.0);
+            slot_force[other] = vec4<f32>(0.0);
+            slot_torque[other] = vec4<f32>(0.0);
+            if (hist_b[slot].x != 0.0) {
+                // The contact has ended: it is dropped, and starts afresh if it re-forms.
+                hist_a[slot] = vec4<f32>(0.0);
+                hist_b[slot] = vec4<f32>(0.0);
+            }
+        }
+    }
+    for (var k = 0u; k < n_touching; k = k + 1u) {
+        let slot = touching[k];
         let j = nbr[slot];
         let other = partner[slot];
         let pj = pos[j];
         let d = minimum_image(pj.xyz - pi.xyz);
         let dist = length(d);
         let overlap = pi.w + pj.w - dist;
-        if (!in_contact(overlap) && hist_b[slot].x == 0.0) {
-            slot_force[slot] = vec4<f32>(0.0);
-            slot_torque[slot] = vec4<f32>(0.0);
-            slot_force[other] = vec4<f32>(0.0);
-            slot_torque[other] = vec4<f32>(0.0);
-            continue;
-        }
         let n = d / dist;
         let lever_i = pi.w - 0.5 * overlap;
         let lever_j = pj.w - 0.5 * overlap;
@@ -44,12 +62,10 @@ fn contact_forces(@builtin(global_invocation_id) gid: vec3<u32>) {
         hist_a[slot] = vec4<f32>(h.tangential.force, h.tangential.reversal);
         hist_b[slot] = vec4<f32>(h.eta_max, select(0.0, 1.0, h.tangential.increasing), 0.0, 0.0);
         // w: the overlap (statistics) and, in the owner's torque slot, 1 per open contact.
-        let shown = max(overlap, 0.0);
-        let open = select(0.0, 1.0, in_contact(overlap));
         let tpl = result.out.torque_per_lever;
-        slot_force[slot] = vec4<f32>(result.out.force, shown);
-        slot_torque[slot] = vec4<f32>(lever_i * tpl, open);
-        slot_force[other] = vec4<f32>(-result.out.force, shown);
+        slot_force[slot] = vec4<f32>(result.out.force, overlap);
+        slot_torque[slot] = vec4<f32>(lever_i * tpl, 1.0);
+        slot_force[other] = vec4<f32>(-result.out.force, overlap);
         slot_torque[other] = vec4<f32>(lever_j * tpl, 0.0);
     }
 }

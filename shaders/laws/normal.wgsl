@@ -40,7 +40,8 @@ fn thornton_normal(eta: f32, eta_max: f32, e_star: f32, r_star: f32, plastic: bo
     }
     // Unloading / reloading below eta_max on the flattened radius, eqs. 2.8-2.9.
     let f_max = f_y + k_p * (eta_max - eta_y);
-    let r_p = r_star * (f_y / f_max) * pow((2.0 * f_max + f_y) / (3.0 * f_y), 1.5);
+    let ratio = (2.0 * f_max + f_y) / (3.0 * f_y);
+    let r_p = r_star * (f_y / f_max) * ratio * sqrt(ratio);
     let k_u = 4.0 / 3.0 * e_star * sqrt(r_p);
     let eta_p = eta_max - pow(f_max / k_u, 2.0 / 3.0);
     let s = eta - eta_p;

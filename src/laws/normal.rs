@@ -59,7 +59,8 @@ pub fn thornton_normal(eta: f64, eta_max: f64, e_star: f64, r_star: f64, yield_p
     }
     // Unloading / reloading below η_max on the flattened radius, eqs. 2.8–2.9.
     let f_max = f_y + k_p * (eta_max - eta_y);
-    let r_p = r_star * (f_y / f_max) * ((2.0 * f_max + f_y) / (3.0 * f_y)).powf(1.5);
+    let ratio = (2.0 * f_max + f_y) / (3.0 * f_y);
+    let r_p = r_star * (f_y / f_max) * ratio * ratio.sqrt();
     let k_u = 4.0 / 3.0 * e_star * r_p.sqrt();
     let eta_p = eta_max - (f_max / k_u).powf(2.0 / 3.0);
     let s = eta - eta_p;

@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# Runs one peer drum (LIGGGHTS, from ../shared/peers) and kiln's bench on the same drum, one
+# after the other on the same machine, and prints both throughputs and their ratio.
+#   bash scripts/peer_bench.sh [d40|d80] [nsettle] [nprod] [ranks]
+# Defaults follow the peers' protocol for D40 (30000 settling steps, 100000 timed) on 2 MPI
+# ranks. Needs `liggghts` and `mpirun` (Debian: apt-get install liggghts openmpi-bin).
+set -euo pipefail
+case_name=${1:-d40}
+nsettle=${2:-30000}
+nprod=${3:-100000}
+ranks=${4:-2}
+here=$(cd "$(dirname "$0")/.." && pwd)
+peers=${PEERS:-$here/../shared/peers}
+case $case_name in
+    d40) dd=40; radius=0.08 ;;
+    d80) dd=80; radius=0.16 ;;
+    *) echo "unknown case $case_name (d40 or d80)" >&2; exit 2 ;;
+esac
+command -v liggghts >/dev/null || { echo "liggghts is not installed (apt-get install liggghts openmpi-bin)" >&2; exit 2; }
+work=$(mktemp -d)
+cd "$work"
+python3 "$peers/make_drum_data.py" "$dd" drum.data >/dev/null
+mpirun --allow-run-as-root -np "$ranks" liggghts -in "$peers/in.drum.liggghts" -var data drum.data -var R "$radius" \
+    -var nsettle "$nsettle" -var nprod "$nprod" -log peer.log > peer.out
+loop=$(grep "^Loop time" peer.out | tail -1)
+secs=$(echo "$loop" | awk '{print $4}')
+n=$(echo "$loop" | awk '{print $(NF-1)}')
+peer_rate=$(python3 -c "print($n * $nprod / $secs)")
+echo "LIGGGHTS ($ranks ranks): $loop -> $(printf '%.3e' "$peer_rate") particle-steps/s"
+kiln_line=$(cd "$here" && cargo run --release -q -- bench --cases "$case_name" --settle "$nsettle" --steps "$nprod" 2>/dev/null | grep "^$case_name ")
+echo "kiln: $kiln_line"
+kiln_rate=$(echo "$kiln_line" | awk '{print $7}')
+python3 -c "print('ratio kiln / LIGGGHTS = %.2f' % ($kiln_rate / $peer_rate))"
