@@ -1,7 +1,9 @@
 //! `kiln bench`: throughput of the rotating drums the peer codes run (../shared/peers):
 //! 4 mm spheres, ρ = 1000 kg/m³, E = 30 MPa, ν = 0.3, μ = 0.35, half full, 5 rpm, periodic
 //! along the axis, dt = 1e-5 s. Same protocol as the peers: settle with the drum at rest
-//! (untimed), then rotate and time the production steps.
+//! (untimed), then rotate and time the production steps. Like the peers' Hertz–Mindlin with
+//! e = 0.7, the contacts are elastic with damping: c0 = 1.3e-5 s gives e ≈ 0.7 at 0.1–0.5 m/s
+//! (0.77 at 0.1 m/s, 0.71 at 0.5 m/s, measured with the CPU reference).
 
 use std::path::Path;
 use std::time::Instant;
@@ -40,8 +42,7 @@ young = 3.0e7
 poisson = 0.3
 density = 1000.0
 friction = 0.35
-yield_stress = 2.0e6
-damping = 2.0e-5
+damping = 1.3e-5
 [[species]]
 name = "bead"
 material = "peer"
@@ -97,7 +98,7 @@ impl BenchResult {
 pub fn bench_case(ctx: &GpuContext, scene: &Scene, profile: bool) -> Result<BenchResult, Box<dyn std::error::Error>> {
     let particles = initial_particles(scene)?;
     let state = SimState { step: 0, particles, contacts: Vec::new() };
-    let mut sim = GpuSimulation::new(ctx, scene, &state);
+    let mut sim = GpuSimulation::new(ctx, scene, &state)?;
     let settle = scene.time.settle_steps;
     sim.advance_to(settle)?;
     let rebuilds_before = sim.counters().rebuilds;

@@ -158,7 +158,7 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, opts: &RunOptions) -> Result<R
         writeln!(csv, "{row}").map_err(io_err(&stats_path))?;
     }
     let particles = initial.particles.n_free;
-    let mut sim = GpuSimulation::new(ctx, scene, &initial);
+    let mut sim = GpuSimulation::new(ctx, scene, &initial)?;
     let t = &scene.time;
     let end = opts.stop_at_step.unwrap_or(t.total_steps).min(t.total_steps);
     let bar = progress_bar(opts.progress, t.total_steps, sim.step());

@@ -12,7 +12,7 @@ fn compare_collision(speed: f64, angle: f64, yield_stress: Option<f64>) {
     let scene = common::scene(&text);
     let state = common::initial_state(&scene);
     let ctx = common::gpu();
-    let mut gpu = GpuSimulation::new(&ctx, &scene, &state);
+    let mut gpu = GpuSimulation::new(&ctx, &scene, &state).unwrap();
     let mut cpu = CpuSimulation::new(&scene, &state);
     let dt = scene.time.dt;
     let mass = 2650.0 * 4.0 / 3.0 * std::f64::consts::PI * 1.0e-12;
@@ -107,7 +107,7 @@ fn small_drum_settling_and_tumbling_matches_cpu_reference() {
     let state = common::initial_state(&scene);
     assert!(state.particles.n_free > 100, "{} particles", state.particles.n_free);
     let ctx = common::gpu();
-    let mut gpu = GpuSimulation::new(&ctx, &scene, &state);
+    let mut gpu = GpuSimulation::new(&ctx, &scene, &state).unwrap();
     let mut cpu = CpuSimulation::new(&scene, &state);
     // Trajectories over a short window: free fall from the lattice, then the first impacts.
     // Contacts amplify f32 rounding exponentially, so the window stops before it matters.

@@ -42,8 +42,11 @@ fn contact_force(geo: ContactGeometry, pair: PairParams, history: ContactHistory
     let normal = thornton_normal(geo.overlap, eta_max, pair.e_star, geo.r_star, pair.plastic == 1u, pair.yield_pressure);
     // Damping (eq. 2.32), never turning a non-adhesive contact attractive.
     let approach_speed = dot(geo.relative_velocity, n);
-    let damping = pair.damping * 2.0 * normal.contact_radius * approach_speed;
-    let normal_force = max(normal.force + damping, 0.0);
+    var normal_force = normal.force;
+    if (MODEL_DAMPING) {
+        let damping = pair.damping * 2.0 * normal.contact_radius * approach_speed;
+        normal_force = max(normal.force + damping, 0.0);
+    }
     // Tangential (eqs. 2.10-2.13), limit from the elastic-plastic force alone.
     let slip = (geo.relative_velocity - n * approach_speed) * dt;
     let k_t0 = 8.0 * pair.g_star * normal.contact_radius;

@@ -24,16 +24,16 @@ fn thornton_normal(eta: f32, eta_max: f32, e_star: f32, r_star: f32, plastic: bo
         return NormalContact(0.0, 0.0);
     }
     let k_e = hertz_stiffness(e_star, r_star);
-    var eta_y = 3.0e38;
-    if (plastic) {
-        eta_y = yield_overlap(e_star, r_star, yield_pressure);
+    let elastic = NormalContact(k_e * eta * sqrt(eta), sqrt(r_star * eta)); // eq. 2.3
+    if (!(MODEL_PLASTIC && plastic)) {
+        return elastic;
     }
+    let eta_y = yield_overlap(e_star, r_star, yield_pressure);
     if (eta_max <= eta_y) {
-        // Elastic, eq. 2.3.
-        return NormalContact(k_e * eta * sqrt(eta), sqrt(r_star * eta));
+        return elastic;
     }
     let f_y = k_e * eta_y * sqrt(eta_y);
-    let k_p = PI * yield_pressure * r_star; // Thornton (1997)
+    let k_p = PI * yield_pressure * r_star; // Thornton (1997), see the header
     if (eta >= eta_max) {
         // Plastic loading, eq. 2.7.
         return NormalContact(f_y + k_p * (eta - eta_y), sqrt(r_star * eta));

@@ -150,11 +150,29 @@ pub fn wgsl_type(name: &str) -> &'static str {
     }
 }
 
-/// Compile-time constants of a simulation's kernels.
+/// Compile-time constants of a simulation's kernels: the list capacity, and which optional
+/// sub-models any pair of the scene uses. A scene that does not use a sub-model gets kernels
+/// without it (the shader compiler removes the code behind a false constant), not a runtime
+/// branch per contact.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct KernelConstants {
     /// Neighbour-list capacity per particle.
     pub max_neighbors: u32,
+    /// Some pair yields (elastic–plastic normal law, eqs. 2.7–2.9).
+    pub plastic: bool,
+    /// Some pair has contact damping (eq. 2.32).
+    pub damping: bool,
+}
+
+impl KernelConstants {
+    /// The constants a pair table needs.
+    pub fn for_pairs(max_neighbors: u32, pairs: &[crate::laws::PairParams]) -> Self {
+        KernelConstants {
+            max_neighbors,
+            plastic: pairs.iter().any(|p| p.plastic == 1),
+            damping: pairs.iter().any(|p| p.damping > 0.0),
+        }
+    }
 }
 
 /// The bindings of a kernel's source file: every buffer any kernel of that file names, in first
@@ -177,8 +195,8 @@ pub fn file_bindings(spec: &KernelSpec) -> Vec<(&'static str, Access)> {
 /// The full WGSL source of one kernel: prelude, shared files, bindings, pass.
 pub fn compose(spec: &KernelSpec, constants: KernelConstants) -> String {
     let mut s = format!(
-        "// Generated prelude for `{}`.\nconst WORKGROUP_SIZE: u32 = {}u;\nconst MAX_NEIGHBORS: u32 = {}u;\n",
-        spec.entry, WORKGROUP_SIZE, constants.max_neighbors
+        "// Generated prelude for `{}`.\nconst WORKGROUP_SIZE: u32 = {}u;\nconst MAX_NEIGHBORS: u32 = {}u;\nconst MODEL_PLASTIC: bool = {};\nconst MODEL_DAMPING: bool = {};\n",
+        spec.entry, WORKGROUP_SIZE, constants.max_neighbors, constants.plastic, constants.damping
     );
     s.push_str(COMMON);
     if spec.uses_grid {

@@ -30,6 +30,8 @@ pub enum StepError {
     Gpu(#[from] GpuError),
     #[error("a particle has {found} neighbours within the skin but lists hold {capacity}; the packing is denser than kiln sizes lists for (overlaps far too large?)")]
     NeighborOverflow { found: u32, capacity: u32 },
+    #[error("{what} needs {needed} but this adapter allows {limit}; run a smaller scene or use a GPU with larger limits")]
+    TooLarge { what: String, needed: u64, limit: u64 },
     #[error("particle {particle} has a non-finite position or velocity at step {step} ({count} particles affected); the time step is probably too large for the contact stiffness")]
     NonFinite { particle: u32, count: u32, step: u64 },
 }
@@ -63,9 +65,11 @@ pub struct GpuSimulation<'a> {
 }
 
 impl<'a> GpuSimulation<'a> {
-    /// Uploads `state` and compiles the kernels for `scene`.
-    pub fn new(ctx: &'a GpuContext, scene: &Scene, state: &SimState) -> Self {
+    /// Uploads `state` and compiles the kernels for `scene`. Refuses a scene whose buffers or
+    /// dispatches exceed the adapter's limits.
+    pub fn new(ctx: &'a GpuContext, scene: &Scene, state: &SimState) -> Result<Self, StepError> {
         let model = Model::new(scene, &state.particles);
+        check_limits(ctx, &model, state)?;
         let g = &model.grid;
         let params = StepParams {
             gravity: scene.gravity.as_vec3().to_array(),
@@ -84,7 +88,7 @@ impl<'a> GpuSimulation<'a> {
         let inverse: Vec<(f32, f32)> = model.inverse.iter().map(|&(a, b)| (a as f32, b as f32)).collect();
         let device = &ctx.device;
         let gpu_state = GpuState::new(device, &params, &model.pairs, state, &inverse, model.max_neighbors);
-        let kernels = GpuKernels::new(device, KernelConstants { max_neighbors: model.max_neighbors });
+        let kernels = GpuKernels::new(device, KernelConstants::for_pairs(model.max_neighbors, &model.pairs));
         let bind_groups = super::kernels::KERNELS
             .iter()
             .map(|spec| {
@@ -123,7 +127,7 @@ impl<'a> GpuSimulation<'a> {
             usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
-        GpuSimulation {
+        Ok(GpuSimulation {
             ctx,
             kernels,
             state: gpu_state,
@@ -139,7 +143,7 @@ impl<'a> GpuSimulation<'a> {
             // The first batch is sized from the uploaded speeds (a resumed bed is moving).
             last: Reduced { max_speed: state.particles.velocity.iter().map(|v| v.length()).fold(0.0, f64::max) as f32, ..Default::default() },
             counters: ListCounters::default(),
-        }
+        })
     }
 
     /// Steps taken since the start of the run.
@@ -338,6 +342,22 @@ impl<'a> GpuSimulation<'a> {
         }
         Ok(SimState { step: self.step, particles, contacts })
     }
+}
+
+/// Refuses scenes whose largest buffer or dispatch exceeds what the adapter allows.
+fn check_limits(ctx: &GpuContext, model: &Model, state: &SimState) -> Result<(), StepError> {
+    let l = &ctx.limits;
+    let n = state.particles.len() as u64;
+    let slots = state.particles.n_free as u64 * model.max_neighbors as u64 + 1;
+    let largest = (slots * 16).max(n * 16);
+    if largest > l.max_storage_buffer_binding_size as u64 {
+        return Err(StepError::TooLarge { what: format!("the contact slot buffer ({slots} slots of 16 bytes)"), needed: largest, limit: l.max_storage_buffer_binding_size as u64 });
+    }
+    let groups = n.div_ceil(WORKGROUP_SIZE as u64);
+    if groups > l.max_compute_workgroups_per_dimension as u64 {
+        return Err(StepError::TooLarge { what: format!("a dispatch over {n} particles"), needed: groups, limit: l.max_compute_workgroups_per_dimension as u64 });
+    }
+    Ok(())
 }
 
 /// Copies `size` bytes of `buffer` from `offset` to the host (the buffer must be COPY_SRC, or

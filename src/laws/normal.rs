@@ -42,15 +42,14 @@ pub fn thornton_normal(eta: f64, eta_max: f64, e_star: f64, r_star: f64, yield_p
         return zero;
     }
     let k_e = hertz_stiffness(e_star, r_star);
-    let eta_y = match yield_pressure {
-        Some(p_y) => yield_overlap(e_star, r_star, p_y),
-        None => f64::INFINITY,
+    let elastic = NormalContact { force: k_e * eta * eta.sqrt(), contact_radius: (r_star * eta).sqrt() }; // eq. 2.3
+    let Some(p_y) = yield_pressure else {
+        return elastic;
     };
+    let eta_y = yield_overlap(e_star, r_star, p_y);
     if eta_max <= eta_y {
-        // Elastic, eq. 2.3.
-        return NormalContact { force: k_e * eta * eta.sqrt(), contact_radius: (r_star * eta).sqrt() };
+        return elastic;
     }
-    let p_y = yield_pressure.unwrap_or(0.0);
     let f_y = k_e * eta_y * eta_y.sqrt();
     let k_p = std::f64::consts::PI * p_y * r_star; // Thornton (1997); see the module header.
     if eta >= eta_max {
