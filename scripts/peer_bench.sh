@@ -23,10 +23,12 @@ python3 "$peers/make_drum_data.py" "$dd" drum.data >/dev/null
 mpirun --allow-run-as-root -np "$ranks" liggghts -in "$peers/in.drum.liggghts" -var data drum.data -var R "$radius" \
     -var nsettle "$nsettle" -var nprod "$nprod" -log peer.log > peer.out
 loop=$(grep "^Loop time" peer.out | tail -1)
-secs=$(echo "$loop" | awk '{print $4}')
-n=$(echo "$loop" | awk '{print $(NF-1)}')
-peer_rate=$(python3 -c "print($n * $nprod / $secs)")
-echo "LIGGGHTS ($ranks ranks): $loop -> $(printf '%.3e' "$peer_rate") particle-steps/s"
+peer_rate=$(python3 -c "
+import re, sys
+m = re.search(r'Loop time of ([0-9.eE+-]+) on \d+ procs for (\d+) steps with (\d+) atoms', sys.argv[1])
+print(float(m.group(3)) * int(m.group(2)) / float(m.group(1)))" "$loop")
+echo "LIGGGHTS ($ranks ranks): $loop"
+echo "LIGGGHTS: $(printf '%.3e' "$peer_rate") particle-steps/s"
 kiln_line=$(cd "$here" && cargo run --release -q -- bench --cases "$case_name" --settle "$nsettle" --steps "$nprod" 2>/dev/null | grep "^$case_name ")
 echo "kiln: $kiln_line"
 kiln_rate=$(echo "$kiln_line" | awk '{print $7}')

@@ -28,6 +28,9 @@ pub struct BenchArgs {
     /// Also time each pass on its own after the production run.
     #[arg(long)]
     pub profile: bool,
+    /// Time rendering 100 000 particles at 1920×1080 instead of the drums.
+    #[arg(long)]
+    pub render: bool,
 }
 
 /// The scenario text of a bench drum.
@@ -124,10 +127,50 @@ pub fn bench_case(ctx: &GpuContext, scene: &Scene, profile: bool) -> Result<Benc
     Ok(result)
 }
 
+/// Renders a 100 000-particle cube of spheres at 1920×1080, oblique, coloured by speed, and
+/// prints the time of each of three renders (the first includes pipeline creation).
+pub fn bench_render(ctx: &GpuContext) -> Result<(), Box<dyn std::error::Error>> {
+    use glam::{DQuat, DVec3};
+    let text = drum_scene_text(40, 4, 0, 100);
+    let scene = parse_scene(&text, Path::new("<bench render>"))?;
+    let side = 47usize; // 47³ = 103 823 spheres
+    let d = 0.004;
+    let mut position = Vec::new();
+    for k in 0..side * side * side {
+        let (x, y, z) = (k % side, (k / side) % side, k / (side * side));
+        position.push(DVec3::new(x as f64, y as f64, z as f64) * d);
+    }
+    let n = position.len();
+    let particles = crate::state::Particles {
+        n_free: n,
+        velocity: position.iter().map(|p| DVec3::new(p.y, -p.x, 0.0)).collect(),
+        position,
+        omega: vec![DVec3::ZERO; n],
+        orientation: vec![DQuat::IDENTITY; n],
+        radius: vec![d / 2.0; n],
+        body: vec![0; n],
+        wall_reference: vec![],
+    };
+    let state = SimState { step: 0, particles, contacts: vec![] };
+    let opts = crate::render::RenderOptions { width: 1920, height: 1080, coloring: crate::render::Coloring::Speed, view: crate::render::View::Oblique, show_walls: true };
+    let start = Instant::now();
+    let renderer = crate::render::Renderer::new(ctx);
+    println!("render pipeline created in {:.3} s", start.elapsed().as_secs_f64());
+    for k in 0..3 {
+        let t = Instant::now();
+        let img = renderer.render(ctx, &scene, &state, &opts)?;
+        println!("render {k}: {n} particles at {}x{} in {:.3} s", img.width(), img.height(), t.elapsed().as_secs_f64());
+    }
+    Ok(())
+}
+
 /// Runs the requested cases and prints a table.
 pub fn run_bench(args: &BenchArgs) -> Result<(), Box<dyn std::error::Error>> {
     let ctx = GpuContext::new()?;
     println!("kiln bench on {}", ctx.describe());
+    if args.render {
+        return bench_render(&ctx);
+    }
     println!("protocol: {} settling steps (untimed), {} timed steps at 5 rpm, dt = 1e-5 s", args.settle, args.steps);
     println!("{:<14} {:>7} {:>6} {:>7} {:>8} {:>9} {:>14} {:>9} {:>10}", "case", "N", "walls", "steps", "dt [s]", "wall [s]", "p-steps/s", "rebuilds", "contacts/p");
     let mut results: Vec<BenchResult> = Vec::new();

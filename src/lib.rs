@@ -44,6 +44,7 @@ pub mod cpu;
 pub mod gpu;
 pub mod laws;
 pub mod model;
+pub mod render;
 pub mod run;
 pub mod scene;
 pub mod setup;

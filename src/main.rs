@@ -40,6 +40,26 @@ enum Command {
         #[arg(long)]
         quiet: bool,
     },
+    /// Render a state file written by `kiln run` to a PNG image.
+    Render {
+        /// State file (state.json).
+        state: PathBuf,
+        /// Output PNG; default beside the state file, named after the colouring.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// species | speed | orientation
+        #[arg(long, default_value = "species")]
+        color: String,
+        /// axial | oblique
+        #[arg(long, default_value = "axial")]
+        view: String,
+        /// Image size WIDTHxHEIGHT in pixels.
+        #[arg(long, default_value = "1280x960")]
+        size: String,
+        /// Leave the wall particles out.
+        #[arg(long)]
+        hide_walls: bool,
+    },
     /// Validate a scenario and print what it describes, without running it.
     Check { scenario: PathBuf },
     /// Print the GPU adapter, its backend and limits.
@@ -57,6 +77,18 @@ fn main() -> ExitCode {
             ExitCode::FAILURE
         }
     }
+}
+
+/// Parses "WIDTHxHEIGHT" with each side in 64..=MAX_IMAGE_SIDE.
+fn parse_size(size: &str) -> Result<(u32, u32), String> {
+    let max = kiln::render::MAX_IMAGE_SIDE;
+    let bad = || format!("--size {size}: expected WIDTHxHEIGHT, each side 64..={max} pixels");
+    let (w, h) = size.split_once('x').ok_or_else(bad)?;
+    let (w, h): (u32, u32) = (w.trim().parse().map_err(|_| bad())?, h.trim().parse().map_err(|_| bad())?);
+    if !(64..=max).contains(&w) || !(64..=max).contains(&h) {
+        return Err(bad());
+    }
+    Ok((w, h))
 }
 
 fn execute(command: Command) -> Result<(), Box<dyn std::error::Error>> {
@@ -87,9 +119,26 @@ fn execute(command: Command) -> Result<(), Box<dyn std::error::Error>> {
                 if s.skin_violations > 0 { format!(", WARNING {} skin violations", s.skin_violations) } else { String::new() }
             );
             println!("statistics: {}\nstate:      {}", s.stats_path.display(), s.state_path.display());
+            if let Some(last) = s.images.last() {
+                println!("images:     {} written, last {}", s.images.len(), last.display());
+            }
             if !s.complete {
                 println!("resume with: kiln run {} --resume {}", scenario.display(), s.state_path.display());
             }
+        }
+        Command::Render { state, out, color, view, size, hide_walls } => {
+            let file = kiln::run::read_state_file(&state, None)?;
+            if file.scenario.is_empty() {
+                return Err(format!("{}: the state file carries no scenario text (written by an older kiln)", state.display()).into());
+            }
+            let scene = kiln::scene::parse_scene(&file.scenario, &state)?;
+            let (width, height) = parse_size(&size)?;
+            let opts = kiln::render::RenderOptions { width, height, coloring: color.parse()?, view: view.parse()?, show_walls: !hide_walls };
+            let ctx = GpuContext::new()?;
+            let img = kiln::render::Renderer::new(&ctx).render(&ctx, &scene, &file.state, &opts)?;
+            let out = out.unwrap_or_else(|| state.with_file_name(format!("{}_{color}.png", scene.name)));
+            img.save(&out).map_err(|e| format!("{}: {e}", out.display()))?;
+            println!("wrote {} ({width}x{height}, {color}, {view}, step {})", out.display(), file.state.step);
         }
         Command::Check { scenario } => {
             let scene = load_scene(&scenario)?;

@@ -35,6 +35,9 @@ pub struct StateFile {
     pub time: f64,
     /// Whether the run reached its end (false: interrupted).
     pub complete: bool,
+    /// The scenario text of the run.
+    #[serde(default)]
+    pub scenario: String,
     pub state: SimState,
 }
 
@@ -84,6 +87,8 @@ pub struct RunSummary {
     pub skin_violations: u64,
     pub state_path: PathBuf,
     pub stats_path: PathBuf,
+    /// Images written during the run.
+    pub images: Vec<PathBuf>,
 }
 
 /// Refuses a time step above the scene's stability limit unless overridden.
@@ -142,6 +147,10 @@ fn truncate_stats(path: &Path, step: u64) -> Result<Vec<String>, RunError> {
 pub fn run_scene(ctx: &GpuContext, scene: &Scene, opts: &RunOptions) -> Result<RunSummary, RunError> {
     check_time_step(scene, opts.allow_unsafe_dt)?;
     std::fs::create_dir_all(&scene.output).map_err(io_err(&scene.output))?;
+    // Refuse an unwritable output folder now, not hours into the run.
+    let probe = scene.output.join(".kiln-write-test");
+    std::fs::write(&probe, b"").map_err(io_err(&probe))?;
+    let _ = std::fs::remove_file(&probe);
     let stats_path = scene.output.join("stats.csv");
     let state_path = scene.output.join("state.json");
     let (initial, kept_rows) = match &opts.resume {
@@ -158,7 +167,13 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, opts: &RunOptions) -> Result<R
         writeln!(csv, "{row}").map_err(io_err(&stats_path))?;
     }
     let particles = initial.particles.n_free;
+    let renderer = (!scene.images.is_empty()).then(|| crate::render::Renderer::new(ctx));
     let mut sim = GpuSimulation::new(ctx, scene, &initial)?;
+    // Snapshot steps still ahead, across all series.
+    let mut shots: Vec<(u64, usize)> = scene.images.iter().enumerate().flat_map(|(k, s)| s.steps.iter().map(move |&st| (st, k))).filter(|&(st, _)| st > sim.step() || (st == 0 && sim.step() == 0)).collect();
+    shots.sort_unstable();
+    let mut images_written = Vec::new();
+    take_snapshots(ctx, scene, renderer.as_ref(), &sim, &mut shots, &mut images_written)?;
     let t = &scene.time;
     let end = opts.stop_at_step.unwrap_or(t.total_steps).min(t.total_steps);
     let bar = progress_bar(opts.progress, t.total_steps, sim.step());
@@ -166,19 +181,24 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, opts: &RunOptions) -> Result<R
     let first_step = sim.step();
     let mut last = Stats::default();
     let mut interrupted = false;
-    let mut result = Ok(());
+    let mut result: Result<(), RunError> = Ok(());
     while sim.step() < end {
         let next = ((sim.step() / t.stats_every) + 1) * t.stats_every;
-        let target = next.min(end);
+        let next_shot = shots.first().map_or(u64::MAX, |&(st, _)| st);
+        let target = next.min(end).min(next_shot);
         // Advance in slices so that an interrupt is noticed within a fraction of a second.
         let slice_end = (sim.step() + 4 * crate::gpu::simulation::MAX_BATCH).min(target);
         if let Err(e) = sim.advance_to(slice_end) {
-            result = Err(e);
+            result = Err(e.into());
             break;
         }
         if sim.step() % t.stats_every == 0 {
             last = Stats::from_reduced(sim.step(), t.dt, sim.reduced());
             last.write_csv_row(&mut csv).map_err(io_err(&stats_path))?;
+        }
+        if let Err(e) = take_snapshots(ctx, scene, renderer.as_ref(), &sim, &mut shots, &mut images_written) {
+            result = Err(e);
+            break;
         }
         if let Some(bar) = &bar {
             let done = sim.step();
@@ -199,7 +219,7 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, opts: &RunOptions) -> Result<R
     // Keep the state even when the step failed: it shows where.
     let state = sim.read_state()?;
     let complete = state.step >= t.total_steps && !interrupted;
-    let file = StateFile { format: STATE_FORMAT.into(), scene: scene.name.clone(), dt: t.dt, time: state.step as f64 * t.dt, complete, state };
+    let file = StateFile { format: STATE_FORMAT.into(), scene: scene.name.clone(), dt: t.dt, time: state.step as f64 * t.dt, complete, scenario: scene.source.clone(), state };
     write_state_file(&state_path, &file)?;
     result?;
     let counters = sim.counters();
@@ -213,7 +233,26 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, opts: &RunOptions) -> Result<R
         skin_violations: counters.skin_violations,
         state_path,
         stats_path,
+        images: images_written,
     })
+}
+
+/// Renders the snapshots due at the simulation's current step.
+fn take_snapshots(ctx: &GpuContext, scene: &Scene, renderer: Option<&crate::render::Renderer>, sim: &GpuSimulation, shots: &mut Vec<(u64, usize)>, written: &mut Vec<PathBuf>) -> Result<(), RunError> {
+    let Some(renderer) = renderer else { return Ok(()) };
+    while let Some(&(step, k)) = shots.first() {
+        if step != sim.step() {
+            break;
+        }
+        shots.remove(0);
+        let series = &scene.images[k];
+        let state = sim.read_state()?;
+        let img = renderer.render(ctx, scene, &state, &series.options).map_err(StepError::from)?;
+        let path = scene.output.join(format!("{}_{:08}.png", series.name, step));
+        img.save(&path).map_err(|e| RunError::Io { path: path.clone(), source: std::io::Error::other(e) })?;
+        written.push(path);
+    }
+    Ok(())
 }
 
 fn progress_bar(enabled: bool, total: u64, at: u64) -> Option<indicatif::ProgressBar> {

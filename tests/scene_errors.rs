@@ -100,3 +100,52 @@ fn every_shipped_scenario_loads_and_fills() {
     }
     assert!(seen >= 4);
 }
+
+const IMAGE: &str = "\n[[output.image]]\nevery = 0.005\ncolor = \"species\"\n";
+
+fn refused_image(from: &str, to: &str) -> String {
+    let text = format!("{GOOD}{IMAGE}").replacen(from, to, 1);
+    match parse_scene(&text, Path::new("scenarios/bad.toml")) {
+        Ok(_) => panic!("`{to}` was accepted"),
+        Err(e) => e.to_string(),
+    }
+}
+
+#[test]
+fn an_image_series_loads() {
+    let scene = parse_scene(&format!("{GOOD}{IMAGE}"), Path::new("good.toml")).unwrap();
+    assert_eq!(scene.images[0].steps, vec![500, 1000]);
+}
+
+#[test]
+fn unknown_colouring_is_refused() {
+    let msg = refused_image("color = \"species\"", "color = \"rainbow\"");
+    assert!(msg.contains("output.image[0].color") && msg.contains("species, speed, orientation"), "{msg}");
+}
+
+#[test]
+fn zero_and_enormous_image_sizes_are_refused() {
+    let msg = refused_image("color = \"species\"", "color = \"species\"\nwidth = 0");
+    assert!(msg.contains("output.image[0].width") && msg.contains("64..=8192"), "{msg}");
+    let msg = refused_image("color = \"species\"", "color = \"species\"\nheight = 100000");
+    assert!(msg.contains("output.image[0].height"), "{msg}");
+}
+
+#[test]
+fn snapshot_time_beyond_the_run_is_refused() {
+    let msg = refused_image("every = 0.005", "at = [0.005, 0.5]");
+    assert!(msg.contains("output.image[0].at") && msg.contains("within the run"), "{msg}");
+}
+
+#[test]
+fn unwritable_output_folder_is_refused_before_the_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let blocker = dir.path().join("file");
+    std::fs::write(&blocker, b"not a folder").unwrap();
+    let mut scene = common::scene(GOOD);
+    scene.output = blocker.join("out");
+    let ctx = common::gpu();
+    let err = kiln::run::run_scene(&ctx, &scene, &kiln::run::RunOptions::default()).unwrap_err().to_string();
+    assert!(err.contains("out"), "{err}");
+    assert!(!scene.output.exists());
+}

@@ -132,4 +132,25 @@ pub enum DtFile {
 pub struct OutputFile {
     /// Output folder; default `out/<name>`.
     pub folder: Option<String>,
+    /// Image series written during the run.
+    #[serde(default)]
+    pub image: Vec<ImageFile>,
+}
+
+/// One image series: give `every` [s], `every_revolutions`, or `at` [s].
+#[derive(Clone, Debug, Default, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct ImageFile {
+    /// File name stem; default "image<k>".
+    pub name: Option<String>,
+    pub every: Option<f64>,
+    pub every_revolutions: Option<f64>,
+    pub at: Option<Vec<f64>>,
+    /// species | speed | orientation
+    pub color: Option<String>,
+    /// axial | oblique
+    pub view: Option<String>,
+    pub width: Option<u32>,
+    pub height: Option<u32>,
+    pub show_walls: Option<bool>,
 }

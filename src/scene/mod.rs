@@ -4,6 +4,7 @@
 //! (`crate::setup`) → a simulation.
 
 pub mod file;
+pub mod output;
 mod validate;
 
 use std::path::PathBuf;
@@ -123,7 +124,13 @@ pub struct Scene {
     pub fill: Fill,
     pub gravity: DVec3,
     pub time: TimeControl,
+    /// Output folder.
     pub output: PathBuf,
+    /// Image series written during a run.
+    pub images: Vec<output::ImageSeries>,
+    /// The scenario text this scene was built from (state files carry it, so that a state can
+    /// be rendered or inspected without the original file).
+    pub source: String,
 }
 
 impl Scene {

@@ -1,0 +1,245 @@
+//! Headless images: every particle drawn as a shaded sphere impostor with correct depth into an
+//! offscreen texture (wgpu), copied to a buffer, then titled, legended and written as PNG.
+
+mod camera;
+pub mod colors;
+pub mod text;
+
+use bytemuck::{Pod, Zeroable};
+use glam::{DQuat, DVec3};
+use image::RgbaImage;
+
+use crate::gpu::{GpuContext, GpuError};
+use crate::scene::{Container, Scene};
+use crate::state::SimState;
+use camera::{Camera, CameraUniform};
+use colors::{to_linear, viridis, JANUS_COLOURS, SPECIES_PALETTE, WALL_COLOUR};
+
+pub use crate::scene::output::{Coloring, RenderOptions, View, MAX_IMAGE_SIDE};
+
+/// One sphere as the render shader reads it (`Sphere` in `shaders/render.wgsl`).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct Sphere {
+    pub center: [f32; 3],
+    pub radius: f32,
+    pub axis: [f32; 4],
+    pub colour_a: [f32; 4],
+    pub colour_b: [f32; 4],
+}
+
+const TARGET_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
+const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+/// Pixels of the title band and the legend margin at text scale 2.
+const TITLE_BAND: u32 = 28;
+const LEGEND_WIDTH: u32 = 170;
+
+/// The compiled render pipeline, reused for every image.
+pub struct Renderer {
+    pipeline: wgpu::RenderPipeline,
+    layout: wgpu::BindGroupLayout,
+}
+
+impl Renderer {
+    pub fn new(ctx: &GpuContext) -> Self {
+        let device = &ctx.device;
+        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("render_spheres"),
+            source: wgpu::ShaderSource::Wgsl(include_str!("../../shaders/render.wgsl").into()),
+        });
+        let entry = |binding, ty| wgpu::BindGroupLayoutEntry { binding, visibility: wgpu::ShaderStages::VERTEX_FRAGMENT, ty, count: None };
+        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("render_spheres"),
+            entries: &[
+                entry(0, wgpu::BindingType::Buffer { ty: wgpu::BufferBindingType::Uniform, has_dynamic_offset: false, min_binding_size: None }),
+                entry(1, wgpu::BindingType::Buffer { ty: wgpu::BufferBindingType::Storage { read_only: true }, has_dynamic_offset: false, min_binding_size: None }),
+            ],
+        });
+        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor { label: Some("render_spheres"), bind_group_layouts: &[Some(&layout)], immediate_size: 0 });
+        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("render_spheres"),
+            layout: Some(&pipeline_layout),
+            vertex: wgpu::VertexState { module: &module, entry_point: Some("vs_sphere"), compilation_options: Default::default(), buffers: &[] },
+            primitive: wgpu::PrimitiveState { topology: wgpu::PrimitiveTopology::TriangleList, cull_mode: None, ..Default::default() },
+            depth_stencil: Some(wgpu::DepthStencilState {
+                format: DEPTH_FORMAT,
+                depth_write_enabled: Some(true),
+                depth_compare: Some(wgpu::CompareFunction::Less),
+                stencil: Default::default(),
+                bias: Default::default(),
+            }),
+            multisample: Default::default(),
+            fragment: Some(wgpu::FragmentState {
+                module: &module,
+                entry_point: Some("fs_sphere"),
+                compilation_options: Default::default(),
+                targets: &[Some(wgpu::ColorTargetState { format: TARGET_FORMAT, blend: None, write_mask: wgpu::ColorWrites::ALL })],
+            }),
+            multiview_mask: None,
+            cache: None,
+        });
+        Renderer { pipeline, layout }
+    }
+
+    /// Draws `state` of `scene` as an image with a title line and a legend.
+    pub fn render(&self, ctx: &GpuContext, scene: &Scene, state: &SimState, opts: &RenderOptions) -> Result<RgbaImage, GpuError> {
+        let (width, height) = (opts.width, opts.height);
+        let view_w = width.saturating_sub(LEGEND_WIDTH).max(16);
+        let view_h = height.saturating_sub(TITLE_BAND).max(16);
+        let (spheres, speed_max) = spheres(scene, state, opts);
+        let camera = Camera::fit(opts.view, &spheres, view_w as f64 / view_h as f64);
+        let pixels = self.draw(ctx, &camera.uniform(), &spheres, (width, height), (0, TITLE_BAND, view_w, view_h))?;
+        let mut img = RgbaImage::from_raw(width, height, pixels).ok_or_else(|| GpuError::Readback("image size mismatch".into()))?;
+        annotate(&mut img, scene, state, opts, view_w, speed_max);
+        Ok(img)
+    }
+
+    fn draw(&self, ctx: &GpuContext, camera: &CameraUniform, spheres: &[Sphere], size: (u32, u32), viewport: (u32, u32, u32, u32)) -> Result<Vec<u8>, GpuError> {
+        use wgpu::util::DeviceExt;
+        let device = &ctx.device;
+        let (width, height) = size;
+        let extent = wgpu::Extent3d { width, height, depth_or_array_layers: 1 };
+        let texture = |format, usage| {
+            device.create_texture(&wgpu::TextureDescriptor { label: Some("render_target"), size: extent, mip_level_count: 1, sample_count: 1, dimension: wgpu::TextureDimension::D2, format, usage, view_formats: &[] })
+        };
+        let colour = texture(TARGET_FORMAT, wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC);
+        let depth = texture(DEPTH_FORMAT, wgpu::TextureUsages::RENDER_ATTACHMENT);
+        let (colour_view, depth_view) = (colour.create_view(&Default::default()), depth.create_view(&Default::default()));
+        let camera_buf = device.create_buffer_init(&wgpu::util::BufferInitDescriptor { label: Some("camera"), contents: bytemuck::bytes_of(camera), usage: wgpu::BufferUsages::UNIFORM });
+        let dummy = [Sphere::default()];
+        let sphere_bytes: &[u8] = if spheres.is_empty() { bytemuck::cast_slice(&dummy) } else { bytemuck::cast_slice(spheres) };
+        let sphere_buf = device.create_buffer_init(&wgpu::util::BufferInitDescriptor { label: Some("spheres"), contents: sphere_bytes, usage: wgpu::BufferUsages::STORAGE });
+        let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("render_spheres"),
+            layout: &self.layout,
+            entries: &[wgpu::BindGroupEntry { binding: 0, resource: camera_buf.as_entire_binding() }, wgpu::BindGroupEntry { binding: 1, resource: sphere_buf.as_entire_binding() }],
+        });
+        // Rows of a texture copy are padded to 256 bytes.
+        let row = width * 4;
+        let padded = row.next_multiple_of(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT);
+        let readback = device.create_buffer(&wgpu::BufferDescriptor { label: Some("render_readback"), size: (padded * height) as u64, usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ, mapped_at_creation: false });
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("render") });
+        {
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("render_spheres"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view: &colour_view,
+                    depth_slice: None,
+                    resolve_target: None,
+                    ops: wgpu::Operations { load: wgpu::LoadOp::Clear(wgpu::Color::WHITE), store: wgpu::StoreOp::Store },
+                })],
+                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                    view: &depth_view,
+                    depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Discard }),
+                    stencil_ops: None,
+                }),
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            let (x, y, w, h) = viewport;
+            pass.set_viewport(x as f32, y as f32, w as f32, h as f32, 0.0, 1.0);
+            pass.set_pipeline(&self.pipeline);
+            pass.set_bind_group(0, &group, &[]);
+            pass.draw(0..6, 0..spheres.len() as u32);
+        }
+        encoder.copy_texture_to_buffer(
+            wgpu::TexelCopyTextureInfo { texture: &colour, mip_level: 0, origin: wgpu::Origin3d::ZERO, aspect: wgpu::TextureAspect::All },
+            wgpu::TexelCopyBufferInfo { buffer: &readback, layout: wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(padded), rows_per_image: Some(height) } },
+            extent,
+        );
+        ctx.queue.submit([encoder.finish()]);
+        let bytes = crate::gpu::simulation::read_buffer(ctx, &readback, 0, (padded * height) as u64)?;
+        let mut pixels = Vec::with_capacity((row * height) as usize);
+        for r in 0..height as usize {
+            pixels.extend_from_slice(&bytes[r * padded as usize..r * padded as usize + row as usize]);
+        }
+        Ok(pixels)
+    }
+}
+
+/// The spheres to draw and the speed that maps to the top of the colour bar.
+fn spheres(scene: &Scene, state: &SimState, opts: &RenderOptions) -> (Vec<Sphere>, f64) {
+    let p = &state.particles;
+    let speed_max = p.velocity[..p.n_free].iter().map(|v| v.length()).fold(0.0, f64::max).max(1e-12);
+    let n_species = scene.species.len() as u32;
+    let mut out = Vec::with_capacity(p.len());
+    for i in 0..p.len() {
+        let wall = i >= p.n_free;
+        if wall && !opts.show_walls {
+            continue;
+        }
+        let (a, b, janus) = if wall {
+            (WALL_COLOUR, WALL_COLOUR, false)
+        } else {
+            match opts.coloring {
+                Coloring::Species => {
+                    let c = SPECIES_PALETTE[(p.body[i].min(n_species) as usize) % SPECIES_PALETTE.len()];
+                    (c, c, false)
+                }
+                Coloring::Speed => {
+                    let c = viridis(p.velocity[i].length() / speed_max);
+                    (c, c, false)
+                }
+                Coloring::Orientation => (JANUS_COLOURS[0], JANUS_COLOURS[1], true),
+            }
+        };
+        let axis = face_axis(p.orientation[i]);
+        out.push(Sphere {
+            center: p.position[i].as_vec3().to_array(),
+            radius: p.radius[i] as f32,
+            axis: [axis.x as f32, axis.y as f32, axis.z as f32, if janus { 1.0 } else { 0.0 }],
+            colour_a: to_linear(a),
+            colour_b: to_linear(b),
+        });
+    }
+    (out, speed_max)
+}
+
+/// The world direction of a particle's face axis (its body z axis).
+pub fn face_axis(q: DQuat) -> DVec3 {
+    q * DVec3::Z
+}
+
+/// Title line (scene, time, revolutions) and legend.
+fn annotate(img: &mut RgbaImage, scene: &Scene, state: &SimState, opts: &RenderOptions, view_w: u32, speed_max: f64) {
+    let t = state.step as f64 * scene.time.dt;
+    let mut title = format!("{}  t = {:.3} s", scene.name, t);
+    if let Container::Tumbler { omega, .. } = scene.container {
+        let turned = scene.container_angle(state.step) / std::f64::consts::TAU;
+        if omega > 0.0 {
+            title.push_str(&format!("  {turned:.2} rev"));
+        }
+    }
+    text::draw_text(img, 8, 6, 2, [0, 0, 0], &title);
+    let x = view_w as i64 + 12;
+    let mut y = TITLE_BAND as i64 + 10;
+    match opts.coloring {
+        Coloring::Species => {
+            for (s, sp) in scene.species.iter().enumerate() {
+                text::fill(img, x, y, 18, 18, SPECIES_PALETTE[s % SPECIES_PALETTE.len()]);
+                text::draw_text(img, x + 26, y + 1, 2, [0, 0, 0], &sp.name);
+                y += 28;
+            }
+        }
+        Coloring::Speed => {
+            let h = (img.height() as i64 - y - 90).clamp(40, 360) as u32;
+            let top = format!("{speed_max:.3}");
+            let mid = format!("{:.3}", speed_max / 2.0);
+            text::draw_text(img, x, y, 2, [0, 0, 0], "|v| m/s");
+            text::colour_bar(img, x, y + 30, 24, h, viridis, ["0", &mid, &top], 2);
+            y += 30 + h as i64 + 24;
+        }
+        Coloring::Orientation => {
+            for (k, name) in ["face +z", "face -z"].iter().enumerate() {
+                text::fill(img, x, y, 18, 18, JANUS_COLOURS[k]);
+                text::draw_text(img, x + 26, y + 1, 2, [0, 0, 0], name);
+                y += 28;
+            }
+        }
+    }
+    if opts.show_walls && state.particles.len() > state.particles.n_free {
+        text::fill(img, x, y, 18, 18, WALL_COLOUR);
+        text::draw_text(img, x + 26, y + 1, 2, [0, 0, 0], "wall");
+    }
+}

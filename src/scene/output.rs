@@ -1,0 +1,76 @@
+//! What a run writes besides statistics: images (their options and schedule).
+
+/// What the colour of a particle shows.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Coloring {
+    /// Categorical colour per species.
+    Species,
+    /// Speed |v| through viridis, 0 to the largest speed in the frame.
+    Speed,
+    /// Two faces per particle, split by the plane normal to its body z axis (Janus particles).
+    Orientation,
+}
+
+impl std::str::FromStr for Coloring {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "species" => Ok(Coloring::Species),
+            "speed" => Ok(Coloring::Speed),
+            "orientation" => Ok(Coloring::Orientation),
+            other => Err(format!("unknown colouring \"{other}\"; known: species, speed, orientation")),
+        }
+    }
+}
+
+/// Where the camera looks from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum View {
+    /// Along the container axis (−z), the reference's cross-section view.
+    Axial,
+    /// From above and to the side, 30° about y then 25° about x.
+    Oblique,
+}
+
+impl std::str::FromStr for View {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "axial" => Ok(View::Axial),
+            "oblique" => Ok(View::Oblique),
+            other => Err(format!("unknown view \"{other}\"; known: axial, oblique")),
+        }
+    }
+}
+
+/// Largest image side kiln renders [px] (larger requests are refused at load).
+pub const MAX_IMAGE_SIDE: u32 = 8192;
+
+/// How to draw one image.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RenderOptions {
+    /// Image size [px], each side in 64..=MAX_IMAGE_SIDE.
+    pub width: u32,
+    pub height: u32,
+    pub coloring: Coloring,
+    pub view: View,
+    /// Draw the wall particles (grey).
+    pub show_walls: bool,
+}
+
+impl Default for RenderOptions {
+    /// 1280 × 960 (4:3 fits a drum cross-section and its legend), species, axial, walls shown.
+    fn default() -> Self {
+        RenderOptions { width: 1280, height: 960, coloring: Coloring::Species, view: View::Axial, show_walls: true }
+    }
+}
+
+/// A series of snapshots written by `kiln run`: `<name>_<step>.png` at the given steps.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ImageSeries {
+    /// File name stem.
+    pub name: String,
+    /// Steps at which to render (sorted, within the run).
+    pub steps: Vec<u64>,
+    pub options: RenderOptions,
+}

@@ -1,0 +1,114 @@
+//! Offscreen rendering: pixels of small known scenes (through lavapipe on CI).
+
+mod common;
+
+use glam::{DQuat, DVec3};
+use image::RgbaImage;
+use kiln::render::{Coloring, RenderOptions, Renderer, View};
+use kiln::state::{Particles, SimState};
+
+const W: u32 = 640;
+const H: u32 = 480;
+/// The renderer's layout: a title band on top, a legend column on the right.
+const TITLE_BAND: u32 = 28;
+const LEGEND: u32 = 170;
+
+fn two_species_scene() -> kiln::scene::Scene {
+    let text = common::collision_text(0.5, 0.0, None, 0.35, "1.0e-9").replace(
+        "[container]",
+        "[[species]]\nname = \"q\"\nmaterial = \"quartz\"\nradius = 1.0e-4\n[container]",
+    );
+    common::scene(&text)
+}
+
+/// Two touching spheres on the x axis: species 0 at −r, species 1 at +r.
+fn pair_state(orientation: [DQuat; 2], velocity: [DVec3; 2]) -> SimState {
+    let r = 1.0e-4;
+    SimState {
+        step: 0,
+        particles: Particles {
+            n_free: 2,
+            position: vec![DVec3::new(-r, 0.0, 0.0), DVec3::new(r, 0.0, 0.0)],
+            velocity: velocity.to_vec(),
+            omega: vec![DVec3::ZERO; 2],
+            orientation: orientation.to_vec(),
+            radius: vec![r, r],
+            body: vec![0, 1],
+            wall_reference: vec![],
+        },
+        contacts: vec![],
+    }
+}
+
+fn render(state: &SimState, coloring: Coloring) -> RgbaImage {
+    let ctx = common::gpu();
+    let opts = RenderOptions { width: W, height: H, coloring, view: View::Axial, show_walls: true };
+    Renderer::new(&ctx).render(&ctx, &two_species_scene(), state, &opts).unwrap()
+}
+
+/// Pixel at the projected centre of the sphere at x = ±r (the camera frames the pair with a 4 %
+/// margin: the sphere centres sit at ±r / (2.08 r) of the half-width).
+fn sphere_centre_pixel(img: &RgbaImage, right: bool, dx: i64) -> [u8; 3] {
+    let view_w = (W - LEGEND) as f64;
+    let cx = view_w / 2.0 * (1.0 + if right { 1.0 } else { -1.0 } / 2.08);
+    let cy = TITLE_BAND as f64 + (H - TITLE_BAND) as f64 / 2.0;
+    let p = img.get_pixel((cx as i64 + dx) as u32, cy as u32);
+    [p[0], p[1], p[2]]
+}
+
+#[test]
+fn species_colours_land_where_the_particles_are() {
+    let img = render(&pair_state([DQuat::IDENTITY; 2], [DVec3::ZERO; 2]), Coloring::Species);
+    assert_eq!((img.width(), img.height()), (W, H));
+    let left = sphere_centre_pixel(&img, false, 0);
+    let right = sphere_centre_pixel(&img, true, 0);
+    // Species 0 is dark blue, species 1 orange (shading scales them, hue survives).
+    assert!(left[2] > left[0] + 40 && left[2] > left[1], "left sphere {left:?} is not blue");
+    assert!(right[0] > right[2] + 80 && right[0] > right[1], "right sphere {right:?} is not orange");
+    // Far from both spheres the background stays white.
+    let corner = img.get_pixel(5, H - 5);
+    assert_eq!([corner[0], corner[1], corner[2]], [255, 255, 255]);
+}
+
+#[test]
+fn speed_colouring_draws_the_colour_bar() {
+    let img = render(&pair_state([DQuat::IDENTITY; 2], [DVec3::new(0.1, 0.0, 0.0), DVec3::ZERO]), Coloring::Speed);
+    // The moving sphere shows the top of viridis (yellow), the resting one the bottom (purple).
+    let fast = sphere_centre_pixel(&img, false, 0);
+    let slow = sphere_centre_pixel(&img, true, 0);
+    assert!(fast[0] > 150 && fast[1] > 150 && fast[2] < 100, "fast sphere {fast:?}");
+    assert!(slow[2] > slow[1] && slow[0] < 120, "slow sphere {slow:?}");
+    // The bar: 24 px wide at x = view width + 12, from y = title band + 40 downwards,
+    // yellow at its top, purple at its bottom.
+    let x = W - LEGEND + 12 + 12;
+    let top = img.get_pixel(x, TITLE_BAND + 10 + 30 + 2);
+    assert!(top[0] > 200 && top[1] > 200 && top[2] < 100, "bar top {top:?}");
+}
+
+#[test]
+fn janus_particle_rotated_half_a_turn_swaps_its_faces() {
+    // Face axis along +x (a quarter turn about y takes body z to world +x).
+    let q = DQuat::from_rotation_y(std::f64::consts::FRAC_PI_2);
+    let turned = DQuat::from_rotation_z(std::f64::consts::PI) * q;
+    let a = render(&pair_state([q, q], [DVec3::ZERO; 2]), Coloring::Orientation);
+    let b = render(&pair_state([turned, turned], [DVec3::ZERO; 2]), Coloring::Orientation);
+    // Sample the left sphere a third of its radius left and right of its centre.
+    let off = ((W - LEGEND) as f64 / 2.0 / 2.08 / 3.0) as i64;
+    let (al, ar) = (sphere_centre_pixel(&a, false, -off), sphere_centre_pixel(&a, false, off));
+    let (bl, br) = (sphere_centre_pixel(&b, false, -off), sphere_centre_pixel(&b, false, off));
+    let yellow = |p: [u8; 3]| p[0] > 150 && p[1] > 150 && p[2] < 120;
+    let blue = |p: [u8; 3]| p[2] > p[0] + 40;
+    // Axis +x: the right half (normals along +x) is face A (blue), the left face B (yellow).
+    assert!(blue(ar) && yellow(al), "before: left {al:?}, right {ar:?}");
+    assert!(blue(bl) && yellow(br), "after half a turn: left {bl:?}, right {br:?}");
+}
+
+#[test]
+fn rendering_the_same_state_twice_gives_identical_png_bytes() {
+    let state = pair_state([DQuat::from_rotation_x(0.3); 2], [DVec3::new(0.01, 0.0, 0.0); 2]);
+    let dir = tempfile::tempdir().unwrap();
+    let (p, q) = (dir.path().join("a.png"), dir.path().join("b.png"));
+    render(&state, Coloring::Orientation).save(&p).unwrap();
+    render(&state, Coloring::Orientation).save(&q).unwrap();
+    assert_eq!(std::fs::read(&p).unwrap(), std::fs::read(&q).unwrap());
+}
