@@ -33,7 +33,8 @@ struct PairParams {
     yield_pressure: f32,       // p_y [Pa], read when plastic == 1
     plastic: u32,
     damping: f32,              // c0 E*/(1-nu^2), eq. 2.32 [Pa s]
-    _pad: vec2<f32>,
+    conductance: f32,          // Hc / a = 2 k_s (eq. 2.33), wall ratio folded in [W/(m K)]
+    _pad: f32,
 }
 
 // Reduced statistics of one batch (see reduce.wgsl).
@@ -48,7 +49,10 @@ struct Reduced {
     max_speed: f32,             // all particles [m/s]
     contacts: u32,              // contacts with positive overlap
     non_finite: u32,            // particles with a non-finite position or velocity
-    first_non_finite: u32,      // smallest such particle id (n_total when none)
+    first_non_finite: u32,      // smallest such particle id (0xffffffff when none)
+    temperature_sum: f32,       // sum of free particles' temperatures [K]
+    heat_content: f32,          // sum of C_i T_i over free particles [J]
+    max_thermal_ratio: f32,     // max over particles of dt * sum(Hc) / C_i (eq. 2.35)
     _pad: u32,
 }
 

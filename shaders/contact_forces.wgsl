@@ -33,6 +33,10 @@ fn contact_forces(@builtin(global_invocation_id) gid: vec3<u32>) {
             slot_torque[slot] = vec4<f32>(0.0);
             slot_force[other] = vec4<f32>(0.0);
             slot_torque[other] = vec4<f32>(0.0);
+            if (MODEL_HEAT) {
+                slot_heat[slot] = vec2<f32>(0.0);
+                slot_heat[other] = vec2<f32>(0.0);
+            }
             if (hist_b[slot].x != 0.0) {
                 // The contact has ended: it is dropped, and starts afresh if it re-forms.
                 hist_a[slot] = vec4<f32>(0.0);
@@ -57,7 +61,8 @@ fn contact_forces(@builtin(global_invocation_id) gid: vec3<u32>) {
         let ha = hist_a[slot];
         let hb = hist_b[slot];
         let history = ContactHistory(hb.x, TangentialState(ha.xyz, ha.w, hb.y > 0.5));
-        let result = contact_force(geo, pairs[pair_index(bi, body[j])], history, params.dt);
+        let pair = pairs[pair_index(bi, body[j])];
+        let result = contact_force(geo, pair, history, params.dt);
         let h = result.history;
         hist_a[slot] = vec4<f32>(h.tangential.force, h.tangential.reversal);
         hist_b[slot] = vec4<f32>(h.eta_max, select(0.0, 1.0, h.tangential.increasing), 0.0, 0.0);
@@ -67,5 +72,12 @@ fn contact_forces(@builtin(global_invocation_id) gid: vec3<u32>) {
         slot_torque[slot] = vec4<f32>(lever_i * tpl, 1.0);
         slot_force[other] = vec4<f32>(-result.out.force, overlap);
         slot_torque[other] = vec4<f32>(lever_j * tpl, 0.0);
+        if (MODEL_HEAT) {
+            // Eq. 2.33: Q_ij = Hc (T_j - T_i), Hc = 2 k_s a, a from the contact law in force.
+            let hc = contact_conductance(pair, result.out.contact_radius);
+            let q = hc * (temp[j].x - temp[i].x);
+            slot_heat[slot] = vec2<f32>(q, hc);
+            slot_heat[other] = vec2<f32>(-q, hc);
+        }
     }
 }

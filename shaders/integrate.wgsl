@@ -33,6 +33,7 @@ fn integrate(@builtin(global_invocation_id) gid: vec3<u32>) {
     // summed in slot order, so the result is deterministic.
     var contacts = 0.0;
     var deepest = 0.0;
+    var heat = vec2<f32>(0.0); // (sum Q, sum Hc)
     let count = nbr_count[i];
     for (var s = 0u; s < count; s = s + 1u) {
         let f = slot_force[slot_index(i, s)];
@@ -41,8 +42,18 @@ fn integrate(@builtin(global_invocation_id) gid: vec3<u32>) {
         torque = torque + t.xyz;
         contacts = contacts + t.w;
         deepest = max(deepest, f.w);
+        if (MODEL_HEAT) {
+            heat = heat + slot_heat[slot_index(i, s)];
+        }
     }
-    contact_stats[i] = vec2<f32>(contacts, deepest);
+    var thermal_ratio = 0.0;
+    if (MODEL_HEAT) {
+        // Eq. 2.34, explicit: dT_i = dt sum_j Q_ij / (rho_i c_i V_i); eq. 2.35's ratio kept.
+        let th = temp[i];
+        temp[i] = vec2<f32>(th.x + params.dt * heat.x * th.y, th.y);
+        thermal_ratio = params.dt * heat.y * th.y;
+    }
+    contact_stats[i] = vec4<f32>(contacts, deepest, thermal_ratio, 0.0);
     let v = vel[i];
     let w = omega[i];
     let dt = params.dt;

@@ -22,12 +22,15 @@ fn combine(a: Reduced, b: Reduced) -> Reduced {
     r.contacts = a.contacts + b.contacts;
     r.non_finite = a.non_finite + b.non_finite;
     r.first_non_finite = min(a.first_non_finite, b.first_non_finite);
+    r.temperature_sum = a.temperature_sum + b.temperature_sum;
+    r.heat_content = a.heat_content + b.heat_content;
+    r.max_thermal_ratio = max(a.max_thermal_ratio, b.max_thermal_ratio);
     r._pad = 0u;
     return r;
 }
 
 fn empty_reduced() -> Reduced {
-    return Reduced(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0u, 0u, 0xffffffffu, 0u);
+    return Reduced(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0u, 0u, 0xffffffffu, 0.0, 0.0, 0.0, 0u);
 }
 
 fn tree_reduce(t: u32) {
@@ -64,6 +67,12 @@ fn reduce_partial(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(local_
             let cs = contact_stats[i];
             r.contacts = u32(cs.x);
             r.max_overlap = cs.y;
+            if (MODEL_HEAT) {
+                let th = temp[i];
+                r.temperature_sum = th.x;
+                r.heat_content = th.x / th.y;
+                r.max_thermal_ratio = cs.z;
+            }
         }
     }
     scratch[lid.x] = r;

@@ -150,6 +150,7 @@ pub fn bench_render(ctx: &GpuContext) -> Result<(), Box<dyn std::error::Error>> 
         radius: vec![d / 2.0; n],
         body: vec![0; n],
         wall_reference: vec![],
+        temperature: vec![],
     };
     let state = SimState { step: 0, particles, contacts: vec![] };
     let opts = crate::render::RenderOptions { width: 1920, height: 1080, coloring: crate::render::Coloring::Speed, view: crate::render::View::Oblique, show_walls: true };

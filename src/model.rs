@@ -32,6 +32,9 @@ pub struct Model {
     pub grid: Grid,
     /// Per particle: inverse mass [1/kg] and inverse moment of inertia [1/(kg m²)]; zero for walls.
     pub inverse: Vec<(f64, f64)>,
+    /// Per particle: 1 / (ρ c V) [K/J]; zero for walls (held at their temperature) and
+    /// without heat.
+    pub inverse_heat_capacity: Vec<f64>,
     /// Neighbour-list capacity per particle.
     pub max_neighbors: u32,
 }
@@ -51,6 +54,32 @@ impl Model {
                 pairs.push(PairParams::from_materials(&scene.materials[material_of(a)], &scene.materials[material_of(b)]));
             }
         }
+        // Heat: wall pairs scaled by Hc_WP/Hc_PP, or insulated; no heat, no conductance.
+        let wall = n_species;
+        for a in 0..n_body_types {
+            for b in 0..n_body_types {
+                let p = &mut pairs[a * n_body_types + b];
+                p.conductance = match &scene.heat {
+                    None => 0.0,
+                    Some(_) if a == wall && b == wall => 0.0,
+                    Some(h) if a == wall || b == wall => match h.wall_temperature {
+                        Some(_) => (p.conductance as f64 * h.wall_conductance_ratio) as f32,
+                        None => 0.0,
+                    },
+                    Some(_) => p.conductance,
+                };
+            }
+        }
+        let inverse_heat_capacity = (0..particles.len())
+            .map(|i| {
+                if i >= particles.n_free || scene.heat.is_none() {
+                    return 0.0;
+                }
+                let s = &scene.species[particles.body[i] as usize];
+                let m = &scene.materials[s.material];
+                1.0 / (m.density * m.heat_capacity.unwrap_or(0.0) * 4.0 / 3.0 * std::f64::consts::PI * s.radius.powi(3))
+            })
+            .collect();
         let inverse = (0..particles.len())
             .map(|i| {
                 if i >= particles.n_free {
@@ -76,7 +105,7 @@ impl Model {
         // plus wall particles; a large particle among small ones has up to (r_max/r_min)² more.
         let ratio = (r_max / r_min).max(1.0);
         let max_neighbors = ((24.0 * ratio * ratio).ceil() as u32).clamp(24, 256);
-        Model { pairs, n_body_types, period_z, skin, grid, inverse, max_neighbors }
+        Model { pairs, n_body_types, period_z, skin, grid, inverse, inverse_heat_capacity, max_neighbors }
     }
 
     /// Pair constants of two body types.

@@ -162,7 +162,8 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, opts: &RunOptions) -> Result<R
         None => (SimState { step: 0, particles: initial_particles(scene)?, contacts: Vec::new() }, Vec::new()),
     };
     let mut csv = std::io::BufWriter::new(std::fs::File::create(&stats_path).map_err(io_err(&stats_path))?);
-    writeln!(csv, "{CSV_HEADER}").map_err(io_err(&stats_path))?;
+    let heat_columns = if scene.heat.is_some() { crate::stats::CSV_HEAT_COLUMNS } else { "" };
+    writeln!(csv, "{CSV_HEADER}{heat_columns}").map_err(io_err(&stats_path))?;
     for row in &kept_rows {
         writeln!(csv, "{row}").map_err(io_err(&stats_path))?;
     }
@@ -193,7 +194,7 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, opts: &RunOptions) -> Result<R
             break;
         }
         if sim.step() % t.stats_every == 0 {
-            last = Stats::from_reduced(sim.step(), t.dt, sim.reduced());
+            last = Stats::from_reduced(sim.step(), t.dt, sim.reduced(), particles, scene.heat.is_some());
             last.write_csv_row(&mut csv).map_err(io_err(&stats_path))?;
         }
         if let Err(e) = take_snapshots(ctx, scene, renderer.as_ref(), &sim, &mut shots, &mut images_written) {

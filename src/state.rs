@@ -23,6 +23,9 @@ pub struct Particles {
     pub body: Vec<u32>,
     /// Wall particle positions at container angle 0, in the container frame [m].
     pub wall_reference: Vec<DVec3>,
+    /// Temperatures [K], one per particle (walls at the wall temperature); empty without heat.
+    #[serde(default)]
+    pub temperature: Vec<f64>,
 }
 
 impl Particles {

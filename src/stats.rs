@@ -21,23 +21,34 @@ pub struct Stats {
     pub com_y: f64,
     /// Largest particle speed [m/s].
     pub max_speed: f64,
+    /// Heated scenes: mean temperature of the free particles ⟨T⟩ [K], their heat content
+    /// Σ ρ c V T [J], and the largest dt·ΣHc/C (eq. 2.35).
+    pub mean_temperature: Option<f64>,
+    pub heat_content: Option<f64>,
+    pub max_thermal_ratio: Option<f64>,
 }
 
 /// CSV header matching [`Stats::write_csv_row`].
 pub const CSV_HEADER: &str = "step,time_s,kinetic_translational_J,kinetic_rotational_J,contacts,max_overlap_m,com_x_m,com_y_m,max_speed_m_per_s";
+/// Columns appended in heated scenes.
+pub const CSV_HEAT_COLUMNS: &str = ",mean_temperature_K,heat_content_J,max_thermal_ratio";
 
 impl Stats {
     /// One CSV row (full precision, so that identical runs give identical files).
     pub fn write_csv_row(&self, out: &mut impl Write) -> std::io::Result<()> {
-        writeln!(
+        write!(
             out,
             "{},{:e},{:e},{:e},{},{:e},{:e},{:e},{:e}",
             self.step, self.time, self.kinetic_translational, self.kinetic_rotational, self.contacts, self.max_overlap, self.com_x, self.com_y, self.max_speed
-        )
+        )?;
+        if let (Some(t), Some(h), Some(r)) = (self.mean_temperature, self.heat_content, self.max_thermal_ratio) {
+            write!(out, ",{t:e},{h:e},{r:e}")?;
+        }
+        writeln!(out)
     }
 
     /// From the GPU's reduced struct.
-    pub fn from_reduced(step: u64, dt: f64, r: &crate::gpu::params::Reduced) -> Self {
+    pub fn from_reduced(step: u64, dt: f64, r: &crate::gpu::params::Reduced, n_free: usize, heated: bool) -> Self {
         let mass = (r.mass as f64).max(f64::MIN_POSITIVE);
         Stats {
             step,
@@ -49,6 +60,9 @@ impl Stats {
             com_x: r.com_x as f64 / mass,
             com_y: r.com_y as f64 / mass,
             max_speed: r.max_speed as f64,
+            mean_temperature: heated.then(|| r.temperature_sum as f64 / n_free.max(1) as f64),
+            heat_content: heated.then_some(r.heat_content as f64),
+            max_thermal_ratio: heated.then_some(r.max_thermal_ratio as f64),
         }
     }
 }

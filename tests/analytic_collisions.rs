@@ -136,6 +136,7 @@ stats_interval = 0.01
         radius: vec![r, r],
         body: vec![0, 1],
         wall_reference: vec![DVec3::new(0.0, 0.0, 0.0015)],
+        temperature: vec![],
     };
     let mut sim = CpuSimulation::new(&scene, &SimState { step: 0, particles, contacts: vec![] });
     sim.advance_to(50_000);

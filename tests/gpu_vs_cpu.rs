@@ -124,7 +124,7 @@ fn small_drum_settling_and_tumbling_matches_cpu_reference() {
     let end = scene.time.total_steps;
     cpu.advance_to(end);
     gpu.advance_to(end).unwrap();
-    let gs = Stats::from_reduced(end, scene.time.dt, gpu.reduced());
+    let gs = Stats::from_reduced(end, scene.time.dt, gpu.reduced(), state.particles.n_free, false);
     let cs = cpu.stats();
     assert_eq!(gs.step, cs.step);
     let rel = |a: f64, b: f64| (a - b).abs() / b.abs().max(1e-30);

@@ -28,6 +28,11 @@ fn empty_history() -> ContactHistory {
     return ContactHistory(0.0, TangentialState(vec3<f32>(0.0), 0.0, true));
 }
 
+// Contact conductance Hc = 2 k_s a (eq. 2.33); `pair.conductance` holds 2 k_s.
+fn contact_conductance(pair: PairParams, contact_radius: f32) -> f32 {
+    return pair.conductance * contact_radius;
+}
+
 fn in_contact(overlap: f32) -> bool {
     return overlap > 0.0;
 }

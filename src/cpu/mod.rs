@@ -20,6 +20,7 @@ pub struct CpuSimulation {
     history: BTreeMap<(u32, u32), ContactHistory>,
     contacts: u64,
     max_overlap: f64,
+    max_thermal_ratio: f64,
 }
 
 /// The result of one evaluated pair, for tests that follow a single contact.
@@ -41,7 +42,7 @@ impl CpuSimulation {
                 ((c.i, c.j), ContactHistory { eta_max: c.eta_max, tangential })
             })
             .collect();
-        CpuSimulation { scene: scene.clone(), model, state: state.clone(), history, contacts: 0, max_overlap: 0.0 }
+        CpuSimulation { scene: scene.clone(), model, state: state.clone(), history, contacts: 0, max_overlap: 0.0, max_thermal_ratio: 0.0 }
     }
 
     pub fn state(&self) -> &SimState {
@@ -62,6 +63,9 @@ impl CpuSimulation {
         let dt = self.scene.time.dt;
         let mut force = vec![DVec3::ZERO; n_free];
         let mut torque = vec![DVec3::ZERO; n_free];
+        let heated = !p.temperature.is_empty();
+        let mut heat = vec![0.0f64; if heated { n_free } else { 0 }];
+        let mut conductance_sum = vec![0.0f64; heat.len()];
         let mut record = PairRecord::default();
         let (mut contacts, mut deepest) = (0u64, 0.0f64);
         for i in 0..n_free {
@@ -99,10 +103,26 @@ impl CpuSimulation {
                     force[j] -= out.force;
                     torque[j] += out.torque_per_lever * lever_j;
                 }
+                if heated && crate::laws::contact::in_contact(overlap) {
+                    // Eq. 2.33.
+                    let hc = crate::laws::contact::contact_conductance(pair, out.contact_radius);
+                    let q = hc * (p.temperature[j] - p.temperature[i]);
+                    heat[i] += q;
+                    conductance_sum[i] += hc;
+                    if j < n_free {
+                        heat[j] -= q;
+                        conductance_sum[j] += hc;
+                    }
+                }
             }
         }
         self.contacts = contacts;
         self.max_overlap = deepest;
+        self.max_thermal_ratio = (0..heat.len()).map(|i| dt * conductance_sum[i] * self.model.inverse_heat_capacity[i]).fold(0.0, f64::max);
+        let p = &mut self.state.particles;
+        for (i, q) in heat.iter().enumerate() {
+            p.temperature[i] += dt * q * self.model.inverse_heat_capacity[i]; // eq. 2.34
+        }
         self.integrate(&force, &torque);
         record
     }
@@ -168,6 +188,12 @@ impl CpuSimulation {
         s.max_speed = p.velocity.iter().map(|v| v.length()).fold(0.0, f64::max);
         s.contacts = self.contacts;
         s.max_overlap = self.max_overlap;
+        if !p.temperature.is_empty() {
+            let n = p.n_free as f64;
+            s.mean_temperature = Some(p.temperature[..p.n_free].iter().sum::<f64>() / n);
+            s.heat_content = Some((0..p.n_free).map(|i| p.temperature[i] / self.model.inverse_heat_capacity[i]).sum());
+            s.max_thermal_ratio = Some(self.max_thermal_ratio);
+        }
         s
     }
 

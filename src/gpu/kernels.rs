@@ -54,7 +54,7 @@ pub static KERNELS: &[KernelSpec] = &[
         bindings: &[
             ("params", Uniform), ("pos", Read), ("vel", Read), ("omega", Read), ("body", Read), ("pairs", Read),
             ("nbr", Read), ("nbr_count", Read), ("nbr_first_owned", Read), ("partner", Read), ("hist_a", ReadWrite), ("hist_b", ReadWrite),
-            ("slot_force", ReadWrite), ("slot_torque", ReadWrite),
+            ("slot_force", ReadWrite), ("slot_torque", ReadWrite), ("temp", Read), ("slot_heat", ReadWrite),
         ],
     },
     KernelSpec {
@@ -66,6 +66,7 @@ pub static KERNELS: &[KernelSpec] = &[
         bindings: &[
             ("params", Uniform), ("pos", ReadWrite), ("vel", ReadWrite), ("omega", ReadWrite), ("quat", ReadWrite),
             ("wall_ref", Read), ("nbr_count", Read), ("slot_force", Read), ("slot_torque", Read), ("contact_stats", ReadWrite),
+            ("temp", ReadWrite), ("slot_heat", Read),
         ],
     },
     KernelSpec {
@@ -122,7 +123,7 @@ pub static KERNELS: &[KernelSpec] = &[
         uses_clock: false,
         bindings: &[
             ("params", Uniform), ("pos", Read), ("vel", Read), ("omega", Read), ("pos_build", Read),
-            ("contact_stats", Read), ("partials", ReadWrite),
+            ("contact_stats", Read), ("temp", Read), ("partials", ReadWrite),
         ],
     },
     KernelSpec {
@@ -142,7 +143,8 @@ pub fn wgsl_type(name: &str) -> &'static str {
         "pairs" => "array<PairParams>",
         "pos" | "vel" | "omega" | "quat" | "wall_ref" | "pos_build" | "hist_a" | "hist_b" | "hist_a_new" | "hist_b_new"
         | "slot_force" | "slot_torque" => "array<vec4<f32>>",
-        "contact_stats" => "array<vec2<f32>>",
+        "contact_stats" => "array<vec4<f32>>",
+        "temp" | "slot_heat" => "array<vec2<f32>>",
         "cell_count" | "flags" => "array<atomic<u32>>",
         "partials" => "array<Reduced>",
         "reduced" => "Reduced",
@@ -162,15 +164,18 @@ pub struct KernelConstants {
     pub plastic: bool,
     /// Some pair has contact damping (eq. 2.32).
     pub damping: bool,
+    /// The scene conducts heat (eqs. 2.33–2.34).
+    pub heat: bool,
 }
 
 impl KernelConstants {
     /// The constants a pair table needs.
-    pub fn for_pairs(max_neighbors: u32, pairs: &[crate::laws::PairParams]) -> Self {
+    pub fn for_pairs(max_neighbors: u32, pairs: &[crate::laws::PairParams], heat: bool) -> Self {
         KernelConstants {
             max_neighbors,
             plastic: pairs.iter().any(|p| p.plastic == 1),
             damping: pairs.iter().any(|p| p.damping > 0.0),
+            heat,
         }
     }
 }
@@ -195,8 +200,8 @@ pub fn file_bindings(spec: &KernelSpec) -> Vec<(&'static str, Access)> {
 /// The full WGSL source of one kernel: prelude, shared files, bindings, pass.
 pub fn compose(spec: &KernelSpec, constants: KernelConstants) -> String {
     let mut s = format!(
-        "// Generated prelude for `{}`.\nconst WORKGROUP_SIZE: u32 = {}u;\nconst MAX_NEIGHBORS: u32 = {}u;\nconst MODEL_PLASTIC: bool = {};\nconst MODEL_DAMPING: bool = {};\n",
-        spec.entry, WORKGROUP_SIZE, constants.max_neighbors, constants.plastic, constants.damping
+        "// Generated prelude for `{}`.\nconst WORKGROUP_SIZE: u32 = {}u;\nconst MAX_NEIGHBORS: u32 = {}u;\nconst MODEL_PLASTIC: bool = {};\nconst MODEL_DAMPING: bool = {};\nconst MODEL_HEAT: bool = {};\n",
+        spec.entry, WORKGROUP_SIZE, constants.max_neighbors, constants.plastic, constants.damping, constants.heat
     );
     s.push_str(COMMON);
     if spec.uses_grid {

@@ -46,5 +46,8 @@ pub struct Reduced {
     pub contacts: u32,
     pub non_finite: u32,
     pub first_non_finite: u32,
+    pub temperature_sum: f32,
+    pub heat_content: f32,
+    pub max_thermal_ratio: f32,
     pub _pad: u32,
 }

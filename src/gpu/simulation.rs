@@ -22,6 +22,10 @@ use crate::state::{PairHistory, SimState};
 pub const MAX_BATCH: u64 = 256;
 /// Shortest batch worth running on old lists; below it the lists are rebuilt first.
 const MIN_BATCH: u64 = 8;
+const REDUCED_BYTES: u64 = std::mem::size_of::<Reduced>() as u64;
+/// Largest dt·ΣHc/C of any particle before a heated run is stopped (eq. 2.35 asks for ≪ 1;
+/// explicit conduction turns unstable at 1, and errs by about the ratio itself).
+pub const THERMAL_RATIO_LIMIT: f64 = 0.2;
 
 /// Why a GPU run stopped.
 #[derive(Debug, thiserror::Error)]
@@ -30,6 +34,8 @@ pub enum StepError {
     Gpu(#[from] GpuError),
     #[error("a particle has {found} neighbours within the skin but lists hold {capacity}; the packing is denser than kiln sizes lists for (overlaps far too large?)")]
     NeighborOverflow { found: u32, capacity: u32 },
+    #[error("at step {step} a particle exchanges heat too fast for the time step: dt·ΣHc/C = {ratio:.3} > {limit} (eq. 2.35); the largest safe time step is {safe_dt:.3e} s")]
+    ThermalStep { step: u64, ratio: f64, limit: f64, safe_dt: f64 },
     #[error("{what} needs {needed} but this adapter allows {limit}; run a smaller scene or use a GPU with larger limits")]
     TooLarge { what: String, needed: u64, limit: u64 },
     #[error("particle {particle} has a non-finite position or velocity at step {step} ({count} particles affected); the time step is probably too large for the contact stiffness")]
@@ -85,10 +91,9 @@ impl<'a> GpuSimulation<'a> {
             n_body_types: model.n_body_types as u32,
             skin: model.skin as f32,
         };
-        let inverse: Vec<(f32, f32)> = model.inverse.iter().map(|&(a, b)| (a as f32, b as f32)).collect();
         let device = &ctx.device;
-        let gpu_state = GpuState::new(device, &params, &model.pairs, state, &inverse, model.max_neighbors);
-        let kernels = GpuKernels::new(device, KernelConstants::for_pairs(model.max_neighbors, &model.pairs));
+        let gpu_state = GpuState::new(device, &params, &model, state);
+        let kernels = GpuKernels::new(device, KernelConstants::for_pairs(model.max_neighbors, &model.pairs, scene.heat.is_some()));
         let bind_groups = super::kernels::KERNELS
             .iter()
             .map(|spec| {
@@ -123,7 +128,7 @@ impl<'a> GpuSimulation<'a> {
         });
         let readback = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("readback"),
-            size: 64,
+            size: REDUCED_BYTES + 16,
             usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
@@ -234,15 +239,20 @@ impl<'a> GpuSimulation<'a> {
             self.dispatch(&mut pass, "reduce_partial", n_total, REDUCE_THREADS);
             self.dispatch(&mut pass, "reduce_final", 1, 1);
         }
-        encoder.copy_buffer_to_buffer(self.state.buffer("reduced"), 0, &self.readback, 0, 48);
-        encoder.copy_buffer_to_buffer(self.state.buffer("flags"), 0, &self.readback, 48, 16);
+        encoder.copy_buffer_to_buffer(self.state.buffer("reduced"), 0, &self.readback, 0, REDUCED_BYTES);
+        encoder.copy_buffer_to_buffer(self.state.buffer("flags"), 0, &self.readback, REDUCED_BYTES, 16);
         self.ctx.queue.submit([encoder.finish()]);
-        let bytes = read_buffer(self.ctx, &self.readback, 0, 64)?;
-        self.last = *bytemuck::from_bytes::<Reduced>(&bytes[..48]);
-        let overflow: u32 = *bytemuck::from_bytes(&bytes[48..52]);
+        let bytes = read_buffer(self.ctx, &self.readback, 0, REDUCED_BYTES + 16)?;
+        let r = REDUCED_BYTES as usize;
+        self.last = *bytemuck::from_bytes::<Reduced>(&bytes[..r]);
+        let overflow: u32 = *bytemuck::from_bytes(&bytes[r..r + 4]);
         self.step += count;
         if rebuilt && overflow > 0 {
             return Err(StepError::NeighborOverflow { found: overflow, capacity: self.state.max_neighbors });
+        }
+        if self.last.max_thermal_ratio as f64 > THERMAL_RATIO_LIMIT {
+            let dt = self.scene.time.dt;
+            return Err(StepError::ThermalStep { step: self.step, ratio: self.last.max_thermal_ratio as f64, limit: THERMAL_RATIO_LIMIT, safe_dt: dt * THERMAL_RATIO_LIMIT / self.last.max_thermal_ratio as f64 });
         }
         if self.last.non_finite > 0 {
             return Err(StepError::NonFinite { particle: self.last.first_non_finite, count: self.last.non_finite, step: self.step });
@@ -321,8 +331,13 @@ impl<'a> GpuSimulation<'a> {
             radius: (0..n).map(radius_of).collect(),
             body: read_u32("body")?[..n].to_vec(),
             wall_reference: Vec::new(),
+            temperature: Vec::new(),
         };
         particles.wall_reference = read4("wall_ref")?[..n - particles.n_free].iter().map(|v| v3(*v)).collect();
+        if self.scene.heat.is_some() {
+            let temp: Vec<[f32; 2]> = bytemuck::cast_slice(&self.download("temp")?).to_vec();
+            particles.temperature = temp[..n].iter().map(|t| t[0] as f64).collect();
+        }
         let mut contacts = Vec::new();
         for i in 0..particles.n_free {
             for s in 0..count[i] as usize {

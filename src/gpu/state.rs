@@ -7,6 +7,7 @@ use glam::Vec4;
 use wgpu::util::DeviceExt;
 
 use super::params::{Reduced, StepParams};
+use crate::model::Model;
 use crate::state::{Particles, SimState};
 
 /// Every buffer of a simulation, by the name the kernels bind it with.
@@ -25,8 +26,11 @@ fn vec4s(items: impl Iterator<Item = Vec4>) -> Vec<Vec4> {
 impl GpuState {
     /// Uploads a state. The contacts' histories are laid out as "old" neighbour lists holding
     /// only the open contacts, so that the first neighbour build carries them by pair.
-    pub fn new(device: &wgpu::Device, params: &StepParams, pairs: &[crate::laws::PairParams], state: &SimState, inverse: &[(f32, f32)], max_neighbors: u32) -> Self {
+    pub fn new(device: &wgpu::Device, params: &StepParams, model: &Model, state: &SimState) -> Self {
         let p: &Particles = &state.particles;
+        let max_neighbors = model.max_neighbors;
+        let pairs = &model.pairs;
+        let inverse: Vec<(f32, f32)> = model.inverse.iter().map(|&(a, b)| (a as f32, b as f32)).collect();
         let n_total = p.len() as u32;
         let n_free = p.n_free as u32;
         let k = max_neighbors as usize;
@@ -53,6 +57,12 @@ impl GpuState {
         init("wall_ref", bytemuck::cast_slice(&wall_ref));
         init("body", bytemuck::cast_slice(&p.body));
         init("pairs", bytemuck::cast_slice(pairs));
+        // Temperatures and their per-slot heat flows exist only in heated scenes.
+        let heated = !p.temperature.is_empty();
+        let temp: Vec<[f32; 2]> = if heated { (0..p.len()).map(|i| [p.temperature[i] as f32, model.inverse_heat_capacity[i] as f32]).collect() } else { Vec::new() };
+        init("temp", bytemuck::cast_slice(&temp));
+        let slot_heat = if heated { vec![[0.0f32; 2]; slots] } else { Vec::new() };
+        init("slot_heat", bytemuck::cast_slice(&slot_heat));
 
         // Open contacts as the old lists (sorted by j within each i).
         let mut nbr = vec![0u32; slots];
@@ -82,7 +92,7 @@ impl GpuState {
             init(name, bytemuck::cast_slice(&zeros4));
         }
         init("partner", bytemuck::cast_slice(&vec![0u32; slots]));
-        init("contact_stats", bytemuck::cast_slice(&vec![[0.0f32; 2]; p.n_free.max(1)]));
+        init("contact_stats", bytemuck::cast_slice(&vec![[0.0f32; 4]; p.n_free.max(1)]));
         let n_cells = params.n_cells as usize;
         init("cell_count", bytemuck::cast_slice(&vec![0u32; n_cells]));
         init("cell_start", bytemuck::cast_slice(&vec![0u32; n_cells + 1]));

@@ -41,6 +41,11 @@ pub struct ContactOutput {
     pub contact_radius: f64,
 }
 
+/// Contact conductance Hc = 2 k_s a (eq. 2.33); `pair.conductance` holds 2 k_s [W/K].
+pub fn contact_conductance(pair: &PairParams, contact_radius: f64) -> f64 {
+    pair.conductance as f64 * contact_radius
+}
+
 /// Whether a pair at this overlap is in contact and must keep (or start) a history.
 pub fn in_contact(overlap: f64) -> bool {
     overlap > 0.0

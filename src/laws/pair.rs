@@ -25,8 +25,12 @@ pub struct PairParams {
     /// Normal damping coefficient c_0 E*/(1-ν²) of eq. 2.32 [Pa s]; the damping force is
     /// this times 2a (a = contact radius) times the normal approach speed.
     pub damping: f32,
+    /// Contact conductance per unit contact radius, Hc / a = 2 k_s (eq. 2.33) [W/(m K)], with
+    /// k_s the series (harmonic) mean of the two conductivities, times Hc_WP/Hc_PP for a wall
+    /// pair; 0 without heat or for insulated walls.
+    pub conductance: f32,
     /// Padding to a 16-byte multiple (WGSL struct alignment).
-    pub _pad: [f32; 2],
+    pub _pad: f32,
 }
 
 impl PairParams {
@@ -48,7 +52,11 @@ impl PairParams {
             yield_pressure: yield_pressure as f32,
             plastic,
             damping: (c0 * e_star / (1.0 - nu * nu)) as f32,
-            _pad: [0.0; 2],
+            conductance: match (a.conductivity, b.conductivity) {
+                (Some(ka), Some(kb)) => (2.0 * 2.0 * ka * kb / (ka + kb)) as f32,
+                _ => 0.0,
+            },
+            _pad: 0.0,
         }
     }
 }

@@ -18,6 +18,8 @@ pub struct SceneFile {
     pub time: TimeFile,
     #[serde(default)]
     pub output: OutputFile,
+    /// Heat conduction (Thermal Particle Dynamics, section 2.1.2); absent = no heat.
+    pub heat: Option<HeatFile>,
     /// Gravity vector [m/s²]; default (0, −9.81, 0), none for a collision rig.
     pub gravity: Option<[f64; 3]>,
 }
@@ -38,6 +40,10 @@ pub struct MaterialFile {
     pub yield_stress: Option<f64>,
     /// Contact damping constant c_0 of eq. 2.32 [s]; default 0.
     pub damping: Option<f64>,
+    /// Thermal conductivity of the solid k_s [W/(m K)] (heated scenes).
+    pub conductivity: Option<f64>,
+    /// Specific heat capacity c [J/(kg K)] (heated scenes).
+    pub heat_capacity: Option<f64>,
 }
 
 #[derive(Clone, Debug, Deserialize, Serialize)]
@@ -49,6 +55,8 @@ pub struct SpeciesFile {
     pub radius: f64,
     /// Share of the bed by volume (normalised over species); default equal shares.
     pub share: Option<f64>,
+    /// Initial temperature of this species [K]; default `heat.initial_temperature`.
+    pub initial_temperature: Option<f64>,
 }
 
 #[derive(Clone, Debug, Deserialize, Serialize)]
@@ -118,6 +126,17 @@ pub struct TimeFile {
     pub revolutions: Option<f64>,
     /// Statistics interval [s].
     pub stats_interval: f64,
+}
+
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct HeatFile {
+    /// Initial temperature of the bed [K].
+    pub initial_temperature: f64,
+    /// Temperature of the container wall [K]; absent = insulated walls.
+    pub wall_temperature: Option<f64>,
+    /// Wall–particle over particle–particle conductance, Hc_WP / Hc_PP; default 1.
+    pub wall_conductance_ratio: Option<f64>,
 }
 
 #[derive(Clone, Debug, Deserialize, Serialize)]

@@ -29,6 +29,10 @@ pub struct Material {
     pub yield_stress: Option<f64>,
     /// Contact damping constant c_0 of eq. 2.32 [s].
     pub damping: f64,
+    /// Thermal conductivity k_s [W/(m K)] and specific heat c [J/(kg K)]; both given, and
+    /// positive, for every material of a heated scene.
+    pub conductivity: Option<f64>,
+    pub heat_capacity: Option<f64>,
 }
 
 /// One particle species.
@@ -41,6 +45,19 @@ pub struct Species {
     pub radius: f64,
     /// Share of the bed by volume, normalised to sum to 1.
     pub share: f64,
+    /// Initial temperature [K] (heated scenes).
+    pub initial_temperature: f64,
+}
+
+/// Heat conduction settings.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Heat {
+    /// Wall temperature T_W [K]; `None` = insulated walls (no wall conduction).
+    pub wall_temperature: Option<f64>,
+    /// Hc_WP / Hc_PP.
+    pub wall_conductance_ratio: f64,
+    /// Initial bed temperature T_0 [K].
+    pub initial_temperature: f64,
 }
 
 /// Cross-section of a tumbler.
@@ -123,6 +140,8 @@ pub struct Scene {
     pub container: Container,
     pub fill: Fill,
     pub gravity: DVec3,
+    /// Heat conduction; `None` runs no heat pass and keeps no temperatures.
+    pub heat: Option<Heat>,
     pub time: TimeControl,
     /// Output folder.
     pub output: PathBuf,

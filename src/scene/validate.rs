@@ -7,7 +7,7 @@ use glam::DVec3;
 
 use super::file::{ContainerFile, DtFile, SceneFile};
 use super::output::{ImageSeries, RenderOptions, MAX_IMAGE_SIDE};
-use super::{Arrangement, Container, Fill, Material, Scene, Shape, Species, TimeControl};
+use super::{Arrangement, Container, Fill, Heat, Material, Scene, Shape, Species, TimeControl};
 use crate::laws::timestep::hertz_contact_time;
 
 /// Why a scenario was refused.
@@ -81,6 +81,14 @@ impl Checker<'_> {
                     Some(c) => self.range(&k("damping"), c, -1e-300, f64::INFINITY, ">= 0 seconds")?,
                     None => 0.0,
                 },
+                conductivity: match m.conductivity {
+                    Some(c) => Some(self.range(&k("conductivity"), c, 0.0, f64::INFINITY, "a positive conductivity in W/(m K)")?),
+                    None => None,
+                },
+                heat_capacity: match m.heat_capacity {
+                    Some(c) => Some(self.range(&k("heat_capacity"), c, 0.0, f64::INFINITY, "a positive specific heat in J/(kg K)")?),
+                    None => None,
+                },
             });
         }
         if f.species.is_empty() {
@@ -97,6 +105,12 @@ impl Checker<'_> {
                     Some(v) => self.range(&k("share"), v, 0.0, f64::INFINITY, "a positive share of the bed volume")?,
                     None => 1.0,
                 },
+                initial_temperature: match (s.initial_temperature, &f.heat) {
+                    (Some(t), Some(_)) => self.range(&k("initial_temperature"), t, 0.0, f64::INFINITY, "a positive absolute temperature in K")?,
+                    (Some(t), None) => return Err(self.bad(k("initial_temperature"), t, "only a scene with a [heat] table has temperatures")),
+                    (None, Some(h)) => h.initial_temperature,
+                    (None, None) => 0.0,
+                },
             });
         }
         let total: f64 = species.iter().map(|s| s.share).sum();
@@ -111,13 +125,41 @@ impl Checker<'_> {
             None if matches!(container, Container::Collision { .. }) => DVec3::ZERO,
             None => DVec3::new(0.0, -9.81, 0.0),
         };
+        let heat = match &f.heat {
+            Some(h) => Some(self.heat(h, &materials, &species, &container)?),
+            None => None,
+        };
         let time = self.time(&f, &materials, &species, &container, gravity)?;
         let output = match &f.output.folder {
             Some(folder) => PathBuf::from(folder),
             None => PathBuf::from("out").join(&f.name),
         };
         let images = f.output.image.iter().enumerate().map(|(k, im)| self.image_series(k, im, &time, &container)).collect::<Result<_, _>>()?;
-        Ok(Scene { name: f.name, materials, species, container, fill, gravity, time, output, images, source: String::new() })
+        Ok(Scene { name: f.name, materials, species, container, fill, gravity, heat, time, output, images, source: String::new() })
+    }
+
+    fn heat(&self, h: &super::file::HeatFile, materials: &[Material], species: &[Species], container: &Container) -> Result<Heat, SceneError> {
+        let initial_temperature = self.range("heat.initial_temperature", h.initial_temperature, 0.0, f64::INFINITY, "a positive absolute temperature in K")?;
+        let wall_temperature = match (h.wall_temperature, container) {
+            (Some(t), Container::Collision { .. }) => return Err(self.bad("heat.wall_temperature", t, "a collision rig has no walls to heat")),
+            (Some(t), _) => Some(self.range("heat.wall_temperature", t, 0.0, f64::INFINITY, "a positive absolute temperature in K")?),
+            (None, _) => None,
+        };
+        let wall_conductance_ratio = self.range("heat.wall_conductance_ratio", h.wall_conductance_ratio.unwrap_or(1.0), 0.0, f64::INFINITY, "a positive ratio Hc_WP / Hc_PP")?;
+        // Every material in thermal contact needs both properties.
+        let mut used: Vec<usize> = species.iter().map(|s| s.material).collect();
+        if let (Container::Tumbler { wall_material, .. } | Container::Box { wall_material, .. }, Some(_)) = (container, wall_temperature) {
+            used.push(*wall_material);
+        }
+        for &m in &used {
+            let mat = &materials[m];
+            for (field, value) in [("conductivity", mat.conductivity), ("heat_capacity", mat.heat_capacity)] {
+                if value.is_none() {
+                    return Err(self.bad(format!("material[{m}].{field}"), "(missing)", format!("material \"{}\" is used in a heated scene and needs {field}", mat.name)));
+                }
+            }
+        }
+        Ok(Heat { wall_temperature, wall_conductance_ratio, initial_temperature })
     }
 
     fn image_series(&self, k: usize, im: &super::file::ImageFile, time: &TimeControl, container: &Container) -> Result<ImageSeries, SceneError> {

@@ -72,6 +72,12 @@ pub fn initial_particles(scene: &Scene) -> Result<Particles, FillError> {
     let mut position = free;
     position.extend(walls.iter().copied());
     let n = position.len();
+    let temperature = match &scene.heat {
+        Some(h) => (0..n)
+            .map(|i| if i < n_free { scene.species[body[i] as usize].initial_temperature } else { h.wall_temperature.unwrap_or(h.initial_temperature) })
+            .collect(),
+        None => Vec::new(),
+    };
     Ok(Particles {
         n_free,
         position,
@@ -81,6 +87,7 @@ pub fn initial_particles(scene: &Scene) -> Result<Particles, FillError> {
         radius,
         body,
         wall_reference: walls,
+        temperature,
     })
 }
 
@@ -185,5 +192,9 @@ fn collision_pair(scene: &Scene, speed: f64, angle: f64, gap: f64) -> Particles 
         radius: vec![r1, r2],
         body: vec![s1, s2],
         wall_reference: Vec::new(),
+        temperature: match scene.heat {
+            Some(_) => vec![scene.species[0].initial_temperature, scene.species[s2 as usize].initial_temperature],
+            None => Vec::new(),
+        },
     }
 }
