@@ -75,7 +75,9 @@ fn contact_forces(@builtin(global_invocation_id) gid: vec3<u32>) {
         if (MODEL_HEAT) {
             // Eq. 2.33: Q_ij = Hc (T_j - T_i), Hc = 2 k_s a, a from the contact law in force.
             let hc = contact_conductance(pair, result.out.contact_radius);
-            let q = hc * (temp[j].x - temp[i].x);
+            let ti = temp[i];
+            let tj = temp[j];
+            let q = hc * ((tj.x - ti.x) + (tj.y - ti.y));
             slot_heat[slot] = vec2<f32>(q, hc);
             slot_heat[other] = vec2<f32>(-q, hc);
         }

@@ -2,6 +2,10 @@
 // (deterministic), then takes a leapfrog step of translation, rotation and orientation.
 // Wall particles are placed on the rotating container instead.
 
+// Kelvin collected in a temperature's small term before it joins the large one: increments
+// down to 1e-7 K survive, and a fold rounds by at most 1.5e-5 K per kelvin of change.
+const TEMPERATURE_FOLD: f32 = 1.0;
+
 fn quat_mul(a: vec4<f32>, b: vec4<f32>) -> vec4<f32> {
     // (x, y, z, w) storage, w the scalar part.
     return vec4<f32>(
@@ -48,10 +52,18 @@ fn integrate(@builtin(global_invocation_id) gid: vec3<u32>) {
     }
     var thermal_ratio = 0.0;
     if (MODEL_HEAT) {
-        // Eq. 2.34, explicit: dT_i = dt sum_j Q_ij / (rho_i c_i V_i); eq. 2.35's ratio kept.
+        // Eq. 2.34, explicit: dT_i = dt sum_j Q_ij / (rho_i c_i V_i). Near 300 K an f32
+        // resolves 3e-5 K, more than a step's increment, so increments collect in a small
+        // second term folded into the first once it passes TEMPERATURE_FOLD.
         let th = temp[i];
-        temp[i] = vec2<f32>(th.x + params.dt * heat.x * th.y, th.y);
-        thermal_ratio = params.dt * heat.y * th.y;
+        var base = th.x;
+        var delta = th.y + params.dt * heat.x * th.z;
+        if (abs(delta) > TEMPERATURE_FOLD) {
+            base = base + delta;
+            delta = 0.0;
+        }
+        temp[i] = vec4<f32>(base, delta, th.z, 0.0);
+        thermal_ratio = params.dt * heat.y * th.z;
     }
     contact_stats[i] = vec4<f32>(contacts, deepest, thermal_ratio, 0.0);
     let v = vel[i];

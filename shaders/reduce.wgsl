@@ -69,8 +69,8 @@ fn reduce_partial(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(local_
             r.max_overlap = cs.y;
             if (MODEL_HEAT) {
                 let th = temp[i];
-                r.temperature_sum = th.x;
-                r.heat_content = th.x / th.y;
+                r.temperature_sum = th.x + th.y;
+                r.heat_content = (th.x + th.y) / th.z;
                 r.max_thermal_ratio = cs.z;
             }
         }

@@ -113,3 +113,20 @@ fn rendering_the_same_state_twice_gives_identical_png_bytes() {
     render(&state, Coloring::Orientation).save(&q).unwrap();
     assert_eq!(std::fs::read(&p).unwrap(), std::fs::read(&q).unwrap());
 }
+
+#[test]
+fn hot_particle_on_a_cold_bed_shows_the_hot_end_of_the_colour_map() {
+    let text = common::collision_text(0.5, 0.0, None, 0.35, "1.0e-9")
+        .replace("friction = 0.35", "friction = 0.35\nconductivity = 1.0\nheat_capacity = 800.0")
+        .replace("[time]", "[heat]\ninitial_temperature = 300.0\n[time]");
+    let scene = common::scene(&text);
+    let mut state = pair_state([DQuat::IDENTITY; 2], [DVec3::ZERO; 2]);
+    state.particles.temperature = vec![300.0, 400.0];
+    let ctx = common::gpu();
+    let opts = RenderOptions { width: W, height: H, coloring: Coloring::Temperature, view: View::Axial, show_walls: true };
+    let img = Renderer::new(&ctx).render(&ctx, &scene, &state, &opts).unwrap();
+    let (cold, hot) = (sphere_centre_pixel(&img, false, 0), sphere_centre_pixel(&img, true, 0));
+    // Viridis: yellow at the hot end, dark purple at the cold end.
+    assert!(hot[0] > 150 && hot[1] > 150 && hot[2] < 100, "hot particle {hot:?}");
+    assert!(cold[2] > cold[1] && cold[0] < 120 && cold[1] < 60, "cold particle {cold:?}");
+}

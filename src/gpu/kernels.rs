@@ -144,7 +144,8 @@ pub fn wgsl_type(name: &str) -> &'static str {
         "pos" | "vel" | "omega" | "quat" | "wall_ref" | "pos_build" | "hist_a" | "hist_b" | "hist_a_new" | "hist_b_new"
         | "slot_force" | "slot_torque" => "array<vec4<f32>>",
         "contact_stats" => "array<vec4<f32>>",
-        "temp" | "slot_heat" => "array<vec2<f32>>",
+        "temp" => "array<vec4<f32>>",
+        "slot_heat" => "array<vec2<f32>>",
         "cell_count" | "flags" => "array<atomic<u32>>",
         "partials" => "array<Reduced>",
         "reduced" => "Reduced",

@@ -335,8 +335,8 @@ impl<'a> GpuSimulation<'a> {
         };
         particles.wall_reference = read4("wall_ref")?[..n - particles.n_free].iter().map(|v| v3(*v)).collect();
         if self.scene.heat.is_some() {
-            let temp: Vec<[f32; 2]> = bytemuck::cast_slice(&self.download("temp")?).to_vec();
-            particles.temperature = temp[..n].iter().map(|t| t[0] as f64).collect();
+            let temp: Vec<[f32; 4]> = bytemuck::cast_slice(&self.download("temp")?).to_vec();
+            particles.temperature = temp[..n].iter().map(|t| t[0] as f64 + t[1] as f64).collect();
         }
         let mut contacts = Vec::new();
         for i in 0..particles.n_free {

@@ -59,7 +59,17 @@ impl GpuState {
         init("pairs", bytemuck::cast_slice(pairs));
         // Temperatures and their per-slot heat flows exist only in heated scenes.
         let heated = !p.temperature.is_empty();
-        let temp: Vec<[f32; 2]> = if heated { (0..p.len()).map(|i| [p.temperature[i] as f32, model.inverse_heat_capacity[i] as f32]).collect() } else { Vec::new() };
+        // (T = x + y with y small, 1/C, 0), see integrate.wgsl.
+        let temp: Vec<[f32; 4]> = if heated {
+            (0..p.len())
+                .map(|i| {
+                    let hi = p.temperature[i] as f32;
+                    [hi, (p.temperature[i] - hi as f64) as f32, model.inverse_heat_capacity[i] as f32, 0.0]
+                })
+                .collect()
+        } else {
+            Vec::new()
+        };
         init("temp", bytemuck::cast_slice(&temp));
         let slot_heat = if heated { vec![[0.0f32; 2]; slots] } else { Vec::new() };
         init("slot_heat", bytemuck::cast_slice(&slot_heat));

@@ -158,10 +158,28 @@ impl Renderer {
     }
 }
 
+/// The temperature range of the colour bar: T_0 to T_W with heated walls, else the frame's.
+pub fn temperature_range(scene: &Scene, state: &SimState) -> (f64, f64) {
+    let p = &state.particles;
+    match &scene.heat {
+        Some(h) if h.wall_temperature.is_some() => {
+            let w = h.wall_temperature.unwrap_or(h.initial_temperature);
+            (h.initial_temperature.min(w), h.initial_temperature.max(w))
+        }
+        _ => {
+            let t = &p.temperature[..p.n_free.min(p.temperature.len())];
+            let lo = t.iter().copied().fold(f64::INFINITY, f64::min);
+            let hi = t.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            if lo.is_finite() && hi.is_finite() { (lo, hi.max(lo + 1e-9)) } else { (0.0, 1.0) }
+        }
+    }
+}
+
 /// The spheres to draw and the speed that maps to the top of the colour bar.
 fn spheres(scene: &Scene, state: &SimState, opts: &RenderOptions) -> (Vec<Sphere>, f64) {
     let p = &state.particles;
     let speed_max = p.velocity[..p.n_free].iter().map(|v| v.length()).fold(0.0, f64::max).max(1e-12);
+    let range = temperature_range(scene, state);
     let n_species = scene.species.len() as u32;
     let mut out = Vec::with_capacity(p.len());
     for i in 0..p.len() {
@@ -182,6 +200,12 @@ fn spheres(scene: &Scene, state: &SimState, opts: &RenderOptions) -> (Vec<Sphere
                     (c, c, false)
                 }
                 Coloring::Orientation => (JANUS_COLOURS[0], JANUS_COLOURS[1], true),
+                Coloring::Temperature => {
+                    let (lo, hi) = range;
+                    let t = p.temperature.get(i).copied().unwrap_or(lo);
+                    let c = viridis((t - lo) / (hi - lo).max(1e-12));
+                    (c, c, false)
+                }
             }
         };
         let axis = face_axis(p.orientation[i]);
@@ -228,6 +252,14 @@ fn annotate(img: &mut RgbaImage, scene: &Scene, state: &SimState, opts: &RenderO
             let mid = format!("{:.3}", speed_max / 2.0);
             text::draw_text(img, x, y, 2, [0, 0, 0], "|v| m/s");
             text::colour_bar(img, x, y + 30, 24, h, viridis, ["0", &mid, &top], 2);
+            y += 30 + h as i64 + 24;
+        }
+        Coloring::Temperature => {
+            let (lo, hi) = temperature_range(scene, state);
+            let h = (img.height() as i64 - y - 90).clamp(40, 360) as u32;
+            let labels = [format!("{lo:.1}"), format!("{:.1}", 0.5 * (lo + hi)), format!("{hi:.1}")];
+            text::draw_text(img, x, y, 2, [0, 0, 0], "T [K]");
+            text::colour_bar(img, x, y + 30, 24, h, viridis, [&labels[0], &labels[1], &labels[2]], 2);
             y += 30 + h as i64 + 24;
         }
         Coloring::Orientation => {

@@ -9,6 +9,9 @@ pub enum Coloring {
     Speed,
     /// Two faces per particle, split by the plane normal to its body z axis (Janus particles).
     Orientation,
+    /// Temperature through viridis, from the initial bed temperature T_0 to the wall
+    /// temperature T_W (or the frame's range without heated walls), in kelvin.
+    Temperature,
 }
 
 impl std::str::FromStr for Coloring {
@@ -18,7 +21,8 @@ impl std::str::FromStr for Coloring {
             "species" => Ok(Coloring::Species),
             "speed" => Ok(Coloring::Speed),
             "orientation" => Ok(Coloring::Orientation),
-            other => Err(format!("unknown colouring \"{other}\"; known: species, speed, orientation")),
+            "temperature" => Ok(Coloring::Temperature),
+            other => Err(format!("unknown colouring \"{other}\"; known: species, speed, orientation, temperature")),
         }
     }
 }

@@ -30,13 +30,15 @@ pub fn load_scene(path: &Path) -> Result<Scene, SceneError> {
 /// Parses and validates scenario text; `path` is used in messages and to resolve the output folder.
 pub fn parse_scene(text: &str, path: &Path) -> Result<Scene, SceneError> {
     let file: SceneFile = toml::from_str(text).map_err(|e| SceneError::Parse { path: path.to_owned(), message: e.to_string() })?;
-    let mut scene = Checker { path }.scene(file)?;
+    let mut scene = Checker { path, heated: None }.scene(file)?;
     scene.source = text.to_owned();
     Ok(scene)
 }
 
 struct Checker<'a> {
     path: &'a Path,
+    /// The scene's heat settings, once checked (image colourings depend on them).
+    heated: Option<Heat>,
 }
 
 impl Checker<'_> {
@@ -60,7 +62,7 @@ impl Checker<'_> {
         })
     }
 
-    fn scene(&self, f: SceneFile) -> Result<Scene, SceneError> {
+    fn scene(&mut self, f: SceneFile) -> Result<Scene, SceneError> {
         if f.material.is_empty() {
             return Err(self.bad("material", "[]", "at least one [[material]] is needed"));
         }
@@ -129,6 +131,7 @@ impl Checker<'_> {
             Some(h) => Some(self.heat(h, &materials, &species, &container)?),
             None => None,
         };
+        self.heated = heat.clone();
         let time = self.time(&f, &materials, &species, &container, gravity)?;
         let output = match &f.output.folder {
             Some(folder) => PathBuf::from(folder),
@@ -191,6 +194,9 @@ impl Checker<'_> {
             }
             Ok((1..=end / n).map(|m| m * n).collect())
         };
+        if options.coloring == super::output::Coloring::Temperature && self.heated.is_none() {
+            return Err(self.bad(key("color"), "\"temperature\"", "the scene has no [heat] table, so no temperatures"));
+        }
         let steps = match (im.every, im.every_revolutions, &im.at) {
             (Some(e), None, None) => every_steps(e, "every")?,
             (None, Some(r), None) => match container {

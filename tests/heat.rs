@@ -1,0 +1,226 @@
+//! Contact heat conduction (eqs. 2.33–2.35) against closed forms, on the CPU reference and on
+//! the GPU.
+
+mod common;
+
+use glam::{DQuat, DVec3};
+use kiln::cpu::CpuSimulation;
+use kiln::gpu::GpuSimulation;
+use kiln::state::{Particles, SimState};
+
+const R: f64 = 0.001;
+/// Particles so heavy that contact forces do not move them over a test (a ≈ 1e-10 m/s²), with
+/// c scaled so that ρ c V stays an ordinary 0.01 J/K: fixed overlaps, live heat.
+const RHO: f64 = 1.0e15;
+const K: f64 = 100.0;
+
+fn capacity() -> f64 {
+    0.01
+}
+
+fn heavy_scene(container: &str, heat: &str) -> kiln::scene::Scene {
+    let c = capacity() / (RHO * 4.0 / 3.0 * std::f64::consts::PI * R.powi(3));
+    common::scene(&format!(
+        r#"
+name = "heat"
+gravity = [0.0, 0.0, 0.0]
+[[material]]
+name = "m"
+young = 3.0e7
+poisson = 0.3
+density = {RHO:e}
+friction = 0.35
+conductivity = {K}
+heat_capacity = {c:e}
+[[species]]
+name = "s"
+material = "m"
+radius = {R}
+{container}
+[heat]
+initial_temperature = 300.0
+{heat}
+[time]
+dt = 1.0e-3
+duration = 40.0
+stats_interval = 1.0
+"#
+    ))
+}
+
+fn row_of_particles(n_free: usize, walls: usize, overlap: f64, temps: &[f64]) -> SimState {
+    let n = n_free + walls;
+    let step = 2.0 * R - overlap;
+    // Walls at both ends of the row when there are two: wall, free..., wall.
+    let order: Vec<usize> = if walls == 2 { std::iter::once(n_free).chain(0..n_free).chain(std::iter::once(n_free + 1)).collect() } else { (0..n).collect() };
+    let mut position = vec![DVec3::ZERO; n];
+    for (k, &i) in order.iter().enumerate() {
+        position[i] = DVec3::new(k as f64 * step, 0.0, 0.0015);
+    }
+    SimState {
+        step: 0,
+        particles: Particles {
+            n_free,
+            wall_reference: position[n_free..].to_vec(),
+            position,
+            velocity: vec![DVec3::ZERO; n],
+            omega: vec![DVec3::ZERO; n],
+            orientation: vec![DQuat::IDENTITY; n],
+            radius: vec![R; n],
+            body: (0..n).map(|i| if i < n_free { 0 } else { 1 }).collect(),
+            temperature: temps.to_vec(),
+        },
+        contacts: vec![],
+    }
+}
+
+fn contact_conductance(overlap: f64) -> f64 {
+    2.0 * K * (R / 2.0 * overlap).sqrt() // Hc = 2 k_s a, a = √(R* η) (Hertz)
+}
+
+#[test]
+fn two_touching_particles_relax_at_the_contact_rate() {
+    let scene = heavy_scene("[container]\nkind = \"collision\"\nspeed = 0.01", "");
+    let overlap = 1.0e-6;
+    let state = row_of_particles(2, 0, overlap, &[400.0, 300.0]);
+    let rate = contact_conductance(overlap) * 2.0 / capacity();
+    let steps = (1.0 / rate / scene.time.dt).round() as u64; // one e-fold
+    let expected = 100.0 * (-rate * steps as f64 * scene.time.dt).exp();
+    let mut cpu = CpuSimulation::new(&scene, &state);
+    cpu.advance_to(steps);
+    let t = &cpu.state().particles.temperature;
+    // Explicit Euler decays as (1 − rate dt)^n: relative error ≈ rate dt / 2 = 2e-4 here.
+    assert!(((t[0] - t[1]) / expected - 1.0).abs() < 1e-3, "CPU ΔT {} vs {expected}", t[0] - t[1]);
+    assert!((t[0] + t[1] - 700.0).abs() < 1e-9, "the mean must stay 350 K");
+    let ctx = common::gpu();
+    let mut gpu = GpuSimulation::new(&ctx, &scene, &state).unwrap();
+    gpu.advance_to(steps).unwrap();
+    let g = gpu.read_state().unwrap().particles.temperature;
+    // f32 temperatures with Kahan-compensated increments: ΔT within 1e-4 of the CPU's.
+    assert!(((g[0] - g[1]) / (t[0] - t[1]) - 1.0).abs() < 1e-4, "GPU ΔT {} vs CPU {}", g[0] - g[1], t[0] - t[1]);
+    assert!((g[0] + g[1] - 700.0).abs() < 1e-3, "GPU mean {}", (g[0] + g[1]) / 2.0);
+}
+
+#[test]
+fn static_column_between_hot_and_cold_walls_reaches_the_series_profile() {
+    for ratio in [1.0, 4.0] {
+        let scene = heavy_scene(
+            "[container]\nkind = \"box\"\nwidth_d = 10\nheight_d = 3\nlength_d = 3\n[fill]\nlevel = 0.1",
+            &format!("wall_temperature = 400.0\nwall_conductance_ratio = {ratio}"),
+        );
+        let state = row_of_particles(3, 2, 1.0e-6, &[300.0, 300.0, 300.0, 400.0, 300.0]);
+        // Resistances in series: wall contacts 1/(ratio Hc), bed contacts 1/Hc.
+        let (r_wall, r_bed) = (1.0 / ratio, 1.0);
+        let total = 2.0 * r_wall + 2.0 * r_bed;
+        let expected = [r_wall, r_wall + r_bed, r_wall + 2.0 * r_bed].map(|r| 400.0 - 100.0 * r / total);
+        let mut cpu = CpuSimulation::new(&scene, &state);
+        cpu.advance_to(40_000);
+        let t = cpu.state().particles.temperature.clone();
+        for k in 0..3 {
+            assert!((t[k] - expected[k]).abs() < 0.01, "ratio {ratio}: CPU T[{k}] = {} vs {}", t[k], expected[k]);
+        }
+        assert_eq!((t[3], t[4]), (400.0, 300.0), "walls hold their temperatures");
+        let ctx = common::gpu();
+        let mut gpu = GpuSimulation::new(&ctx, &scene, &state).unwrap();
+        gpu.advance_to(40_000).unwrap();
+        let gs = gpu.read_state().unwrap().particles;
+        let g = gs.temperature.clone();
+        eprintln!("ratio {ratio}: expected {expected:?}, CPU {:?}, GPU {:?}; GPU gaps {:?}", &t[..3], &g[..3], (0..4).map(|k| gs.position[[3,0,1,2,4][k+1]].x - gs.position[[3,0,1,2,4][k]].x).collect::<Vec<_>>());
+        for k in 0..3 {
+            assert!((g[k] - expected[k]).abs() < 0.02, "ratio {ratio}: GPU T[{k}] = {} vs {}", g[k], expected[k]);
+        }
+    }
+}
+
+fn insulated_drum() -> kiln::scene::Scene {
+    common::scene(
+        r#"
+name = "insulated"
+[[material]]
+name = "bead"
+young = 1.0e7
+poisson = 0.3
+density = 1000.0
+friction = 0.35
+damping = 5.0e-5
+conductivity = 1000.0
+heat_capacity = 385.0
+[[species]]
+name = "cold"
+material = "bead"
+radius = 0.001
+[[species]]
+name = "hot"
+material = "bead"
+radius = 0.001
+initial_temperature = 400.0
+[container]
+kind = "tumbler"
+shape = "circle"
+diameter_d = 10
+length_d = 3
+rpm = 30
+[fill]
+level = 0.4
+arrangement = "left_right"
+[heat]
+initial_temperature = 300.0
+[time]
+dt = 1.0e-5
+settle = 0.01
+duration = 0.02
+stats_interval = 0.005
+"#,
+    )
+}
+
+fn heat_content(scene: &kiln::scene::Scene, p: &Particles) -> f64 {
+    let model = kiln::model::Model::new(scene, p);
+    (0..p.n_free).map(|i| p.temperature[i] / model.inverse_heat_capacity[i]).sum()
+}
+
+#[test]
+fn insulated_bed_conserves_heat_and_gpu_follows_cpu() {
+    let scene = insulated_drum();
+    let state = common::initial_state(&scene);
+    let before = heat_content(&scene, &state.particles);
+    let end = scene.time.total_steps;
+    let mut cpu = CpuSimulation::new(&scene, &state);
+    cpu.advance_to(end);
+    let cpu_after = heat_content(&scene, &cpu.state().particles);
+    assert!(((cpu_after - before) / before).abs() < 1e-12, "CPU heat {before} -> {cpu_after}");
+    let ctx = common::gpu();
+    let mut gpu = GpuSimulation::new(&ctx, &scene, &state).unwrap();
+    gpu.advance_to(end).unwrap();
+    let g = gpu.read_state().unwrap().particles;
+    let gpu_after = heat_content(&scene, &g);
+    // f32 round-off of each increment, compensated: 1e-6 of the heat content.
+    assert!(((gpu_after - before) / before).abs() < 1e-6, "GPU heat {before} -> {gpu_after}");
+    // Heat did flow from the hot half to the cold one, the same on both.
+    let mean = |p: &Particles, s: u32| {
+        let v: Vec<f64> = (0..p.n_free).filter(|&i| p.body[i] == s).map(|i| p.temperature[i]).collect();
+        v.iter().sum::<f64>() / v.len() as f64
+    };
+    let (cold_cpu, cold_gpu) = (mean(&cpu.state().particles, 0), mean(&g, 0));
+    assert!(cold_cpu > 300.01, "the cold species warmed only to {cold_cpu}");
+    assert!((cold_gpu - cold_cpu).abs() < 0.02 * (cold_cpu - 300.0), "cold species: GPU {cold_gpu} vs CPU {cold_cpu}");
+}
+
+#[test]
+fn heated_scene_inputs_are_checked() {
+    let base = std::fs::read_to_string("scenarios/drum_heated.toml").unwrap();
+    let refuse = |from: &str, to: &str| -> String {
+        let text = base.replacen(from, to, 1);
+        assert_ne!(text, base, "edit {from} did not apply");
+        kiln::scene::parse_scene(&text, std::path::Path::new("drum_heated.toml")).unwrap_err().to_string()
+    };
+    let msg = refuse("conductivity = 1.0", "");
+    assert!(msg.contains("material[0].conductivity") && msg.contains("heated"), "{msg}");
+    let msg = refuse("conductivity = 1.0", "conductivity = -1.0");
+    assert!(msg.contains("material[0].conductivity") && msg.contains("positive"), "{msg}");
+    let msg = refuse("wall_conductance_ratio = 1.0", "wall_conductance_ratio = 0.0");
+    assert!(msg.contains("heat.wall_conductance_ratio"), "{msg}");
+    let rig = heavy_scene("[container]\nkind = \"collision\"\nspeed = 0.01", "").source.replace("initial_temperature = 300.0", "initial_temperature = 300.0\nwall_temperature = 400.0");
+    let msg = kiln::scene::parse_scene(&rig, std::path::Path::new("rig.toml")).unwrap_err().to_string();
+    assert!(msg.contains("heat.wall_temperature") && msg.contains("no walls"), "{msg}");
+}
