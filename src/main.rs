@@ -122,6 +122,12 @@ fn execute(command: Command) -> Result<(), Box<dyn std::error::Error>> {
             if let Some(last) = s.images.last() {
                 println!("images:     {} written, last {}", s.images.len(), last.display());
             }
+            if let Some(h) = &s.heating {
+                println!(
+                    "heating:    <T> = {:.3} K at the end; h_T = {:.3} W/(m2 K) from the log heating curve (slope {:.4e} 1/s, R2 = {:.4}, {} points) -> {}",
+                    h.final_mean_temperature, h.h_t, h.fit.slope, h.fit.r_squared, h.fit.points, h.path.display()
+                );
+            }
             if !s.complete {
                 println!("resume with: kiln run {} --resume {}", scenario.display(), s.state_path.display());
             }

@@ -89,6 +89,21 @@ pub struct RunSummary {
     pub stats_path: PathBuf,
     /// Images written during the run.
     pub images: Vec<PathBuf>,
+    /// Heated tumblers: the heating curve's fit after settling.
+    pub heating: Option<HeatingSummary>,
+}
+
+/// The apparent heat transfer coefficient of a heated tumbler run (eq. 6.3).
+#[derive(Clone, Debug)]
+pub struct HeatingSummary {
+    /// h_T [W/(m² K)].
+    pub h_t: f64,
+    /// The log heating curve's fit [1/s] over the rotating part of the run.
+    pub fit: crate::analysis::heating::LineFit,
+    /// Mean bed temperature at the end [K].
+    pub final_mean_temperature: f64,
+    /// Where the curve was written.
+    pub path: PathBuf,
 }
 
 /// Refuses a time step above the scene's stability limit unless overridden.
@@ -181,6 +196,8 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, opts: &RunOptions) -> Result<R
     let start = std::time::Instant::now();
     let first_step = sim.step();
     let mut last = Stats::default();
+    // (time, ⟨T⟩) rows of this session, for the heating analysis.
+    let mut temperatures: Vec<(f64, f64)> = Vec::new();
     let mut interrupted = false;
     let mut result: Result<(), RunError> = Ok(());
     while sim.step() < end {
@@ -196,6 +213,9 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, opts: &RunOptions) -> Result<R
         if sim.step() % t.stats_every == 0 {
             last = Stats::from_reduced(sim.step(), t.dt, sim.reduced(), particles, scene.heat.is_some());
             last.write_csv_row(&mut csv).map_err(io_err(&stats_path))?;
+            if let Some(mean) = last.mean_temperature {
+                temperatures.push((last.time, mean));
+            }
         }
         if let Err(e) = take_snapshots(ctx, scene, renderer.as_ref(), &sim, &mut shots, &mut images_written) {
             result = Err(e);
@@ -224,6 +244,7 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, opts: &RunOptions) -> Result<R
     write_state_file(&state_path, &file)?;
     result?;
     let counters = sim.counters();
+    let heating = heating_summary(scene, &initial, &temperatures, &scene.output.join("heating.csv"))?;
     Ok(RunSummary {
         steps: sim.step(),
         complete,
@@ -235,7 +256,32 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, opts: &RunOptions) -> Result<R
         state_path,
         stats_path,
         images: images_written,
+        heating,
     })
+}
+
+/// Fits the heating curve of a heated tumbler's run and writes it as CSV (time, ⟨T⟩, log curve).
+fn heating_summary(scene: &Scene, initial: &SimState, rows: &[(f64, f64)], path: &Path) -> Result<Option<HeatingSummary>, RunError> {
+    use crate::analysis::heating::{apparent_heat_transfer_coefficient, fit_line, heating_curve, wetted_wall_area};
+    let Some(heat) = &scene.heat else { return Ok(None) };
+    let Some(tw) = heat.wall_temperature else { return Ok(None) };
+    let Some(area) = wetted_wall_area(&scene.container, scene.fill.level) else { return Ok(None) };
+    let t0 = heat.initial_temperature;
+    let curve = heating_curve(rows, t0, tw);
+    let mut out = String::from("time_s,mean_temperature_K,log_heating_curve
+");
+    for (&(time, mean), &(_, y)) in rows.iter().zip(&curve) {
+        out.push_str(&format!("{time:e},{mean:e},{y:e}
+"));
+    }
+    std::fs::write(path, out).map_err(io_err(path))?;
+    let settle = scene.time.settle_steps as f64 * scene.time.dt;
+    let rotating: Vec<(f64, f64)> = curve.iter().copied().filter(|&(time, _)| time > settle).collect();
+    let Some(fit) = fit_line(&rotating) else { return Ok(None) };
+    let model = crate::model::Model::new(scene, &initial.particles);
+    let capacity: f64 = model.inverse_heat_capacity[..initial.particles.n_free].iter().map(|c| 1.0 / c).sum();
+    let final_mean_temperature = rows.last().map_or(t0, |r| r.1);
+    Ok(Some(HeatingSummary { h_t: apparent_heat_transfer_coefficient(fit.slope, capacity, area), fit, final_mean_temperature, path: path.to_owned() }))
 }
 
 /// Renders the snapshots due at the simulation's current step.

@@ -224,3 +224,21 @@ fn heated_scene_inputs_are_checked() {
     let msg = kiln::scene::parse_scene(&rig, std::path::Path::new("rig.toml")).unwrap_err().to_string();
     assert!(msg.contains("heat.wall_temperature") && msg.contains("no walls"), "{msg}");
 }
+
+#[test]
+fn heating_analysis_recovers_a_known_exponential_and_the_wetted_area() {
+    use kiln::analysis::heating::{fit_line, heating_curve, wetted_wall_area};
+    // ⟨T⟩ = T_W − (T_W − T_0) e^{−k t} has the log heating curve k t exactly.
+    let (t0, tw, k) = (300.0, 400.0, 0.37);
+    let series: Vec<(f64, f64)> = (0..50).map(|i| (i as f64 * 0.1, tw - (tw - t0) * (-k * i as f64 * 0.1).exp())).collect();
+    let fit = fit_line(&heating_curve(&series, t0, tw)).unwrap();
+    assert!((fit.slope - k).abs() < 1e-9 && fit.r_squared > 1.0 - 1e-12, "{fit:?}");
+    // A half-full circular drum wets half its circumference: π R L.
+    let drum = kiln::scene::Container::Tumbler { shape: kiln::scene::Shape::Circle, diameter: 0.2, length: 0.016, omega: 1.0, wall_material: 0 };
+    let area = wetted_wall_area(&drum, 0.5).unwrap();
+    assert!((area / (std::f64::consts::PI * 0.1 * 0.016) - 1.0).abs() < 1e-3, "{area}");
+    // A quarter-full square drum of side D wets the floor and D/4 up each side: 1.5 D L.
+    let square = kiln::scene::Container::Tumbler { shape: kiln::scene::Shape::Square, diameter: 0.2, length: 0.016, omega: 1.0, wall_material: 0 };
+    let area = wetted_wall_area(&square, 0.25).unwrap();
+    assert!((area / (1.5 * 0.2 * 0.016) - 1.0).abs() < 1e-3, "{area}");
+}

@@ -158,21 +158,14 @@ impl Renderer {
     }
 }
 
-/// The temperature range of the colour bar: T_0 to T_W with heated walls, else the frame's.
-pub fn temperature_range(scene: &Scene, state: &SimState) -> (f64, f64) {
+/// The temperature range of the colour bar: the bed's (free particles') coldest to hottest in
+/// this frame, so that early, slight heating still shows its pattern; walls are drawn grey.
+pub fn temperature_range(_scene: &Scene, state: &SimState) -> (f64, f64) {
     let p = &state.particles;
-    match &scene.heat {
-        Some(h) if h.wall_temperature.is_some() => {
-            let w = h.wall_temperature.unwrap_or(h.initial_temperature);
-            (h.initial_temperature.min(w), h.initial_temperature.max(w))
-        }
-        _ => {
-            let t = &p.temperature[..p.n_free.min(p.temperature.len())];
-            let lo = t.iter().copied().fold(f64::INFINITY, f64::min);
-            let hi = t.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-            if lo.is_finite() && hi.is_finite() { (lo, hi.max(lo + 1e-9)) } else { (0.0, 1.0) }
-        }
-    }
+    let t = &p.temperature[..p.n_free.min(p.temperature.len())];
+    let lo = t.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = t.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    if lo.is_finite() && hi.is_finite() { (lo, hi.max(lo + 1e-6)) } else { (0.0, 1.0) }
 }
 
 /// The spheres to draw and the speed that maps to the top of the colour bar.
@@ -257,7 +250,8 @@ fn annotate(img: &mut RgbaImage, scene: &Scene, state: &SimState, opts: &RenderO
         Coloring::Temperature => {
             let (lo, hi) = temperature_range(scene, state);
             let h = (img.height() as i64 - y - 90).clamp(40, 360) as u32;
-            let labels = [format!("{lo:.1}"), format!("{:.1}", 0.5 * (lo + hi)), format!("{hi:.1}")];
+            let digits = if hi - lo < 0.1 { 4 } else if hi - lo < 10.0 { 2 } else { 1 };
+            let labels = [format!("{lo:.digits$}"), format!("{:.digits$}", 0.5 * (lo + hi)), format!("{hi:.digits$}")];
             text::draw_text(img, x, y, 2, [0, 0, 0], "T [K]");
             text::colour_bar(img, x, y + 30, 24, h, viridis, [&labels[0], &labels[1], &labels[2]], 2);
             y += 30 + h as i64 + 24;

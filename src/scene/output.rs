@@ -9,8 +9,7 @@ pub enum Coloring {
     Speed,
     /// Two faces per particle, split by the plane normal to its body z axis (Janus particles).
     Orientation,
-    /// Temperature through viridis, from the initial bed temperature T_0 to the wall
-    /// temperature T_W (or the frame's range without heated walls), in kelvin.
+    /// Temperature through viridis over the bed's range in the frame, in kelvin.
     Temperature,
 }
 

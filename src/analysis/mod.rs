@@ -1,0 +1,3 @@
+//! Analyses of a run's outputs (the dissertation's measures).
+
+pub mod heating;
