@@ -153,7 +153,7 @@ pub fn bench_render(ctx: &GpuContext) -> Result<(), Box<dyn std::error::Error>> 
         temperature: vec![],
     };
     let state = SimState { step: 0, particles, contacts: vec![] };
-    let opts = crate::render::RenderOptions { width: 1920, height: 1080, coloring: crate::render::Coloring::Speed, view: crate::render::View::Oblique, show_walls: true };
+    let opts = crate::render::RenderOptions { width: 1920, height: 1080, coloring: crate::render::Coloring::Speed, view: crate::render::View::Oblique, show_walls: true, slice_thickness: None, field_map: false };
     let start = Instant::now();
     let renderer = crate::render::Renderer::new(ctx);
     println!("render pipeline created in {:.3} s", start.elapsed().as_secs_f64());

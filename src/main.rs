@@ -59,6 +59,12 @@ enum Command {
         /// Leave the wall particles out.
         #[arg(long)]
         hide_walls: bool,
+        /// Keep only a slab this many particle diameters thick around the axial middle.
+        #[arg(long)]
+        slice: Option<f64>,
+        /// Draw the colouring's quantity averaged over depth in particle-sized cells.
+        #[arg(long)]
+        field_map: bool,
     },
     /// Validate a scenario and print what it describes, without running it.
     Check { scenario: PathBuf },
@@ -132,14 +138,30 @@ fn execute(command: Command) -> Result<(), Box<dyn std::error::Error>> {
                 println!("resume with: kiln run {} --resume {}", scenario.display(), s.state_path.display());
             }
         }
-        Command::Render { state, out, color, view, size, hide_walls } => {
+        Command::Render { state, out, color, view, size, hide_walls, slice, field_map } => {
             let file = kiln::run::read_state_file(&state, None)?;
             if file.scenario.is_empty() {
                 return Err(format!("{}: the state file carries no scenario text (written by an older kiln)", state.display()).into());
             }
             let scene = kiln::scene::parse_scene(&file.scenario, &state)?;
             let (width, height) = parse_size(&size)?;
-            let opts = kiln::render::RenderOptions { width, height, coloring: color.parse()?, view: view.parse()?, show_walls: !hide_walls };
+            if let Some(s) = slice {
+                if !(s.is_finite() && s > 0.0) {
+                    return Err(format!("--slice {s}: expected a positive thickness in particle diameters").into());
+                }
+            }
+            let opts = kiln::render::RenderOptions {
+                width,
+                height,
+                coloring: color.parse()?,
+                view: view.parse()?,
+                show_walls: !hide_walls,
+                slice_thickness: slice.map(|s| s * 2.0 * scene.max_radius()),
+                field_map,
+            };
+            if opts.field_map && opts.view != kiln::render::View::Axial {
+                return Err("--field-map draws a cross-section: use --view axial".into());
+            }
             let ctx = GpuContext::new()?;
             let img = kiln::render::Renderer::new(&ctx).render(&ctx, &scene, &file.state, &opts)?;
             let out = out.unwrap_or_else(|| state.with_file_name(format!("{}_{color}.png", scene.name)));

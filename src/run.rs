@@ -278,6 +278,19 @@ fn heating_summary(scene: &Scene, initial: &SimState, rows: &[(f64, f64)], path:
     let settle = scene.time.settle_steps as f64 * scene.time.dt;
     let rotating: Vec<(f64, f64)> = curve.iter().copied().filter(|&(time, _)| time > settle).collect();
     let Some(fit) = fit_line(&rotating) else { return Ok(None) };
+    let line: Vec<(f64, f64)> = rotating.iter().map(|&(t, _)| (t, fit.intercept + fit.slope * t)).collect();
+    let plot_path = path.with_extension("png");
+    crate::render::plot::line_plot(
+        &plot_path,
+        &format!("{}: heating curve (eq. 6.3)", scene.name),
+        "time [s]",
+        "ln((T_W - T_0) / (T_W - <T>))",
+        &[
+            crate::render::plot::Series { name: "simulated", points: &curve, markers: true },
+            crate::render::plot::Series { name: &format!("fit after settling, slope {:.3e} 1/s, R2 {:.3}", fit.slope, fit.r_squared), points: &line, markers: false },
+        ],
+    )
+    .map_err(|e| RunError::Io { path: plot_path.clone(), source: std::io::Error::other(e) })?;
     let model = crate::model::Model::new(scene, &initial.particles);
     let capacity: f64 = model.inverse_heat_capacity[..initial.particles.n_free].iter().map(|c| 1.0 / c).sum();
     let final_mean_temperature = rows.last().map_or(t0, |r| r.1);

@@ -43,7 +43,7 @@ fn pair_state(orientation: [DQuat; 2], velocity: [DVec3; 2]) -> SimState {
 
 fn render(state: &SimState, coloring: Coloring) -> RgbaImage {
     let ctx = common::gpu();
-    let opts = RenderOptions { width: W, height: H, coloring, view: View::Axial, show_walls: true };
+    let opts = RenderOptions { width: W, height: H, coloring, view: View::Axial, show_walls: true, slice_thickness: None, field_map: false };
     Renderer::new(&ctx).render(&ctx, &two_species_scene(), state, &opts).unwrap()
 }
 
@@ -98,7 +98,7 @@ fn janus_particle_rotated_half_a_turn_swaps_its_faces() {
     let (al, ar) = (sphere_centre_pixel(&a, false, -off), sphere_centre_pixel(&a, false, off));
     let (bl, br) = (sphere_centre_pixel(&b, false, -off), sphere_centre_pixel(&b, false, off));
     let yellow = |p: [u8; 3]| p[0] > 150 && p[1] > 150 && p[2] < 120;
-    let blue = |p: [u8; 3]| p[2] > p[0] + 40;
+    let blue = |p: [u8; 3]| p[2] as i32 > p[0] as i32 + 40;
     // Axis +x: the right half (normals along +x) is face A (blue), the left face B (yellow).
     assert!(blue(ar) && yellow(al), "before: left {al:?}, right {ar:?}");
     assert!(blue(bl) && yellow(br), "after half a turn: left {bl:?}, right {br:?}");
@@ -123,10 +123,72 @@ fn hot_particle_on_a_cold_bed_shows_the_hot_end_of_the_colour_map() {
     let mut state = pair_state([DQuat::IDENTITY; 2], [DVec3::ZERO; 2]);
     state.particles.temperature = vec![300.0, 400.0];
     let ctx = common::gpu();
-    let opts = RenderOptions { width: W, height: H, coloring: Coloring::Temperature, view: View::Axial, show_walls: true };
+    let opts = RenderOptions { width: W, height: H, coloring: Coloring::Temperature, view: View::Axial, show_walls: true, slice_thickness: None, field_map: false };
     let img = Renderer::new(&ctx).render(&ctx, &scene, &state, &opts).unwrap();
     let (cold, hot) = (sphere_centre_pixel(&img, false, 0), sphere_centre_pixel(&img, true, 0));
     // Viridis: yellow at the hot end, dark purple at the cold end.
     assert!(hot[0] > 150 && hot[1] > 150 && hot[2] < 100, "hot particle {hot:?}");
     assert!(cold[2] > cold[1] && cold[0] < 120 && cold[1] < 60, "cold particle {cold:?}");
+}
+
+#[test]
+fn field_map_shows_the_hot_particle_in_its_cell() {
+    let text = common::collision_text(0.5, 0.0, None, 0.35, "1.0e-9")
+        .replace("friction = 0.35", "friction = 0.35\nconductivity = 1.0\nheat_capacity = 800.0")
+        .replace("[time]", "[heat]\ninitial_temperature = 300.0\n[time]");
+    let scene = common::scene(&text);
+    let mut state = pair_state([DQuat::IDENTITY; 2], [DVec3::ZERO; 2]);
+    state.particles.temperature = vec![300.0, 400.0];
+    let ctx = common::gpu();
+    let opts = RenderOptions { width: W, height: H, coloring: Coloring::Temperature, view: View::Axial, show_walls: true, slice_thickness: None, field_map: true };
+    let img = Renderer::new(&ctx).render(&ctx, &scene, &state, &opts).unwrap();
+    let (cold, hot) = (sphere_centre_pixel(&img, false, 0), sphere_centre_pixel(&img, true, 0));
+    // Flat cells (no shading): exactly the ends of viridis.
+    assert_eq!(hot, kiln::render::colors::viridis(1.0), "hot cell");
+    assert_eq!(cold, kiln::render::colors::viridis(0.0), "cold cell");
+}
+
+#[test]
+fn a_slice_keeps_only_the_particles_within_it() {
+    let r = 1.0e-4;
+    let mut state = pair_state([DQuat::IDENTITY; 2], [DVec3::ZERO; 2]);
+    let p = &mut state.particles;
+    // Species 0 at both ends in depth, species 1 in the middle.
+    p.position = vec![DVec3::new(-2.0 * r, 0.0, 0.0), DVec3::new(0.0, 0.0, 5.0 * r), DVec3::new(2.0 * r, 0.0, 10.0 * r)];
+    p.velocity = vec![DVec3::ZERO; 3];
+    p.omega = vec![DVec3::ZERO; 3];
+    p.orientation = vec![DQuat::IDENTITY; 3];
+    p.radius = vec![r; 3];
+    p.body = vec![0, 1, 0];
+    p.n_free = 3;
+    let ctx = common::gpu();
+    let renderer = Renderer::new(&ctx);
+    let count = |img: &RgbaImage, blue: bool| {
+        img.enumerate_pixels().filter(|(_, y, _)| *y > TITLE_BAND).filter(|(x, _, _)| *x < W - LEGEND).filter(|(_, _, px)| {
+            let (r, b) = (px[0] as i32, px[2] as i32);
+            if blue { b > r + 40 } else { r > b + 80 }
+        })
+        .count()
+    };
+    let mut opts = RenderOptions { width: W, height: H, coloring: Coloring::Species, view: View::Axial, show_walls: true, slice_thickness: None, field_map: false };
+    let all = renderer.render(&ctx, &two_species_scene(), &state, &opts).unwrap();
+    assert!(count(&all, true) > 1000 && count(&all, false) > 1000);
+    opts.slice_thickness = Some(2.0 * r);
+    let sliced = renderer.render(&ctx, &two_species_scene(), &state, &opts).unwrap();
+    assert_eq!(count(&sliced, true), 0, "particles outside the slice were drawn");
+    assert!(count(&sliced, false) > 1000, "the particle inside the slice is missing");
+}
+
+#[test]
+fn line_plot_writes_a_labelled_png() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("plot.png");
+    let points: Vec<(f64, f64)> = (0..20).map(|i| (i as f64, (i as f64).sqrt())).collect();
+    kiln::render::plot::line_plot(&path, "test", "x [s]", "y [K]", &[kiln::render::plot::Series { name: "sqrt", points: &points, markers: false }]).unwrap();
+    let img = image::open(&path).unwrap().to_rgba8();
+    assert_eq!((img.width(), img.height()), (800, 560));
+    // The curve's colour (dark blue) and dark axis/label pixels are present.
+    let blue = img.pixels().filter(|p| p[0] < 60 && p[1] < 90 && p[2] > 120).count();
+    let dark = img.pixels().filter(|p| p[0] < 60 && p[1] < 60 && p[2] < 60).count();
+    assert!(blue > 200 && dark > 500, "blue {blue}, dark {dark}");
 }

@@ -2,6 +2,8 @@
 //! offscreen texture (wgpu), copied to a buffer, then titled, legended and written as PNG.
 
 mod camera;
+pub mod field;
+pub mod plot;
 pub mod colors;
 pub mod text;
 
@@ -87,9 +89,16 @@ impl Renderer {
         let view_w = width.saturating_sub(LEGEND_WIDTH).max(16);
         let view_h = height.saturating_sub(TITLE_BAND).max(16);
         let (spheres, speed_max) = spheres(scene, state, opts);
-        let camera = Camera::fit(opts.view, &spheres, view_w as f64 / view_h as f64);
-        let pixels = self.draw(ctx, &camera.uniform(), &spheres, (width, height), (0, TITLE_BAND, view_w, view_h))?;
-        let mut img = RgbaImage::from_raw(width, height, pixels).ok_or_else(|| GpuError::Readback("image size mismatch".into()))?;
+        let mut img = if opts.field_map {
+            let mut img = RgbaImage::from_pixel(width, height, image::Rgba([255, 255, 255, 255]));
+            let (map, range) = field_map(scene, state, opts, view_w as f64 / view_h as f64);
+            field::draw_field(&mut img, &map, (0, TITLE_BAND, view_w, view_h), range, opts.show_walls);
+            img
+        } else {
+            let camera = Camera::fit(opts.view, &spheres, view_w as f64 / view_h as f64);
+            let pixels = self.draw(ctx, &camera.uniform(), &spheres, (width, height), (0, TITLE_BAND, view_w, view_h))?;
+            RgbaImage::from_raw(width, height, pixels).ok_or_else(|| GpuError::Readback("image size mismatch".into()))?
+        };
         annotate(&mut img, scene, state, opts, view_w, speed_max);
         Ok(img)
     }
@@ -168,6 +177,33 @@ pub fn temperature_range(_scene: &Scene, state: &SimState) -> (f64, f64) {
     if lo.is_finite() && hi.is_finite() { (lo, hi.max(lo + 1e-6)) } else { (0.0, 1.0) }
 }
 
+/// Whether particle i lies in the view's slice (all do without one).
+fn in_slice(state: &SimState, opts: &RenderOptions, i: usize) -> bool {
+    let Some(thickness) = opts.slice_thickness else { return true };
+    let p = &state.particles;
+    let (lo, hi) = p.position.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| (a.min(x.z), b.max(x.z)));
+    (p.position[i].z - 0.5 * (lo + hi)).abs() <= 0.5 * thickness
+}
+
+/// The binned field of the colouring's quantity and its colour range.
+fn field_map(scene: &Scene, state: &SimState, opts: &RenderOptions, aspect: f64) -> (field::FieldMap, (f64, f64)) {
+    let p = &state.particles;
+    let keep = |i: usize| in_slice(state, opts, i);
+    let cell = 2.0 * scene.max_radius();
+    match opts.coloring {
+        Coloring::Temperature => {
+            let map = field::bin_field(p, cell, aspect, keep, |i| p.temperature.get(i).copied().unwrap_or(0.0));
+            (map, temperature_range(scene, state))
+        }
+        Coloring::Speed => {
+            let map = field::bin_field(p, cell, aspect, keep, |i| p.velocity[i].length());
+            let top = map.mean.iter().flatten().copied().fold(1e-12, f64::max);
+            (map, (0.0, top))
+        }
+        Coloring::Species | Coloring::Orientation => (field::bin_field(p, cell, aspect, keep, |i| if p.body[i] == 0 { 1.0 } else { 0.0 }), (0.0, 1.0)),
+    }
+}
+
 /// The spheres to draw and the speed that maps to the top of the colour bar.
 fn spheres(scene: &Scene, state: &SimState, opts: &RenderOptions) -> (Vec<Sphere>, f64) {
     let p = &state.particles;
@@ -177,7 +213,7 @@ fn spheres(scene: &Scene, state: &SimState, opts: &RenderOptions) -> (Vec<Sphere
     let mut out = Vec::with_capacity(p.len());
     for i in 0..p.len() {
         let wall = i >= p.n_free;
-        if wall && !opts.show_walls {
+        if (wall && !opts.show_walls) || !in_slice(state, opts, i) {
             continue;
         }
         let (a, b, janus) = if wall {
@@ -232,6 +268,13 @@ fn annotate(img: &mut RgbaImage, scene: &Scene, state: &SimState, opts: &RenderO
     let x = view_w as i64 + 12;
     let mut y = TITLE_BAND as i64 + 10;
     match opts.coloring {
+        Coloring::Species | Coloring::Orientation if opts.field_map => {
+            let h = (img.height() as i64 - y - 90).clamp(40, 360) as u32;
+            text::draw_text(img, x, y, 2, [0, 0, 0], "fraction");
+            text::draw_text(img, x, y + 18, 2, [0, 0, 0], &scene.species[0].name);
+            text::colour_bar(img, x, y + 48, 24, h, viridis, ["0", "0.5", "1"], 2);
+            y += 48 + h as i64 + 24;
+        }
         Coloring::Species => {
             for (s, sp) in scene.species.iter().enumerate() {
                 text::fill(img, x, y, 18, 18, SPECIES_PALETTE[s % SPECIES_PALETTE.len()]);

@@ -172,4 +172,8 @@ pub struct ImageFile {
     pub width: Option<u32>,
     pub height: Option<u32>,
     pub show_walls: Option<bool>,
+    /// Slice thickness around the axial middle, in particle diameters.
+    pub slice_d: Option<f64>,
+    /// Depth-averaged field map instead of spheres.
+    pub field_map: Option<bool>,
 }

@@ -59,12 +59,18 @@ pub struct RenderOptions {
     pub view: View,
     /// Draw the wall particles (grey).
     pub show_walls: bool,
+    /// Keep only particles whose centres lie within this slab thickness around the middle of
+    /// the axial extent [m] (quasi-2D views); `None` keeps all.
+    pub slice_thickness: Option<f64>,
+    /// Draw the colouring's quantity averaged over the depth, binned in particle-sized cells,
+    /// instead of spheres (axial view only). Species maps show the fraction of the first species.
+    pub field_map: bool,
 }
 
 impl Default for RenderOptions {
     /// 1280 × 960 (4:3 fits a drum cross-section and its legend), species, axial, walls shown.
     fn default() -> Self {
-        RenderOptions { width: 1280, height: 960, coloring: Coloring::Species, view: View::Axial, show_walls: true }
+        RenderOptions { width: 1280, height: 960, coloring: Coloring::Species, view: View::Axial, show_walls: true, slice_thickness: None, field_map: false }
     }
 }
 

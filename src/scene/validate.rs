@@ -30,7 +30,7 @@ pub fn load_scene(path: &Path) -> Result<Scene, SceneError> {
 /// Parses and validates scenario text; `path` is used in messages and to resolve the output folder.
 pub fn parse_scene(text: &str, path: &Path) -> Result<Scene, SceneError> {
     let file: SceneFile = toml::from_str(text).map_err(|e| SceneError::Parse { path: path.to_owned(), message: e.to_string() })?;
-    let mut scene = Checker { path, heated: None }.scene(file)?;
+    let mut scene = Checker { path, heated: None, diameter: 0.0 }.scene(file)?;
     scene.source = text.to_owned();
     Ok(scene)
 }
@@ -39,6 +39,8 @@ struct Checker<'a> {
     path: &'a Path,
     /// The scene's heat settings, once checked (image colourings depend on them).
     heated: Option<Heat>,
+    /// Largest particle diameter [m], once known.
+    diameter: f64,
 }
 
 impl Checker<'_> {
@@ -118,6 +120,7 @@ impl Checker<'_> {
         let total: f64 = species.iter().map(|s| s.share).sum();
         species.iter_mut().for_each(|s| s.share /= total);
         let d = 2.0 * species.iter().map(|s| s.radius).fold(0.0, f64::max);
+        self.diameter = d;
 
         let container = self.container(&f.container, d, &materials)?;
         let fill = self.fill(&f.fill, &container)?;
@@ -184,7 +187,15 @@ impl Checker<'_> {
                 None => defaults.view,
             },
             show_walls: im.show_walls.unwrap_or(true),
+            slice_thickness: match im.slice_d {
+                Some(s) => Some(self.range(&key("slice_d"), s, 0.0, 1e6, "a positive thickness in particle diameters")? * self.diameter),
+                None => None,
+            },
+            field_map: im.field_map.unwrap_or(false),
         };
+        if options.field_map && options.view != super::output::View::Axial {
+            return Err(self.bad(key("field_map"), "true", "field maps are cross-sections: use view = \"axial\""));
+        }
         let dt = time.dt;
         let end = time.total_steps;
         let every_steps = |every: f64, what: &str| -> Result<Vec<u64>, SceneError> {
