@@ -2,7 +2,10 @@
 //! statistics as CSV and the full state at the end or when interrupted.
 //!
 //! Outputs, in the scene's output folder:
-//! * `stats.csv` — one row per statistics interval ([`crate::stats::CSV_HEADER`]);
+//! * `stats.csv` — one row per statistics interval ([`crate::stats::CSV_HEADER`]), and
+//!   `stats.png`, the kinetic energies of the rows this session wrote;
+//! * `<series>_<step>.png` — image series of the scene's `[[output.image]]`;
+//! * heated tumblers: `heating.csv` and `heating.png`, the log heating curve and its fit;
 //! * `state.json` — the state file ([`StateFile`]), written atomically (temporary file, then
 //!   rename) at the end of the run and when it is interrupted.
 
@@ -198,6 +201,7 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, opts: &RunOptions) -> Result<R
     let mut last = Stats::default();
     // (time, ⟨T⟩) rows of this session, for the heating analysis.
     let mut temperatures: Vec<(f64, f64)> = Vec::new();
+    let mut energies: Vec<(f64, f64, f64)> = Vec::new();
     let mut interrupted = false;
     let mut result: Result<(), RunError> = Ok(());
     while sim.step() < end {
@@ -213,6 +217,7 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, opts: &RunOptions) -> Result<R
         if sim.step() % t.stats_every == 0 {
             last = Stats::from_reduced(sim.step(), t.dt, sim.reduced(), particles, scene.heat.is_some());
             last.write_csv_row(&mut csv).map_err(io_err(&stats_path))?;
+            energies.push((last.time, last.kinetic_translational, last.kinetic_rotational));
             if let Some(mean) = last.mean_temperature {
                 temperatures.push((last.time, mean));
             }
@@ -245,6 +250,22 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, opts: &RunOptions) -> Result<R
     result?;
     let counters = sim.counters();
     let heating = heating_summary(scene, &initial, &temperatures, &scene.output.join("heating.csv"))?;
+    if energies.len() >= 2 {
+        let translational: Vec<(f64, f64)> = energies.iter().map(|e| (e.0, e.1)).collect();
+        let rotational: Vec<(f64, f64)> = energies.iter().map(|e| (e.0, e.2)).collect();
+        let path = scene.output.join("stats.png");
+        crate::render::plot::line_plot(
+            &path,
+            &format!("{}: kinetic energy (this session)", scene.name),
+            "time [s]",
+            "kinetic energy [J]",
+            &[
+                crate::render::plot::Series { name: "translational", points: &translational, markers: false },
+                crate::render::plot::Series { name: "rotational", points: &rotational, markers: false },
+            ],
+        )
+        .map_err(|e| RunError::Io { path: path.clone(), source: std::io::Error::other(e) })?;
+    }
     Ok(RunSummary {
         steps: sim.step(),
         complete,

@@ -47,6 +47,7 @@ pub fn line_plot(path: &Path, title: &str, x_label: &str, y_label: &str, series:
         (lo - 0.05 * span, hi + 0.05 * span)
     };
     let ((x0, x1), (y0, y1)) = (pad(x0, x1), pad(y0, y1));
+    let x_span = x1 - x0;
     let root = BitMapBackend::new(path, (800, 560)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| fail(&e))?;
     let mut chart = ChartBuilder::on(&root)
@@ -62,6 +63,7 @@ pub fn line_plot(path: &Path, title: &str, x_label: &str, y_label: &str, series:
         .y_desc(y_label)
         .label_style(("sans-serif", 15))
         .axis_desc_style(("sans-serif", 17))
+        .x_label_formatter(&|v| if x_span < 0.01 || x_span > 1e4 { format!("{v:.2e}") } else { format!("{v:.3}") })
         .y_label_formatter(&|v| format!("{v:.3e}"))
         .draw()
         .map_err(|e| fail(&e))?;
