@@ -134,6 +134,20 @@ fn execute(command: Command) -> Result<(), Box<dyn std::error::Error>> {
                     h.final_mean_temperature, h.h_t, h.fit.slope, h.fit.r_squared, h.fit.points, h.path.display()
                 );
             }
+            if let Some(m) = &s.mixing {
+                println!(
+                    "mixing:     IS = {:.4} (Lacey {:.3}, Poole {:.2}) at the end; k_mix = {:.3e} 1/s (ln IS fit R2 = {:.3}, {} points){}{} -> {}",
+                    m.last.intensity_of_segregation,
+                    m.last.lacey,
+                    m.last.poole,
+                    m.k_mix,
+                    m.fit.r_squared,
+                    m.fit.points,
+                    m.peclet.map(|p| format!("; Pe = {p:.3}")).unwrap_or_default(),
+                    m.nusselt.map(|n| format!(", Nu = {n:.3}")).unwrap_or_default(),
+                    m.path.display()
+                );
+            }
             if !s.complete {
                 println!("resume with: kiln run {} --resume {}", scenario.display(), s.state_path.display());
             }

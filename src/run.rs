@@ -94,6 +94,27 @@ pub struct RunSummary {
     pub images: Vec<PathBuf>,
     /// Heated tumblers: the heating curve's fit after settling.
     pub heating: Option<HeatingSummary>,
+    /// Tumblers with several species: the mixing of species 0.
+    pub mixing: Option<MixingSummary>,
+}
+
+/// Edge of the mixing sampling cells, in particle diameters.
+pub const MIXING_CELL_DIAMETERS: f64 = 4.0;
+
+/// Mixing of species 0 over a run (eqs. 2.43–2.45, 6.1, 6.2).
+#[derive(Clone, Debug)]
+pub struct MixingSummary {
+    /// k_mix [1/s] from IS = C_0 exp(−2π k_mix t) after settling, with its fit of ln IS.
+    pub k_mix: f64,
+    pub fit: crate::analysis::heating::LineFit,
+    /// The last sample.
+    pub last: crate::analysis::mixing::Mixing,
+    /// Heated scenes: Péclet number 2π k_mix λ² / α_T (eq. 6.2) with λ the drum's equal-area
+    /// diameter and α_T = k_s / (ρ_s c) (the bed's ε cancels), and Nusselt number h_T λ / k_bed
+    /// with k_bed = k_s (1 − ε).
+    pub peclet: Option<f64>,
+    pub nusselt: Option<f64>,
+    pub path: PathBuf,
 }
 
 /// The apparent heat transfer coefficient of a heated tumbler run (eq. 6.3).
@@ -202,6 +223,11 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, opts: &RunOptions) -> Result<R
     // (time, ⟨T⟩) rows of this session, for the heating analysis.
     let mut temperatures: Vec<(f64, f64)> = Vec::new();
     let mut energies: Vec<(f64, f64, f64)> = Vec::new();
+    // Mixing of species 0 in tumblers with several species, sampled at no more than about 200
+    // statistics rows (each sample downloads the particles).
+    let track_mixing = scene.species.len() >= 2 && matches!(scene.container, crate::scene::Container::Tumbler { .. });
+    let mixing_every = (t.total_steps / t.stats_every / 200).max(1);
+    let mut mixing_rows: Vec<(f64, crate::analysis::mixing::Mixing)> = Vec::new();
     let mut interrupted = false;
     let mut result: Result<(), RunError> = Ok(());
     while sim.step() < end {
@@ -218,6 +244,12 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, opts: &RunOptions) -> Result<R
             last = Stats::from_reduced(sim.step(), t.dt, sim.reduced(), particles, scene.heat.is_some());
             last.write_csv_row(&mut csv).map_err(io_err(&stats_path))?;
             energies.push((last.time, last.kinetic_translational, last.kinetic_rotational));
+            if track_mixing && (sim.step() / t.stats_every) % mixing_every == 0 {
+                let state = sim.read_state()?;
+                if let Some(m) = crate::analysis::mixing::mixing(&state.particles, 0, MIXING_CELL_DIAMETERS * 2.0 * scene.max_radius()) {
+                    mixing_rows.push((last.time, m));
+                }
+            }
             if let Some(mean) = last.mean_temperature {
                 temperatures.push((last.time, mean));
             }
@@ -250,6 +282,7 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, opts: &RunOptions) -> Result<R
     result?;
     let counters = sim.counters();
     let heating = heating_summary(scene, &initial, &temperatures, &scene.output.join("heating.csv"))?;
+    let mixing = mixing_summary(scene, &mixing_rows, heating.as_ref(), &scene.output.join("mixing.csv"))?;
     if energies.len() >= 2 {
         let translational: Vec<(f64, f64)> = energies.iter().map(|e| (e.0, e.1)).collect();
         let rotational: Vec<(f64, f64)> = energies.iter().map(|e| (e.0, e.2)).collect();
@@ -278,6 +311,7 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, opts: &RunOptions) -> Result<R
         stats_path,
         images: images_written,
         heating,
+        mixing,
     })
 }
 
@@ -316,6 +350,53 @@ fn heating_summary(scene: &Scene, initial: &SimState, rows: &[(f64, f64)], path:
     let capacity: f64 = model.inverse_heat_capacity[..initial.particles.n_free].iter().map(|c| 1.0 / c).sum();
     let final_mean_temperature = rows.last().map_or(t0, |r| r.1);
     Ok(Some(HeatingSummary { h_t: apparent_heat_transfer_coefficient(fit.slope, capacity, area), fit, final_mean_temperature, path: path.to_owned() }))
+}
+
+/// Fits the mixing rate, writes mixing.csv and mixing.png, and forms Pe and Nu when heated.
+fn mixing_summary(scene: &Scene, rows: &[(f64, crate::analysis::mixing::Mixing)], heating: Option<&HeatingSummary>, path: &Path) -> Result<Option<MixingSummary>, RunError> {
+    use crate::render::plot::{line_plot, Series};
+    if rows.len() < 3 {
+        return Ok(None);
+    }
+    let mut out = String::from("time_s,intensity_of_segregation,lacey,poole,cells\n");
+    for (t, m) in rows {
+        out.push_str(&format!("{t:e},{:e},{:e},{:e},{}\n", m.intensity_of_segregation, m.lacey, m.poole, m.cells));
+    }
+    std::fs::write(path, out).map_err(io_err(path))?;
+    let settle = scene.time.settle_steps as f64 * scene.time.dt;
+    let series: Vec<(f64, f64)> = rows.iter().map(|(t, m)| (*t, m.intensity_of_segregation)).collect();
+    let rotating: Vec<(f64, f64)> = series.iter().copied().filter(|(t, _)| *t > settle).collect();
+    let Some((k_mix, fit)) = crate::analysis::mixing::mixing_rate(&rotating) else { return Ok(None) };
+    let line: Vec<(f64, f64)> = rotating.iter().map(|&(t, _)| (t, (fit.intercept + fit.slope * t).exp())).collect();
+    let plot_path = path.with_extension("png");
+    line_plot(
+        &plot_path,
+        &format!("{}: Intensity of Segregation of {}", scene.name, scene.species[0].name),
+        "time [s]",
+        "IS (eq. 2.43)",
+        &[
+            Series { name: "simulated", points: &series, markers: true },
+            Series { name: &format!("IS = C0 exp(-2 pi k_mix t), k_mix = {k_mix:.3e} 1/s"), points: &line, markers: false },
+        ],
+    )
+    .map_err(|e| RunError::Io { path: plot_path.clone(), source: std::io::Error::other(e) })?;
+    let (mut peclet, mut nusselt) = (None, None);
+    if let (Some(_), crate::scene::Container::Tumbler { shape, diameter, .. }) = (&scene.heat, &scene.container) {
+        let m = &scene.materials[scene.species[0].material];
+        if let (Some(k), Some(c)) = (m.conductivity, m.heat_capacity) {
+            let area = match shape {
+                crate::scene::Shape::Circle => std::f64::consts::PI * diameter * diameter / 4.0,
+                crate::scene::Shape::Square => diameter * diameter,
+                crate::scene::Shape::Ellipse { aspect } => std::f64::consts::PI * aspect * diameter * diameter / 4.0,
+            };
+            let lambda = (4.0 * area / std::f64::consts::PI).sqrt();
+            let alpha = k / (m.density * c);
+            peclet = Some(std::f64::consts::TAU * k_mix * lambda * lambda / alpha);
+            nusselt = heating.map(|h| h.h_t * lambda / (k * scene.fill.packing));
+        }
+    }
+    let last = rows[rows.len() - 1].1;
+    Ok(Some(MixingSummary { k_mix, fit, last, peclet, nusselt, path: path.to_owned() }))
 }
 
 /// Renders the snapshots due at the simulation's current step.

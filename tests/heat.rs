@@ -242,3 +242,29 @@ fn heating_analysis_recovers_a_known_exponential_and_the_wetted_area() {
     let area = wetted_wall_area(&square, 0.25).unwrap();
     assert!((area / (1.5 * 0.2 * 0.016) - 1.0).abs() < 1e-3, "{area}");
 }
+
+#[test]
+fn mixing_measures_separate_segregated_from_mixed_beds() {
+    use kiln::analysis::mixing::{mixing, mixing_rate};
+    // 40 × 40 particles on a unit grid: species by half (segregated) or alternating (mixed).
+    let grid = |species: &dyn Fn(usize, usize) -> u32| {
+        let mut p = Particles { n_free: 1600, position: vec![], velocity: vec![], omega: vec![], orientation: vec![], radius: vec![], body: vec![], wall_reference: vec![], temperature: vec![] };
+        for i in 0..40 {
+            for j in 0..40 {
+                p.position.push(DVec3::new(i as f64 + 0.5, j as f64 + 0.5, 0.0));
+                p.body.push(species(i, j));
+            }
+        }
+        p
+    };
+    let segregated = mixing(&grid(&|i, _| (i >= 20) as u32), 0, 4.0).unwrap();
+    let mixed = mixing(&grid(&|i, j| ((i + j) % 2) as u32), 0, 4.0).unwrap();
+    // Segregated halves: every cell is pure, σ = 0.5; alternating: every cell holds 8 of 16.
+    assert!((segregated.intensity_of_segregation - 0.5 * (100f64 / 99.0).sqrt()).abs() < 1e-12, "{segregated:?}");
+    assert!(segregated.lacey.abs() < 0.02, "{segregated:?}");
+    assert!(mixed.intensity_of_segregation < 1e-12 && mixed.poole < 1e-9, "{mixed:?}");
+    // IS = 0.4 e^{-2π·0.05 t} gives k_mix = 0.05 back.
+    let series: Vec<(f64, f64)> = (0..30).map(|k| (k as f64, 0.4 * (-std::f64::consts::TAU * 0.05 * k as f64).exp())).collect();
+    let (k_mix, fit) = mixing_rate(&series).unwrap();
+    assert!((k_mix - 0.05).abs() < 1e-12 && fit.r_squared > 0.999_999, "{k_mix}");
+}

@@ -1,3 +1,4 @@
 //! Analyses of a run's outputs (the dissertation's measures).
 
 pub mod heating;
+pub mod mixing;
