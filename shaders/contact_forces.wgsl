@@ -39,6 +39,11 @@ fn contact_forces(@builtin(global_invocation_id) gid: vec3<u32>) {
             }
             if (hist_b[slot].x != 0.0) {
                 // The contact has ended: it is dropped, and starts afresh if it re-forms.
+                if (MODEL_HEAT && nbr[slot] >= params.n_free) {
+                    // Wall contact durations, in steps, binned by powers of two.
+                    let steps = max(u32(hist_b[slot].z), 1u);
+                    atomicAdd(&contact_times[min(firstLeadingBit(steps), 31u)], 1u);
+                }
                 hist_a[slot] = vec4<f32>(0.0);
                 hist_b[slot] = vec4<f32>(0.0);
             }
@@ -65,7 +70,8 @@ fn contact_forces(@builtin(global_invocation_id) gid: vec3<u32>) {
         let result = contact_force(geo, pair, history, params.dt);
         let h = result.history;
         hist_a[slot] = vec4<f32>(h.tangential.force, h.tangential.reversal);
-        hist_b[slot] = vec4<f32>(h.eta_max, select(0.0, 1.0, h.tangential.increasing), 0.0, 0.0);
+        // z: the contact's age in steps (statistics only; exact in f32 up to 2^24 steps).
+        hist_b[slot] = vec4<f32>(h.eta_max, select(0.0, 1.0, h.tangential.increasing), hb.z + 1.0, 0.0);
         // w: the overlap (statistics) and, in the owner's torque slot, 1 per open contact.
         let tpl = result.out.torque_per_lever;
         slot_force[slot] = vec4<f32>(result.out.force, overlap);

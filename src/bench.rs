@@ -16,8 +16,10 @@ use crate::state::SimState;
 /// Command-line options of `kiln bench`.
 #[derive(Clone, Debug, clap::Args)]
 pub struct BenchArgs {
-    /// Cases to run: d40 (40 d across, 4 d long), d80 (80 d, 4 d), d80l16 (80 d, 16 d).
-    #[arg(long, value_delimiter = ',', default_values_t = vec!["d40".to_string(), "d80".to_string(), "d80l16".to_string()])]
+    /// Cases to run: d40 (40 d across, 4 d long), d80 (80 d, 4 d), d80l16 (80 d, 16 d), and
+    /// d40heat (d40 with conduction: k = 1 W/(m K), c = 840 J/(kg K), walls at 400 K, bed at
+    /// 300 K, the peers' heated run).
+    #[arg(long, value_delimiter = ',', default_values_t = vec!["d40".to_string(), "d40heat".to_string(), "d80".to_string(), "d80l16".to_string()])]
     pub cases: Vec<String>,
     /// Settling steps before timing (drum at rest).
     #[arg(long, default_value_t = 20000)]
@@ -34,11 +36,16 @@ pub struct BenchArgs {
 }
 
 /// The scenario text of a bench drum.
-pub fn drum_scene_text(diameter_d: u32, length_d: u32, settle_steps: u64, steps: u64) -> String {
+pub fn drum_scene_text(diameter_d: u32, length_d: u32, heat: bool, settle_steps: u64, steps: u64) -> String {
     let dt = 1.0e-5;
+    let (heat_material, heat_table) = if heat {
+        ("conductivity = 1.0\nheat_capacity = 840.0", "[heat]\ninitial_temperature = 300.0\nwall_temperature = 400.0")
+    } else {
+        ("", "")
+    };
     format!(
         r#"
-name = "bench_d{diameter_d}_l{length_d}"
+name = "bench_d{diameter_d}_l{length_d}{suffix}"
 [[material]]
 name = "peer"
 young = 3.0e7
@@ -46,6 +53,7 @@ poisson = 0.3
 density = 1000.0
 friction = 0.35
 damping = 1.3e-5
+{heat_material}
 [[species]]
 name = "bead"
 material = "peer"
@@ -58,22 +66,26 @@ length_d = {length_d}
 rpm = 5.0
 [fill]
 level = 0.5
+{heat_table}
 [time]
 dt = {dt:e}
 settle = {settle:e}
 duration = {duration:e}
 stats_interval = {duration:e}
 "#,
+        suffix = if heat { "_heat" } else { "" },
         settle = settle_steps as f64 * dt,
         duration = steps as f64 * dt,
     )
 }
 
-fn case_geometry(name: &str) -> Option<(u32, u32)> {
+/// (diameter, length, heat) of a named case.
+fn case_geometry(name: &str) -> Option<(u32, u32, bool)> {
     match name {
-        "d40" => Some((40, 4)),
-        "d80" => Some((80, 4)),
-        "d80l16" => Some((80, 16)),
+        "d40" => Some((40, 4, false)),
+        "d40heat" => Some((40, 4, true)),
+        "d80" => Some((80, 4, false)),
+        "d80l16" => Some((80, 16, false)),
         _ => None,
     }
 }
@@ -131,7 +143,7 @@ pub fn bench_case(ctx: &GpuContext, scene: &Scene, profile: bool) -> Result<Benc
 /// prints the time of each of three renders (the first includes pipeline creation).
 pub fn bench_render(ctx: &GpuContext) -> Result<(), Box<dyn std::error::Error>> {
     use glam::{DQuat, DVec3};
-    let text = drum_scene_text(40, 4, 0, 100);
+    let text = drum_scene_text(40, 4, false, 0, 100);
     let scene = parse_scene(&text, Path::new("<bench render>"))?;
     let side = 47usize; // 47³ = 103 823 spheres
     let d = 0.004;
@@ -176,8 +188,8 @@ pub fn run_bench(args: &BenchArgs) -> Result<(), Box<dyn std::error::Error>> {
     println!("{:<14} {:>7} {:>6} {:>7} {:>8} {:>9} {:>14} {:>9} {:>10}", "case", "N", "walls", "steps", "dt [s]", "wall [s]", "p-steps/s", "rebuilds", "contacts/p");
     let mut results: Vec<BenchResult> = Vec::new();
     for case in &args.cases {
-        let (d, l) = case_geometry(case).ok_or_else(|| format!("unknown bench case \"{case}\"; known: d40, d80, d80l16"))?;
-        let text = drum_scene_text(d, l, args.settle, args.steps);
+        let (d, l, heat) = case_geometry(case).ok_or_else(|| format!("unknown bench case \"{case}\"; known: d40, d40heat, d80, d80l16"))?;
+        let text = drum_scene_text(d, l, heat, args.settle, args.steps);
         let scene = parse_scene(&text, Path::new(&format!("<bench {case}>")))?;
         let r = bench_case(&ctx, &scene, args.profile)?;
         println!(

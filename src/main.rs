@@ -136,17 +136,21 @@ fn execute(command: Command) -> Result<(), Box<dyn std::error::Error>> {
             }
             if let Some(m) = &s.mixing {
                 println!(
-                    "mixing:     IS = {:.4} (Lacey {:.3}, Poole {:.2}) at the end; k_mix = {:.3e} 1/s (ln IS fit R2 = {:.3}, {} points){}{} -> {}",
+                    "mixing:     IS = {:.4} (Lacey {:.3}, Poole {:.2}) at the end; k_mix = {:.3e} 1/s (ln IS fit R2 = {:.3}, {} points){}{}{} -> {}",
                     m.last.intensity_of_segregation,
                     m.last.lacey,
                     m.last.poole,
                     m.k_mix,
                     m.fit.r_squared,
                     m.fit.points,
+                    if m.k_mix <= 0.0 { "; IS did not decay over this run (too short to mix)" } else { "" },
                     m.peclet.map(|p| format!("; Pe = {p:.3}")).unwrap_or_default(),
                     m.nusselt.map(|n| format!(", Nu = {n:.3}")).unwrap_or_default(),
                     m.path.display()
                 );
+            }
+            if let Some(c) = &s.wall_contacts {
+                println!("wall contacts: {} ended, mean duration {:.3e} s, median {:.3e} s (wall_contacts.csv)", c.count, c.mean, c.median);
             }
             if !s.complete {
                 println!("resume with: kiln run {} --resume {}", scenario.display(), s.state_path.display());
@@ -188,6 +192,9 @@ fn execute(command: Command) -> Result<(), Box<dyn std::error::Error>> {
             let t = &scene.time;
             println!("{}: {} free particles, {} wall particles", scene.name, particles.n_free, particles.len() - particles.n_free);
             println!("dt = {:.3e} s (limit {:.3e} s), {} steps ({} settling), statistics every {} steps", t.dt, t.dt_limit, t.total_steps, t.settle_steps, t.stats_every);
+            if let Some(limit) = t.thermal_dt_limit {
+                println!("heat: thermal time-step limit (eq. 2.35) {limit:.3e} s");
+            }
             kiln::run::check_time_step(&scene, false)?;
         }
         Command::Info => {

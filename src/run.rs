@@ -55,6 +55,8 @@ pub enum RunError {
     Io { path: PathBuf, source: std::io::Error },
     #[error("{path}: not a kiln state file ({reason})")]
     BadState { path: PathBuf, reason: String },
+    #[error("time step {dt:.3e} s is too coarse for the heat exchange (eq. 2.35: dt·ΣHc/(ρcV) must stay below 0.2 for a particle with 12 contacts); the largest safe time step is {limit:.3e} s; lower time.dt, or pass --unsafe-dt to run anyway (the run still stops if the ratio is exceeded)")]
+    ThermalTimeStep { dt: f64, limit: f64 },
     #[error("time step {dt:.3e} s exceeds the stability limit {limit:.3e} s (a tenth of the shortest Hertz contact time of the scene's materials); lower time.dt, use dt = \"auto\", or pass --unsafe-dt to run anyway at the risk of overlap runaway and NaN")]
     UnstableTimeStep { dt: f64, limit: f64 },
 }
@@ -96,6 +98,9 @@ pub struct RunSummary {
     pub heating: Option<HeatingSummary>,
     /// Tumblers with several species: the mixing of species 0.
     pub mixing: Option<MixingSummary>,
+    /// Heated scenes: durations of the wall–particle contacts that ended during this session
+    /// (written to wall_contacts.csv).
+    pub wall_contacts: Option<crate::analysis::contacts::ContactTimes>,
 }
 
 /// Edge of the mixing sampling cells, in particle diameters.
@@ -135,7 +140,10 @@ pub fn check_time_step(scene: &Scene, allow_unsafe: bool) -> Result<(), RunError
     if scene.time.dt > scene.time.dt_limit && !allow_unsafe {
         return Err(RunError::UnstableTimeStep { dt: scene.time.dt, limit: scene.time.dt_limit });
     }
-    Ok(())
+    match scene.time.thermal_dt_limit {
+        Some(limit) if scene.time.dt > limit && !allow_unsafe => Err(RunError::ThermalTimeStep { dt: scene.time.dt, limit }),
+        _ => Ok(()),
+    }
 }
 
 /// Reads a state file and checks it belongs to `scene`.
@@ -277,12 +285,29 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, opts: &RunOptions) -> Result<R
     // Keep the state even when the step failed: it shows where.
     let state = sim.read_state()?;
     let complete = state.step >= t.total_steps && !interrupted;
+    if scene.heat.is_some() && matches!(scene.container, crate::scene::Container::Tumbler { .. }) {
+        write_profiles(scene, &state)?;
+    }
     let file = StateFile { format: STATE_FORMAT.into(), scene: scene.name.clone(), dt: t.dt, time: state.step as f64 * t.dt, complete, scenario: scene.source.clone(), state };
     write_state_file(&state_path, &file)?;
     result?;
     let counters = sim.counters();
     let heating = heating_summary(scene, &initial, &temperatures, &scene.output.join("heating.csv"))?;
     let mixing = mixing_summary(scene, &mixing_rows, heating.as_ref(), &scene.output.join("mixing.csv"))?;
+    let wall_contacts = if scene.heat.is_some() {
+        let times = crate::analysis::contacts::contact_times(&sim.wall_contact_durations()?, t.dt);
+        if let Some(c) = &times {
+            let path = scene.output.join("wall_contacts.csv");
+            let mut out = String::from("duration_from_s,duration_to_s,contacts\n");
+            for (lo, hi, n) in &c.bins {
+                out.push_str(&format!("{lo:e},{hi:e},{n}\n"));
+            }
+            std::fs::write(&path, out).map_err(io_err(&path))?;
+        }
+        times
+    } else {
+        None
+    };
     if energies.len() >= 2 {
         let translational: Vec<(f64, f64)> = energies.iter().map(|e| (e.0, e.1)).collect();
         let rotational: Vec<(f64, f64)> = energies.iter().map(|e| (e.0, e.2)).collect();
@@ -312,6 +337,7 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, opts: &RunOptions) -> Result<R
         images: images_written,
         heating,
         mixing,
+        wall_contacts,
     })
 }
 
@@ -367,6 +393,8 @@ fn mixing_summary(scene: &Scene, rows: &[(f64, crate::analysis::mixing::Mixing)]
     let series: Vec<(f64, f64)> = rows.iter().map(|(t, m)| (*t, m.intensity_of_segregation)).collect();
     let rotating: Vec<(f64, f64)> = series.iter().copied().filter(|(t, _)| *t > settle).collect();
     let Some((k_mix, fit)) = crate::analysis::mixing::mixing_rate(&rotating) else { return Ok(None) };
+    // A rate only means something if IS decays; Pe is not formed otherwise.
+    let decays = k_mix > 0.0;
     let line: Vec<(f64, f64)> = rotating.iter().map(|&(t, _)| (t, (fit.intercept + fit.slope * t).exp())).collect();
     let plot_path = path.with_extension("png");
     line_plot(
@@ -381,7 +409,7 @@ fn mixing_summary(scene: &Scene, rows: &[(f64, crate::analysis::mixing::Mixing)]
     )
     .map_err(|e| RunError::Io { path: plot_path.clone(), source: std::io::Error::other(e) })?;
     let (mut peclet, mut nusselt) = (None, None);
-    if let (Some(_), crate::scene::Container::Tumbler { shape, diameter, .. }) = (&scene.heat, &scene.container) {
+    if let (true, Some(_), crate::scene::Container::Tumbler { shape, diameter, .. }) = (decays, &scene.heat, &scene.container) {
         let m = &scene.materials[scene.species[0].material];
         if let (Some(k), Some(c)) = (m.conductivity, m.heat_capacity) {
             let area = match shape {
@@ -397,6 +425,29 @@ fn mixing_summary(scene: &Scene, rows: &[(f64, crate::analysis::mixing::Mixing)]
     }
     let last = rows[rows.len() - 1].1;
     Ok(Some(MixingSummary { k_mix, fit, last, peclet, nusselt, path: path.to_owned() }))
+}
+
+/// Angles of the radial temperature profiles from the free surface [degrees].
+pub const PROFILE_ANGLES: [f64; 5] = [30.0, 60.0, 90.0, 120.0, 150.0];
+
+/// Temperature along radial planes at `PROFILE_ANGLES` to the free surface, as profiles.csv and
+/// profiles.png.
+fn write_profiles(scene: &Scene, state: &SimState) -> Result<(), RunError> {
+    let d = 2.0 * scene.max_radius();
+    let Some(profiles) = crate::analysis::profiles::radial_profiles(&state.particles, &PROFILE_ANGLES, d, d) else { return Ok(()) };
+    let path = scene.output.join("profiles.csv");
+    let mut out = String::from("angle_from_surface_deg,distance_from_axis_m,mean_temperature_K,particles\n");
+    for p in &profiles {
+        for (s, temp, n) in &p.points {
+            out.push_str(&format!("{},{s:e},{temp:e},{n}\n", p.angle_deg));
+        }
+    }
+    std::fs::write(&path, out).map_err(io_err(&path))?;
+    let curves: Vec<(String, Vec<(f64, f64)>)> = profiles.iter().map(|p| (format!("{} deg", p.angle_deg), p.points.iter().map(|&(s, temp, _)| (s, temp)).collect())).collect();
+    let series: Vec<crate::render::plot::Series> = curves.iter().map(|(name, pts)| crate::render::plot::Series { name, points: pts, markers: false }).collect();
+    let plot = scene.output.join("profiles.png");
+    crate::render::plot::line_plot(&plot, &format!("{}: temperature along radial planes, t = {:.3} s", scene.name, state.step as f64 * scene.time.dt), "distance from the axis [m]", "mean temperature [K]", &series)
+        .map_err(|e| RunError::Io { path: plot.clone(), source: std::io::Error::other(e) })
 }
 
 /// Renders the snapshots due at the simulation's current step.

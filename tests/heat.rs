@@ -268,3 +268,53 @@ fn mixing_measures_separate_segregated_from_mixed_beds() {
     let (k_mix, fit) = mixing_rate(&series).unwrap();
     assert!((k_mix - 0.05).abs() < 1e-12 && fit.r_squared > 0.999_999, "{k_mix}");
 }
+
+#[test]
+fn time_step_past_the_thermal_criterion_is_refused_with_the_safe_step() {
+    // Tiny, highly conducting particles: eq. 2.35 binds long before the Hertz limit.
+    let text = std::fs::read_to_string("scenarios/drum_heated.toml").unwrap().replace("conductivity = 1.0 ", "conductivity = 1.0e6 ");
+    let scene = kiln::scene::parse_scene(&text, std::path::Path::new("hot.toml")).unwrap();
+    let limit = scene.time.thermal_dt_limit.unwrap();
+    assert!(limit < scene.time.dt, "limit {limit:e} should bind below dt {:e}", scene.time.dt);
+    let err = kiln::run::check_time_step(&scene, false).unwrap_err().to_string();
+    assert!(err.contains("eq. 2.35") && err.contains(&format!("{limit:.3e}")), "{err}");
+    // The shipped scene is well inside the criterion.
+    let shipped = kiln::scene::load_scene(std::path::Path::new("scenarios/drum_heated.toml")).unwrap();
+    assert!(shipped.time.thermal_dt_limit.unwrap() > 10.0 * shipped.time.dt);
+}
+
+#[test]
+fn wall_contact_histogram_and_radial_profiles_summarise_known_inputs() {
+    use kiln::analysis::contacts::contact_times;
+    use kiln::analysis::profiles::{free_surface_angle, radial_profiles};
+    // 10 contacts of 1 step, 10 of 8..15 steps: median in the first bin, mean between.
+    let mut hist = vec![0u32; 32];
+    hist[0] = 10;
+    hist[3] = 10;
+    let c = contact_times(&hist, 1e-3).unwrap();
+    assert_eq!(c.count, 20);
+    assert!((c.median - 1e-3).abs() < 1e-12 && c.mean > 1e-3 && c.mean < 15e-3, "{c:?}");
+    // A bed filling y < 0 of a disc, tilted by 30°, hotter with distance from the axis.
+    let tilt = 30f64.to_radians();
+    let mut p = Particles { n_free: 0, position: vec![], velocity: vec![], omega: vec![], orientation: vec![], radius: vec![], body: vec![], wall_reference: vec![], temperature: vec![] };
+    for i in -40..=40 {
+        for j in -40..0 {
+            let (x, y) = (i as f64 * 0.01, j as f64 * 0.01);
+            if x * x + y * y < 0.16 {
+                let (xr, yr) = (x * tilt.cos() - y * tilt.sin(), x * tilt.sin() + y * tilt.cos());
+                p.position.push(DVec3::new(xr, yr, 0.0));
+                p.temperature.push(300.0 + 100.0 * (x * x + y * y).sqrt());
+                p.body.push(0);
+            }
+        }
+    }
+    p.n_free = p.position.len();
+    let angle = free_surface_angle(&p, 0.02).unwrap();
+    assert!((angle - tilt).abs() < 0.05, "surface at {} deg", angle.to_degrees());
+    let profiles = radial_profiles(&p, &[90.0], 0.02, 0.011).unwrap();
+    // Perpendicular into the bed, T rises linearly with distance: 100 K per metre.
+    for &(s, t, _) in &profiles[0].points {
+        assert!((t - (300.0 + 100.0 * s)).abs() < 1.5, "T({s}) = {t}");
+    }
+    assert!(profiles[0].points.len() > 15);
+}

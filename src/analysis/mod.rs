@@ -1,4 +1,6 @@
 //! Analyses of a run's outputs (the dissertation's measures).
 
+pub mod contacts;
 pub mod heating;
 pub mod mixing;
+pub mod profiles;

@@ -55,6 +55,7 @@ pub static KERNELS: &[KernelSpec] = &[
             ("params", Uniform), ("pos", Read), ("vel", Read), ("omega", Read), ("body", Read), ("pairs", Read),
             ("nbr", Read), ("nbr_count", Read), ("nbr_first_owned", Read), ("partner", Read), ("hist_a", ReadWrite), ("hist_b", ReadWrite),
             ("slot_force", ReadWrite), ("slot_torque", ReadWrite), ("temp", Read), ("slot_heat", ReadWrite),
+            ("contact_times", ReadWrite),
         ],
     },
     KernelSpec {
@@ -146,7 +147,7 @@ pub fn wgsl_type(name: &str) -> &'static str {
         "contact_stats" => "array<vec4<f32>>",
         "temp" => "array<vec4<f32>>",
         "slot_heat" => "array<vec2<f32>>",
-        "cell_count" | "flags" => "array<atomic<u32>>",
+        "cell_count" | "flags" | "contact_times" => "array<atomic<u32>>",
         "partials" => "array<Reduced>",
         "reduced" => "Reduced",
         _ => "array<u32>",

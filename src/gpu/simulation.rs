@@ -300,6 +300,11 @@ impl<'a> GpuSimulation<'a> {
         Ok(())
     }
 
+    /// Heated scenes: how many wall–particle contacts ended after 2^b to 2^(b+1) − 1 steps, per b.
+    pub fn wall_contact_durations(&self) -> Result<Vec<u32>, StepError> {
+        Ok(bytemuck::cast_slice(&self.download("contact_times")?).to_vec())
+    }
+
     /// Downloads one named GPU buffer as raw bytes (diagnostics and tests).
     pub fn download(&self, name: &str) -> Result<Vec<u8>, StepError> {
         let b = self.state.buffer(name);

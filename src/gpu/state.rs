@@ -10,6 +10,9 @@ use super::params::{Reduced, StepParams};
 use crate::model::Model;
 use crate::state::{Particles, SimState};
 
+/// Bins of the wall-contact duration histogram: bin b counts contacts of 2^b to 2^(b+1) − 1 steps.
+pub const CONTACT_TIME_BINS: usize = 32;
+
 /// Every buffer of a simulation, by the name the kernels bind it with.
 pub struct GpuState {
     pub buffers: HashMap<&'static str, wgpu::Buffer>,
@@ -110,6 +113,7 @@ impl GpuState {
             init(name, bytemuck::cast_slice(&vec![0u32; p.len().max(1)]));
         }
         init("flags", bytemuck::cast_slice(&[0u32; 4]));
+        init("contact_times", bytemuck::cast_slice(&[0u32; CONTACT_TIME_BINS]));
         let n_partials = (p.len() as u32).div_ceil(super::kernels::REDUCE_THREADS).max(1) as usize;
         init("partials", bytemuck::cast_slice(&vec![Reduced::default(); n_partials]));
         init("reduced", bytemuck::bytes_of(&Reduced::default()));

@@ -17,6 +17,16 @@ pub struct PlotError {
     pub reason: String,
 }
 
+/// A tick label showing enough digits to tell neighbouring ticks apart.
+fn axis_label(v: f64, span: f64, scale: f64) -> String {
+    if (1e-3..1e5).contains(&scale) && span > 0.0 {
+        let decimals = (2.0 - span.log10().floor()).clamp(0.0, 8.0) as usize;
+        format!("{v:.decimals$}")
+    } else {
+        format!("{v:.3e}")
+    }
+}
+
 /// One named curve.
 pub struct Series<'a> {
     pub name: &'a str,
@@ -48,6 +58,7 @@ pub fn line_plot(path: &Path, title: &str, x_label: &str, y_label: &str, series:
     };
     let ((x0, x1), (y0, y1)) = (pad(x0, x1), pad(y0, y1));
     let x_span = x1 - x0;
+    let (y_span, y_scale) = (y1 - y0, y0.abs().max(y1.abs()));
     let root = BitMapBackend::new(path, (800, 560)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| fail(&e))?;
     let mut chart = ChartBuilder::on(&root)
@@ -64,10 +75,10 @@ pub fn line_plot(path: &Path, title: &str, x_label: &str, y_label: &str, series:
         .label_style(("sans-serif", 15))
         .axis_desc_style(("sans-serif", 17))
         .x_label_formatter(&|v| if x_span < 0.01 || x_span > 1e4 { format!("{v:.2e}") } else { format!("{v:.3}") })
-        .y_label_formatter(&|v| format!("{v:.3e}"))
+        .y_label_formatter(&|v| axis_label(*v, y_span, y_scale))
         .draw()
         .map_err(|e| fail(&e))?;
-    let palette = [RGBColor(31, 58, 147), RGBColor(242, 142, 43), RGBColor(140, 20, 30), RGBColor(40, 150, 60)];
+    let palette = [RGBColor(31, 58, 147), RGBColor(242, 142, 43), RGBColor(140, 20, 30), RGBColor(40, 150, 60), RGBColor(120, 190, 235), RGBColor(95, 45, 140)];
     for (k, s) in series.iter().enumerate() {
         let colour = palette[k % palette.len()];
         if s.markers {

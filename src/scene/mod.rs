@@ -123,6 +123,10 @@ pub struct TimeControl {
     pub dt: f64,
     /// The stability limit that `dt` was checked against [s] (Hertz contact time / 10).
     pub dt_limit: f64,
+    /// Heated scenes: the largest step meeting eq. 2.35's criterion, dt·ΣHc/C ≤ 0.2, for a
+    /// particle with 12 contacts as deep as a Hertz impact at the scene's characteristic
+    /// speed [s].
+    pub thermal_dt_limit: Option<f64>,
     /// Steps with the container at rest.
     pub settle_steps: u64,
     /// Total steps (settling included).

@@ -308,6 +308,7 @@ impl Checker<'_> {
         .max(0.01);
         let contact_time = contact_time(materials, species, container, v);
         let dt_limit = contact_time / 10.0;
+        let thermal_dt_limit = self.heated.as_ref().map(|h| thermal_dt_limit(materials, species, container, h, v));
         let dt = match &t.dt {
             DtFile::Seconds(s) => self.range("time.dt", *s, 0.0, f64::INFINITY, "a positive time step in s, or \"auto\"")?,
             DtFile::Keyword(k) if k == "auto" => contact_time * self.range("time.dt_fraction", t.dt_fraction.unwrap_or(0.05), 0.0, 0.1 + 1e-12, "in (0, 0.1] of the Hertz contact time")?,
@@ -326,11 +327,51 @@ impl Checker<'_> {
         Ok(TimeControl {
             dt,
             dt_limit,
+            thermal_dt_limit,
             settle_steps: steps(settle),
             total_steps: steps(settle + run).max(1),
             stats_every: steps(stats).max(1),
         })
     }
+}
+
+/// Contacts assumed around one particle for the thermal time-step estimate (dense packing).
+const THERMAL_COORDINATION: f64 = 12.0;
+
+/// Largest dt with dt·ΣHc/C ≤ 0.2 (the run-time guard's ratio, eq. 2.35) when a particle has
+/// `THERMAL_COORDINATION` contacts as deep as a Hertz impact at speed `v` with its stiffest,
+/// best-conducting partner (walls by Hc_WP/Hc_PP).
+fn thermal_dt_limit(materials: &[Material], species: &[Species], container: &Container, heat: &Heat, v: f64) -> f64 {
+    use crate::laws::timestep::hertz_max_overlap;
+    let wall = match (container, heat.wall_temperature) {
+        (Container::Tumbler { wall_material, .. } | Container::Box { wall_material, .. }, Some(_)) => Some(*wall_material),
+        _ => None,
+    };
+    let r_wall = species.iter().map(|s| s.radius).fold(0.0, f64::max);
+    let mut limit = f64::INFINITY;
+    for s in species {
+        let m = &materials[s.material];
+        let volume = 4.0 / 3.0 * std::f64::consts::PI * s.radius.powi(3);
+        let capacity = m.density * m.heat_capacity.unwrap_or(f64::INFINITY) * volume;
+        let mass = m.density * volume;
+        let mut partners: Vec<(usize, f64, f64, f64)> = species.iter().map(|o| (o.material, o.radius, 1.0, materials[o.material].density * 4.0 / 3.0 * std::f64::consts::PI * o.radius.powi(3))).collect();
+        if let Some(w) = wall {
+            partners.push((w, r_wall, heat.wall_conductance_ratio, f64::INFINITY));
+        }
+        for (pm, pr, ratio, pmass) in partners {
+            let o = &materials[pm];
+            let e_star = 1.0 / ((1.0 - m.poisson.powi(2)) / m.young + (1.0 - o.poisson.powi(2)) / o.young);
+            let r_star = s.radius * pr / (s.radius + pr);
+            let m_star = if pmass.is_finite() { mass * pmass / (mass + pmass) } else { mass };
+            let a = (r_star * hertz_max_overlap(m_star, r_star, e_star, v)).sqrt();
+            let (ka, kb) = (m.conductivity.unwrap_or(0.0), o.conductivity.unwrap_or(0.0));
+            let hc = ratio * 2.0 * 2.0 * ka * kb / (ka + kb).max(f64::MIN_POSITIVE) * a;
+            if hc > 0.0 {
+                limit = limit.min(crate::gpu::simulation::THERMAL_RATIO_LIMIT * capacity / (THERMAL_COORDINATION * hc));
+            }
+        }
+    }
+    limit
 }
 
 /// Shortest Hertz contact time over all species pairs and species–wall pairs at speed `v`.
