@@ -427,14 +427,12 @@ fn mixing_summary(scene: &Scene, rows: &[(f64, crate::analysis::mixing::Mixing)]
     Ok(Some(MixingSummary { k_mix, fit, last, peclet, nusselt, path: path.to_owned() }))
 }
 
-/// Angles of the radial temperature profiles from the free surface [degrees].
-pub const PROFILE_ANGLES: [f64; 5] = [30.0, 60.0, 90.0, 120.0, 150.0];
-
-/// Temperature along radial planes at `PROFILE_ANGLES` to the free surface, as profiles.csv and
-/// profiles.png.
+/// Temperature along radial planes at the scene's profile angles to the free surface, as
+/// profiles.csv and profiles.png.
 fn write_profiles(scene: &Scene, state: &SimState) -> Result<(), RunError> {
     let d = 2.0 * scene.max_radius();
-    let Some(profiles) = crate::analysis::profiles::radial_profiles(&state.particles, &PROFILE_ANGLES, d, d) else { return Ok(()) };
+    let Some(heat) = &scene.heat else { return Ok(()) };
+    let Some(profiles) = crate::analysis::profiles::radial_profiles(&state.particles, &heat.profile_angles, d, d) else { return Ok(()) };
     let path = scene.output.join("profiles.csv");
     let mut out = String::from("angle_from_surface_deg,distance_from_axis_m,mean_temperature_K,particles\n");
     for p in &profiles {

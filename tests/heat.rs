@@ -318,3 +318,28 @@ fn wall_contact_histogram_and_radial_profiles_summarise_known_inputs() {
     }
     assert!(profiles[0].points.len() > 15);
 }
+
+#[test]
+fn heated_drum_on_the_gpu_heats_like_the_cpu_reference() {
+    let text = std::fs::read_to_string("scenarios/drum_heated.toml")
+        .unwrap()
+        .replace("diameter_d = 30", "diameter_d = 10")
+        .replace("conductivity = 1.0 ", "conductivity = 1000.0 ")
+        .replace("settle = 0.2", "settle = 0.01")
+        .replace("revolutions = 0.25", "duration = 0.02");
+    let scene = kiln::scene::parse_scene(&text, std::path::Path::new("small_heated.toml")).unwrap();
+    let state = common::initial_state(&scene);
+    let end = scene.time.total_steps;
+    let mut cpu = CpuSimulation::new(&scene, &state);
+    cpu.advance_to(end);
+    let ctx = common::gpu();
+    let mut gpu = GpuSimulation::new(&ctx, &scene, &state).unwrap();
+    gpu.advance_to(end).unwrap();
+    let rise = |p: &Particles| p.temperature[..p.n_free].iter().map(|t| t - 300.0).sum::<f64>() / p.n_free as f64;
+    let (c, g) = (rise(&cpu.state().particles), rise(&gpu.read_state().unwrap().particles));
+    eprintln!("mean temperature rise after {end} steps: CPU {c:.6} K, GPU {g:.6} K");
+    assert!(c > 1e-3, "the bed should have warmed ({c} K)");
+    // Same contacts from the same start; chaotic detail moves contact areas a little, so the
+    // bed-average rise agrees to a few per cent rather than to round-off.
+    assert!((g / c - 1.0).abs() < 0.05, "GPU rise {g} K vs CPU {c} K");
+}

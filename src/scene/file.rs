@@ -137,6 +137,9 @@ pub struct HeatFile {
     pub wall_temperature: Option<f64>,
     /// Wall–particle over particle–particle conductance, Hc_WP / Hc_PP; default 1.
     pub wall_conductance_ratio: Option<f64>,
+    /// Angles of the radial temperature profiles to the free surface [degrees]; default
+    /// 30, 60, 90, 120, 150.
+    pub profile_angles: Option<Vec<f64>>,
 }
 
 #[derive(Clone, Debug, Deserialize, Serialize)]

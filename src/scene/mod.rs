@@ -58,6 +58,8 @@ pub struct Heat {
     pub wall_conductance_ratio: f64,
     /// Initial bed temperature T_0 [K].
     pub initial_temperature: f64,
+    /// Angles of the radial temperature profiles to the free surface [degrees], in (0, 180).
+    pub profile_angles: Vec<f64>,
 }
 
 /// Cross-section of a tumbler.

@@ -165,7 +165,11 @@ impl Checker<'_> {
                 }
             }
         }
-        Ok(Heat { wall_temperature, wall_conductance_ratio, initial_temperature })
+        let profile_angles = h.profile_angles.clone().unwrap_or_else(|| vec![30.0, 60.0, 90.0, 120.0, 150.0]);
+        for &a in &profile_angles {
+            self.range("heat.profile_angles", a, 0.0, 180.0, "angles in (0, 180) degrees from the free surface into the bed")?;
+        }
+        Ok(Heat { wall_temperature, wall_conductance_ratio, initial_temperature, profile_angles })
     }
 
     fn image_series(&self, k: usize, im: &super::file::ImageFile, time: &TimeControl, container: &Container) -> Result<ImageSeries, SceneError> {
