@@ -101,6 +101,7 @@ fn execute(command: Command) -> Result<(), Box<dyn std::error::Error>> {
     match command {
         Command::Run { scenario, resume, stop_at_step, output, unsafe_dt, quiet } => {
             let mut scene = load_scene(&scenario)?;
+            let output_overridden = output.is_some();
             if let Some(out) = output {
                 scene.output = out;
             }
@@ -153,7 +154,8 @@ fn execute(command: Command) -> Result<(), Box<dyn std::error::Error>> {
                 println!("wall contacts: {} ended, mean duration {:.3e} s, median {:.3e} s (wall_contacts.csv)", c.count, c.mean, c.median);
             }
             if !s.complete {
-                println!("resume with: kiln run {} --resume {}", scenario.display(), s.state_path.display());
+                let output = if output_overridden { format!(" --output {}", scene.output.display()) } else { String::new() };
+                println!("resume with: kiln run {} --resume {}{output}", scenario.display(), s.state_path.display());
             }
         }
         Command::Render { state, out, color, view, size, hide_walls, slice, field_map } => {

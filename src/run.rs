@@ -270,7 +270,7 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, opts: &RunOptions) -> Result<R
             let done = sim.step();
             bar.set_position(done);
             let rate = (done - first_step) as f64 / start.elapsed().as_secs_f64().max(1e-9);
-            bar.set_message(format!("t = {:.4} s, {:.0} steps/s, KE {:.3e} J", done as f64 * t.dt, rate, last.kinetic_translational));
+            bar.set_message(format!("t={:.4}s {:.0} steps/s", done as f64 * t.dt, rate));
         }
         if opts.interrupt.as_ref().is_some_and(|f| f.load(Ordering::Relaxed)) {
             interrupted = true;
@@ -471,7 +471,7 @@ fn progress_bar(enabled: bool, total: u64, at: u64) -> Option<indicatif::Progres
         return None;
     }
     let bar = indicatif::ProgressBar::new(total);
-    let style = indicatif::ProgressStyle::with_template("{bar:30} {percent:>3}% {msg} ETA {eta}").unwrap_or_else(|_| indicatif::ProgressStyle::default_bar());
+    let style = indicatif::ProgressStyle::with_template("{bar:24} {percent:>3}% {msg} ETA {eta}").unwrap_or_else(|_| indicatif::ProgressStyle::default_bar());
     bar.set_style(style);
     bar.set_position(at);
     Some(bar)

@@ -114,14 +114,19 @@ fn rendering_the_same_state_twice_gives_identical_png_bytes() {
     assert_eq!(std::fs::read(&p).unwrap(), std::fs::read(&q).unwrap());
 }
 
-#[test]
-fn hot_particle_on_a_cold_bed_shows_the_hot_end_of_the_colour_map() {
+/// The two-sphere rig with heat: the left sphere at 300 K, the right one at 400 K.
+fn hot_and_cold_pair() -> (kiln::scene::Scene, SimState) {
     let text = common::collision_text(0.5, 0.0, None, 0.35, "1.0e-9")
         .replace("friction = 0.35", "friction = 0.35\nconductivity = 1.0\nheat_capacity = 800.0")
         .replace("[time]", "[heat]\ninitial_temperature = 300.0\n[time]");
-    let scene = common::scene(&text);
     let mut state = pair_state([DQuat::IDENTITY; 2], [DVec3::ZERO; 2]);
     state.particles.temperature = vec![300.0, 400.0];
+    (common::scene(&text), state)
+}
+
+#[test]
+fn hot_particle_on_a_cold_bed_shows_the_hot_end_of_the_colour_map() {
+    let (scene, state) = hot_and_cold_pair();
     let ctx = common::gpu();
     let opts = RenderOptions { width: W, height: H, coloring: Coloring::Temperature, view: View::Axial, show_walls: true, slice_thickness: None, field_map: false };
     let img = Renderer::new(&ctx).render(&ctx, &scene, &state, &opts).unwrap();
@@ -133,12 +138,7 @@ fn hot_particle_on_a_cold_bed_shows_the_hot_end_of_the_colour_map() {
 
 #[test]
 fn field_map_shows_the_hot_particle_in_its_cell() {
-    let text = common::collision_text(0.5, 0.0, None, 0.35, "1.0e-9")
-        .replace("friction = 0.35", "friction = 0.35\nconductivity = 1.0\nheat_capacity = 800.0")
-        .replace("[time]", "[heat]\ninitial_temperature = 300.0\n[time]");
-    let scene = common::scene(&text);
-    let mut state = pair_state([DQuat::IDENTITY; 2], [DVec3::ZERO; 2]);
-    state.particles.temperature = vec![300.0, 400.0];
+    let (scene, state) = hot_and_cold_pair();
     let ctx = common::gpu();
     let opts = RenderOptions { width: W, height: H, coloring: Coloring::Temperature, view: View::Axial, show_walls: true, slice_thickness: None, field_map: true };
     let img = Renderer::new(&ctx).render(&ctx, &scene, &state, &opts).unwrap();
