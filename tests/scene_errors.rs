@@ -95,6 +95,20 @@ fn every_shipped_scenario_loads_and_fills() {
             kiln::run::check_time_step(&scene, false).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
             let p = kiln::setup::initial_particles(&scene).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
             assert!(p.n_free >= 2, "{}", path.display());
+            // The fill starts without overlaps (free–free and free–wall; z periodic).
+            let period = match scene.container {
+                kiln::scene::Container::Tumbler { length, .. } | kiln::scene::Container::Box { length, .. } => Some(length),
+                kiln::scene::Container::Collision { .. } => None,
+            };
+            for i in 0..p.n_free {
+                for j in i + 1..p.len() {
+                    let mut d = p.position[j] - p.position[i];
+                    if let Some(l) = period {
+                        d.z -= l * (d.z / l).round();
+                    }
+                    assert!(d.length() >= p.radius[i] + p.radius[j], "{}: particles {i} and {j} overlap at the start", path.display());
+                }
+            }
             seen += 1;
         }
     }

@@ -1,4 +1,4 @@
-//! The initial bed: a jittered body-centred lattice inside the container, the lowest sites
+//! The initial bed: a jittered hexagonal lattice inside the container, the lowest sites
 //! taken first, then species assigned by the scene's arrangement.
 
 use glam::{DQuat, DVec3};
@@ -102,25 +102,37 @@ fn lattice_fill(scene: &Scene, container: &Container, d: f64) -> Result<(Vec<DVe
     let counts: Vec<usize> = scene.species.iter().map(|s| (bed_volume * s.share / vol(s.radius)).round() as usize).collect();
     let wanted: usize = counts.iter().sum();
 
-    // Body-centred lattice: square a × a in the cross-section, an even number of layers along
-    // z with alternate layers shifted by (a/2, a/2); nearest neighbours at ≥ 1.05 d.
-    let n_layers = (2.0 * (length / (1.333 * d)).round()).max(2.0) as usize;
+    // Hexagonal lattice: triangular layers in the cross-section (rows a apart along x, a√3/2
+    // apart along y, odd rows shifted by a/2), stacked along z at least a√(2/3) apart, layer k
+    // shifted by (k mod p)·(a/2, a/(2√3)): AB (p = 2) or ABC (p = 3) stacking, whichever fits
+    // more layers into the period, so the periodic axis closes. Every nearest neighbour is at
+    // ≥ a = 1.05 d.
+    let a = 1.05 * d;
+    let dz_min = a * (2.0f64 / 3.0).sqrt();
+    let (period, n_layers) = [2usize, 3]
+        .iter()
+        .map(|&p| (p, p * (length / (p as f64 * dz_min)).floor() as usize))
+        .max_by_key(|&(p, n)| (n, std::cmp::Reverse(p)))
+        .unwrap_or((2, 2));
+    let n_layers = n_layers.max(period);
     let dz = length / n_layers as f64;
-    let a = (2.0 * ((1.051 * d).powi(2) - dz * dz).max(0.0)).sqrt().max(1.15 * d);
+    let row = a * 3f64.sqrt() / 2.0;
     let (lo, hi) = match *container {
         Container::Tumbler { diameter, .. } => (DVec3::new(-diameter / 2.0, -diameter / 2.0, 0.0), DVec3::new(diameter / 2.0, diameter / 2.0, 0.0)),
         Container::Box { width, height, .. } => (DVec3::new(-width / 2.0, 0.0, 0.0), DVec3::new(width / 2.0, height, 0.0)),
         Container::Collision { .. } => unreachable!(),
     };
     let n_x = ((hi.x - lo.x) / a).ceil() as i64 + 1;
-    let n_y = ((hi.y - lo.y) / a).ceil() as i64 + 1;
+    let n_y = ((hi.y - lo.y) / row).ceil() as i64 + 1;
     let mut sites = Vec::new();
     for k in 0..n_layers {
-        let off = if k % 2 == 1 { 0.5 * a } else { 0.0 };
+        let shift_k = (k % period) as f64;
+        let (bx, by) = (shift_k * 0.5 * a, shift_k * a / (2.0 * 3f64.sqrt()));
         let z = (k as f64 + 0.5) * dz;
-        for i in -n_x..=n_x {
-            for j in -n_y..=n_y {
-                let p = DVec3::new(i as f64 * a + off, j as f64 * a + off, z);
+        for j in -n_y..=n_y {
+            let shift = if j.rem_euclid(2) == 1 { 0.5 * a } else { 0.0 };
+            for i in -n_x..=n_x {
+                let p = DVec3::new(i as f64 * a + shift + bx, j as f64 * row + by, z);
                 if p.x >= lo.x && p.x <= hi.x && p.y >= lo.y && p.y <= hi.y && inside(container, p, 0.55 * d) {
                     sites.push(p);
                 }

@@ -22,6 +22,9 @@ use crate::setup::initial_particles;
 use crate::state::SimState;
 use crate::stats::{Stats, CSV_HEADER};
 
+mod report;
+pub use report::{HeatingSummary, MixingSummary, MIXING_CELL_DIAMETERS};
+
 /// The state file format tag.
 pub const STATE_FORMAT: &str = "kiln-state-1";
 
@@ -101,38 +104,6 @@ pub struct RunSummary {
     /// Heated scenes: durations of the wall–particle contacts that ended during this session
     /// (written to wall_contacts.csv).
     pub wall_contacts: Option<crate::analysis::contacts::ContactTimes>,
-}
-
-/// Edge of the mixing sampling cells, in particle diameters.
-pub const MIXING_CELL_DIAMETERS: f64 = 4.0;
-
-/// Mixing of species 0 over a run (eqs. 2.43–2.45, 6.1, 6.2).
-#[derive(Clone, Debug)]
-pub struct MixingSummary {
-    /// k_mix [1/s] from IS = C_0 exp(−2π k_mix t) after settling, with its fit of ln IS.
-    pub k_mix: f64,
-    pub fit: crate::analysis::heating::LineFit,
-    /// The last sample.
-    pub last: crate::analysis::mixing::Mixing,
-    /// Heated scenes: Péclet number 2π k_mix λ² / α_T (eq. 6.2) with λ the drum's equal-area
-    /// diameter and α_T = k_s / (ρ_s c) (the bed's ε cancels), and Nusselt number h_T λ / k_bed
-    /// with k_bed = k_s (1 − ε).
-    pub peclet: Option<f64>,
-    pub nusselt: Option<f64>,
-    pub path: PathBuf,
-}
-
-/// The apparent heat transfer coefficient of a heated tumbler run (eq. 6.3).
-#[derive(Clone, Debug)]
-pub struct HeatingSummary {
-    /// h_T [W/(m² K)].
-    pub h_t: f64,
-    /// The log heating curve's fit [1/s] over the rotating part of the run.
-    pub fit: crate::analysis::heating::LineFit,
-    /// Mean bed temperature at the end [K].
-    pub final_mean_temperature: f64,
-    /// Where the curve was written.
-    pub path: PathBuf,
 }
 
 /// Refuses a time step above the scene's stability limit unless overridden.
@@ -286,44 +257,16 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, opts: &RunOptions) -> Result<R
     let state = sim.read_state()?;
     let complete = state.step >= t.total_steps && !interrupted;
     if scene.heat.is_some() && matches!(scene.container, crate::scene::Container::Tumbler { .. }) {
-        write_profiles(scene, &state)?;
+        report::write_profiles(scene, &state)?;
     }
     let file = StateFile { format: STATE_FORMAT.into(), scene: scene.name.clone(), dt: t.dt, time: state.step as f64 * t.dt, complete, scenario: scene.source.clone(), state };
     write_state_file(&state_path, &file)?;
     result?;
     let counters = sim.counters();
-    let heating = heating_summary(scene, &initial, &temperatures, &scene.output.join("heating.csv"))?;
-    let mixing = mixing_summary(scene, &mixing_rows, heating.as_ref(), &scene.output.join("mixing.csv"))?;
-    let wall_contacts = if scene.heat.is_some() {
-        let times = crate::analysis::contacts::contact_times(&sim.wall_contact_durations()?, t.dt);
-        if let Some(c) = &times {
-            let path = scene.output.join("wall_contacts.csv");
-            let mut out = String::from("duration_from_s,duration_to_s,contacts\n");
-            for (lo, hi, n) in &c.bins {
-                out.push_str(&format!("{lo:e},{hi:e},{n}\n"));
-            }
-            std::fs::write(&path, out).map_err(io_err(&path))?;
-        }
-        times
-    } else {
-        None
-    };
-    if energies.len() >= 2 {
-        let translational: Vec<(f64, f64)> = energies.iter().map(|e| (e.0, e.1)).collect();
-        let rotational: Vec<(f64, f64)> = energies.iter().map(|e| (e.0, e.2)).collect();
-        let path = scene.output.join("stats.png");
-        crate::render::plot::line_plot(
-            &path,
-            &format!("{}: kinetic energy (this session)", scene.name),
-            "time [s]",
-            "kinetic energy [J]",
-            &[
-                crate::render::plot::Series { name: "translational", points: &translational, markers: false },
-                crate::render::plot::Series { name: "rotational", points: &rotational, markers: false },
-            ],
-        )
-        .map_err(|e| RunError::Io { path: path.clone(), source: std::io::Error::other(e) })?;
-    }
+    let heating = report::heating_summary(scene, &initial, &temperatures, &scene.output.join("heating.csv"))?;
+    let mixing = report::mixing_summary(scene, &mixing_rows, heating.as_ref(), &scene.output.join("mixing.csv"))?;
+    let wall_contacts = if scene.heat.is_some() { report::wall_contacts(scene, &sim.wall_contact_durations()?)? } else { None };
+    report::energy_plot(scene, &energies)?;
     Ok(RunSummary {
         steps: sim.step(),
         complete,
@@ -339,113 +282,6 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, opts: &RunOptions) -> Result<R
         mixing,
         wall_contacts,
     })
-}
-
-/// Fits the heating curve of a heated tumbler's run and writes it as CSV (time, ⟨T⟩, log curve).
-fn heating_summary(scene: &Scene, initial: &SimState, rows: &[(f64, f64)], path: &Path) -> Result<Option<HeatingSummary>, RunError> {
-    use crate::analysis::heating::{apparent_heat_transfer_coefficient, fit_line, heating_curve, wetted_wall_area};
-    let Some(heat) = &scene.heat else { return Ok(None) };
-    let Some(tw) = heat.wall_temperature else { return Ok(None) };
-    let Some(area) = wetted_wall_area(&scene.container, scene.fill.level) else { return Ok(None) };
-    let t0 = heat.initial_temperature;
-    let curve = heating_curve(rows, t0, tw);
-    let mut out = String::from("time_s,mean_temperature_K,log_heating_curve
-");
-    for (&(time, mean), &(_, y)) in rows.iter().zip(&curve) {
-        out.push_str(&format!("{time:e},{mean:e},{y:e}
-"));
-    }
-    std::fs::write(path, out).map_err(io_err(path))?;
-    let settle = scene.time.settle_steps as f64 * scene.time.dt;
-    let rotating: Vec<(f64, f64)> = curve.iter().copied().filter(|&(time, _)| time > settle).collect();
-    let Some(fit) = fit_line(&rotating) else { return Ok(None) };
-    let line: Vec<(f64, f64)> = rotating.iter().map(|&(t, _)| (t, fit.intercept + fit.slope * t)).collect();
-    let plot_path = path.with_extension("png");
-    crate::render::plot::line_plot(
-        &plot_path,
-        &format!("{}: heating curve (eq. 6.3)", scene.name),
-        "time [s]",
-        "ln((T_W - T_0) / (T_W - <T>))",
-        &[
-            crate::render::plot::Series { name: "simulated", points: &curve, markers: true },
-            crate::render::plot::Series { name: &format!("fit after settling, slope {:.3e} 1/s, R2 {:.3}", fit.slope, fit.r_squared), points: &line, markers: false },
-        ],
-    )
-    .map_err(|e| RunError::Io { path: plot_path.clone(), source: std::io::Error::other(e) })?;
-    let model = crate::model::Model::new(scene, &initial.particles);
-    let capacity: f64 = model.inverse_heat_capacity[..initial.particles.n_free].iter().map(|c| 1.0 / c).sum();
-    let final_mean_temperature = rows.last().map_or(t0, |r| r.1);
-    Ok(Some(HeatingSummary { h_t: apparent_heat_transfer_coefficient(fit.slope, capacity, area), fit, final_mean_temperature, path: path.to_owned() }))
-}
-
-/// Fits the mixing rate, writes mixing.csv and mixing.png, and forms Pe and Nu when heated.
-fn mixing_summary(scene: &Scene, rows: &[(f64, crate::analysis::mixing::Mixing)], heating: Option<&HeatingSummary>, path: &Path) -> Result<Option<MixingSummary>, RunError> {
-    use crate::render::plot::{line_plot, Series};
-    if rows.len() < 3 {
-        return Ok(None);
-    }
-    let mut out = String::from("time_s,intensity_of_segregation,lacey,poole,cells\n");
-    for (t, m) in rows {
-        out.push_str(&format!("{t:e},{:e},{:e},{:e},{}\n", m.intensity_of_segregation, m.lacey, m.poole, m.cells));
-    }
-    std::fs::write(path, out).map_err(io_err(path))?;
-    let settle = scene.time.settle_steps as f64 * scene.time.dt;
-    let series: Vec<(f64, f64)> = rows.iter().map(|(t, m)| (*t, m.intensity_of_segregation)).collect();
-    let rotating: Vec<(f64, f64)> = series.iter().copied().filter(|(t, _)| *t > settle).collect();
-    let Some((k_mix, fit)) = crate::analysis::mixing::mixing_rate(&rotating) else { return Ok(None) };
-    // A rate only means something if IS decays; Pe is not formed otherwise.
-    let decays = k_mix > 0.0;
-    let line: Vec<(f64, f64)> = rotating.iter().map(|&(t, _)| (t, (fit.intercept + fit.slope * t).exp())).collect();
-    let plot_path = path.with_extension("png");
-    line_plot(
-        &plot_path,
-        &format!("{}: Intensity of Segregation of {}", scene.name, scene.species[0].name),
-        "time [s]",
-        "IS (eq. 2.43)",
-        &[
-            Series { name: "simulated", points: &series, markers: true },
-            Series { name: &format!("IS = C0 exp(-2 pi k_mix t), k_mix = {k_mix:.3e} 1/s"), points: &line, markers: false },
-        ],
-    )
-    .map_err(|e| RunError::Io { path: plot_path.clone(), source: std::io::Error::other(e) })?;
-    let (mut peclet, mut nusselt) = (None, None);
-    if let (true, Some(_), crate::scene::Container::Tumbler { shape, diameter, .. }) = (decays, &scene.heat, &scene.container) {
-        let m = &scene.materials[scene.species[0].material];
-        if let (Some(k), Some(c)) = (m.conductivity, m.heat_capacity) {
-            let area = match shape {
-                crate::scene::Shape::Circle => std::f64::consts::PI * diameter * diameter / 4.0,
-                crate::scene::Shape::Square => diameter * diameter,
-                crate::scene::Shape::Ellipse { aspect } => std::f64::consts::PI * aspect * diameter * diameter / 4.0,
-            };
-            let lambda = (4.0 * area / std::f64::consts::PI).sqrt();
-            let alpha = k / (m.density * c);
-            peclet = Some(std::f64::consts::TAU * k_mix * lambda * lambda / alpha);
-            nusselt = heating.map(|h| h.h_t * lambda / (k * scene.fill.packing));
-        }
-    }
-    let last = rows[rows.len() - 1].1;
-    Ok(Some(MixingSummary { k_mix, fit, last, peclet, nusselt, path: path.to_owned() }))
-}
-
-/// Temperature along radial planes at the scene's profile angles to the free surface, as
-/// profiles.csv and profiles.png.
-fn write_profiles(scene: &Scene, state: &SimState) -> Result<(), RunError> {
-    let d = 2.0 * scene.max_radius();
-    let Some(heat) = &scene.heat else { return Ok(()) };
-    let Some(profiles) = crate::analysis::profiles::radial_profiles(&state.particles, &heat.profile_angles, d, d) else { return Ok(()) };
-    let path = scene.output.join("profiles.csv");
-    let mut out = String::from("angle_from_surface_deg,distance_from_axis_m,mean_temperature_K,particles\n");
-    for p in &profiles {
-        for (s, temp, n) in &p.points {
-            out.push_str(&format!("{},{s:e},{temp:e},{n}\n", p.angle_deg));
-        }
-    }
-    std::fs::write(&path, out).map_err(io_err(&path))?;
-    let curves: Vec<(String, Vec<(f64, f64)>)> = profiles.iter().map(|p| (format!("{} deg", p.angle_deg), p.points.iter().map(|&(s, temp, _)| (s, temp)).collect())).collect();
-    let series: Vec<crate::render::plot::Series> = curves.iter().map(|(name, pts)| crate::render::plot::Series { name, points: pts, markers: false }).collect();
-    let plot = scene.output.join("profiles.png");
-    crate::render::plot::line_plot(&plot, &format!("{}: temperature along radial planes, t = {:.3} s", scene.name, state.step as f64 * scene.time.dt), "distance from the axis [m]", "mean temperature [K]", &series)
-        .map_err(|e| RunError::Io { path: plot.clone(), source: std::io::Error::other(e) })
 }
 
 /// Renders the snapshots due at the simulation's current step.
