@@ -34,7 +34,7 @@ struct PairParams {
     plastic: u32,
     damping: f32,              // c0 E*/(1-nu^2), eq. 2.32 [Pa s]
     conductance: f32,          // Hc / a = 2 k_s (eq. 2.33), wall ratio folded in [W/(m K)]
-    _pad: f32,
+    surface_energy: f32,       // Gamma [J/m^2]; 0 = no adhesion
 }
 
 // Reduced statistics of one batch (see reduce.wgsl).

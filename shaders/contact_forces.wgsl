@@ -24,7 +24,8 @@ fn contact_forces(@builtin(global_invocation_id) gid: vec3<u32>) {
         let slot = slot_index(i, s);
         let pj = pos[nbr[slot]];
         let d = minimum_image(pj.xyz - pi.xyz);
-        if (in_contact(pi.w + pj.w - length(d))) {
+        // Touching, or an adhesive contact whose neck may still hold at negative overlap.
+        if (in_contact(pi.w + pj.w - length(d)) || (MODEL_ADHESION && hist_b[slot].w > 0.0)) {
             touching[n_touching] = slot;
             n_touching = n_touching + 1u;
         } else {
@@ -65,13 +66,27 @@ fn contact_forces(@builtin(global_invocation_id) gid: vec3<u32>) {
         let geo = ContactGeometry(n, overlap, pi.w * pj.w / (pi.w + pj.w), u_i - u_j);
         let ha = hist_a[slot];
         let hb = hist_b[slot];
-        let history = ContactHistory(hb.x, TangentialState(ha.xyz, ha.w, hb.y > 0.5));
+        let history = ContactHistory(hb.x, hb.w, TangentialState(ha.xyz, ha.w, hb.y > 0.5));
         let pair = pairs[pair_index(bi, body[j])];
         let result = contact_force(geo, pair, history, params.dt);
+        if (!result.out.open) {
+            // A neck that broke: the contact is dropped and starts afresh if it re-forms.
+            slot_force[slot] = vec4<f32>(0.0);
+            slot_torque[slot] = vec4<f32>(0.0);
+            slot_force[other] = vec4<f32>(0.0);
+            slot_torque[other] = vec4<f32>(0.0);
+            hist_a[slot] = vec4<f32>(0.0);
+            hist_b[slot] = vec4<f32>(0.0);
+            if (MODEL_HEAT) {
+                slot_heat[slot] = vec2<f32>(0.0);
+                slot_heat[other] = vec2<f32>(0.0);
+            }
+            continue;
+        }
         let h = result.history;
         hist_a[slot] = vec4<f32>(h.tangential.force, h.tangential.reversal);
         // z: the contact's age in steps (statistics only; exact in f32 up to 2^24 steps).
-        hist_b[slot] = vec4<f32>(h.eta_max, select(0.0, 1.0, h.tangential.increasing), hb.z + 1.0, 0.0);
+        hist_b[slot] = vec4<f32>(h.eta_max, select(0.0, 1.0, h.tangential.increasing), hb.z + 1.0, h.contact_radius);
         // w: the overlap (statistics) and, in the owner's torque slot, 1 per open contact.
         let tpl = result.out.torque_per_lever;
         slot_force[slot] = vec4<f32>(result.out.force, overlap);

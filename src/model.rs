@@ -54,8 +54,16 @@ impl Model {
                 pairs.push(PairParams::from_materials(&scene.materials[material_of(a)], &scene.materials[material_of(b)]));
             }
         }
-        // Heat: wall pairs scaled by Hc_WP/Hc_PP, or insulated; no heat, no conductance.
+        // Adhesion: a wall pair takes the wall material's Γ (the combining rule is for species).
         let wall = n_species;
+        for a in 0..n_body_types {
+            for b in 0..n_body_types {
+                if (a == wall) != (b == wall) {
+                    pairs[a * n_body_types + b].surface_energy = scene.materials[wall_material].surface_energy as f32;
+                }
+            }
+        }
+        // Heat: wall pairs scaled by Hc_WP/Hc_PP, or insulated; no heat, no conductance.
         for a in 0..n_body_types {
             for b in 0..n_body_types {
                 let p = &mut pairs[a * n_body_types + b];

@@ -52,6 +52,9 @@ pub struct PairHistory {
     pub reversal: f64,
     /// Whether the tangential force was last increasing.
     pub increasing: bool,
+    /// Adhesive contacts: the JKR contact radius [m].
+    #[serde(default)]
+    pub contact_radius: f64,
 }
 
 /// Everything needed to continue a run.

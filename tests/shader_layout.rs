@@ -7,7 +7,7 @@ use kiln::laws::PairParams;
 
 fn module(entry: &str) -> naga::Module {
     let spec = KERNELS.iter().find(|k| k.entry == entry).expect("kernel");
-    let source = compose(spec, KernelConstants { max_neighbors: 24, plastic: true, damping: true, heat: true });
+    let source = compose(spec, KernelConstants { max_neighbors: 24, plastic: true, damping: true, heat: true, adhesion: true });
     naga::front::wgsl::parse_str(&source).unwrap_or_else(|e| panic!("{entry}: {}", e.emit_to_string(&source)))
 }
 
@@ -50,7 +50,7 @@ fn rust_structs_mirror_wgsl_layouts() {
     let m = module("contact_forces");
     check_struct!(m, StepParams, [gravity, dt, grid_origin, n_cells, cell_size, period_z, grid_dims, periodic_z, n_free, n_total, n_body_types, skin]);
     check_struct!(m, StepClock, [wall_cos, wall_sin, wall_omega, _pad]);
-    check_struct!(m, PairParams, [e_star, g_star, mu, yield_pressure, plastic, damping, conductance, _pad]);
+    check_struct!(m, PairParams, [e_star, g_star, mu, yield_pressure, plastic, damping, conductance, surface_energy]);
     check_struct!(m, Reduced, [
         kinetic_translational, kinetic_rotational, mass, com_x, com_y, max_overlap, max_displacement,
         max_speed, contacts, non_finite, first_non_finite, temperature_sum, heat_content, max_thermal_ratio, _pad,

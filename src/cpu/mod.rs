@@ -39,7 +39,7 @@ impl CpuSimulation {
             .iter()
             .map(|c| {
                 let tangential = crate::laws::tangential::TangentialState { force: c.tangential_force, reversal: c.reversal, increasing: c.increasing };
-                ((c.i, c.j), ContactHistory { eta_max: c.eta_max, tangential })
+                ((c.i, c.j), ContactHistory { eta_max: c.eta_max, contact_radius: c.contact_radius, tangential })
             })
             .collect();
         CpuSimulation { scene: scene.clone(), model, state: state.clone(), history, contacts: 0, max_overlap: 0.0, max_thermal_ratio: 0.0 }
@@ -87,7 +87,7 @@ impl CpuSimulation {
                 let geo = ContactGeometry { normal: nrm, overlap, r_star, relative_velocity: u_i - u_j };
                 let pair = self.model.pair(p.body[i], p.body[j]);
                 let (out, hist) = contact_force(&geo, pair, &old.unwrap_or_default(), dt);
-                if crate::laws::contact::in_contact(overlap) {
+                if out.open {
                     self.history.insert(key, hist);
                     contacts += 1;
                     deepest = deepest.max(overlap);
@@ -103,7 +103,7 @@ impl CpuSimulation {
                     force[j] -= out.force;
                     torque[j] += out.torque_per_lever * lever_j;
                 }
-                if heated && crate::laws::contact::in_contact(overlap) {
+                if heated && out.open {
                     // Eq. 2.33.
                     let hc = crate::laws::contact::contact_conductance(pair, out.contact_radius);
                     let q = hc * (p.temperature[j] - p.temperature[i]);
@@ -203,7 +203,15 @@ impl CpuSimulation {
         st.contacts = self
             .history
             .iter()
-            .map(|(&(i, j), h)| PairHistory { i, j, eta_max: h.eta_max, tangential_force: h.tangential.force, reversal: h.tangential.reversal, increasing: h.tangential.increasing })
+            .map(|(&(i, j), h)| PairHistory {
+                i,
+                j,
+                eta_max: h.eta_max,
+                tangential_force: h.tangential.force,
+                reversal: h.tangential.reversal,
+                increasing: h.tangential.increasing,
+                contact_radius: h.contact_radius,
+            })
             .collect();
         st
     }

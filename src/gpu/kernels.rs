@@ -30,8 +30,9 @@ pub struct KernelSpec {
 
 const COMMON: &str = include_str!("../../shaders/common.wgsl");
 const GRID: &str = include_str!("../../shaders/grid.wgsl");
-const LAWS: [&str; 3] = [
+const LAWS: [&str; 4] = [
     include_str!("../../shaders/laws/normal.wgsl"),
+    include_str!("../../shaders/laws/adhesion.wgsl"),
     include_str!("../../shaders/laws/tangential.wgsl"),
     include_str!("../../shaders/laws/contact.wgsl"),
 ];
@@ -168,6 +169,8 @@ pub struct KernelConstants {
     pub damping: bool,
     /// The scene conducts heat (eqs. 2.33–2.34).
     pub heat: bool,
+    /// Some pair adheres (JKR, eqs. 2.14–2.17).
+    pub adhesion: bool,
 }
 
 impl KernelConstants {
@@ -178,6 +181,7 @@ impl KernelConstants {
             plastic: pairs.iter().any(|p| p.plastic == 1),
             damping: pairs.iter().any(|p| p.damping > 0.0),
             heat,
+            adhesion: pairs.iter().any(|p| p.surface_energy > 0.0),
         }
     }
 }
@@ -202,8 +206,8 @@ pub fn file_bindings(spec: &KernelSpec) -> Vec<(&'static str, Access)> {
 /// The full WGSL source of one kernel: prelude, shared files, bindings, pass.
 pub fn compose(spec: &KernelSpec, constants: KernelConstants) -> String {
     let mut s = format!(
-        "// Generated prelude for `{}`.\nconst WORKGROUP_SIZE: u32 = {}u;\nconst MAX_NEIGHBORS: u32 = {}u;\nconst MODEL_PLASTIC: bool = {};\nconst MODEL_DAMPING: bool = {};\nconst MODEL_HEAT: bool = {};\n",
-        spec.entry, WORKGROUP_SIZE, constants.max_neighbors, constants.plastic, constants.damping, constants.heat
+        "// Generated prelude for `{}`.\nconst WORKGROUP_SIZE: u32 = {}u;\nconst MAX_NEIGHBORS: u32 = {}u;\nconst MODEL_PLASTIC: bool = {};\nconst MODEL_DAMPING: bool = {};\nconst MODEL_HEAT: bool = {};\nconst MODEL_ADHESION: bool = {};\n",
+        spec.entry, WORKGROUP_SIZE, constants.max_neighbors, constants.plastic, constants.damping, constants.heat, constants.adhesion
     );
     s.push_str(COMMON);
     if spec.uses_grid {

@@ -348,7 +348,7 @@ impl<'a> GpuSimulation<'a> {
             for s in 0..count[i] as usize {
                 let slot = s * particles.n_free + i; // slot-major, as slot_index() in common.wgsl
                 let j = nbr[slot];
-                if j as usize > i && hist_b[slot].x > 0.0 {
+                if j as usize > i && (hist_b[slot].x > 0.0 || hist_b[slot].w > 0.0) {
                     contacts.push(PairHistory {
                         i: i as u32,
                         j,
@@ -356,6 +356,7 @@ impl<'a> GpuSimulation<'a> {
                         tangential_force: v3(hist_a[slot]),
                         reversal: hist_a[slot].w as f64,
                         increasing: hist_b[slot].y > 0.5,
+                        contact_radius: hist_b[slot].w as f64,
                     });
                 }
             }

@@ -89,7 +89,7 @@ impl GpuState {
                 let slot = s * p.n_free + i; // slot-major, as slot_index() in common.wgsl
                 nbr[slot] = c.j;
                 hist_a[slot] = c.tangential_force.as_vec3().extend(c.reversal as f32);
-                hist_b[slot] = Vec4::new(c.eta_max as f32, if c.increasing { 1.0 } else { 0.0 }, 0.0, 0.0);
+                hist_b[slot] = Vec4::new(c.eta_max as f32, if c.increasing { 1.0 } else { 0.0 }, 0.0, c.contact_radius as f32);
                 nbr_count[i] += 1;
             }
         }

@@ -3,6 +3,7 @@
 
 use glam::DVec3;
 
+use super::adhesion::{jkr_normal, pull_off_force};
 use super::normal::thornton_normal;
 use super::pair::PairParams;
 use super::tangential::{project_tangential, walton_braun_tangential, TangentialState};
@@ -13,6 +14,8 @@ use super::tangential::{project_tangential, walton_braun_tangential, TangentialS
 pub struct ContactHistory {
     /// Largest overlap reached by the contact [m] (drives the plastic branch).
     pub eta_max: f64,
+    /// Adhesive contacts: the JKR contact radius of the last step [m]; 0 before first touch.
+    pub contact_radius: f64,
     /// Tangential spring state.
     pub tangential: TangentialState,
 }
@@ -39,6 +42,8 @@ pub struct ContactOutput {
     pub torque_per_lever: DVec3,
     /// Contact radius a [m].
     pub contact_radius: f64,
+    /// Whether the contact exists after this step (false: not touching, or the neck broke).
+    pub open: bool,
 }
 
 /// Contact conductance Hc = 2 k_s a (eq. 2.33); `pair.conductance` holds 2 k_s [W/K].
@@ -53,26 +58,38 @@ pub fn in_contact(overlap: f64) -> bool {
 
 /// Evaluates one contact over a step of length `dt`, returning its effect and new history.
 pub fn contact_force(geo: &ContactGeometry, pair: &PairParams, history: &ContactHistory, dt: f64) -> (ContactOutput, ContactHistory) {
-    if !in_contact(geo.overlap) {
-        return (ContactOutput::default(), ContactHistory::default());
-    }
     let n = geo.normal;
     let e_star = pair.e_star as f64;
-    // Normal (eqs. 2.3–2.9).
+    let gamma = pair.surface_energy as f64;
+    let adhesive = gamma > 0.0;
+    // Normal: JKR (eqs. 2.14–2.17) for adhesive pairs, else Hertz / Thornton (eqs. 2.3–2.9).
     let eta_max = history.eta_max.max(geo.overlap);
-    let yield_pressure = (pair.plastic == 1).then_some(pair.yield_pressure as f64);
-    let normal = thornton_normal(geo.overlap, eta_max, e_star, geo.r_star, yield_pressure);
-    // Damping (eq. 2.32), never turning a non-adhesive contact attractive.
+    let normal = if adhesive {
+        match jkr_normal(geo.overlap, history.contact_radius, e_star, geo.r_star, gamma) {
+            Some(normal) => normal,
+            None => return (ContactOutput::default(), ContactHistory::default()),
+        }
+    } else {
+        if !in_contact(geo.overlap) {
+            return (ContactOutput::default(), ContactHistory::default());
+        }
+        let yield_pressure = (pair.plastic == 1).then_some(pair.yield_pressure as f64);
+        thornton_normal(geo.overlap, eta_max, e_star, geo.r_star, yield_pressure)
+    };
+    // Damping (eq. 2.32); only an adhesive contact may pull.
     let approach_speed = geo.relative_velocity.dot(n);
     let damping = pair.damping as f64 * 2.0 * normal.contact_radius * approach_speed;
-    let normal_force = (normal.force + damping).max(0.0);
-    // Tangential (eqs. 2.10–2.13), limit from the elastic-plastic force alone.
+    let normal_force = if adhesive { normal.force + damping } else { (normal.force + damping).max(0.0) };
+    // Tangential (eqs. 2.10–2.13): the Coulomb limit from the contact law's force, raised by
+    // adhesion to μ(F_n + 2F_c) (the sliding criterion of eq. 2.29).
     let slip = (geo.relative_velocity - n * approach_speed) * dt;
     let k_t0 = 8.0 * pair.g_star as f64 * normal.contact_radius;
-    let limit = pair.mu as f64 * normal.force;
+    let adhesion_load = if adhesive { 2.0 * pull_off_force(gamma, geo.r_star) } else { 0.0 };
+    let limit = (pair.mu as f64 * (normal.force + adhesion_load)).max(0.0);
     let carried = TangentialState { force: project_tangential(history.tangential.force, n), ..history.tangential };
     let tangential = walton_braun_tangential(carried, slip, limit, k_t0);
     let force = -n * normal_force + tangential.force;
-    let out = ContactOutput { force, torque_per_lever: n.cross(tangential.force), contact_radius: normal.contact_radius };
-    (out, ContactHistory { eta_max, tangential })
+    let out = ContactOutput { force, torque_per_lever: n.cross(tangential.force), contact_radius: normal.contact_radius, open: true };
+    let contact_radius = if adhesive { normal.contact_radius } else { 0.0 };
+    (out, ContactHistory { eta_max, contact_radius, tangential })
 }

@@ -29,8 +29,9 @@ pub struct PairParams {
     /// k_s the series (harmonic) mean of the two conductivities, times Hc_WP/Hc_PP for a wall
     /// pair; 0 without heat or for insulated walls.
     pub conductance: f32,
-    /// Padding to a 16-byte multiple (WGSL struct alignment).
-    pub _pad: f32,
+    /// Surface energy Γ of the pair [J/m²], Γ_12 = √(Γ_1 Γ_2) (a wall pair takes the wall's);
+    /// 0 = no adhesion.
+    pub surface_energy: f32,
 }
 
 impl PairParams {
@@ -56,7 +57,7 @@ impl PairParams {
                 (Some(ka), Some(kb)) => (2.0 * 2.0 * ka * kb / (ka + kb)) as f32,
                 _ => 0.0,
             },
-            _pad: 0.0,
+            surface_energy: (a.surface_energy * b.surface_energy).sqrt() as f32,
         }
     }
 }

@@ -40,6 +40,8 @@ pub struct MaterialFile {
     pub yield_stress: Option<f64>,
     /// Contact damping constant c_0 of eq. 2.32 [s]; default 0.
     pub damping: Option<f64>,
+    /// Surface energy Γ [J/m²] (dry adhesion, JKR); default 0.
+    pub surface_energy: Option<f64>,
     /// Thermal conductivity of the solid k_s [W/(m K)] (heated scenes).
     pub conductivity: Option<f64>,
     /// Specific heat capacity c [J/(kg K)] (heated scenes).

@@ -29,6 +29,8 @@ pub struct Material {
     pub yield_stress: Option<f64>,
     /// Contact damping constant c_0 of eq. 2.32 [s].
     pub damping: f64,
+    /// Surface energy Γ [J/m²]; 0 = no adhesion.
+    pub surface_energy: f64,
     /// Thermal conductivity k_s [W/(m K)] and specific heat c [J/(kg K)]; both given, and
     /// positive, for every material of a heated scene.
     pub conductivity: Option<f64>,

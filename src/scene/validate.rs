@@ -85,6 +85,10 @@ impl Checker<'_> {
                     Some(c) => self.range(&k("damping"), c, -1e-300, f64::INFINITY, ">= 0 seconds")?,
                     None => 0.0,
                 },
+                surface_energy: match m.surface_energy {
+                    Some(g) => self.range(&k("surface_energy"), g, -1e-300, f64::INFINITY, ">= 0 J/m2")?,
+                    None => 0.0,
+                },
                 conductivity: match m.conductivity {
                     Some(c) => Some(self.range(&k("conductivity"), c, 0.0, f64::INFINITY, "a positive conductivity in W/(m K)")?),
                     None => None,
@@ -94,6 +98,15 @@ impl Checker<'_> {
                     None => None,
                 },
             });
+        }
+        for (i, m) in materials.iter().enumerate() {
+            if m.surface_energy > 0.0 && m.yield_stress.is_some() {
+                return Err(self.bad(
+                    format!("material[{i}].yield_stress"),
+                    m.yield_stress.unwrap_or(0.0),
+                    "adhesive elastic-plastic contacts (Thornton-Ning 1998) are not implemented yet: give an adhesive material no yield_stress, or no surface_energy",
+                ));
+            }
         }
         if f.species.is_empty() {
             return Err(self.bad("species", "[]", "at least one [[species]] is needed"));
