@@ -34,7 +34,11 @@ fn jkr_normal(eta: f32, previous_radius: f32, e_star: f32, r_star: f32, surface_
     if ((!established && eta < 0.0) || (established && eta < jkr_overlap(a_break, e_star, r_star, surface_energy))) {
         return AdhesiveNormal(false, NormalContact(0.0, 0.0));
     }
-    var a = max(max(previous_radius, jkr_touch_radius(e_star, r_star, surface_energy)), a_break);
+    var floor_radius = a_break;
+    if (eta >= 0.0) {
+        floor_radius = max(jkr_touch_radius(e_star, r_star, surface_energy), sqrt(r_star * eta));
+    }
+    var a = max(previous_radius, floor_radius);
     for (var k = 0u; k < JKR_ITERATIONS; k = k + 1u) {
         let g = jkr_overlap(a, e_star, r_star, surface_energy) - eta;
         let slope = 2.0 * a / r_star - sqrt(PI * surface_energy / (e_star * a));

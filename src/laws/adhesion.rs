@@ -45,8 +45,11 @@ pub fn jkr_normal(eta: f64, previous_radius: f64, e_star: f64, r_star: f64, surf
     if (!established && eta < 0.0) || (established && eta < jkr_overlap(a_break, e_star, r_star, surface_energy)) {
         return None;
     }
-    // δ(a) is convex and increasing for a > a_break: Newton converges from either side.
-    let mut a = previous_radius.max(jkr_touch_radius(e_star, r_star, surface_energy)).max(a_break);
+    // δ(a) is convex and increasing for a > a_break, so Newton converges from either side;
+    // start at a lower bound of the root near it: a ≥ √(R*η) (δ ≤ a²/R*), a ≥ a_touch when
+    // η ≥ 0, a ≥ a_break always, or last step's radius.
+    let floor = if eta >= 0.0 { jkr_touch_radius(e_star, r_star, surface_energy).max((r_star * eta).sqrt()) } else { a_break };
+    let mut a = previous_radius.max(floor);
     for _ in 0..JKR_ITERATIONS {
         let g = jkr_overlap(a, e_star, r_star, surface_energy) - eta;
         let slope = 2.0 * a / r_star - (std::f64::consts::PI * surface_energy / (e_star * a)).sqrt();

@@ -1,0 +1,142 @@
+//! Adhesive (JKR) contacts against the closed forms of Johnson, Kendall & Roberts (1971) as
+//! used by Thornton & Ning (1998): snap-on at −8/9 F_c, the minimum −F_c, the break at
+//! −5/9 F_c and its overlap, the sticking velocity, and the Γ → 0 limit.
+
+mod common;
+
+use kiln::cpu::CpuSimulation;
+use kiln::gpu::GpuSimulation;
+use std::f64::consts::PI;
+
+const R: f64 = 1.0e-4;
+const RHO: f64 = 2650.0;
+const E: f64 = 7.0e10;
+const NU: f64 = 0.3;
+const GAMMA: f64 = 0.2;
+
+fn e_star() -> f64 {
+    E / (2.0 * (1.0 - NU * NU))
+}
+fn r_star() -> f64 {
+    R / 2.0
+}
+fn pull_off() -> f64 {
+    3.0 * PI * GAMMA * r_star()
+}
+fn m_star() -> f64 {
+    RHO * 4.0 / 3.0 * PI * R.powi(3) / 2.0
+}
+
+/// Break overlap of the JKR neck: dδ/da = 0 at a³ = πΓR*²/(4E*), where δ = −3a²/R*, i.e.
+/// δ_f = −3 (πΓ/(4E*))^{2/3} R*^{1/3}.
+fn break_overlap() -> f64 {
+    -3.0 * (PI * GAMMA / (4.0 * e_star())).powf(2.0 / 3.0) * r_star().cbrt()
+}
+
+fn scene(speed: f64, gamma: f64, damping: f64) -> kiln::scene::Scene {
+    let text = common::collision_text(speed, 0.0, None, 0.35, "2.0e-10")
+        .replace("friction = 0.35", &format!("friction = 0.35\nsurface_energy = {gamma:e}\ndamping = {damping:e}"))
+        .replace("duration = 2.0e-6", "duration = 4.0e-5");
+    common::scene(&text)
+}
+
+/// Runs a head-on impact and returns every (overlap, normal force on 0 along +x) of the
+/// contact, and whether the pair separated.
+fn impact(speed: f64, gamma: f64, steps: u64) -> (Vec<(f64, f64)>, bool) {
+    let scene = scene(speed, gamma, 0.0);
+    let state = common::initial_state(&scene);
+    let mut sim = CpuSimulation::new(&scene, &state);
+    let mut curve = Vec::new();
+    let mut separated = false;
+    for _ in 0..steps {
+        let rec = sim.step();
+        if rec.force != glam::DVec3::ZERO {
+            // Force on particle 0 (left); positive = repulsive.
+            curve.push((rec.overlap, -rec.force.x));
+        } else if !curve.is_empty() {
+            separated = true;
+            break;
+        }
+    }
+    (curve, separated)
+}
+
+#[test]
+fn jkr_contact_snaps_on_pulls_off_and_breaks_where_the_closed_forms_say() {
+    let (curve, separated) = impact(0.05, GAMMA, 2_000_000);
+    assert!(separated, "0.05 m/s is above the sticking velocity; the pair must separate");
+    let fc = pull_off();
+    // Snap-on: the first contact step sits at δ ≈ 0, F = −8/9 F_c.
+    let (d0, f0) = curve[0];
+    assert!(d0 >= 0.0 && d0 < 1e-3 * (-break_overlap()) + 0.05 * 1e-9, "first overlap {d0:e}");
+    assert!((f0 / (-8.0 / 9.0 * fc) - 1.0).abs() < 0.01, "snap-on force {f0:e} vs {:e}", -8.0 / 9.0 * fc);
+    // Minimum −F_c on unloading.
+    let f_min = curve.iter().map(|c| c.1).fold(f64::INFINITY, f64::min);
+    assert!((f_min / -fc - 1.0).abs() < 1e-3, "minimum force {f_min:e} vs {:e}", -fc);
+    // Break at δ_f, where the curve reaches −5/9 F_c: the last contact step lies within 1 % of
+    // δ_f. Near δ_f the radius moves as √(δ − δ_f), so one step of 8e-12 m before the break
+    // (0.5 % of δ_f) still sits ~7 % of a above the break radius: its force is checked to 10 %.
+    let (d_last, f_last) = *curve.last().unwrap();
+    assert!(d_last >= break_overlap() && (d_last / break_overlap() - 1.0).abs() < 0.01, "break overlap {d_last:e} vs {:e}", break_overlap());
+    assert!((f_last / (-5.0 / 9.0 * fc) - 1.0).abs() < 0.1, "force before the break {f_last:e} vs {:e}", -5.0 / 9.0 * fc);
+    // The law's own break point is exactly the closed form's.
+    let a_b = kiln::laws::adhesion::jkr_break_radius(e_star(), r_star(), GAMMA);
+    let f_b = kiln::laws::adhesion::jkr_force(a_b, e_star(), r_star(), GAMMA);
+    assert!((f_b / (-5.0 / 9.0 * fc) - 1.0).abs() < 1e-12, "F(a_break) = {f_b:e}");
+}
+
+/// The sticking velocity: the kinetic energy the neck absorbs between touch (δ = 0) and break
+/// (δ_f), W = −∫ F dδ along the JKR curve, gives ½ m* V_s² = W. Integrated here from the
+/// closed-form curve parametrised by the contact radius.
+fn sticking_velocity() -> f64 {
+    let (e, r, g) = (e_star(), r_star(), GAMMA);
+    let force = |a: f64| 4.0 * e * a.powi(3) / (3.0 * r) - 4.0 * (PI * g * e * a.powi(3)).sqrt();
+    let overlap = |a: f64| a * a / r - 2.0 * (PI * g * a / e).sqrt();
+    let (a_break, a_touch) = ((PI * g * r * r / (4.0 * e)).cbrt(), (4.0 * PI * g * r * r / e).cbrt());
+    let n = 20000;
+    let mut work = 0.0;
+    for k in 0..n {
+        let (a0, a1) = (a_break + (a_touch - a_break) * k as f64 / n as f64, a_break + (a_touch - a_break) * (k + 1) as f64 / n as f64);
+        work -= 0.5 * (force(a0) + force(a1)) * (overlap(a1) - overlap(a0));
+    }
+    (2.0 * work / m_star()).sqrt()
+}
+
+#[test]
+fn impacts_below_the_sticking_velocity_stick_and_above_rebound() {
+    let v_s = sticking_velocity();
+    eprintln!("sticking velocity from the JKR curve: {v_s:.4e} m/s");
+    let (_, stuck_separated) = impact(0.9 * v_s, GAMMA, 400_000);
+    let (_, rebound_separated) = impact(1.1 * v_s, GAMMA, 400_000);
+    assert!(!stuck_separated, "an impact at 0.9 V_s must stick");
+    assert!(rebound_separated, "an impact at 1.1 V_s must rebound");
+}
+
+#[test]
+fn vanishing_surface_energy_recovers_hertz() {
+    use kiln::laws::adhesion::jkr_normal;
+    use kiln::laws::normal::thornton_normal;
+    for eta in [1e-9, 1e-8, 1e-7] {
+        let hertz = thornton_normal(eta, eta, e_star(), r_star(), None).force;
+        let jkr = jkr_normal(eta, 1e-9, e_star(), r_star(), 1e-12).unwrap().force;
+        assert!((jkr / hertz - 1.0).abs() < 1e-3, "eta {eta:e}: JKR {jkr:e} vs Hertz {hertz:e}");
+    }
+}
+
+#[test]
+fn adhesive_collision_on_the_gpu_matches_the_cpu_reference() {
+    let scene = scene(0.05, GAMMA, 0.0);
+    let state = common::initial_state(&scene);
+    let ctx = common::gpu();
+    let mut gpu = GpuSimulation::new(&ctx, &scene, &state).unwrap();
+    let mut cpu = CpuSimulation::new(&scene, &state);
+    let steps = 60_000;
+    cpu.advance_to(steps);
+    gpu.advance_to(steps).unwrap();
+    let (g, c) = (gpu.read_state().unwrap().particles, cpu.state().particles.clone());
+    let (vg, vc) = ((g.velocity[0] - g.velocity[1]).x, (c.velocity[0] - c.velocity[1]).x);
+    eprintln!("after the adhesive impact: relative velocity GPU {vg:.5e}, CPU {vc:.5e} m/s");
+    assert!(vc < 0.0 && vc > -0.05, "the pair rebounds slower than it came: {vc}");
+    // The outcome hinges on the neck's work; f32 rounding of 1e-8 m overlaps moves it ~1 %.
+    assert!((vg / vc - 1.0).abs() < 0.03, "GPU {vg} vs CPU {vc}");
+}
