@@ -207,17 +207,23 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, opts: &RunOptions) -> Result<R
     let track_mixing = scene.species.len() >= 2 && matches!(scene.container, crate::scene::Container::Tumbler { .. });
     let mixing_every = (t.total_steps / t.stats_every / 200).max(1);
     let mut mixing_rows: Vec<(f64, crate::analysis::mixing::Mixing)> = Vec::new();
+    let mut collision = matches!(scene.container, crate::scene::Container::Collision { .. }).then(|| report::CollisionRecorder::new(scene, &initial));
     let mut interrupted = false;
     let mut result: Result<(), RunError> = Ok(());
     while sim.step() < end {
         let next = ((sim.step() / t.stats_every) + 1) * t.stats_every;
         let next_shot = shots.first().map_or(u64::MAX, |&(st, _)| st);
         let target = next.min(end).min(next_shot);
-        // Advance in slices so that an interrupt is noticed within a fraction of a second.
-        let slice_end = (sim.step() + 4 * crate::gpu::simulation::MAX_BATCH).min(target);
+        // Advance in slices so that an interrupt is noticed within a fraction of a second; a
+        // collision rig goes step by step so that its contact force history is exact.
+        let slice = if collision.is_some() { 1 } else { 4 * crate::gpu::simulation::MAX_BATCH };
+        let slice_end = (sim.step() + slice).min(target);
         if let Err(e) = sim.advance_to(slice_end) {
             result = Err(e.into());
             break;
+        }
+        if let Some(recorder) = collision.as_mut() {
+            recorder.record(&sim.read_state()?.particles, t.dt);
         }
         if sim.step() % t.stats_every == 0 {
             last = Stats::from_reduced(sim.step(), t.dt, sim.reduced(), particles, scene.heat.is_some());
@@ -267,6 +273,9 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, opts: &RunOptions) -> Result<R
     let mixing = report::mixing_summary(scene, &mixing_rows, heating.as_ref(), &scene.output.join("mixing.csv"))?;
     let wall_contacts = if scene.heat.is_some() { report::wall_contacts(scene, &sim.wall_contact_durations()?)? } else { None };
     report::energy_plot(scene, &energies)?;
+    if let Some(recorder) = &collision {
+        recorder.write(scene)?;
+    }
     Ok(RunSummary {
         steps: sim.step(),
         complete,

@@ -176,3 +176,63 @@ pub(super) fn write_profiles(scene: &Scene, state: &SimState) -> Result<(), RunE
         .map_err(|e| RunError::Io { path: plot.clone(), source: std::io::Error::other(e) })
 }
 
+
+/// The contact force history of a two-particle collision rig, exact per step: the force on
+/// particle 0 is m (v_{n+1/2} − v_{n−1/2}) / dt in the leapfrog scheme.
+pub(super) struct CollisionRecorder {
+    mass: f64,
+    previous_velocity: glam::DVec3,
+    step: u64,
+    /// (time [s], overlap [m], normal force [N] (repulsive > 0), tangential force [N]).
+    rows: Vec<(f64, f64, f64, f64)>,
+}
+
+impl CollisionRecorder {
+    pub(super) fn new(scene: &Scene, initial: &SimState) -> Self {
+        let model = crate::model::Model::new(scene, &initial.particles);
+        CollisionRecorder { mass: 1.0 / model.inverse[0].0, previous_velocity: initial.particles.velocity[0], step: initial.step, rows: Vec::new() }
+    }
+
+    /// Records the step that produced `p` (one step after the last record).
+    pub(super) fn record(&mut self, p: &crate::state::Particles, dt: f64) {
+        self.step += 1;
+        let d = p.position[1] - p.position[0];
+        let n = d / d.length();
+        let overlap = p.radius[0] + p.radius[1] - d.length();
+        let force = (p.velocity[0] - self.previous_velocity) * self.mass / dt;
+        self.previous_velocity = p.velocity[0];
+        let normal = -force.dot(n);
+        let tangential = (force + n * normal).length();
+        self.rows.push((self.step as f64 * dt, overlap, normal, tangential));
+    }
+
+    /// collision.csv and collision.png (normal force against overlap; forces against time).
+    pub(super) fn write(&self, scene: &Scene) -> Result<(), RunError> {
+        let path = scene.output.join("collision.csv");
+        let mut out = String::from("time_s,overlap_m,normal_force_N,tangential_force_N\n");
+        for (t, o, f_n, f_t) in &self.rows {
+            out.push_str(&format!("{t:e},{o:e},{f_n:e},{f_t:e}\n"));
+        }
+        std::fs::write(&path, out).map_err(io_err(&path))?;
+        // Only the stretch where the particles interact.
+        let active: Vec<&(f64, f64, f64, f64)> = self.rows.iter().filter(|r| r.2 != 0.0 || r.3 != 0.0).collect();
+        if active.len() < 2 {
+            return Ok(());
+        }
+        let curve: Vec<(f64, f64)> = active.iter().map(|r| (r.1, r.2)).collect();
+        let plot = |name: &str, title: &str, x: &str, y: &str, series: &[Series<'_>]| -> Result<(), RunError> {
+            let p = scene.output.join(name);
+            line_plot(&p, title, x, y, series).map_err(|e| RunError::Io { path: p.clone(), source: std::io::Error::other(e) })
+        };
+        plot("collision.png", &format!("{}: normal force against overlap", scene.name), "overlap [m]", "normal force [N]", &[Series { name: "normal force", points: &curve, markers: false }])?;
+        let normal: Vec<(f64, f64)> = active.iter().map(|r| (r.0, r.2)).collect();
+        let tangential: Vec<(f64, f64)> = active.iter().map(|r| (r.0, r.3)).collect();
+        plot(
+            "collision_forces.png",
+            &format!("{}: contact forces", scene.name),
+            "time [s]",
+            "force [N]",
+            &[Series { name: "normal", points: &normal, markers: false }, Series { name: "tangential", points: &tangential, markers: false }],
+        )
+    }
+}
