@@ -18,8 +18,8 @@ use crate::state::SimState;
 pub struct BenchArgs {
     /// Cases to run: d40 (40 d across, 4 d long), d80 (80 d, 4 d), d80l16 (80 d, 16 d), and
     /// d40heat (d40 with conduction: k = 1 W/(m K), c = 840 J/(kg K), walls at 400 K, bed at
-    /// 300 K, the peers' heated run).
-    #[arg(long, value_delimiter = ',', default_values_t = vec!["d40".to_string(), "d40heat".to_string(), "d80".to_string(), "d80l16".to_string()])]
+    /// 300 K, the peers' heated run), d40adhesion (d40 with JKR adhesion at Bo = 15).
+    #[arg(long, value_delimiter = ',', default_values_t = vec!["d40".to_string(), "d40heat".to_string(), "d40adhesion".to_string(), "d80".to_string(), "d80l16".to_string()])]
     pub cases: Vec<String>,
     /// Settling steps before timing (drum at rest).
     #[arg(long, default_value_t = 20000)]
@@ -36,8 +36,12 @@ pub struct BenchArgs {
 }
 
 /// The scenario text of a bench drum.
-pub fn drum_scene_text(diameter_d: u32, length_d: u32, heat: bool, settle_steps: u64, steps: u64) -> String {
+pub fn drum_scene_text(diameter_d: u32, length_d: u32, physics: Physics, settle_steps: u64, steps: u64) -> String {
     let dt = 1.0e-5;
+    let heat = physics == Physics::Heat;
+    // Granular Bond number Bo = F_c / (m g) = 15 (the reference's base case): F_c = 3πΓR* with
+    // R* = 1 mm and m g = 3.29e-4 N gives Γ = 0.523 J/m².
+    let adhesion = if physics == Physics::Adhesion { "surface_energy = 0.523" } else { "" };
     let (heat_material, heat_table) = if heat {
         ("conductivity = 1.0\nheat_capacity = 840.0", "[heat]\ninitial_temperature = 300.0\nwall_temperature = 400.0")
     } else {
@@ -54,6 +58,7 @@ density = 1000.0
 friction = 0.35
 damping = 1.3e-5
 {heat_material}
+{adhesion}
 [[species]]
 name = "bead"
 material = "peer"
@@ -73,19 +78,32 @@ settle = {settle:e}
 duration = {duration:e}
 stats_interval = {duration:e}
 "#,
-        suffix = if heat { "_heat" } else { "" },
+        suffix = match physics {
+            Physics::Plain => "",
+            Physics::Heat => "_heat",
+            Physics::Adhesion => "_adhesion",
+        },
         settle = settle_steps as f64 * dt,
         duration = steps as f64 * dt,
     )
 }
 
-/// (diameter, length, heat) of a named case.
-fn case_geometry(name: &str) -> Option<(u32, u32, bool)> {
+/// Optional physics of a bench drum.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Physics {
+    Plain,
+    Heat,
+    Adhesion,
+}
+
+/// (diameter, length, physics) of a named case.
+fn case_geometry(name: &str) -> Option<(u32, u32, Physics)> {
     match name {
-        "d40" => Some((40, 4, false)),
-        "d40heat" => Some((40, 4, true)),
-        "d80" => Some((80, 4, false)),
-        "d80l16" => Some((80, 16, false)),
+        "d40" => Some((40, 4, Physics::Plain)),
+        "d40heat" => Some((40, 4, Physics::Heat)),
+        "d40adhesion" => Some((40, 4, Physics::Adhesion)),
+        "d80" => Some((80, 4, Physics::Plain)),
+        "d80l16" => Some((80, 16, Physics::Plain)),
         _ => None,
     }
 }
@@ -143,7 +161,7 @@ pub fn bench_case(ctx: &GpuContext, scene: &Scene, profile: bool) -> Result<Benc
 /// prints the time of each of three renders (the first includes pipeline creation).
 pub fn bench_render(ctx: &GpuContext) -> Result<(), Box<dyn std::error::Error>> {
     use glam::{DQuat, DVec3};
-    let text = drum_scene_text(40, 4, false, 0, 100);
+    let text = drum_scene_text(40, 4, Physics::Plain, 0, 100);
     let scene = parse_scene(&text, Path::new("<bench render>"))?;
     let side = 47usize; // 47³ = 103 823 spheres
     let d = 0.004;
@@ -188,8 +206,8 @@ pub fn run_bench(args: &BenchArgs) -> Result<(), Box<dyn std::error::Error>> {
     println!("{:<14} {:>7} {:>6} {:>7} {:>8} {:>9} {:>14} {:>9} {:>10}", "case", "N", "walls", "steps", "dt [s]", "wall [s]", "p-steps/s", "rebuilds", "contacts/p");
     let mut results: Vec<BenchResult> = Vec::new();
     for case in &args.cases {
-        let (d, l, heat) = case_geometry(case).ok_or_else(|| format!("unknown bench case \"{case}\"; known: d40, d40heat, d80, d80l16"))?;
-        let text = drum_scene_text(d, l, heat, args.settle, args.steps);
+        let (d, l, physics) = case_geometry(case).ok_or_else(|| format!("unknown bench case \"{case}\"; known: d40, d40heat, d40adhesion, d80, d80l16"))?;
+        let text = drum_scene_text(d, l, physics, args.settle, args.steps);
         let scene = parse_scene(&text, Path::new(&format!("<bench {case}>")))?;
         let r = bench_case(&ctx, &scene, args.profile)?;
         println!(
