@@ -4,6 +4,30 @@
 // it. Every slot is written by exactly one thread, so `integrate` can sum a particle's slots in
 // a fixed order without float atomics.
 
+// A pair not in contact this step: zero effect in both slots; a contact that has just ended
+// is dropped (counted, if with a wall, in the duration histogram) and starts afresh if it
+// re-forms.
+fn clear_contact(slot: u32) {
+    let other = partner[slot];
+    slot_force[slot] = vec4<f32>(0.0);
+    slot_torque[slot] = vec4<f32>(0.0);
+    slot_force[other] = vec4<f32>(0.0);
+    slot_torque[other] = vec4<f32>(0.0);
+    if (MODEL_HEAT) {
+        slot_heat[slot] = vec2<f32>(0.0);
+        slot_heat[other] = vec2<f32>(0.0);
+    }
+    let hb = hist_b[slot];
+    if (hb.x != 0.0 || hb.w != 0.0) {
+        if (MODEL_HEAT && nbr[slot] >= params.n_free) {
+            // Wall contact durations, in steps, binned by powers of two.
+            atomicAdd(&contact_times[min(firstLeadingBit(max(u32(hb.z), 1u)), 31u)], 1u);
+        }
+        hist_a[slot] = vec4<f32>(0.0);
+        hist_b[slot] = vec4<f32>(0.0);
+    }
+}
+
 @compute @workgroup_size(WORKGROUP_SIZE)
 fn contact_forces(@builtin(global_invocation_id) gid: vec3<u32>) {
     let i = gid.x;
@@ -29,25 +53,7 @@ fn contact_forces(@builtin(global_invocation_id) gid: vec3<u32>) {
             touching[n_touching] = slot;
             n_touching = n_touching + 1u;
         } else {
-            let other = partner[slot];
-            slot_force[slot] = vec4<f32>(0.0);
-            slot_torque[slot] = vec4<f32>(0.0);
-            slot_force[other] = vec4<f32>(0.0);
-            slot_torque[other] = vec4<f32>(0.0);
-            if (MODEL_HEAT) {
-                slot_heat[slot] = vec2<f32>(0.0);
-                slot_heat[other] = vec2<f32>(0.0);
-            }
-            if (hist_b[slot].x != 0.0) {
-                // The contact has ended: it is dropped, and starts afresh if it re-forms.
-                if (MODEL_HEAT && nbr[slot] >= params.n_free) {
-                    // Wall contact durations, in steps, binned by powers of two.
-                    let steps = max(u32(hist_b[slot].z), 1u);
-                    atomicAdd(&contact_times[min(firstLeadingBit(steps), 31u)], 1u);
-                }
-                hist_a[slot] = vec4<f32>(0.0);
-                hist_b[slot] = vec4<f32>(0.0);
-            }
+            clear_contact(slot);
         }
     }
     for (var k = 0u; k < n_touching; k = k + 1u) {
@@ -70,17 +76,7 @@ fn contact_forces(@builtin(global_invocation_id) gid: vec3<u32>) {
         let pair = pairs[pair_index(bi, body[j])];
         let result = contact_force(geo, pair, history, params.dt);
         if (!result.out.open) {
-            // A neck that broke: the contact is dropped and starts afresh if it re-forms.
-            slot_force[slot] = vec4<f32>(0.0);
-            slot_torque[slot] = vec4<f32>(0.0);
-            slot_force[other] = vec4<f32>(0.0);
-            slot_torque[other] = vec4<f32>(0.0);
-            hist_a[slot] = vec4<f32>(0.0);
-            hist_b[slot] = vec4<f32>(0.0);
-            if (MODEL_HEAT) {
-                slot_heat[slot] = vec2<f32>(0.0);
-                slot_heat[other] = vec2<f32>(0.0);
-            }
+            clear_contact(slot); // an adhesive neck that broke
             continue;
         }
         let h = result.history;
