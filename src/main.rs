@@ -197,6 +197,9 @@ fn execute(command: Command) -> Result<(), Box<dyn std::error::Error>> {
             if let Some(limit) = t.thermal_dt_limit {
                 println!("heat: thermal time-step limit (eq. 2.35) {limit:.3e} s");
             }
+            if let Some(limit) = t.neck_dt_limit {
+                println!("adhesion: time-step limit resolving the JKR neck in {} steps {limit:.3e} s", kiln::scene::NECK_STEPS);
+            }
             kiln::run::check_time_step(&scene, false)?;
         }
         Command::Info => {

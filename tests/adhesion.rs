@@ -140,3 +140,18 @@ fn adhesive_collision_on_the_gpu_matches_the_cpu_reference() {
     // The outcome hinges on the neck's work; f32 rounding of 1e-8 m overlaps moves it ~1 %.
     assert!((vg / vc - 1.0).abs() < 0.03, "GPU {vg} vs CPU {vc}");
 }
+
+#[test]
+fn time_step_too_coarse_for_the_neck_is_refused_with_the_bound() {
+    let text = std::fs::read_to_string("scenarios/collision_adhesive.toml").unwrap();
+    let coarse = text.replacen("dt_fraction = 0.001", "dt_fraction = 0.005", 1);
+    assert_ne!(coarse, text);
+    let scene = kiln::scene::parse_scene(&coarse, std::path::Path::new("coarse.toml")).unwrap();
+    let limit = scene.time.neck_dt_limit.unwrap();
+    let err = kiln::run::check_time_step(&scene, false).unwrap_err().to_string();
+    assert!(err.contains("adhesive neck") && err.contains(&format!("{limit:.3e}")), "{err}");
+    // The bound: the break overlap over five steps at the impact speed.
+    let expected = -break_overlap() / (5.0 * 0.5);
+    assert!((limit / expected - 1.0).abs() < 1e-9, "{limit:e} vs {expected:e}");
+    kiln::run::check_time_step(&kiln::scene::parse_scene(&text, std::path::Path::new("ok.toml")).unwrap(), false).unwrap();
+}

@@ -58,6 +58,8 @@ pub enum RunError {
     Io { path: PathBuf, source: std::io::Error },
     #[error("{path}: not a kiln state file ({reason})")]
     BadState { path: PathBuf, reason: String },
+    #[error("time step {dt:.3e} s is too coarse for the adhesive neck: from touch to break (the JKR pull-off overlap) it must span at least {steps} steps at the scene's characteristic speed, which needs dt <= {limit:.3e} s; lower time.dt (or dt_fraction), or pass --unsafe-dt")]
+    NeckTimeStep { dt: f64, limit: f64, steps: f64 },
     #[error("time step {dt:.3e} s is too coarse for the heat exchange (eq. 2.35: dt·ΣHc/(ρcV) must stay below 0.2 for a particle with 12 contacts); the largest safe time step is {limit:.3e} s; lower time.dt, or pass --unsafe-dt to run anyway (the run still stops if the ratio is exceeded)")]
     ThermalTimeStep { dt: f64, limit: f64 },
     #[error("time step {dt:.3e} s exceeds the stability limit {limit:.3e} s (a tenth of the shortest Hertz contact time of the scene's materials); lower time.dt, use dt = \"auto\", or pass --unsafe-dt to run anyway at the risk of overlap runaway and NaN")]
@@ -110,6 +112,11 @@ pub struct RunSummary {
 pub fn check_time_step(scene: &Scene, allow_unsafe: bool) -> Result<(), RunError> {
     if scene.time.dt > scene.time.dt_limit && !allow_unsafe {
         return Err(RunError::UnstableTimeStep { dt: scene.time.dt, limit: scene.time.dt_limit });
+    }
+    if let Some(limit) = scene.time.neck_dt_limit {
+        if scene.time.dt > limit && !allow_unsafe {
+            return Err(RunError::NeckTimeStep { dt: scene.time.dt, limit, steps: crate::scene::NECK_STEPS });
+        }
     }
     match scene.time.thermal_dt_limit {
         Some(limit) if scene.time.dt > limit && !allow_unsafe => Err(RunError::ThermalTimeStep { dt: scene.time.dt, limit }),

@@ -11,7 +11,7 @@ use std::path::PathBuf;
 
 use glam::DVec3;
 
-pub use validate::{load_scene, parse_scene, SceneError};
+pub use validate::{load_scene, parse_scene, SceneError, NECK_STEPS};
 
 /// Mechanical properties of one material, SI units.
 #[derive(Clone, Debug, PartialEq)]
@@ -131,6 +131,10 @@ pub struct TimeControl {
     /// particle with 12 contacts as deep as a Hertz impact at the scene's characteristic
     /// speed [s].
     pub thermal_dt_limit: Option<f64>,
+    /// Adhesive scenes: the largest step that crosses the JKR neck, from touch to break
+    /// (|δ_f| = 3 (πΓ/4E*)^{2/3} R*^{1/3}), in at least `NECK_STEPS` steps at the scene's
+    /// characteristic speed [s].
+    pub neck_dt_limit: Option<f64>,
     /// Steps with the container at rest.
     pub settle_steps: u64,
     /// Total steps (settling included).

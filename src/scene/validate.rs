@@ -326,6 +326,7 @@ impl Checker<'_> {
         let contact_time = contact_time(materials, species, container, v);
         let dt_limit = contact_time / 10.0;
         let thermal_dt_limit = self.heated.as_ref().map(|h| thermal_dt_limit(materials, species, container, h, v));
+        let neck_dt_limit = neck_dt_limit(materials, species, container, v);
         let dt = match &t.dt {
             DtFile::Seconds(s) => self.range("time.dt", *s, 0.0, f64::INFINITY, "a positive time step in s, or \"auto\"")?,
             DtFile::Keyword(k) if k == "auto" => contact_time * self.range("time.dt_fraction", t.dt_fraction.unwrap_or(0.05), 0.0, 0.1 + 1e-12, "in (0, 0.1] of the Hertz contact time")?,
@@ -345,11 +346,44 @@ impl Checker<'_> {
             dt,
             dt_limit,
             thermal_dt_limit,
+            neck_dt_limit,
             settle_steps: steps(settle),
             total_steps: steps(settle + run).max(1),
             stats_every: steps(stats).max(1),
         })
     }
+}
+
+/// Steps that must resolve the adhesive neck, from touch to break, at the characteristic speed.
+pub const NECK_STEPS: f64 = 5.0;
+
+/// The largest step resolving every adhesive pair's neck in `NECK_STEPS` steps at speed `v`;
+/// `None` without adhesion.
+fn neck_dt_limit(materials: &[Material], species: &[Species], container: &Container, v: f64) -> Option<f64> {
+    let wall = match container {
+        Container::Tumbler { wall_material, .. } | Container::Box { wall_material, .. } => Some(*wall_material),
+        Container::Collision { .. } => None,
+    };
+    let r_wall = species.iter().map(|s| s.radius).fold(0.0, f64::max);
+    let mut limit: Option<f64> = None;
+    for (k, a) in species.iter().enumerate() {
+        let mut partners: Vec<(usize, f64, f64)> = species[k..].iter().map(|b| (b.material, b.radius, (materials[a.material].surface_energy * materials[b.material].surface_energy).sqrt())).collect();
+        if let Some(w) = wall {
+            partners.push((w, r_wall, materials[w].surface_energy));
+        }
+        for (mb, rb, gamma) in partners {
+            if gamma <= 0.0 {
+                continue;
+            }
+            let (ma, mb) = (&materials[a.material], &materials[mb]);
+            let e_star = 1.0 / ((1.0 - ma.poisson.powi(2)) / ma.young + (1.0 - mb.poisson.powi(2)) / mb.young);
+            let r_star = a.radius * rb / (a.radius + rb);
+            let neck = 3.0 * (std::f64::consts::PI * gamma / (4.0 * e_star)).powf(2.0 / 3.0) * r_star.cbrt();
+            let dt = neck / (NECK_STEPS * v);
+            limit = Some(limit.map_or(dt, |l: f64| l.min(dt)));
+        }
+    }
+    limit
 }
 
 /// Contacts assumed around one particle for the thermal time-step estimate (dense packing).
