@@ -148,3 +148,22 @@ stats_interval = 0.01
     let expected = (m * 9.81 / k).powf(2.0 / 3.0);
     assert!((overlap / expected - 1.0).abs() < 1e-3, "static overlap {overlap:e} m vs Hertz {expected:e} m");
 }
+
+#[test]
+fn plastic_restitution_follows_thornton_over_a_range_of_impact_speeds() {
+    // Thornton (1997) eq. 41 (the Γ → 0 limit of Thornton & Ning 1998) for v_y/v from 1/2 to 1/50.
+    let p_y: f64 = 0.4e9;
+    let (m_star, r_star) = (mass() / 2.0, R / 2.0);
+    let eta_y = (std::f64::consts::PI * p_y / (2.0 * e_star())).powi(2) * r_star;
+    let v_y = (2.0 * 8.0 / 15.0 * e_star() * r_star.sqrt() * eta_y.powf(2.5) / m_star).sqrt();
+    let thornton = |r: f64| (6.0 * 3f64.sqrt() / 5.0).sqrt() * (1.0 - r * r / 6.0).sqrt() * (r / (r + 2.0 * (1.2 - 0.2 * r * r).sqrt())).powf(0.25);
+    for ratio in [2.0, 5.0, 20.0, 50.0] {
+        let speed = ratio * v_y;
+        let (_, _, v_in, v_out) = collide(&common::collision_text(speed, 0.0, Some(p_y), 0.35, "5.0e-11"));
+        let e = -v_out.x / v_in.x;
+        let expected = thornton(1.0 / ratio);
+        eprintln!("v/v_y = {ratio}: e = {e:.4}, Thornton (1997) {expected:.4}");
+        // The closed form integrates the same force law; what remains is the time step (~1e-4).
+        assert!((e / expected - 1.0).abs() < 5e-3, "v/v_y = {ratio}: e = {e} vs {expected}");
+    }
+}
