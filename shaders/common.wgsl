@@ -56,6 +56,12 @@ struct Reduced {
     _pad: u32,
 }
 
+// Whether no component is infinite or NaN (exponent bits not all set).
+fn is_finite_vec(v: vec3<f32>) -> bool {
+    let bits = bitcast<vec3<u32>>(v) & vec3<u32>(0x7f800000u);
+    return all(bits != vec3<u32>(0x7f800000u));
+}
+
 // Minimum image of a separation vector along the periodic axis.
 fn minimum_image(d: vec3<f32>) -> vec3<f32> {
     var r = d;

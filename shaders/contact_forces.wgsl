@@ -80,6 +80,11 @@ fn contact_forces(@builtin(global_invocation_id) gid: vec3<u32>) {
             continue;
         }
         let h = result.history;
+        if (!is_finite_vec(result.out.force) || !is_finite_vec(h.tangential.force)) {
+            // Reported by the host with the pair and its history; the largest flag is the
+            // smallest slot, so the report is the same however threads interleave.
+            atomicMax(&flags[1], 0xffffffffu - slot);
+        }
         hist_a[slot] = vec4<f32>(h.tangential.force, h.tangential.reversal);
         // z: the contact's age in steps (statistics only; exact in f32 up to 2^24 steps).
         hist_b[slot] = vec4<f32>(h.eta_max, select(0.0, 1.0, h.tangential.increasing), hb.z + 1.0, h.contact_radius);

@@ -4,11 +4,6 @@
 const REDUCE_THREADS: u32 = 256u;
 var<workgroup> scratch: array<Reduced, 256>;
 
-fn is_finite_vec(v: vec3<f32>) -> bool {
-    let bits = bitcast<vec3<u32>>(v) & vec3<u32>(0x7f800000u);
-    return all(bits != vec3<u32>(0x7f800000u));
-}
-
 fn combine(a: Reduced, b: Reduced) -> Reduced {
     var r: Reduced;
     r.kinetic_translational = a.kinetic_translational + b.kinetic_translational;

@@ -56,7 +56,7 @@ pub static KERNELS: &[KernelSpec] = &[
             ("params", Uniform), ("pos", Read), ("vel", Read), ("omega", Read), ("body", Read), ("pairs", Read),
             ("nbr", Read), ("nbr_count", Read), ("nbr_first_owned", Read), ("partner", Read), ("hist_a", ReadWrite), ("hist_b", ReadWrite),
             ("slot_force", ReadWrite), ("slot_torque", ReadWrite), ("temp", Read), ("slot_heat", ReadWrite),
-            ("contact_times", ReadWrite),
+            ("contact_times", ReadWrite), ("flags", ReadWrite),
         ],
     },
     KernelSpec {

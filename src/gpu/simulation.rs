@@ -38,6 +38,8 @@ pub enum StepError {
     ThermalStep { step: u64, ratio: f64, limit: f64, safe_dt: f64 },
     #[error("{what} needs {needed} but this adapter allows {limit}; run a smaller scene or use a GPU with larger limits")]
     TooLarge { what: String, needed: u64, limit: u64 },
+    #[error("the contact between particles {i} and {j} went non-finite by step {step} ({state}); the time step is probably too coarse for this contact law")]
+    NonFiniteContact { i: u32, j: u32, step: u64, state: String },
     #[error("particle {particle} has a non-finite position or velocity at step {step} ({count} particles affected); the time step is probably too large for the contact stiffness")]
     NonFinite { particle: u32, count: u32, step: u64 },
 }
@@ -246,9 +248,13 @@ impl<'a> GpuSimulation<'a> {
         let r = REDUCED_BYTES as usize;
         self.last = *bytemuck::from_bytes::<Reduced>(&bytes[..r]);
         let overflow: u32 = *bytemuck::from_bytes(&bytes[r..r + 4]);
+        let bad_contact: u32 = *bytemuck::from_bytes(&bytes[r + 4..r + 8]);
         self.step += count;
         if rebuilt && overflow > 0 {
             return Err(StepError::NeighborOverflow { found: overflow, capacity: self.state.max_neighbors });
+        }
+        if bad_contact != 0 {
+            return Err(self.non_finite_contact(u32::MAX - bad_contact));
         }
         if self.last.max_thermal_ratio as f64 > THERMAL_RATIO_LIMIT {
             let dt = self.scene.time.dt;
@@ -265,6 +271,21 @@ impl<'a> GpuSimulation<'a> {
         // Keep the lists while a worthwhile batch still fits within half the skin.
         self.rebuild_due = self.safe_steps(moved) < MIN_BATCH;
         Ok(())
+    }
+
+    /// The error naming a contact whose force or history went non-finite, with its state.
+    fn non_finite_contact(&self, slot: u32) -> StepError {
+        let read = |name: &str| self.download(name).unwrap_or_default();
+        let n_free = self.state.n_free.max(1);
+        let (i, j) = (slot % n_free, bytemuck::cast_slice::<u8, u32>(&read("nbr")).get(slot as usize).copied().unwrap_or(u32::MAX));
+        let vec4_at = |name: &str| bytemuck::cast_slice::<u8, [f32; 4]>(&read(name)).get(slot as usize).copied().unwrap_or([f32::NAN; 4]);
+        let (a, b) = (vec4_at("hist_a"), vec4_at("hist_b"));
+        StepError::NonFiniteContact {
+            i,
+            j,
+            step: self.step,
+            state: format!("tangential force {:?}, reversal {}, largest overlap {}, JKR radius {}", &a[..3], a[3], b[0], b[3]),
+        }
     }
 
     /// Largest distance a particle can plausibly move in `steps` steps from now [m].
