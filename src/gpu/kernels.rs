@@ -263,12 +263,7 @@ impl GpuKernels {
             .map(|spec| {
                 let source = compose(spec, constants);
                 let desc = wgpu::ShaderModuleDescriptor { label: Some(spec.entry), source: wgpu::ShaderSource::Wgsl(source.into()) };
-                let module = if std::env::var_os("KILN_UNCHECKED").is_some() {
-                    // SAFETY: experiment
-                    unsafe { device.create_shader_module_trusted(desc, wgpu::ShaderRuntimeChecks { bounds_checks: false, force_loop_bounding: false, ..Default::default() }) }
-                } else {
-                    device.create_shader_module(desc)
-                };
+                let module = device.create_shader_module(desc);
                 let entries: Vec<_> = file_bindings(spec)
                     .into_iter()
                     .enumerate()
