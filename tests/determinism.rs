@@ -8,17 +8,10 @@ use std::path::Path;
 use kiln::run::{read_state_file, run_scene, RunOptions};
 
 fn tiny_drum(output: &Path) -> kiln::scene::Scene {
-    let mut scene = common::scene(
+    let mut scene = common::scene(&format!(
         r#"
 name = "determinism"
-[[material]]
-name = "bead"
-young = 1.0e7
-poisson = 0.3
-density = 1000.0
-friction = 0.35
-yield_stress = 1.0e6
-damping = 5.0e-5
+{bead}yield_stress = 1.0e6
 [[species]]
 name = "bead"
 material = "bead"
@@ -37,7 +30,8 @@ settle = 0.01
 duration = 0.02
 stats_interval = 0.002
 "#,
-    );
+        bead = common::SOFT_BEAD
+    ));
     scene.output = output.to_owned();
     scene
 }

@@ -63,16 +63,10 @@ fn oblique_plastic_collision_matches_cpu_reference() {
 }
 
 fn small_drum_text() -> String {
-    r#"
+    format!(
+        r#"
 name = "drum_tiny"
-[[material]]
-name = "bead"
-young = 1.0e7
-poisson = 0.3
-density = 1000.0
-friction = 0.35
-yield_stress = 1.0e6
-damping = 5.0e-5
+{bead}yield_stress = 1.0e6
 [[species]]
 name = "small"
 material = "bead"
@@ -97,8 +91,9 @@ dt = 1.0e-5
 settle = 0.03
 duration = 0.03
 stats_interval = 0.005
-"#
-    .to_string()
+"#,
+        bead = common::SOFT_BEAD
+    )
 }
 
 #[test]

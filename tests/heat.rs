@@ -133,17 +133,10 @@ fn static_column_between_hot_and_cold_walls_reaches_the_series_profile() {
 }
 
 fn insulated_drum() -> kiln::scene::Scene {
-    common::scene(
+    common::scene(&format!(
         r#"
 name = "insulated"
-[[material]]
-name = "bead"
-young = 1.0e7
-poisson = 0.3
-density = 1000.0
-friction = 0.35
-damping = 5.0e-5
-conductivity = 1000.0
+{bead}conductivity = 1000.0
 heat_capacity = 385.0
 [[species]]
 name = "cold"
@@ -171,7 +164,8 @@ settle = 0.01
 duration = 0.02
 stats_interval = 0.005
 "#,
-    )
+        bead = common::SOFT_BEAD
+    ))
 }
 
 fn heat_content(scene: &kiln::scene::Scene, p: &Particles) -> f64 {
