@@ -25,6 +25,9 @@ fn clear_contact(slot: u32) {
         }
         hist_a[slot] = vec4<f32>(0.0);
         hist_b[slot] = vec4<f32>(0.0);
+        if (MODEL_ADHESION) {
+            hist_c[slot] = vec4<f32>(0.0);
+        }
     }
 }
 
@@ -72,7 +75,13 @@ fn contact_forces(@builtin(global_invocation_id) gid: vec3<u32>) {
         let geo = ContactGeometry(n, overlap, pi.w * pj.w / (pi.w + pj.w), u_i - u_j);
         let ha = hist_a[slot];
         let hb = hist_b[slot];
-        let history = ContactHistory(hb.x, hb.w, TangentialState(ha.xyz, ha.w, hb.y > 0.5));
+        // hb.y packs the flags: 1 = tangential force increasing, 2 = peeled.
+        let bits = u32(hb.y);
+        var hc = vec4<f32>(0.0);
+        if (MODEL_ADHESION) {
+            hc = hist_c[slot];
+        }
+        let history = ContactHistory(hb.x, hb.w, hc.x, hc.y, (bits & 2u) != 0u, TangentialState(ha.xyz, ha.w, (bits & 1u) != 0u));
         let pair = pairs[pair_index(bi, body[j])];
         let result = contact_force(geo, pair, history, params.dt);
         if (!result.out.open) {
@@ -87,7 +96,11 @@ fn contact_forces(@builtin(global_invocation_id) gid: vec3<u32>) {
         }
         hist_a[slot] = vec4<f32>(h.tangential.force, h.tangential.reversal);
         // z: the contact's age in steps (statistics only; exact in f32 up to 2^24 steps).
-        hist_b[slot] = vec4<f32>(h.eta_max, select(0.0, 1.0, h.tangential.increasing), hb.z + 1.0, h.contact_radius);
+        let new_bits = select(0u, 1u, h.tangential.increasing) + select(0u, 2u, h.peeled);
+        hist_b[slot] = vec4<f32>(h.eta_max, f32(new_bits), hb.z + 1.0, h.contact_radius);
+        if (MODEL_ADHESION) {
+            hist_c[slot] = vec4<f32>(h.plastic_force, h.plastic_radius, 0.0, 0.0);
+        }
         // w: the overlap (statistics) and, in the owner's torque slot, 1 per open contact.
         let tpl = result.out.torque_per_lever;
         slot_force[slot] = vec4<f32>(result.out.force, overlap);

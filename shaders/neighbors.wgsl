@@ -100,9 +100,15 @@ fn carry_history(@builtin(global_invocation_id) gid: vec3<u32>) {
         if (old_s < old_count && nbr[slot_index(i, old_s)] == j) {
             hist_a_new[slot] = hist_a[slot_index(i, old_s)];
             hist_b_new[slot] = hist_b[slot_index(i, old_s)];
+            if (MODEL_ADHESION) {
+                hist_c_new[slot] = hist_c[slot_index(i, old_s)];
+            }
         } else {
             hist_a_new[slot] = vec4<f32>(0.0);
             hist_b_new[slot] = vec4<f32>(0.0);
+            if (MODEL_ADHESION) {
+                hist_c_new[slot] = vec4<f32>(0.0);
+            }
         }
         // The partner's slot that lists i (the cut-off is symmetric); walls have no lists and
         // get the sink slot, which nothing reads.

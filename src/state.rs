@@ -52,9 +52,18 @@ pub struct PairHistory {
     pub reversal: f64,
     /// Whether the tangential force was last increasing.
     pub increasing: bool,
-    /// Adhesive contacts: the JKR contact radius [m].
+    /// Adhesive contacts: the contact radius of the normal law [m].
     #[serde(default)]
     pub contact_radius: f64,
+    /// Adhesive contacts once yielded: the force at the largest overlap [N].
+    #[serde(default)]
+    pub plastic_force: f64,
+    /// Adhesive contacts once yielded: the contact radius at the largest overlap [m].
+    #[serde(default)]
+    pub plastic_radius: f64,
+    /// Adhesive contacts: peeling has completed.
+    #[serde(default)]
+    pub peeled: bool,
 }
 
 /// Everything needed to continue a run.

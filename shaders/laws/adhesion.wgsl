@@ -1,7 +1,9 @@
-// Adhesive elastic normal contact: JKR as used by Thornton & Ning (1998), eqs. 2.14-2.17 with
-// F_t = 0. Mirror of src/laws/adhesion.rs: same names, same order.
+// Adhesive elastic-plastic normal contact after Thornton & Ning (1998), eqs. 2.14-2.24.
+// Mirror of src/laws/adhesion.rs: same names, same order. See its header for the two readings
+// of the reference text (JKR's central pressure in eq. 2.18, F_1 in eq. 2.19).
 
 const JKR_ITERATIONS: u32 = 12u;
+const YIELD_ITERATIONS: u32 = 24u;
 
 fn pull_off_force(surface_energy: f32, r_star: f32) -> f32 {
     return 3.0 * PI * surface_energy * r_star;
@@ -23,16 +25,16 @@ fn jkr_touch_radius(e_star: f32, r_star: f32, surface_energy: f32) -> f32 {
     return pow(4.0 * PI * surface_energy * r_star * r_star / e_star, 1.0 / 3.0);
 }
 
-struct AdhesiveNormal {
+struct MaybeNormal {
     open: bool,
     normal: NormalContact,
 }
 
-fn jkr_normal(eta: f32, previous_radius: f32, e_star: f32, r_star: f32, surface_energy: f32) -> AdhesiveNormal {
+fn jkr_normal(eta: f32, previous_radius: f32, e_star: f32, r_star: f32, surface_energy: f32) -> MaybeNormal {
     let a_break = jkr_break_radius(e_star, r_star, surface_energy);
     let established = previous_radius > 0.0;
     if ((!established && eta < 0.0) || (established && eta < jkr_overlap(a_break, e_star, r_star, surface_energy))) {
-        return AdhesiveNormal(false, NormalContact(0.0, 0.0));
+        return MaybeNormal(false, NormalContact(0.0, 0.0));
     }
     var floor_radius = a_break;
     if (eta >= 0.0) {
@@ -44,5 +46,83 @@ fn jkr_normal(eta: f32, previous_radius: f32, e_star: f32, r_star: f32, surface_
         let slope = 2.0 * a / r_star - sqrt(PI * surface_energy / (e_star * a));
         a = max(a - g / max(slope, 1e-30), a_break);
     }
-    return AdhesiveNormal(true, NormalContact(jkr_force(a, e_star, r_star, surface_energy), a));
+    return MaybeNormal(true, NormalContact(jkr_force(a, e_star, r_star, surface_energy), a));
+}
+
+fn yield_radius(e_star: f32, r_star: f32, surface_energy: f32, yield_pressure: f32) -> f32 {
+    var a = PI * yield_pressure * r_star / (2.0 * e_star);
+    for (var k = 0u; k < YIELD_ITERATIONS; k = k + 1u) {
+        let adhesive = sqrt(4.0 * surface_energy * e_star / (PI * a));
+        let g = 2.0 * e_star * a / (PI * r_star) - adhesive - yield_pressure;
+        let slope = 2.0 * e_star / (PI * r_star) + 0.5 * adhesive / a;
+        a = a - g / slope;
+    }
+    return a;
+}
+
+fn effective_hertz_force(a: f32, e_star: f32, r_star: f32) -> f32 {
+    return 4.0 * e_star * a * a * a / (3.0 * r_star);
+}
+
+fn plastic_stiffness(a: f32, a_y: f32, e_star: f32, r_star: f32, surface_energy: f32, yield_pressure: f32) -> f32 {
+    let root_f1 = sqrt(effective_hertz_force(a, e_star, r_star));
+    let root_fc = sqrt(pull_off_force(surface_energy, r_star));
+    return (3.0 * PI * r_star * yield_pressure * root_f1 - 2.0 * e_star * a_y * root_fc) / (3.0 * root_f1 - root_fc);
+}
+
+fn unloading_radius(r_star: f32, max_force: f32, max_radius: f32, e_star: f32, surface_energy: f32) -> f32 {
+    let f1_max = effective_hertz_force(max_radius, e_star, r_star);
+    return r_star * f1_max / (max_force + sqrt(4.0 * pull_off_force(surface_energy, r_star) * f1_max));
+}
+
+struct AdhesiveNormalHistory {
+    eta_max: f32,          // largest overlap [m]
+    contact_radius: f32,   // last step's [m]; 0 before first touch
+    plastic_force: f32,    // once yielded: force at the largest overlap [N]
+    plastic_radius: f32,   // once yielded: contact radius there [m]; 0 while elastic
+}
+
+struct AdhesiveNormal {
+    open: bool,
+    normal: NormalContact,
+    pull_off: f32,         // F_c, or F_cU after yield [N]
+    history: AdhesiveNormalHistory,
+}
+
+fn thornton_ning_normal(eta: f32, history: AdhesiveNormalHistory, e_star: f32, r_star: f32, surface_energy: f32, plastic: bool, yield_pressure: f32) -> AdhesiveNormal {
+    let yielded = history.plastic_radius > 0.0;
+    if (yielded && eta < history.eta_max) {
+        // Unloading / reloading on the flattened radius, eqs. 2.21-2.24, through (eta_max, F_max).
+        let r_p = unloading_radius(r_star, history.plastic_force, history.plastic_radius, e_star, surface_energy);
+        let shift = history.eta_max - jkr_overlap(history.plastic_radius, e_star, r_p, surface_energy);
+        let unloading = jkr_normal(eta - shift, history.contact_radius, e_star, r_p, surface_energy);
+        var next = history;
+        next.contact_radius = unloading.normal.contact_radius;
+        return AdhesiveNormal(unloading.open, unloading.normal, pull_off_force(surface_energy, r_p), next);
+    }
+    // Elastic JKR (eqs. 2.15-2.17), or plastic loading at the elastic contact radius.
+    let elastic = jkr_normal(eta, history.contact_radius, e_star, r_star, surface_energy);
+    let a = elastic.normal.contact_radius;
+    let pull_off = pull_off_force(surface_energy, r_star);
+    var next = history;
+    next.eta_max = max(history.eta_max, eta);
+    next.contact_radius = a;
+    if (!MODEL_PLASTIC || !plastic || !elastic.open) {
+        return AdhesiveNormal(elastic.open, elastic.normal, pull_off, next);
+    }
+    let a_y = yield_radius(e_star, r_star, surface_energy, yield_pressure);
+    if (!yielded && a < a_y) {
+        return AdhesiveNormal(true, elastic.normal, pull_off, next);
+    }
+    // Eq. 2.20 with k_n^p of eq. 2.19, from the last largest load (or from the yield point b).
+    let k_p = plastic_stiffness(a, a_y, e_star, r_star, surface_energy, yield_pressure);
+    var force: f32;
+    if (yielded) {
+        force = history.plastic_force + k_p * (eta - history.eta_max);
+    } else {
+        force = jkr_force(a_y, e_star, r_star, surface_energy) + k_p * (eta - jkr_overlap(a_y, e_star, r_star, surface_energy));
+    }
+    next.plastic_force = force;
+    next.plastic_radius = a;
+    return AdhesiveNormal(true, NormalContact(force, a), pull_off, next);
 }

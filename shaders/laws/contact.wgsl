@@ -3,7 +3,10 @@
 
 struct ContactHistory {
     eta_max: f32,                 // largest overlap so far [m]
-    contact_radius: f32,          // adhesive contacts: JKR radius of the last step [m]; 0 before touch
+    contact_radius: f32,          // adhesive contacts: normal-law radius of the last step [m]; 0 before touch
+    plastic_force: f32,           // adhesive contacts once yielded: force at the largest overlap [N]
+    plastic_radius: f32,          // adhesive contacts once yielded: contact radius there [m]
+    peeled: bool,                 // adhesive contacts: peeling has completed (eq. 2.25)
     tangential: TangentialState,
 }
 
@@ -27,7 +30,7 @@ struct ContactResult {
 }
 
 fn empty_history() -> ContactHistory {
-    return ContactHistory(0.0, 0.0, TangentialState(vec3<f32>(0.0), 0.0, true));
+    return ContactHistory(0.0, 0.0, 0.0, 0.0, false, TangentialState(vec3<f32>(0.0), 0.0, true));
 }
 
 fn no_contact() -> ContactResult {
@@ -47,20 +50,30 @@ fn contact_force(geo: ContactGeometry, pair: PairParams, history: ContactHistory
     let n = geo.normal;
     let gamma = pair.surface_energy;
     let adhesive = MODEL_ADHESION && gamma > 0.0;
-    // Normal: JKR (eqs. 2.14-2.17) for adhesive pairs, else Hertz / Thornton (eqs. 2.3-2.9).
-    let eta_max = max(history.eta_max, geo.overlap);
+    let plastic = MODEL_PLASTIC && pair.plastic == 1u;
+    // Normal: Thornton-Ning (eqs. 2.14-2.24) for adhesive pairs, else Thornton (eqs. 2.3-2.9).
+    var next = history;
+    var pull_off = 0.0;
     var normal: NormalContact;
     if (adhesive) {
-        let jkr = jkr_normal(geo.overlap, history.contact_radius, pair.e_star, geo.r_star, gamma);
-        if (!jkr.open) {
+        let normal_history = AdhesiveNormalHistory(history.eta_max, history.contact_radius, history.plastic_force, history.plastic_radius);
+        let adhesive_normal = thornton_ning_normal(geo.overlap, normal_history, pair.e_star, geo.r_star, gamma, plastic, pair.yield_pressure);
+        if (!adhesive_normal.open) {
             return no_contact();
         }
-        normal = jkr.normal;
+        let h = adhesive_normal.history;
+        next.eta_max = h.eta_max;
+        next.contact_radius = h.contact_radius;
+        next.plastic_force = h.plastic_force;
+        next.plastic_radius = h.plastic_radius;
+        pull_off = adhesive_normal.pull_off;
+        normal = adhesive_normal.normal;
     } else {
         if (!in_contact(geo.overlap)) {
             return no_contact();
         }
-        normal = thornton_normal(geo.overlap, eta_max, pair.e_star, geo.r_star, pair.plastic == 1u, pair.yield_pressure);
+        next.eta_max = max(history.eta_max, geo.overlap);
+        normal = thornton_normal(geo.overlap, next.eta_max, pair.e_star, geo.r_star, plastic, pair.yield_pressure);
     }
     // Damping (eq. 2.32); only an adhesive contact may pull.
     let approach_speed = dot(geo.relative_velocity, n);
@@ -69,19 +82,22 @@ fn contact_force(geo: ContactGeometry, pair: PairParams, history: ContactHistory
         let damping = pair.damping * 2.0 * normal.contact_radius * approach_speed;
         normal_force = select(max(normal.force + damping, 0.0), normal.force + damping, adhesive);
     }
-    // Tangential (eqs. 2.10-2.13): the Coulomb limit from the contact law's force, raised by
-    // adhesion to mu (F_n + 2 F_c) (the sliding criterion of eq. 2.29).
+    // Tangential: Thornton-Yin peeling and sliding (eqs. 2.25-2.31) for adhesive pairs, else
+    // Walton-Braun (eqs. 2.10-2.13) with the Coulomb limit of the contact law's force.
     let slip = (geo.relative_velocity - n * approach_speed) * dt;
-    let k_t0 = 8.0 * pair.g_star * normal.contact_radius;
-    var adhesion_load = 0.0;
-    if (adhesive) {
-        adhesion_load = 2.0 * pull_off_force(gamma, geo.r_star);
-    }
-    let limit = max(pair.mu * (normal.force + adhesion_load), 0.0);
     var carried = history.tangential;
     carried.force = project_tangential(history.tangential.force, n);
-    let tangential = walton_braun_tangential(carried, slip, limit, k_t0);
-    let force = -n * normal_force + tangential.force;
-    let out = ContactOutput(force, cross(n, tangential.force), normal.contact_radius, true);
-    return ContactResult(out, ContactHistory(eta_max, select(0.0, normal.contact_radius, adhesive), tangential));
+    var contact_radius = normal.contact_radius;
+    if (adhesive) {
+        let t = thornton_yin_tangential(carried, history.peeled, slip, normal.contact_radius, normal.force, pull_off, pair.mu, pair.e_star, pair.g_star);
+        next.tangential = t.state;
+        next.peeled = t.peeled;
+        contact_radius = t.contact_radius;
+    } else {
+        let limit = max(pair.mu * normal.force, 0.0);
+        next.tangential = walton_braun_tangential(carried, slip, limit, 8.0 * pair.g_star * normal.contact_radius);
+    }
+    let force = -n * normal_force + next.tangential.force;
+    let out = ContactOutput(force, cross(n, next.tangential.force), contact_radius, true);
+    return ContactResult(out, next);
 }

@@ -30,10 +30,11 @@ pub struct KernelSpec {
 
 const COMMON: &str = include_str!("../../shaders/common.wgsl");
 const GRID: &str = include_str!("../../shaders/grid.wgsl");
-const LAWS: [&str; 4] = [
+const LAWS: [&str; 5] = [
     include_str!("../../shaders/laws/normal.wgsl"),
     include_str!("../../shaders/laws/adhesion.wgsl"),
     include_str!("../../shaders/laws/tangential.wgsl"),
+    include_str!("../../shaders/laws/tangential_adhesion.wgsl"),
     include_str!("../../shaders/laws/contact.wgsl"),
 ];
 const CONTACT_FORCES: &str = include_str!("../../shaders/contact_forces.wgsl");
@@ -55,7 +56,7 @@ pub static KERNELS: &[KernelSpec] = &[
         bindings: &[
             ("params", Uniform), ("pos", Read), ("vel", Read), ("omega", Read), ("body", Read), ("pairs", Read),
             ("nbr", Read), ("nbr_count", Read), ("nbr_first_owned", Read), ("partner", Read), ("hist_a", ReadWrite), ("hist_b", ReadWrite),
-            ("slot_force", ReadWrite), ("slot_torque", ReadWrite), ("temp", Read), ("slot_heat", ReadWrite),
+            ("hist_c", ReadWrite), ("slot_force", ReadWrite), ("slot_torque", ReadWrite), ("temp", Read), ("slot_heat", ReadWrite),
             ("contact_times", ReadWrite), ("flags", ReadWrite),
         ],
     },
@@ -114,7 +115,8 @@ pub static KERNELS: &[KernelSpec] = &[
         uses_clock: false,
         bindings: &[
             ("params", Uniform), ("nbr", Read), ("nbr_count", Read), ("nbr_new", Read), ("nbr_count_new", Read),
-            ("hist_a", Read), ("hist_b", Read), ("hist_a_new", ReadWrite), ("hist_b_new", ReadWrite), ("partner", ReadWrite),
+            ("hist_a", Read), ("hist_b", Read), ("hist_c", Read), ("hist_a_new", ReadWrite), ("hist_b_new", ReadWrite),
+            ("hist_c_new", ReadWrite), ("partner", ReadWrite),
         ],
     },
     KernelSpec {
@@ -143,7 +145,7 @@ pub fn wgsl_type(name: &str) -> &'static str {
     match name {
         "params" => "StepParams",
         "pairs" => "array<PairParams>",
-        "pos" | "vel" | "omega" | "quat" | "wall_ref" | "pos_build" | "hist_a" | "hist_b" | "hist_a_new" | "hist_b_new"
+        "pos" | "vel" | "omega" | "quat" | "wall_ref" | "pos_build" | "hist_a" | "hist_b" | "hist_c" | "hist_a_new" | "hist_b_new" | "hist_c_new"
         | "slot_force" | "slot_torque" => "array<vec4<f32>>",
         "contact_stats" => "array<vec4<f32>>",
         "temp" => "array<vec4<f32>>",
@@ -169,7 +171,7 @@ pub struct KernelConstants {
     pub damping: bool,
     /// The scene conducts heat (eqs. 2.33–2.34).
     pub heat: bool,
-    /// Some pair adheres (JKR, eqs. 2.14–2.17).
+    /// Some pair adheres (Thornton–Ning normal, Thornton–Yin tangential, eqs. 2.14–2.31).
     pub adhesion: bool,
 }
 

@@ -190,7 +190,7 @@ impl<'a> GpuSimulation<'a> {
             self.dispatch(&mut pass, "build_neighbors", n_free, WORKGROUP_SIZE);
             self.dispatch(&mut pass, "carry_history", n_free, WORKGROUP_SIZE);
         }
-        for (from, to) in [("nbr_new", "nbr"), ("nbr_count_new", "nbr_count"), ("hist_a_new", "hist_a"), ("hist_b_new", "hist_b"), ("pos", "pos_build")] {
+        for (from, to) in [("nbr_new", "nbr"), ("nbr_count_new", "nbr_count"), ("hist_a_new", "hist_a"), ("hist_b_new", "hist_b"), ("hist_c_new", "hist_c"), ("pos", "pos_build")] {
             let (a, b) = (self.state.buffer(from), self.state.buffer(to));
             encoder.copy_buffer_to_buffer(a, 0, b, 0, a.size().min(b.size()));
         }
@@ -345,7 +345,7 @@ impl<'a> GpuSimulation<'a> {
         let n = self.state.n_total as usize;
         let (pos, vel, omega, quat) = (read4("pos")?, read4("vel")?, read4("omega")?, read4("quat")?);
         let (nbr, count) = (read_u32("nbr")?, read_u32("nbr_count")?);
-        let (hist_a, hist_b) = (read4("hist_a")?, read4("hist_b")?);
+        let (hist_a, hist_b, hist_c) = (read4("hist_a")?, read4("hist_b")?, read4("hist_c")?);
         let radius_of = |i: usize| pos[i].w as f64;
         let v3 = |v: Vec4| DVec3::new(v.x as f64, v.y as f64, v.z as f64);
         let mut particles = crate::state::Particles {
@@ -376,8 +376,11 @@ impl<'a> GpuSimulation<'a> {
                         eta_max: hist_b[slot].x as f64,
                         tangential_force: v3(hist_a[slot]),
                         reversal: hist_a[slot].w as f64,
-                        increasing: hist_b[slot].y > 0.5,
+                        increasing: hist_b[slot].y as u32 & 1 != 0,
                         contact_radius: hist_b[slot].w as f64,
+                        plastic_force: hist_c.get(slot).map_or(0.0, |c| c.x as f64),
+                        plastic_radius: hist_c.get(slot).map_or(0.0, |c| c.y as f64),
+                        peeled: hist_b[slot].y as u32 & 2 != 0,
                     });
                 }
             }

@@ -33,6 +33,7 @@ impl GpuState {
         let p: &Particles = &state.particles;
         let max_neighbors = model.max_neighbors;
         let pairs = &model.pairs;
+        let adhesive = pairs.iter().any(|p| p.surface_energy > 0.0); // as KernelConstants::for_pairs
         let inverse: Vec<(f32, f32)> = model.inverse.iter().map(|&(a, b)| (a as f32, b as f32)).collect();
         let n_total = p.len() as u32;
         let n_free = p.n_free as u32;
@@ -82,6 +83,9 @@ impl GpuState {
         let mut nbr_count = vec![0u32; p.n_free.max(1)];
         let mut hist_a = vec![Vec4::ZERO; slots];
         let mut hist_b = vec![Vec4::ZERO; slots];
+        // The adhesive law's plastic history exists only in adhesive scenes (one dummy slot
+        // keeps the binding valid otherwise).
+        let mut hist_c = vec![Vec4::ZERO; if adhesive { slots } else { 1 }];
         for c in &state.contacts {
             let i = c.i as usize;
             let s = nbr_count[i] as usize;
@@ -89,7 +93,11 @@ impl GpuState {
                 let slot = s * p.n_free + i; // slot-major, as slot_index() in common.wgsl
                 nbr[slot] = c.j;
                 hist_a[slot] = c.tangential_force.as_vec3().extend(c.reversal as f32);
-                hist_b[slot] = Vec4::new(c.eta_max as f32, if c.increasing { 1.0 } else { 0.0 }, 0.0, c.contact_radius as f32);
+                let flags = u32::from(c.increasing) + 2 * u32::from(c.peeled); // as in contact_forces.wgsl
+                hist_b[slot] = Vec4::new(c.eta_max as f32, flags as f32, 0.0, c.contact_radius as f32);
+                if adhesive {
+                    hist_c[slot] = Vec4::new(c.plastic_force as f32, c.plastic_radius as f32, 0.0, 0.0);
+                }
                 nbr_count[i] += 1;
             }
         }
@@ -100,6 +108,8 @@ impl GpuState {
         init("nbr_first_owned", bytemuck::cast_slice(&vec![0u32; p.n_free.max(1)]));
         init("hist_a", bytemuck::cast_slice(&hist_a));
         init("hist_b", bytemuck::cast_slice(&hist_b));
+        init("hist_c", bytemuck::cast_slice(&hist_c));
+        init("hist_c_new", bytemuck::cast_slice(&hist_c));
         let zeros4 = vec![Vec4::ZERO; slots];
         for name in ["hist_a_new", "hist_b_new", "slot_force", "slot_torque"] {
             init(name, bytemuck::cast_slice(&zeros4));

@@ -3,10 +3,11 @@
 
 use glam::DVec3;
 
-use super::adhesion::{jkr_normal, pull_off_force};
+use super::adhesion::{thornton_ning_normal, AdhesiveNormalHistory};
 use super::normal::thornton_normal;
 use super::pair::PairParams;
 use super::tangential::{project_tangential, walton_braun_tangential, TangentialState};
+use super::tangential_adhesion::thornton_yin_tangential;
 
 /// Per-contact history carried from step to step (the GPU keeps the same fields in
 /// `ContactHistory` slots keyed by the particle pair).
@@ -14,8 +15,14 @@ use super::tangential::{project_tangential, walton_braun_tangential, TangentialS
 pub struct ContactHistory {
     /// Largest overlap reached by the contact [m] (drives the plastic branch).
     pub eta_max: f64,
-    /// Adhesive contacts: the JKR contact radius of the last step [m]; 0 before first touch.
+    /// Adhesive contacts: the contact radius of the last step [m]; 0 before first touch.
     pub contact_radius: f64,
+    /// Adhesive contacts once yielded: the force at the largest overlap [N].
+    pub plastic_force: f64,
+    /// Adhesive contacts once yielded: the contact radius at the largest overlap [m].
+    pub plastic_radius: f64,
+    /// Adhesive contacts: peeling has completed (eq. 2.25).
+    pub peeled: bool,
     /// Tangential spring state.
     pub tangential: TangentialState,
 }
@@ -62,34 +69,49 @@ pub fn contact_force(geo: &ContactGeometry, pair: &PairParams, history: &Contact
     let e_star = pair.e_star as f64;
     let gamma = pair.surface_energy as f64;
     let adhesive = gamma > 0.0;
-    // Normal: JKR (eqs. 2.14–2.17) for adhesive pairs, else Hertz / Thornton (eqs. 2.3–2.9).
-    let eta_max = history.eta_max.max(geo.overlap);
+    let yield_pressure = (pair.plastic == 1).then_some(pair.yield_pressure as f64);
+    // Normal: Thornton–Ning (eqs. 2.14–2.24) for adhesive pairs, else Thornton (eqs. 2.3–2.9).
+    let mut next = *history;
+    let mut pull_off = 0.0;
     let normal = if adhesive {
-        match jkr_normal(geo.overlap, history.contact_radius, e_star, geo.r_star, gamma) {
-            Some(normal) => normal,
-            None => return (ContactOutput::default(), ContactHistory::default()),
-        }
+        let normal_history = AdhesiveNormalHistory {
+            eta_max: history.eta_max,
+            contact_radius: history.contact_radius,
+            plastic_force: history.plastic_force,
+            plastic_radius: history.plastic_radius,
+        };
+        let Some(adhesive_normal) = thornton_ning_normal(geo.overlap, &normal_history, e_star, geo.r_star, gamma, yield_pressure) else {
+            return (ContactOutput::default(), ContactHistory::default());
+        };
+        let h = adhesive_normal.history;
+        (next.eta_max, next.contact_radius, next.plastic_force, next.plastic_radius) = (h.eta_max, h.contact_radius, h.plastic_force, h.plastic_radius);
+        pull_off = adhesive_normal.pull_off;
+        adhesive_normal.normal
     } else {
         if !in_contact(geo.overlap) {
             return (ContactOutput::default(), ContactHistory::default());
         }
-        let yield_pressure = (pair.plastic == 1).then_some(pair.yield_pressure as f64);
-        thornton_normal(geo.overlap, eta_max, e_star, geo.r_star, yield_pressure)
+        next.eta_max = history.eta_max.max(geo.overlap);
+        thornton_normal(geo.overlap, next.eta_max, e_star, geo.r_star, yield_pressure)
     };
     // Damping (eq. 2.32); only an adhesive contact may pull.
     let approach_speed = geo.relative_velocity.dot(n);
     let damping = pair.damping as f64 * 2.0 * normal.contact_radius * approach_speed;
     let normal_force = if adhesive { normal.force + damping } else { (normal.force + damping).max(0.0) };
-    // Tangential (eqs. 2.10–2.13): the Coulomb limit from the contact law's force, raised by
-    // adhesion to μ(F_n + 2F_c) (the sliding criterion of eq. 2.29).
+    // Tangential: Thornton–Yin peeling and sliding (eqs. 2.25–2.31) for adhesive pairs, else
+    // Walton–Braun (eqs. 2.10–2.13) with the Coulomb limit of the contact law's force.
     let slip = (geo.relative_velocity - n * approach_speed) * dt;
-    let k_t0 = 8.0 * pair.g_star as f64 * normal.contact_radius;
-    let adhesion_load = if adhesive { 2.0 * pull_off_force(gamma, geo.r_star) } else { 0.0 };
-    let limit = (pair.mu as f64 * (normal.force + adhesion_load)).max(0.0);
+    let (mu, g_star) = (pair.mu as f64, pair.g_star as f64);
     let carried = TangentialState { force: project_tangential(history.tangential.force, n), ..history.tangential };
-    let tangential = walton_braun_tangential(carried, slip, limit, k_t0);
-    let force = -n * normal_force + tangential.force;
-    let out = ContactOutput { force, torque_per_lever: n.cross(tangential.force), contact_radius: normal.contact_radius, open: true };
-    let contact_radius = if adhesive { normal.contact_radius } else { 0.0 };
-    (out, ContactHistory { eta_max, contact_radius, tangential })
+    let mut contact_radius = normal.contact_radius;
+    if adhesive {
+        let t = thornton_yin_tangential(carried, history.peeled, slip, normal.contact_radius, normal.force, pull_off, mu, e_star, g_star);
+        (next.tangential, next.peeled, contact_radius) = (t.state, t.peeled, t.contact_radius);
+    } else {
+        let limit = (mu * normal.force).max(0.0);
+        next.tangential = walton_braun_tangential(carried, slip, limit, 8.0 * g_star * normal.contact_radius);
+    }
+    let force = -n * normal_force + next.tangential.force;
+    let out = ContactOutput { force, torque_per_lever: n.cross(next.tangential.force), contact_radius, open: true };
+    (out, next)
 }

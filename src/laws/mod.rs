@@ -6,6 +6,7 @@ pub mod contact;
 pub mod normal;
 pub mod pair;
 pub mod tangential;
+pub mod tangential_adhesion;
 pub mod timestep;
 
 pub use contact::{contact_force, ContactGeometry, ContactHistory, ContactOutput};

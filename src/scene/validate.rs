@@ -99,15 +99,6 @@ impl Checker<'_> {
                 },
             });
         }
-        for (i, m) in materials.iter().enumerate() {
-            if m.surface_energy > 0.0 && m.yield_stress.is_some() {
-                return Err(self.bad(
-                    format!("material[{i}].yield_stress"),
-                    m.yield_stress.unwrap_or(0.0),
-                    "adhesive elastic-plastic contacts (Thornton-Ning 1998) are not implemented yet: give an adhesive material no yield_stress, or no surface_energy",
-                ));
-            }
-        }
         if f.species.is_empty() {
             return Err(self.bad("species", "[]", "at least one [[species]] is needed"));
         }
