@@ -95,10 +95,16 @@ fn thornton_ning_normal(eta: f32, history: AdhesiveNormalHistory, e_star: f32, r
         // Unloading / reloading on the flattened radius, eqs. 2.21-2.24, through (eta_max, F_max).
         let r_p = unloading_radius(r_star, history.plastic_force, history.plastic_radius, e_star, surface_energy);
         let shift = history.eta_max - jkr_overlap(history.plastic_radius, e_star, r_p, surface_energy);
+        let pull_off = pull_off_force(surface_energy, r_p);
         let unloading = jkr_normal(eta - shift, history.contact_radius, e_star, r_p, surface_energy);
         var next = history;
         next.contact_radius = unloading.normal.contact_radius;
-        return AdhesiveNormal(unloading.open, unloading.normal, pull_off_force(surface_energy, r_p), next);
+        if (!unloading.open) {
+            // The flattened surfaces are apart while the spheres overlap: keep the history.
+            next.contact_radius = 0.0;
+            return AdhesiveNormal(eta > 0.0, NormalContact(0.0, 0.0), pull_off, next);
+        }
+        return AdhesiveNormal(true, unloading.normal, pull_off, next);
     }
     // Elastic JKR (eqs. 2.15-2.17), or plastic loading at the elastic contact radius.
     let elastic = jkr_normal(eta, history.contact_radius, e_star, r_star, surface_energy);

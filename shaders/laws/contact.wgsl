@@ -67,6 +67,12 @@ fn contact_force(geo: ContactGeometry, pair: PairParams, history: ContactHistory
         next.plastic_force = h.plastic_force;
         next.plastic_radius = h.plastic_radius;
         pull_off = adhesive_normal.pull_off;
+        if (adhesive_normal.normal.contact_radius <= 0.0) {
+            // Flattened surfaces apart: no force, the tangential spring is released.
+            next.tangential = TangentialState(vec3<f32>(0.0), 0.0, true);
+            next.peeled = false;
+            return ContactResult(ContactOutput(vec3<f32>(0.0), vec3<f32>(0.0), 0.0, true), next);
+        }
         normal = adhesive_normal.normal;
     } else {
         if (!in_contact(geo.overlap)) {

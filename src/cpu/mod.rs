@@ -49,6 +49,11 @@ impl CpuSimulation {
         &self.state
     }
 
+    /// The history of the open contact between particles i < j, if there is one.
+    pub fn pair_history(&self, i: u32, j: u32) -> Option<ContactHistory> {
+        self.history.get(&(i, j)).copied()
+    }
+
     fn minimum_image(&self, mut d: DVec3) -> DVec3 {
         if let Some(p) = self.model.period_z {
             d.z -= p * (d.z / p).round();

@@ -139,16 +139,28 @@ pub struct AdhesiveNormal {
 }
 
 /// Thornton & Ning (1998): the adhesive normal contact at overlap `eta`. `yield_pressure` is
-/// `None` for an elastic pair. `None` when there is no contact (not touching, or broken).
+/// `None` for an elastic pair. `None` when there is no contact (not touching, or broken); a
+/// zero contact radius when the flattened surfaces of a yielded contact are apart while the
+/// spheres still overlap.
 pub fn thornton_ning_normal(eta: f64, history: &AdhesiveNormalHistory, e_star: f64, r_star: f64, surface_energy: f64, yield_pressure: Option<f64>) -> Option<AdhesiveNormal> {
     let yielded = history.plastic_radius > 0.0;
     if yielded && eta < history.eta_max {
         // Unloading / reloading on the flattened radius, eqs. 2.21–2.24, through (η_max, F_max).
         let r_p = unloading_radius(r_star, history.plastic_force, history.plastic_radius, e_star, surface_energy);
         let shift = history.eta_max - jkr_overlap(history.plastic_radius, e_star, r_p, surface_energy);
-        let normal = jkr_normal(eta - shift, history.contact_radius, e_star, r_p, surface_energy)?;
+        let pull_off = pull_off_force(surface_energy, r_p);
+        let Some(normal) = jkr_normal(eta - shift, history.contact_radius, e_star, r_p, surface_energy) else {
+            // The neck broke (or has not re-formed) on the flattened surfaces: they are apart
+            // although the undeformed spheres would overlap. The plastic history is kept while
+            // they overlap, so that a return touches the flattened surface, not the sphere.
+            if eta <= 0.0 {
+                return None;
+            }
+            let apart = NormalContact { force: 0.0, contact_radius: 0.0 };
+            return Some(AdhesiveNormal { normal: apart, pull_off, history: AdhesiveNormalHistory { contact_radius: 0.0, ..*history } });
+        };
         let next = AdhesiveNormalHistory { contact_radius: normal.contact_radius, ..*history };
-        return Some(AdhesiveNormal { normal, pull_off: pull_off_force(surface_energy, r_p), history: next });
+        return Some(AdhesiveNormal { normal, pull_off, history: next });
     }
     // Elastic JKR (eqs. 2.15–2.17), or plastic loading at the elastic contact radius.
     let elastic = jkr_normal(eta, history.contact_radius, e_star, r_star, surface_energy)?;

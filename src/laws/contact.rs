@@ -86,6 +86,12 @@ pub fn contact_force(geo: &ContactGeometry, pair: &PairParams, history: &Contact
         let h = adhesive_normal.history;
         (next.eta_max, next.contact_radius, next.plastic_force, next.plastic_radius) = (h.eta_max, h.contact_radius, h.plastic_force, h.plastic_radius);
         pull_off = adhesive_normal.pull_off;
+        if adhesive_normal.normal.contact_radius <= 0.0 {
+            // Flattened surfaces apart: no force, the tangential spring is released.
+            next.tangential = TangentialState::default();
+            next.peeled = false;
+            return (ContactOutput { open: true, ..ContactOutput::default() }, next);
+        }
         adhesive_normal.normal
     } else {
         if !in_contact(geo.overlap) {
