@@ -214,8 +214,10 @@ impl CollisionRecorder {
             out.push_str(&format!("{t:e},{o:e},{f_n:e},{f_t:e}\n"));
         }
         std::fs::write(&path, out).map_err(io_err(&path))?;
-        // Only the stretch where the particles interact.
-        let active: Vec<&(f64, f64, f64, f64)> = self.rows.iter().filter(|r| r.2 != 0.0 || r.3 != 0.0).collect();
+        // Only the stretch where the particles interact (forces come from f32 velocity
+        // differences, so rounding noise of free flight is cut at 1e-4 of the peak).
+        let peak = self.rows.iter().map(|r| r.2.abs().max(r.3.abs())).fold(0.0, f64::max);
+        let active: Vec<&(f64, f64, f64, f64)> = self.rows.iter().filter(|r| r.2.abs().max(r.3.abs()) > 1e-4 * peak).collect();
         if active.len() < 2 {
             return Ok(());
         }
