@@ -79,9 +79,10 @@ fn integrate(@builtin(global_invocation_id) gid: vec3<u32>) {
     vel[i] = vec4<f32>(v_new, v.w);
     omega[i] = vec4<f32>(w_new, w.w);
     // Orientation: exact rotation by |w| dt about w (space frame), q' = dq * q, then renormalised
-    // (replaces eq. 2.42, whose signs the text lost).
+    // (replaces eq. 2.42, whose signs the text lost). Only scenes that read orientations
+    // (MODEL_ORIENTATION) advance them: the contact laws of spheres do not depend on them.
     let angle = length(w_new) * dt;
-    if (angle > 0.0) {
+    if (MODEL_ORIENTATION && angle > 0.0) {
         let axis = w_new / length(w_new);
         let dq = vec4<f32>(axis * sin(0.5 * angle), cos(0.5 * angle));
         quat[i] = normalize(quat_mul(dq, quat[i]));

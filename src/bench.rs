@@ -18,8 +18,10 @@ use crate::state::SimState;
 pub struct BenchArgs {
     /// Cases to run: d40 (40 d across, 4 d long), d80 (80 d, 4 d), d80l16 (80 d, 16 d), and
     /// d40heat (d40 with conduction: k = 1 W/(m K), c = 840 J/(kg K), walls at 400 K, bed at
-    /// 300 K, the peers' heated run), d40adhesion (d40 with JKR adhesion at Bo = 15).
-    #[arg(long, value_delimiter = ',', default_values_t = vec!["d40".to_string(), "d40heat".to_string(), "d40adhesion".to_string(), "d80".to_string(), "d80l16".to_string()])]
+    /// 300 K, the peers' heated run), d40adhesion (d40 with JKR adhesion at Bo = 15),
+    /// d40orientation (d40 advancing orientations, as for Janus images). Each d40 variant's cost
+    /// is printed against d40's: what a scene pays for that optional model.
+    #[arg(long, value_delimiter = ',', default_values_t = vec!["d40".to_string(), "d40heat".to_string(), "d40adhesion".to_string(), "d40orientation".to_string(), "d80".to_string(), "d80l16".to_string()])]
     pub cases: Vec<String>,
     /// Settling steps before timing (drum at rest).
     #[arg(long, default_value_t = 20000)]
@@ -42,6 +44,8 @@ pub fn drum_scene_text(diameter_d: u32, length_d: u32, physics: Physics, settle_
     // Granular Bond number Bo = F_c / (m g) = 15 (the reference's base case): F_c = 3πΓR* with
     // R* = 1 mm and m g = 3.29e-4 N gives Γ = 0.523 J/m².
     let adhesion = if physics == Physics::Adhesion { "surface_energy = 0.523" } else { "" };
+    // An orientation image makes the run advance quaternions (it is never rendered here).
+    let orientation = if physics == Physics::Orientation { "[[output.image]]\nname = \"faces\"\ncolor = \"orientation\"\nat = [0.0]" } else { "" };
     let (heat_material, heat_table) = if heat {
         ("conductivity = 1.0\nheat_capacity = 840.0", "[heat]\ninitial_temperature = 300.0\nwall_temperature = 400.0")
     } else {
@@ -72,6 +76,7 @@ rpm = 5.0
 [fill]
 level = 0.5
 {heat_table}
+{orientation}
 [time]
 dt = {dt:e}
 settle = {settle:e}
@@ -82,6 +87,7 @@ stats_interval = {duration:e}
             Physics::Plain => "",
             Physics::Heat => "_heat",
             Physics::Adhesion => "_adhesion",
+            Physics::Orientation => "_orientation",
         },
         settle = settle_steps as f64 * dt,
         duration = steps as f64 * dt,
@@ -94,6 +100,7 @@ pub enum Physics {
     Plain,
     Heat,
     Adhesion,
+    Orientation,
 }
 
 /// (diameter, length, physics) of a named case.
@@ -102,6 +109,7 @@ fn case_geometry(name: &str) -> Option<(u32, u32, Physics)> {
         "d40" => Some((40, 4, Physics::Plain)),
         "d40heat" => Some((40, 4, Physics::Heat)),
         "d40adhesion" => Some((40, 4, Physics::Adhesion)),
+        "d40orientation" => Some((40, 4, Physics::Orientation)),
         "d80" => Some((80, 4, Physics::Plain)),
         "d80l16" => Some((80, 16, Physics::Plain)),
         _ => None,
@@ -204,9 +212,9 @@ pub fn run_bench(args: &BenchArgs) -> Result<(), Box<dyn std::error::Error>> {
     }
     println!("protocol: {} settling steps (untimed), {} timed steps at 5 rpm, dt = 1e-5 s", args.settle, args.steps);
     println!("{:<14} {:>7} {:>6} {:>7} {:>8} {:>9} {:>14} {:>9} {:>10}", "case", "N", "walls", "steps", "dt [s]", "wall [s]", "p-steps/s", "rebuilds", "contacts/p");
-    let mut results: Vec<BenchResult> = Vec::new();
+    let mut results: Vec<(&str, BenchResult)> = Vec::new();
     for case in &args.cases {
-        let (d, l, physics) = case_geometry(case).ok_or_else(|| format!("unknown bench case \"{case}\"; known: d40, d40heat, d40adhesion, d80, d80l16"))?;
+        let (d, l, physics) = case_geometry(case).ok_or_else(|| format!("unknown bench case \"{case}\"; known: d40, d40heat, d40adhesion, d40orientation, d80, d80l16"))?;
         let text = drum_scene_text(d, l, physics, args.settle, args.steps);
         let scene = parse_scene(&text, Path::new(&format!("<bench {case}>")))?;
         let r = bench_case(&ctx, &scene, args.profile)?;
@@ -214,11 +222,17 @@ pub fn run_bench(args: &BenchArgs) -> Result<(), Box<dyn std::error::Error>> {
             "{:<14} {:>7} {:>6} {:>7} {:>8.0e} {:>9.2} {:>14.3e} {:>9} {:>10.2}",
             case, r.particles, r.wall_particles, r.steps, r.dt, r.seconds, r.particle_steps_per_second(), r.rebuilds, r.contacts_per_particle
         );
-        results.push(r);
+        results.push((case.as_str(), r));
     }
-    if let (Some(first), Some(last)) = (results.first(), results.last()) {
+    let cost = |r: &BenchResult| r.seconds / (r.particles as f64 * r.steps as f64);
+    // The cost of each optional model: the d40 variants against d40, measured in this run.
+    if let Some((_, base)) = results.iter().find(|(c, _)| *c == "d40") {
+        for (case, r) in results.iter().filter(|(c, _)| c.starts_with("d40") && *c != "d40") {
+            let model = &case[3..];
+            println!("cost of {model}: {:.3} us per particle-step against {:.3} us without, x{:.2}", cost(r) * 1e6, cost(base) * 1e6, cost(r) / cost(base));
+        }
+    } else if let (Some((_, first)), Some((_, last))) = (results.first(), results.last()) {
         if results.len() > 1 {
-            let cost = |r: &BenchResult| r.seconds / (r.particles as f64 * r.steps as f64);
             println!("cost per particle-step: {:.3} us ({}) -> {:.3} us ({}), ratio {:.2}", cost(first) * 1e6, first.case, cost(last) * 1e6, last.case, cost(last) / cost(first));
         }
     }

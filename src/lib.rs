@@ -39,6 +39,7 @@
 //! assert!((v + 0.5).abs() < 1e-3, "rebound speed {v}");
 //! ```
 
+pub mod accuracy;
 pub mod analysis;
 pub mod bench;
 pub mod cpu;

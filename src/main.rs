@@ -72,6 +72,9 @@ enum Command {
     Info,
     /// Throughput of the peers' rotating drums (particle-steps per second).
     Bench(kiln::bench::BenchArgs),
+    /// Sweep the settings that trade cost for error (time steps, stiffness, precision) and
+    /// find where the integration fails; CSV and PNG charts to --output.
+    Accuracy(kiln::accuracy::AccuracyArgs),
 }
 
 fn main() -> ExitCode {
@@ -182,6 +185,9 @@ fn execute(command: Command) -> Result<(), Box<dyn std::error::Error>> {
             if opts.field_map && opts.view != kiln::render::View::Axial {
                 return Err("--field-map draws a cross-section: use --view axial".into());
             }
+            if opts.coloring == kiln::render::Coloring::Orientation && !scene.tracks_orientation() {
+                eprintln!("note: this run did not advance orientations (its scene has no orientation image), so faces show the initial orientation; add an [[output.image]] with color = \"orientation\" to track them");
+            }
             let ctx = GpuContext::new()?;
             let img = kiln::render::Renderer::new(&ctx).render(&ctx, &scene, &file.state, &opts)?;
             let out = out.unwrap_or_else(|| state.with_file_name(format!("{}_{color}.png", scene.name)));
@@ -214,6 +220,7 @@ fn execute(command: Command) -> Result<(), Box<dyn std::error::Error>> {
             println!("min uniform offset alignment: {}", l.min_uniform_buffer_offset_alignment);
         }
         Command::Bench(args) => kiln::bench::run_bench(&args)?,
+        Command::Accuracy(args) => kiln::accuracy::run_accuracy(&args)?,
     }
     Ok(())
 }

@@ -29,6 +29,8 @@ pub struct Model {
     pub period_z: Option<f64>,
     /// Verlet skin [m].
     pub skin: f64,
+    /// Smallest particle radius [m].
+    pub min_radius: f64,
     pub grid: Grid,
     /// Per particle: inverse mass [1/kg] and inverse moment of inertia [1/(kg m²)]; zero for walls.
     pub inverse: Vec<(f64, f64)>,
@@ -113,7 +115,7 @@ impl Model {
         // plus wall particles; a large particle among small ones has up to (r_max/r_min)² more.
         let ratio = (r_max / r_min).max(1.0);
         let max_neighbors = ((24.0 * ratio * ratio).ceil() as u32).clamp(24, 256);
-        Model { pairs, n_body_types, period_z, skin, grid, inverse, inverse_heat_capacity, max_neighbors }
+        Model { pairs, n_body_types, period_z, skin, min_radius: r_min, grid, inverse, inverse_heat_capacity, max_neighbors }
     }
 
     /// Pair constants of two body types.

@@ -33,6 +33,11 @@ impl Particles {
     pub fn len(&self) -> usize {
         self.position.len()
     }
+    /// Whether every position, velocity, spin and temperature is finite.
+    pub fn is_finite(&self) -> bool {
+        let v = |xs: &[DVec3]| xs.iter().all(|x| x.is_finite());
+        v(&self.position) && v(&self.velocity) && v(&self.omega) && self.temperature.iter().all(|t| t.is_finite())
+    }
     /// Whether there are no particles at all.
     pub fn is_empty(&self) -> bool {
         self.position.is_empty()

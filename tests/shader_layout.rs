@@ -7,7 +7,7 @@ use kiln::laws::PairParams;
 
 fn module(entry: &str) -> naga::Module {
     let spec = KERNELS.iter().find(|k| k.entry == entry).expect("kernel");
-    let source = compose(spec, KernelConstants { max_neighbors: 24, plastic: true, damping: true, heat: true, adhesion: true });
+    let source = compose(spec, KernelConstants { max_neighbors: 24, plastic: true, damping: true, heat: true, adhesion: true, orientation: true });
     naga::front::wgsl::parse_str(&source).unwrap_or_else(|e| panic!("{entry}: {}", e.emit_to_string(&source)))
 }
 

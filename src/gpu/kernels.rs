@@ -173,17 +173,20 @@ pub struct KernelConstants {
     pub heat: bool,
     /// Some pair adheres (Thornton–Ning normal, Thornton–Yin tangential, eqs. 2.14–2.31).
     pub adhesion: bool,
+    /// The scene reads particle orientations (an orientation image): quaternions are advanced.
+    pub orientation: bool,
 }
 
 impl KernelConstants {
     /// The constants a pair table needs.
-    pub fn for_pairs(max_neighbors: u32, pairs: &[crate::laws::PairParams], heat: bool) -> Self {
+    pub fn for_pairs(max_neighbors: u32, pairs: &[crate::laws::PairParams], heat: bool, orientation: bool) -> Self {
         KernelConstants {
             max_neighbors,
             plastic: pairs.iter().any(|p| p.plastic == 1),
             damping: pairs.iter().any(|p| p.damping > 0.0),
             heat,
             adhesion: pairs.iter().any(|p| p.surface_energy > 0.0),
+            orientation,
         }
     }
 }
@@ -208,8 +211,8 @@ pub fn file_bindings(spec: &KernelSpec) -> Vec<(&'static str, Access)> {
 /// The full WGSL source of one kernel: prelude, shared files, bindings, pass.
 pub fn compose(spec: &KernelSpec, constants: KernelConstants) -> String {
     let mut s = format!(
-        "// Generated prelude for `{}`.\nconst WORKGROUP_SIZE: u32 = {}u;\nconst MAX_NEIGHBORS: u32 = {}u;\nconst MODEL_PLASTIC: bool = {};\nconst MODEL_DAMPING: bool = {};\nconst MODEL_HEAT: bool = {};\nconst MODEL_ADHESION: bool = {};\n",
-        spec.entry, WORKGROUP_SIZE, constants.max_neighbors, constants.plastic, constants.damping, constants.heat, constants.adhesion
+        "// Generated prelude for `{}`.\nconst WORKGROUP_SIZE: u32 = {}u;\nconst MAX_NEIGHBORS: u32 = {}u;\nconst MODEL_PLASTIC: bool = {};\nconst MODEL_DAMPING: bool = {};\nconst MODEL_HEAT: bool = {};\nconst MODEL_ADHESION: bool = {};\nconst MODEL_ORIENTATION: bool = {};\n",
+        spec.entry, WORKGROUP_SIZE, constants.max_neighbors, constants.plastic, constants.damping, constants.heat, constants.adhesion, constants.orientation
     );
     s.push_str(COMMON);
     if spec.uses_grid {

@@ -27,6 +27,11 @@ const REDUCED_BYTES: u64 = std::mem::size_of::<Reduced>() as u64;
 /// explicit conduction turns unstable at 1, and errs by about the ratio itself).
 pub const THERMAL_RATIO_LIMIT: f64 = 0.2;
 
+/// Largest overlap, as a fraction of the smallest particle radius, before a run is stopped as
+/// unstable. Contact laws of spheres lose meaning long before (Hertz assumes η ≪ R; soft beads
+/// at 1 m/s reach ~0.05 R); an unstable integration passes it within a few steps of blowing up.
+pub const OVERLAP_RUNAWAY_FRACTION: f64 = 0.25;
+
 /// Why a GPU run stopped.
 #[derive(Debug, thiserror::Error)]
 pub enum StepError {
@@ -42,6 +47,8 @@ pub enum StepError {
     NonFiniteContact { i: u32, j: u32, step: u64, state: String },
     #[error("particle {particle} has a non-finite position or velocity at step {step} ({count} particles affected); the time step is probably too large for the contact stiffness")]
     NonFinite { particle: u32, count: u32, step: u64 },
+    #[error("the integration went unstable by step {step}: an overlap of {overlap:.3e} m is {fraction:.2} of the smallest radius (the run stops above {limit}); dt = {dt:.3e} s against the scene's stability limit {dt_limit:.3e} s (a tenth of the shortest Hertz contact time): lower time.dt")]
+    OverlapRunaway { step: u64, overlap: f64, fraction: f64, limit: f64, dt: f64, dt_limit: f64 },
 }
 
 /// Counters of the neighbour-list machinery.
@@ -95,7 +102,7 @@ impl<'a> GpuSimulation<'a> {
         };
         let device = &ctx.device;
         let gpu_state = GpuState::new(device, &params, &model, state);
-        let kernels = GpuKernels::new(device, KernelConstants::for_pairs(model.max_neighbors, &model.pairs, scene.heat.is_some()));
+        let kernels = GpuKernels::new(device, KernelConstants::for_pairs(model.max_neighbors, &model.pairs, scene.heat.is_some(), scene.tracks_orientation()));
         let bind_groups = super::kernels::KERNELS
             .iter()
             .map(|spec| {
@@ -262,6 +269,11 @@ impl<'a> GpuSimulation<'a> {
         }
         if self.last.non_finite > 0 {
             return Err(StepError::NonFinite { particle: self.last.first_non_finite, count: self.last.non_finite, step: self.step });
+        }
+        let fraction = self.last.max_overlap as f64 / self.model.min_radius;
+        if fraction > OVERLAP_RUNAWAY_FRACTION {
+            let t = &self.scene.time;
+            return Err(StepError::OverlapRunaway { step: self.step, overlap: self.last.max_overlap as f64, fraction, limit: OVERLAP_RUNAWAY_FRACTION, dt: t.dt, dt_limit: t.dt_limit });
         }
         let half_skin = 0.5 * self.model.skin;
         let moved = self.last.max_displacement as f64;

@@ -35,8 +35,29 @@ pub struct Series<'a> {
     pub markers: bool,
 }
 
+/// How an axis maps values.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Scale {
+    Linear,
+    /// Decades; non-positive values are left out.
+    Log,
+}
+
 /// Writes a line plot of `series` to `path` (800 × 560 px).
 pub fn line_plot(path: &Path, title: &str, x_label: &str, y_label: &str, series: &[Series<'_>]) -> Result<(), PlotError> {
+    scaled_plot(path, title, x_label, y_label, (Scale::Linear, Scale::Linear), series)
+}
+
+/// Writes a plot of `series` with the given (x, y) axis scales. Log axes are drawn over log10
+/// of the values with ticks labelled in the values themselves.
+pub fn scaled_plot(path: &Path, title: &str, x_label: &str, y_label: &str, scales: (Scale, Scale), series: &[Series<'_>]) -> Result<(), PlotError> {
+    let map = |v: f64, scale: Scale| match scale {
+        Scale::Linear => v,
+        Scale::Log if v > 0.0 => v.log10(),
+        Scale::Log => f64::NAN,
+    };
+    let mapped: Vec<Vec<(f64, f64)>> = series.iter().map(|s| s.points.iter().map(|&(x, y)| (map(x, scales.0), map(y, scales.1))).filter(|p| p.0.is_finite() && p.1.is_finite()).collect()).collect();
+    let series: Vec<Series<'_>> = series.iter().zip(&mapped).map(|(s, m)| Series { name: s.name, points: m, markers: s.markers }).collect();
     let fail = |e: &dyn std::fmt::Display| PlotError { path: path.display().to_string(), reason: e.to_string() };
     REGISTER.call_once(|| {
         let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, FONT);
@@ -74,8 +95,15 @@ pub fn line_plot(path: &Path, title: &str, x_label: &str, y_label: &str, series:
         .y_desc(y_label)
         .label_style(("sans-serif", 15))
         .axis_desc_style(("sans-serif", 17))
-        .x_label_formatter(&|v| if x_span < 0.01 || x_span > 1e4 { format!("{v:.2e}") } else { format!("{v:.3}") })
-        .y_label_formatter(&|v| axis_label(*v, y_span, y_scale))
+        .x_label_formatter(&|v| match scales.0 {
+            Scale::Log => format!("{:.1e}", 10f64.powf(*v)),
+            Scale::Linear if x_span < 0.01 || x_span > 1e4 => format!("{v:.2e}"),
+            Scale::Linear => format!("{v:.3}"),
+        })
+        .y_label_formatter(&|v| match scales.1 {
+            Scale::Log => format!("{:.1e}", 10f64.powf(*v)),
+            Scale::Linear => axis_label(*v, y_span, y_scale),
+        })
         .draw()
         .map_err(|e| fail(&e))?;
     let palette = [RGBColor(31, 58, 147), RGBColor(242, 142, 43), RGBColor(140, 20, 30), RGBColor(40, 150, 60), RGBColor(120, 190, 235), RGBColor(95, 45, 140)];

@@ -266,9 +266,15 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, opts: &RunOptions) -> Result<R
         bar.finish_and_clear();
     }
     let wall_seconds = start.elapsed().as_secs_f64();
-    // Keep the state even when the step failed: it shows where.
+    // Keep the state even when the step failed (it shows where), unless it went non-finite:
+    // no output holds NaN (statistics rows are written only after a batch passed its checks).
     let state = sim.read_state()?;
     let complete = state.step >= t.total_steps && !interrupted;
+    if !state.particles.is_finite() {
+        eprintln!("{}: not written, the state holds non-finite values; stats.csv ends at the last good batch", state_path.display());
+        result?;
+        return Err(StepError::NonFinite { particle: 0, count: 0, step: state.step }.into());
+    }
     if scene.heat.is_some() && matches!(scene.container, crate::scene::Container::Tumbler { .. }) {
         report::write_profiles(scene, &state)?;
     }

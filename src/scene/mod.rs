@@ -165,6 +165,13 @@ pub struct Scene {
 }
 
 impl Scene {
+    /// Whether the run must advance particle orientations: some image shows them (two-faced,
+    /// Janus particles). Spheres' contact laws do not depend on orientation, so other scenes
+    /// skip the quaternion update (the CPU reference always advances it).
+    pub fn tracks_orientation(&self) -> bool {
+        self.images.iter().any(|im| im.options.coloring == output::Coloring::Orientation)
+    }
+
     /// Radius of the largest species [m].
     pub fn max_radius(&self) -> f64 {
         self.species.iter().map(|s| s.radius).fold(0.0, f64::max)

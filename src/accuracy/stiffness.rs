@@ -1,0 +1,73 @@
+//! Stiffness reduction (the reference's practice of lowering E to speed tumbler runs): what it
+//! gains in speed and what it changes in the dynamic angle of repose, the Intensity of
+//! Segregation curve and the heating curve of a heated drum, against the stiffest run.
+
+use super::rigs;
+use super::{Point, Study};
+use crate::analysis::{mixing::mixing, profiles::free_surface_angle};
+use crate::gpu::{GpuContext, GpuSimulation};
+use crate::stats::Stats;
+
+/// What one drum run produced.
+struct DrumRun {
+    cost: rigs::Cost,
+    angle_deg: f64,
+    /// (t, IS) and (t, ⟨T⟩) at the sample times.
+    segregation: Vec<f64>,
+    temperature: Vec<f64>,
+}
+
+fn drum_run(ctx: &GpuContext, young: f64, settle: f64, duration: f64, samples: usize) -> Result<DrumRun, crate::gpu::StepError> {
+    let scene = rigs::drum_scene(0.05, young, "conductivity = 1.0\nheat_capacity = 840.0", "[heat]\ninitial_temperature = 300.0\nwall_temperature = 400.0", settle, duration);
+    let state = rigs::initial_state(&scene);
+    let mut sim = GpuSimulation::new(ctx, &scene, &state)?;
+    let t = &scene.time;
+    sim.advance_to(t.settle_steps)?;
+    let cell = 4.0 * scene.max_radius() * 2.0;
+    let (mut segregation, mut temperature) = (Vec::new(), Vec::new());
+    let start = std::time::Instant::now();
+    let span = t.total_steps - t.settle_steps;
+    for k in 1..=samples {
+        sim.advance_to(t.settle_steps + span * k as u64 / samples as u64)?;
+        let stats = Stats::from_reduced(sim.step(), t.dt, sim.reduced(), state.particles.n_free, true);
+        temperature.push(stats.mean_temperature.unwrap_or(f64::NAN));
+        let p = sim.read_state()?.particles;
+        segregation.push(mixing(&p, 0, cell).map_or(f64::NAN, |m| m.intensity_of_segregation));
+    }
+    let seconds = start.elapsed().as_secs_f64();
+    let p = sim.read_state()?.particles;
+    let angle_deg = free_surface_angle(&p, 2.0 * scene.max_radius()).map_or(f64::NAN, |a| a.to_degrees().abs());
+    let cost = rigs::Cost { particle_steps_per_second: p.n_free as f64 * span as f64 / seconds, wall_per_simulated: seconds / (span as f64 * t.dt) };
+    Ok(DrumRun { cost, angle_deg, segregation, temperature })
+}
+
+/// Runs the drum at each Young's modulus (stiffest first: the reference of the others).
+pub fn stiffness_study(ctx: &GpuContext, moduli: &[f64], settle: f64, duration: f64) -> Result<Study, crate::gpu::StepError> {
+    let samples = 10;
+    let runs: Vec<(f64, DrumRun)> = moduli.iter().map(|&e| drum_run(ctx, e, settle, duration, samples).map(|r| (e, r))).collect::<Result<_, _>>()?;
+    let reference = &runs[0].1;
+    let rms = |a: &[f64], b: &[f64], scale: f64| (a.iter().zip(b).map(|(x, y)| ((x - y) / scale).powi(2)).sum::<f64>() / a.len() as f64).sqrt();
+    let rise = |t: &[f64]| t.last().copied().unwrap_or(300.0) - 300.0;
+    let points = runs
+        .iter()
+        .map(|(e, r)| Point {
+            knob: *e,
+            cost: r.cost,
+            errors: vec![
+                ("angle_of_repose_deg", (r.angle_deg - reference.angle_deg).abs()),
+                ("segregation_curve", rms(&r.segregation, &reference.segregation, 1.0)),
+                ("heating_curve", rms(&r.temperature, &reference.temperature, rise(&reference.temperature).abs().max(1e-9))),
+                ("angle_deg", r.angle_deg),
+            ],
+        })
+        .collect();
+    Ok(Study {
+        name: "stiffness",
+        title: "stiffness reduction",
+        knob: "Young's modulus [Pa]",
+        error_meaning: "change against the stiffest run: angle of repose [deg], IS curve (RMS), heating curve (RMS over the stiffest run's rise)",
+        points,
+        guard: None,
+        failure: None,
+    })
+}
