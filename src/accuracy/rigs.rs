@@ -50,6 +50,7 @@ pub fn impact_scene(speed: f64, yield_stress: Option<f64>, dt_fraction: f64) -> 
 pub struct Impact {
     pub restitution: f64,
     pub peak_overlap: f64,
+    /// Steps in contact × dt [s].
     pub contact_time: f64,
     /// The run stayed finite.
     pub finite: bool,

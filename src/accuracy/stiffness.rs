@@ -24,7 +24,7 @@ fn drum_run(ctx: &GpuContext, young: f64, settle: f64, duration: f64, samples: u
     let t = &scene.time;
     sim.advance_to(t.settle_steps)?;
     let cell = 4.0 * scene.max_radius() * 2.0;
-    let (mut segregation, mut temperature) = (Vec::new(), Vec::new());
+    let (mut segregation, mut temperature, mut angles) = (Vec::new(), Vec::new(), Vec::new());
     let start = std::time::Instant::now();
     let span = t.total_steps - t.settle_steps;
     for k in 1..=samples {
@@ -33,11 +33,15 @@ fn drum_run(ctx: &GpuContext, young: f64, settle: f64, duration: f64, samples: u
         temperature.push(stats.mean_temperature.unwrap_or(f64::NAN));
         let p = sim.read_state()?.particles;
         segregation.push(mixing(&p, 0, cell).map_or(f64::NAN, |m| m.intensity_of_segregation));
+        // The dynamic angle of repose: the fitted free surface, averaged over the second half.
+        if 2 * k > samples {
+            angles.push(free_surface_angle(&p, 2.0 * scene.max_radius()).map_or(f64::NAN, |a| a.to_degrees().abs()));
+        }
     }
     let seconds = start.elapsed().as_secs_f64();
-    let p = sim.read_state()?.particles;
-    let angle_deg = free_surface_angle(&p, 2.0 * scene.max_radius()).map_or(f64::NAN, |a| a.to_degrees().abs());
-    let cost = rigs::Cost { particle_steps_per_second: p.n_free as f64 * span as f64 / seconds, wall_per_simulated: seconds / (span as f64 * t.dt) };
+    let angle_deg = angles.iter().sum::<f64>() / angles.len().max(1) as f64;
+    let n_free = state.particles.n_free as f64;
+    let cost = rigs::Cost { particle_steps_per_second: n_free * span as f64 / seconds, wall_per_simulated: seconds / (span as f64 * t.dt) };
     Ok(DrumRun { cost, angle_deg, segregation, temperature })
 }
 

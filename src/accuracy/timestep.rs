@@ -5,7 +5,7 @@ use super::rigs::{self, Cost};
 use super::{Point, Study};
 use crate::cpu::CpuSimulation;
 use crate::gpu::GpuContext;
-use crate::laws::timestep::{hertz_contact_time, hertz_max_overlap};
+use crate::laws::timestep::hertz_max_overlap;
 
 /// The two quartz spheres of the impact rig.
 pub const IMPACT_SPEED: f64 = 0.5;
@@ -20,7 +20,7 @@ pub fn impact_constants() -> (f64, f64, f64) {
 /// Contact time-step fractions: errors of impacts and of an undamped bed, cost of a drum.
 pub fn contact_study(ctx: &GpuContext, fractions: &[f64], bed_duration: f64, cost_steps: u64) -> Result<Study, crate::gpu::StepError> {
     let (m, r, e) = impact_constants();
-    let (overlap_exact, time_exact) = (hertz_max_overlap(m, r, e, IMPACT_SPEED), hertz_contact_time(m, r, e, IMPACT_SPEED));
+    let overlap_exact = hertz_max_overlap(m, r, e, IMPACT_SPEED);
     let plastic_exact = rigs::thornton_restitution(m, r, e, YIELD_PRESSURE, IMPACT_SPEED);
     let mut points = Vec::new();
     for &f in fractions {
@@ -35,7 +35,6 @@ pub fn contact_study(ctx: &GpuContext, fractions: &[f64], bed_duration: f64, cos
             cost,
             errors: vec![
                 ("peak_overlap", (elastic.peak_overlap / overlap_exact - 1.0).abs()),
-                ("contact_time", (elastic.contact_time / time_exact - 1.0).abs()),
                 ("elastic_restitution", (elastic.restitution - 1.0).abs()),
                 ("plastic_restitution", (plastic.restitution - plastic_exact).abs()),
                 ("bed_energy_drift", drift),

@@ -338,6 +338,26 @@ impl<'a> GpuSimulation<'a> {
         Ok(bytemuck::cast_slice(&self.download("contact_times")?).to_vec())
     }
 
+    /// Positions (xyz, radius) and velocities (xyz, 1/m) of the first `n` particles, in one
+    /// download (what a collision rig records every step).
+    pub fn read_leading_particles(&self, n: usize) -> Result<(Vec<Vec4>, Vec<Vec4>), StepError> {
+        let bytes = (n.min(self.state.n_total as usize) * 16) as u64;
+        let staging = self.ctx.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("leading particles"),
+            size: 2 * bytes,
+            usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let mut encoder = self.ctx.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("leading particles") });
+        encoder.copy_buffer_to_buffer(self.state.buffer("pos"), 0, &staging, 0, bytes);
+        encoder.copy_buffer_to_buffer(self.state.buffer("vel"), 0, &staging, bytes, bytes);
+        self.ctx.queue.submit([encoder.finish()]);
+        let raw = read_buffer(self.ctx, &staging, 0, 2 * bytes)?;
+        let all: &[Vec4] = bytemuck::cast_slice(&raw);
+        let half = all.len() / 2;
+        Ok((all[..half].to_vec(), all[half..].to_vec()))
+    }
+
     /// Downloads one named GPU buffer as raw bytes (diagnostics and tests).
     pub fn download(&self, name: &str) -> Result<Vec<u8>, StepError> {
         let b = self.state.buffer(name);

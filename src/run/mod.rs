@@ -230,7 +230,8 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, opts: &RunOptions) -> Result<R
             break;
         }
         if let Some(recorder) = collision.as_mut() {
-            recorder.record(&sim.read_state()?.particles, t.dt);
+            let (pos, vel) = sim.read_leading_particles(2)?;
+            recorder.record(&pos, &vel, t.dt);
         }
         if sim.step() % t.stats_every == 0 {
             last = Stats::from_reduced(sim.step(), t.dt, sim.reduced(), particles, scene.heat.is_some());

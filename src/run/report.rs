@@ -193,14 +193,17 @@ impl CollisionRecorder {
         CollisionRecorder { mass: 1.0 / model.inverse[0].0, previous_velocity: initial.particles.velocity[0], step: initial.step, rows: Vec::new() }
     }
 
-    /// Records the step that produced `p` (one step after the last record).
-    pub(super) fn record(&mut self, p: &crate::state::Particles, dt: f64) {
+    /// Records the step that produced positions (xyz, radius) and velocities `pos`, `vel` of
+    /// the pair (one step after the last record).
+    pub(super) fn record(&mut self, pos: &[glam::Vec4], vel: &[glam::Vec4], dt: f64) {
         self.step += 1;
-        let d = p.position[1] - p.position[0];
+        let v3 = |v: glam::Vec4| glam::DVec3::new(v.x as f64, v.y as f64, v.z as f64);
+        let d = v3(pos[1]) - v3(pos[0]);
         let n = d / d.length();
-        let overlap = p.radius[0] + p.radius[1] - d.length();
-        let force = (p.velocity[0] - self.previous_velocity) * self.mass / dt;
-        self.previous_velocity = p.velocity[0];
+        let overlap = pos[0].w as f64 + pos[1].w as f64 - d.length();
+        let velocity = v3(vel[0]);
+        let force = (velocity - self.previous_velocity) * self.mass / dt;
+        self.previous_velocity = velocity;
         let normal = -force.dot(n);
         let tangential = (force + n * normal).length();
         self.rows.push((self.step as f64 * dt, overlap, normal, tangential));
