@@ -353,3 +353,26 @@ fn tangential_loading_peels_at_savkoor_briggs_and_slides_at_the_thornton_yin_lim
         assert!((last / slide - 1.0).abs() < 1e-6, "slides at eq. 2.29: {last:e} vs {slide:e}");
     }
 }
+
+/// The reference's Fig. 7: a 0.05 m/s impact of elastic adhesive spheres rebounds without
+/// damping; with the shipped scenario's damping it sticks and comes to rest at the JKR
+/// equilibrium, F = 0 at a³ = 9πΓR*²/E*, δ_eq = a²/R* − 2√(πΓa/E*).
+#[test]
+fn damping_lets_a_fast_adhesive_impact_stick_at_the_jkr_equilibrium() {
+    let text = std::fs::read_to_string("scenarios/collision_adhesive_damped.toml").unwrap();
+    let a = (9.0 * PI * GAMMA * r_star().powi(2) / e_star()).cbrt();
+    let eta_eq = jkr_d(a, r_star());
+    for (damping, sticks) in [("0.0", false), ("3.0e-7", true)] {
+        let scene = common::scene(&text.replace("damping = 3.0e-7", &format!("damping = {damping}")));
+        let mut sim = CpuSimulation::new(&scene, &common::initial_state(&scene));
+        sim.advance_to(scene.time.total_steps);
+        let p = &sim.state().particles;
+        let overlap = 2.0 * R - (p.position[1] - p.position[0]).length();
+        let stuck = sim.pair_history(0, 1).is_some();
+        eprintln!("damping {damping}: in contact at the end {stuck}, overlap {overlap:.3e} m (JKR equilibrium {eta_eq:.3e} m)");
+        assert_eq!(stuck, sticks, "damping {damping}");
+        if sticks {
+            assert!((overlap / eta_eq - 1.0).abs() < 0.01, "rests at {overlap:e}, equilibrium {eta_eq:e}");
+        }
+    }
+}

@@ -4,8 +4,8 @@
 //! overlaps of these impacts; over a few thousand contact steps the outcome (rebound velocity)
 //! moves by a few 1e-3 of the impact speed, more where the outcome hinges on a neck's last
 //! steps (adhesive breaks) or on a stuck pair's residual oscillation. Measured: at most
-//! 2.2e-4 of the impact speed without adhesion (limit 5e-3), 1.5e-2 for the stuck, damped pair
-//! at 5 mm/s (limit 5e-2), positions within 1e-4 of the radius (limit 1e-3).
+//! 2.2e-4 of the impact speed without adhesion (limit 5e-3), 6e-3 for the stuck, damped pair
+//! (limit 5e-2), positions within 1e-4 of the radius (limit 1e-3).
 
 mod common;
 
