@@ -6,8 +6,14 @@
 
 // A pair not in contact this step: zero effect in both slots; a contact that has just ended
 // is dropped (counted, if with a wall, in the duration histogram) and starts afresh if it
-// re-forms.
+// re-forms. Slots of pairs that were not open already hold zeros and are not written again:
+// most listed pairs are apart, and their writes were most of the pass's memory traffic.
 fn clear_contact(slot: u32) {
+    let hb = hist_b[slot];
+    if (hb.x == 0.0 && hb.w == 0.0) {
+        // Not open last step either: its slots already hold zeros (a rebuild clears them all).
+        return;
+    }
     let other = partner[slot];
     slot_force[slot] = vec4<f32>(0.0);
     slot_torque[slot] = vec4<f32>(0.0);
@@ -17,17 +23,14 @@ fn clear_contact(slot: u32) {
         slot_heat[slot] = vec2<f32>(0.0);
         slot_heat[other] = vec2<f32>(0.0);
     }
-    let hb = hist_b[slot];
-    if (hb.x != 0.0 || hb.w != 0.0) {
-        if (MODEL_HEAT && nbr[slot] >= params.n_free) {
-            // Wall contact durations, in steps, binned by powers of two.
-            atomicAdd(&contact_times[min(firstLeadingBit(max(u32(hb.z), 1u)), 31u)], 1u);
-        }
-        hist_a[slot] = vec4<f32>(0.0);
-        hist_b[slot] = vec4<f32>(0.0);
-        if (MODEL_ADHESION) {
-            hist_c[slot] = vec4<f32>(0.0);
-        }
+    if (MODEL_HEAT && nbr[slot] >= params.n_free) {
+        // Wall contact durations, in steps, binned by powers of two.
+        atomicAdd(&contact_times[min(firstLeadingBit(max(u32(hb.z), 1u)), 31u)], 1u);
+    }
+    hist_a[slot] = vec4<f32>(0.0);
+    hist_b[slot] = vec4<f32>(0.0);
+    if (MODEL_ADHESION) {
+        hist_c[slot] = vec4<f32>(0.0);
     }
 }
 

@@ -188,6 +188,11 @@ impl<'a> GpuSimulation<'a> {
 
     fn queue_rebuild(&self, encoder: &mut wgpu::CommandEncoder) {
         encoder.clear_buffer(self.state.buffer("cell_count"), 0, None);
+        // New lists give slots new pairs: start them all from zero (contact_forces writes only
+        // the slots of open contacts, and zeros once when a contact ends).
+        for name in ["slot_force", "slot_torque", "slot_heat"] {
+            encoder.clear_buffer(self.state.buffer(name), 0, None);
+        }
         {
             let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("rebuild"), timestamp_writes: None });
             let (n_free, n_total) = (self.state.n_free, self.state.n_total);
