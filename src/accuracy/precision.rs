@@ -42,6 +42,7 @@ pub fn precision_study(ctx: &GpuContext, checkpoints: &[u64]) -> Result<Study, c
     let mut gpu = GpuSimulation::new(ctx, &scene, &state)?;
     let mut points = Vec::new();
     for &n in checkpoints {
+        eprintln!("  precision: to step {n}");
         cpu.advance_to(n);
         gpu.advance_to(n)?;
         let (c0, g0) = (cpu.state().particles.clone(), gpu.read_state()?.particles);

@@ -48,7 +48,11 @@ fn drum_run(ctx: &GpuContext, young: f64, settle: f64, duration: f64, samples: u
 /// Runs the drum at each Young's modulus (stiffest first: the reference of the others).
 pub fn stiffness_study(ctx: &GpuContext, moduli: &[f64], settle: f64, duration: f64) -> Result<Study, crate::gpu::StepError> {
     let samples = 10;
-    let runs: Vec<(f64, DrumRun)> = moduli.iter().map(|&e| drum_run(ctx, e, settle, duration, samples).map(|r| (e, r))).collect::<Result<_, _>>()?;
+    let mut runs: Vec<(f64, DrumRun)> = Vec::new();
+    for (k, &e) in moduli.iter().enumerate() {
+        eprintln!("  stiffness: E = {e:.1e} Pa ({}/{})", k + 1, moduli.len());
+        runs.push((e, drum_run(ctx, e, settle, duration, samples)?));
+    }
     let reference = &runs[0].1;
     let rms = |a: &[f64], b: &[f64], scale: f64| (a.iter().zip(b).map(|(x, y)| ((x - y) / scale).powi(2)).sum::<f64>() / a.len() as f64).sqrt();
     let rise = |t: &[f64]| t.last().copied().unwrap_or(300.0) - 300.0;

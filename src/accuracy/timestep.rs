@@ -24,6 +24,7 @@ pub fn contact_study(ctx: &GpuContext, fractions: &[f64], bed_duration: f64, cos
     let plastic_exact = rigs::thornton_restitution(m, r, e, YIELD_PRESSURE, IMPACT_SPEED);
     let mut points = Vec::new();
     for &f in fractions {
+        eprintln!("  timestep: dt = {f} t_Hertz");
         let elastic = rigs::impact(&rigs::impact_scene(IMPACT_SPEED, None, f));
         let plastic = rigs::impact(&rigs::impact_scene(IMPACT_SPEED, Some(YIELD_PRESSURE), f));
         let bed = rigs::bed_scene(f, bed_duration);
