@@ -54,7 +54,7 @@ pub struct Study {
 #[derive(Clone, Debug, clap::Args)]
 pub struct AccuracyArgs {
     /// Studies to run: timestep, thermal, stability, precision, stiffness.
-    #[arg(long, value_delimiter = ',', default_values_t = ["timestep", "thermal", "stability", "precision", "stiffness"].map(String::from).to_vec())]
+    #[arg(long, value_delimiter = ',', default_values_t = STUDIES.map(String::from).to_vec())]
     pub studies: Vec<String>,
     /// Output folder for the CSV files and charts.
     #[arg(long, default_value = "out/accuracy")]
@@ -63,6 +63,9 @@ pub struct AccuracyArgs {
     #[arg(long)]
     pub quick: bool,
 }
+
+/// The studies `kiln accuracy` knows, in the order it runs them by default.
+pub const STUDIES: [&str; 5] = ["timestep", "thermal", "stability", "precision", "stiffness"];
 
 /// Runs one named study.
 pub fn run_study(ctx: &GpuContext, name: &str, quick: bool) -> Result<Vec<Study>, Box<dyn std::error::Error>> {
@@ -189,6 +192,9 @@ pub fn print_study(study: &Study) {
 
 /// `kiln accuracy`.
 pub fn run_accuracy(args: &AccuracyArgs) -> Result<(), Box<dyn std::error::Error>> {
+    if let Some(bad) = args.studies.iter().find(|s| !STUDIES.contains(&s.as_str())) {
+        return Err(format!("unknown study \"{bad}\"; known: {}", STUDIES.join(", ")).into());
+    }
     let ctx = GpuContext::new()?;
     println!("kiln accuracy on {}{}", ctx.describe(), if args.quick { " (quick)" } else { "" });
     std::fs::create_dir_all(&args.output).map_err(|e| format!("{}: {e}", args.output.display()))?;
