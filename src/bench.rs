@@ -18,7 +18,7 @@ use crate::state::SimState;
 pub struct BenchArgs {
     /// Cases to run: d40 (40 d across, 4 d long), d80 (80 d, 4 d), d80l16 (80 d, 16 d), and
     /// d40heat (d40 with conduction: k = 1 W/(m K), c = 840 J/(kg K), walls at 400 K, bed at
-    /// 300 K, the peers' heated run), d40adhesion (d40 with JKR adhesion at Bo = 15),
+    /// 300 K, the peers' heated run), d40adhesion (d40 with Thornton-Ning adhesion at Bo_vdw = 15, eq. 3.1),
     /// d40orientation (d40 advancing orientations, as for Janus images). Each d40 variant's cost
     /// is printed against d40's: what a scene pays for that optional model.
     #[arg(long, value_delimiter = ',', default_values_t = vec!["d40".to_string(), "d40heat".to_string(), "d40adhesion".to_string(), "d40orientation".to_string(), "d80".to_string(), "d80l16".to_string()])]
@@ -41,9 +41,9 @@ pub struct BenchArgs {
 pub fn drum_scene_text(diameter_d: u32, length_d: u32, physics: Physics, settle_steps: u64, steps: u64) -> String {
     let dt = 1.0e-5;
     let heat = physics == Physics::Heat;
-    // Granular Bond number Bo = F_c / (m g) = 15 (the reference's base case): F_c = 3πΓR* with
-    // R* = 1 mm and m g = 3.29e-4 N gives Γ = 0.523 J/m².
-    let adhesion = if physics == Physics::Adhesion { "surface_energy = 0.523" } else { "" };
+    // Granular Bond number Bo_vdw = 2πΓR*/(m g) = 15 (eq. 3.1, the reference's base case): with
+    // R* = 1 mm and m g = 3.29e-4 N, Γ = 0.785 J/m².
+    let adhesion = if physics == Physics::Adhesion { "surface_energy = 0.785" } else { "" };
     // An orientation image makes the run advance quaternions (it is never rendered here).
     let orientation = if physics == Physics::Orientation { "[[output.image]]\nname = \"faces\"\ncolor = \"orientation\"\nat = [0.0]" } else { "" };
     let (heat_material, heat_table) = if heat {

@@ -206,6 +206,15 @@ fn execute(command: Command) -> Result<(), Box<dyn std::error::Error>> {
             if let Some(limit) = t.neck_dt_limit {
                 println!("adhesion: time-step limit resolving the JKR neck in {} steps {limit:.3e} s", kiln::scene::NECK_STEPS);
             }
+            let bonds = kiln::analysis::bond::scene_bond_numbers(&scene);
+            if !bonds.is_empty() {
+                let list: Vec<String> = bonds.iter().map(|(pair, bo)| format!("{pair} {bo:.3}")).collect();
+                println!("granular Bond numbers Bo_vdw (eq. 3.1): {}", list.join(", "));
+            }
+            if let Some(b) = kiln::analysis::bond::scene_binary_bond(&scene) {
+                let state = if b.predicts_mixing() { "mixed (the unlike pair binds strongest)" } else { "segregated" };
+                println!("binary prediction (eqs. 3.2-3.3): R1 = Bo11/Bo12 = {:.3}, R2 = Bo22/Bo12 = {:.3}: {state}", b.ratio_1, b.ratio_2);
+            }
             kiln::run::check_time_step(&scene, false)?;
         }
         Command::Info => {

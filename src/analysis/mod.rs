@@ -1,5 +1,6 @@
 //! Analyses of a run's outputs (the dissertation's measures).
 
+pub mod bond;
 pub mod contacts;
 pub mod heating;
 pub mod mixing;
