@@ -8,8 +8,7 @@
 // is dropped (counted, if with a wall, in the duration histogram) and starts afresh if it
 // re-forms. Slots of pairs that were not open already hold zeros and are not written again:
 // most listed pairs are apart, and their writes were most of the pass's memory traffic.
-fn clear_contact(slot: u32) {
-    let hb = hist_b[slot];
+fn clear_contact(slot: u32, hb: vec4<f32>) {
     if (hb.x == 0.0 && hb.w == 0.0) {
         // Not open last step either: its slots already hold zeros (a rebuild clears them all).
         return;
@@ -55,11 +54,17 @@ fn contact_forces(@builtin(global_invocation_id) gid: vec3<u32>) {
         let pj = pos[nbr[slot]];
         let d = minimum_image(pj.xyz - pi.xyz);
         // Touching, or an adhesive contact whose neck may still hold at negative overlap.
-        if (in_contact(pi.w + pj.w - length(d)) || (MODEL_ADHESION && hist_b[slot].w > 0.0)) {
+        var queue = in_contact(pi.w + pj.w - length(d));
+        if (!queue) {
+            let hb = hist_b[slot];
+            queue = MODEL_ADHESION && hb.w > 0.0;
+            if (!queue) {
+                clear_contact(slot, hb);
+            }
+        }
+        if (queue) {
             touching[n_touching] = slot;
             n_touching = n_touching + 1u;
-        } else {
-            clear_contact(slot);
         }
     }
     for (var k = 0u; k < n_touching; k = k + 1u) {
@@ -84,11 +89,12 @@ fn contact_forces(@builtin(global_invocation_id) gid: vec3<u32>) {
         if (MODEL_ADHESION) {
             hc = hist_c[slot];
         }
-        let history = ContactHistory(hb.x, hb.w, hc.x, hc.y, (bits & 2u) != 0u, TangentialState(ha.xyz, ha.w, (bits & 1u) != 0u));
+        let normal_history = NormalHistory(hb.x, hb.w, hc.x, hc.y, hc.z);
+        let history = ContactHistory(normal_history, (bits & 2u) != 0u, TangentialState(ha.xyz, ha.w, (bits & 1u) != 0u));
         let pair = pairs[pair_index(bi, body[j])];
         let result = contact_force(geo, pair, history, params.dt);
         if (!result.out.open) {
-            clear_contact(slot); // an adhesive neck that broke
+            clear_contact(slot, hb); // an adhesive neck that broke
             continue;
         }
         let h = result.history;
@@ -100,9 +106,9 @@ fn contact_forces(@builtin(global_invocation_id) gid: vec3<u32>) {
         hist_a[slot] = vec4<f32>(h.tangential.force, h.tangential.reversal);
         // z: the contact's age in steps (statistics only; exact in f32 up to 2^24 steps).
         let new_bits = select(0u, 1u, h.tangential.increasing) + select(0u, 2u, h.peeled);
-        hist_b[slot] = vec4<f32>(h.eta_max, f32(new_bits), hb.z + 1.0, h.contact_radius);
+        hist_b[slot] = vec4<f32>(h.normal.eta_max, f32(new_bits), hb.z + 1.0, h.normal.contact_radius);
         if (MODEL_ADHESION) {
-            hist_c[slot] = vec4<f32>(h.plastic_force, h.plastic_radius, 0.0, 0.0);
+            hist_c[slot] = vec4<f32>(h.normal.plastic_force, h.normal.plastic_radius, h.normal.yield_radius, 0.0);
         }
         // w: the overlap (statistics) and, in the owner's torque slot, 1 per open contact.
         let tpl = result.out.torque_per_lever;

@@ -2,6 +2,9 @@
 //! download, and the state file.
 
 use glam::{DQuat, DVec3};
+
+use crate::laws::normal::NormalHistory;
+use crate::laws::tangential::TangentialState;
 use serde::{Deserialize, Serialize};
 
 /// All particles of a scene: free particles first (`0..n_free`), then kinematic wall particles.
@@ -66,9 +69,35 @@ pub struct PairHistory {
     /// Adhesive contacts once yielded: the contact radius at the largest overlap [m].
     #[serde(default)]
     pub plastic_radius: f64,
+    /// Adhesive contacts once yielded: the yield radius of eq. 2.18 [m].
+    #[serde(default)]
+    pub yield_radius: f64,
     /// Adhesive contacts: peeling has completed.
     #[serde(default)]
     pub peeled: bool,
+}
+
+impl PairHistory {
+    pub fn new(i: u32, j: u32, normal: &NormalHistory, tangential: &TangentialState, peeled: bool) -> Self {
+        PairHistory {
+            i,
+            j,
+            eta_max: normal.eta_max,
+            tangential_force: tangential.force,
+            reversal: tangential.reversal,
+            increasing: tangential.increasing,
+            contact_radius: normal.contact_radius,
+            plastic_force: normal.plastic_force,
+            plastic_radius: normal.plastic_radius,
+            yield_radius: normal.yield_radius,
+            peeled,
+        }
+    }
+
+    /// The normal law's part of the history.
+    pub fn normal_history(&self) -> NormalHistory {
+        NormalHistory { eta_max: self.eta_max, contact_radius: self.contact_radius, plastic_force: self.plastic_force, plastic_radius: self.plastic_radius, yield_radius: self.yield_radius }
+    }
 }
 
 /// Everything needed to continue a run.

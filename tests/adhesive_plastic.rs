@@ -5,7 +5,8 @@
 mod common;
 
 use kiln::cpu::CpuSimulation;
-use kiln::laws::adhesion::{plastic_stiffness, thornton_ning_normal, yield_radius, AdhesiveNormalHistory};
+use kiln::laws::adhesion::{plastic_stiffness, thornton_ning_normal, yield_radius};
+use kiln::laws::normal::NormalHistory;
 use kiln::laws::normal::thornton_normal;
 use kiln::laws::tangential::TangentialState;
 use kiln::laws::tangential_adhesion::thornton_yin_tangential;
@@ -151,13 +152,13 @@ fn vanishing_surface_energy_recovers_the_non_adhesive_plastic_law() {
             }
         })
         .collect();
-    let (mut h, mut eta_max, mut worst) = (AdhesiveNormalHistory::default(), 0.0f64, 0.0f64);
+    let (mut h, mut eta_max, mut worst) = (NormalHistory::default(), 0.0f64, 0.0f64);
     for &eta in &path {
         eta_max = eta_max.max(eta);
         let plain = thornton_normal(eta, eta_max, e, r, Some(SIGMA_Y)).force;
         let Some(adhesive) = thornton_ning_normal(eta, &h, e, r, tiny, Some(SIGMA_Y)) else {
             assert!(plain == 0.0, "adhesive law out of contact at eta {eta:e} where Thornton gives {plain:e}");
-            h = AdhesiveNormalHistory { contact_radius: 0.0, ..h };
+            h = NormalHistory { contact_radius: 0.0, ..h };
             continue;
         };
         h = adhesive.history;

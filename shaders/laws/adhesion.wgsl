@@ -49,12 +49,15 @@ fn jkr_normal(eta: f32, previous_radius: f32, e_star: f32, r_star: f32, surface_
     return MaybeNormal(true, NormalContact(jkr_force(a, e_star, r_star, surface_energy), a));
 }
 
+fn jkr_central_pressure(a: f32, e_star: f32, r_star: f32, surface_energy: f32) -> f32 {
+    return 2.0 * e_star * a / (PI * r_star) - sqrt(4.0 * surface_energy * e_star / (PI * a));
+}
+
 fn yield_radius(e_star: f32, r_star: f32, surface_energy: f32, yield_pressure: f32) -> f32 {
     var a = PI * yield_pressure * r_star / (2.0 * e_star);
     for (var k = 0u; k < YIELD_ITERATIONS; k = k + 1u) {
-        let adhesive = sqrt(4.0 * surface_energy * e_star / (PI * a));
-        let g = 2.0 * e_star * a / (PI * r_star) - adhesive - yield_pressure;
-        let slope = 2.0 * e_star / (PI * r_star) + 0.5 * adhesive / a;
+        let g = jkr_central_pressure(a, e_star, r_star, surface_energy) - yield_pressure;
+        let slope = 2.0 * e_star / (PI * r_star) + 0.5 * sqrt(4.0 * surface_energy * e_star / (PI * a)) / a;
         a = a - g / slope;
     }
     return a;
@@ -75,22 +78,15 @@ fn unloading_radius(r_star: f32, max_force: f32, max_radius: f32, e_star: f32, s
     return r_star * f1_max / (max_force + sqrt(4.0 * pull_off_force(surface_energy, r_star) * f1_max));
 }
 
-struct AdhesiveNormalHistory {
-    eta_max: f32,          // largest overlap [m]
-    contact_radius: f32,   // last step's [m]; 0 before first touch
-    plastic_force: f32,    // once yielded: force at the largest overlap [N]
-    plastic_radius: f32,   // once yielded: contact radius there [m]; 0 while elastic
-}
-
 struct AdhesiveNormal {
     open: bool,
     normal: NormalContact,
     pull_off: f32,         // F_c, or F_cU after yield [N]
-    history: AdhesiveNormalHistory,
+    history: NormalHistory,
 }
 
-fn thornton_ning_normal(eta: f32, history: AdhesiveNormalHistory, e_star: f32, r_star: f32, surface_energy: f32, plastic: bool, yield_pressure: f32) -> AdhesiveNormal {
-    let yielded = history.plastic_radius > 0.0;
+fn thornton_ning_normal(eta: f32, history: NormalHistory, e_star: f32, r_star: f32, surface_energy: f32, plastic: bool, yield_pressure: f32) -> AdhesiveNormal {
+    let yielded = history.yield_radius > 0.0;
     if (yielded && eta < history.eta_max) {
         // Unloading / reloading on the flattened radius, eqs. 2.21-2.24, through (eta_max, F_max).
         let r_p = unloading_radius(r_star, history.plastic_force, history.plastic_radius, e_star, surface_energy);
@@ -116,11 +112,15 @@ fn thornton_ning_normal(eta: f32, history: AdhesiveNormalHistory, e_star: f32, r
     if (!MODEL_PLASTIC || !plastic || !elastic.open) {
         return AdhesiveNormal(elastic.open, elastic.normal, pull_off, next);
     }
-    let a_y = yield_radius(e_star, r_star, surface_energy, yield_pressure);
-    if (!yielded && a < a_y) {
+    if (!yielded && jkr_central_pressure(a, e_star, r_star, surface_energy) < yield_pressure) {
         return AdhesiveNormal(true, elastic.normal, pull_off, next);
     }
-    // Eq. 2.20 with k_n^p of eq. 2.19, from the last largest load (or from the yield point b).
+    // Eq. 2.20 with k_n^p of eq. 2.19, from the last largest load, or from the yield point b
+    // (whose radius is solved once and kept).
+    var a_y = history.yield_radius;
+    if (!yielded) {
+        a_y = yield_radius(e_star, r_star, surface_energy, yield_pressure);
+    }
     let k_p = plastic_stiffness(a, a_y, e_star, r_star, surface_energy, yield_pressure);
     var force: f32;
     if (yielded) {
@@ -130,5 +130,6 @@ fn thornton_ning_normal(eta: f32, history: AdhesiveNormalHistory, e_star: f32, r
     }
     next.plastic_force = force;
     next.plastic_radius = a;
+    next.yield_radius = a_y;
     return AdhesiveNormal(true, NormalContact(force, a), pull_off, next);
 }

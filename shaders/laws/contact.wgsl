@@ -2,10 +2,7 @@
 // Mirror of src/laws/contact.rs.
 
 struct ContactHistory {
-    eta_max: f32,                 // largest overlap so far [m]
-    contact_radius: f32,          // adhesive contacts: normal-law radius of the last step [m]; 0 before touch
-    plastic_force: f32,           // adhesive contacts once yielded: force at the largest overlap [N]
-    plastic_radius: f32,          // adhesive contacts once yielded: contact radius there [m]
+    normal: NormalHistory,        // largest overlap; adhesive radii and plastic state
     peeled: bool,                 // adhesive contacts: peeling has completed (eq. 2.25)
     tangential: TangentialState,
 }
@@ -30,7 +27,7 @@ struct ContactResult {
 }
 
 fn empty_history() -> ContactHistory {
-    return ContactHistory(0.0, 0.0, 0.0, 0.0, false, TangentialState(vec3<f32>(0.0), 0.0, true));
+    return ContactHistory(NormalHistory(0.0, 0.0, 0.0, 0.0, 0.0), false, TangentialState(vec3<f32>(0.0), 0.0, false));
 }
 
 fn no_contact() -> ContactResult {
@@ -56,20 +53,15 @@ fn contact_force(geo: ContactGeometry, pair: PairParams, history: ContactHistory
     var pull_off = 0.0;
     var normal: NormalContact;
     if (adhesive) {
-        let normal_history = AdhesiveNormalHistory(history.eta_max, history.contact_radius, history.plastic_force, history.plastic_radius);
-        let adhesive_normal = thornton_ning_normal(geo.overlap, normal_history, pair.e_star, geo.r_star, gamma, plastic, pair.yield_pressure);
+        let adhesive_normal = thornton_ning_normal(geo.overlap, history.normal, pair.e_star, geo.r_star, gamma, plastic, pair.yield_pressure);
         if (!adhesive_normal.open) {
             return no_contact();
         }
-        let h = adhesive_normal.history;
-        next.eta_max = h.eta_max;
-        next.contact_radius = h.contact_radius;
-        next.plastic_force = h.plastic_force;
-        next.plastic_radius = h.plastic_radius;
+        next.normal = adhesive_normal.history;
         pull_off = adhesive_normal.pull_off;
         if (adhesive_normal.normal.contact_radius <= 0.0) {
             // Flattened surfaces apart: no force, the tangential spring is released.
-            next.tangential = TangentialState(vec3<f32>(0.0), 0.0, true);
+            next.tangential = TangentialState(vec3<f32>(0.0), 0.0, false);
             next.peeled = false;
             return ContactResult(ContactOutput(vec3<f32>(0.0), vec3<f32>(0.0), 0.0, true), next);
         }
@@ -78,8 +70,8 @@ fn contact_force(geo: ContactGeometry, pair: PairParams, history: ContactHistory
         if (!in_contact(geo.overlap)) {
             return no_contact();
         }
-        next.eta_max = max(history.eta_max, geo.overlap);
-        normal = thornton_normal(geo.overlap, next.eta_max, pair.e_star, geo.r_star, plastic, pair.yield_pressure);
+        next.normal.eta_max = max(history.normal.eta_max, geo.overlap);
+        normal = thornton_normal(geo.overlap, next.normal.eta_max, pair.e_star, geo.r_star, plastic, pair.yield_pressure);
     }
     // Damping (eq. 2.32); only an adhesive contact may pull.
     let approach_speed = dot(geo.relative_velocity, n);

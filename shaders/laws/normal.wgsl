@@ -10,6 +10,15 @@ struct NormalContact {
     contact_radius: f32,   // a [m]
 }
 
+// History of a contact's normal law; the non-adhesive law reads only eta_max.
+struct NormalHistory {
+    eta_max: f32,          // largest overlap [m]
+    contact_radius: f32,   // adhesive: last step's [m]; 0 before touch or while apart
+    plastic_force: f32,    // adhesive, once yielded: force at the largest overlap [N]
+    plastic_radius: f32,   // adhesive, once yielded: contact radius there [m]
+    yield_radius: f32,     // adhesive, once yielded: a_y of eq. 2.18 [m]; 0 while elastic
+}
+
 fn yield_overlap(e_star: f32, r_star: f32, yield_pressure: f32) -> f32 {
     let a_y = PI * yield_pressure * r_star / (2.0 * e_star);
     return a_y * a_y / r_star;

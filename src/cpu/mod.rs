@@ -39,7 +39,7 @@ impl CpuSimulation {
             .iter()
             .map(|c| {
                 let tangential = crate::laws::tangential::TangentialState { force: c.tangential_force, reversal: c.reversal, increasing: c.increasing };
-                ((c.i, c.j), ContactHistory { eta_max: c.eta_max, contact_radius: c.contact_radius, plastic_force: c.plastic_force, plastic_radius: c.plastic_radius, peeled: c.peeled, tangential })
+                ((c.i, c.j), ContactHistory { normal: c.normal_history(), peeled: c.peeled, tangential })
             })
             .collect();
         CpuSimulation { scene: scene.clone(), model, state: state.clone(), history, contacts: 0, max_overlap: 0.0, max_thermal_ratio: 0.0 }
@@ -208,18 +208,7 @@ impl CpuSimulation {
         st.contacts = self
             .history
             .iter()
-            .map(|(&(i, j), h)| PairHistory {
-                i,
-                j,
-                eta_max: h.eta_max,
-                tangential_force: h.tangential.force,
-                reversal: h.tangential.reversal,
-                increasing: h.tangential.increasing,
-                contact_radius: h.contact_radius,
-                plastic_force: h.plastic_force,
-                plastic_radius: h.plastic_radius,
-                peeled: h.peeled,
-            })
+            .map(|(&(i, j), h)| PairHistory::new(i, j, &h.normal, &h.tangential, h.peeled))
             .collect();
         st
     }

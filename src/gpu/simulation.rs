@@ -16,7 +16,7 @@ use super::params::{Reduced, StepClock, StepParams};
 use super::state::GpuState;
 use crate::model::Model;
 use crate::scene::Scene;
-use crate::state::{PairHistory, SimState};
+use crate::state::SimState;
 
 /// Longest batch of steps recorded into one submission.
 pub const MAX_BATCH: u64 = 256;
@@ -101,8 +101,9 @@ impl<'a> GpuSimulation<'a> {
             skin: model.skin as f32,
         };
         let device = &ctx.device;
-        let gpu_state = GpuState::new(device, &params, &model, state);
-        let kernels = GpuKernels::new(device, KernelConstants::for_pairs(model.max_neighbors, &model.pairs, scene.heat.is_some(), scene.tracks_orientation()));
+        let constants = KernelConstants::for_pairs(model.max_neighbors, &model.pairs, scene.heat.is_some(), scene.tracks_orientation());
+        let gpu_state = GpuState::new(device, &params, &model, state, constants.adhesion);
+        let kernels = GpuKernels::new(device, constants);
         let bind_groups = super::kernels::KERNELS
             .iter()
             .map(|spec| {
@@ -407,18 +408,8 @@ impl<'a> GpuSimulation<'a> {
                 let slot = s * particles.n_free + i; // slot-major, as slot_index() in common.wgsl
                 let j = nbr[slot];
                 if j as usize > i && (hist_b[slot].x > 0.0 || hist_b[slot].w > 0.0) {
-                    contacts.push(PairHistory {
-                        i: i as u32,
-                        j,
-                        eta_max: hist_b[slot].x as f64,
-                        tangential_force: v3(hist_a[slot]),
-                        reversal: hist_a[slot].w as f64,
-                        increasing: hist_b[slot].y as u32 & 1 != 0,
-                        contact_radius: hist_b[slot].w as f64,
-                        plastic_force: hist_c.get(slot).map_or(0.0, |c| c.x as f64),
-                        plastic_radius: hist_c.get(slot).map_or(0.0, |c| c.y as f64),
-                        peeled: hist_b[slot].y as u32 & 2 != 0,
-                    });
+                    let c = hist_c.get(slot).copied().unwrap_or(Vec4::ZERO);
+                    contacts.push(super::state::unpack_history(i as u32, j, [hist_a[slot], hist_b[slot], c]));
                 }
             }
         }

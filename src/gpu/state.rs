@@ -8,7 +8,7 @@ use wgpu::util::DeviceExt;
 
 use super::params::{Reduced, StepParams};
 use crate::model::Model;
-use crate::state::{Particles, SimState};
+use crate::state::{PairHistory, Particles, SimState};
 
 /// Bins of the wall-contact duration histogram: bin b counts contacts of 2^b to 2^(b+1) − 1 steps.
 pub const CONTACT_TIME_BINS: usize = 32;
@@ -22,6 +22,38 @@ pub struct GpuState {
     pub n_cells: u32,
 }
 
+/// A contact's history in its GPU slots, as `contact_forces.wgsl` reads and writes them:
+/// `hist_a` = (tangential force, reversal T*), `hist_b` = (η_max, flags: 1 increasing, 2 peeled;
+/// age in steps, contact radius), `hist_c` (adhesive scenes) = (plastic force, plastic radius,
+/// yield radius, 0).
+pub fn pack_history(c: &PairHistory) -> [Vec4; 3] {
+    let flags = u32::from(c.increasing) + 2 * u32::from(c.peeled);
+    [
+        c.tangential_force.as_vec3().extend(c.reversal as f32),
+        Vec4::new(c.eta_max as f32, flags as f32, 0.0, c.contact_radius as f32),
+        Vec4::new(c.plastic_force as f32, c.plastic_radius as f32, c.yield_radius as f32, 0.0),
+    ]
+}
+
+/// The inverse of [`pack_history`] for the pair (i, j).
+pub fn unpack_history(i: u32, j: u32, [a, b, c]: [Vec4; 3]) -> PairHistory {
+    let flags = b.y as u32;
+    let f = |x: f32| x as f64;
+    PairHistory {
+        i,
+        j,
+        eta_max: f(b.x),
+        tangential_force: a.truncate().as_dvec3(),
+        reversal: f(a.w),
+        increasing: flags & 1 != 0,
+        contact_radius: f(b.w),
+        plastic_force: f(c.x),
+        plastic_radius: f(c.y),
+        yield_radius: f(c.z),
+        peeled: flags & 2 != 0,
+    }
+}
+
 fn vec4s(items: impl Iterator<Item = Vec4>) -> Vec<Vec4> {
     items.collect()
 }
@@ -29,11 +61,12 @@ fn vec4s(items: impl Iterator<Item = Vec4>) -> Vec<Vec4> {
 impl GpuState {
     /// Uploads a state. The contacts' histories are laid out as "old" neighbour lists holding
     /// only the open contacts, so that the first neighbour build carries them by pair.
-    pub fn new(device: &wgpu::Device, params: &StepParams, model: &Model, state: &SimState) -> Self {
+    /// `adhesive`: the kernels adhere (`KernelConstants::adhesion`), so the plastic history
+    /// buffer gets a slot per contact.
+    pub fn new(device: &wgpu::Device, params: &StepParams, model: &Model, state: &SimState, adhesive: bool) -> Self {
         let p: &Particles = &state.particles;
         let max_neighbors = model.max_neighbors;
         let pairs = &model.pairs;
-        let adhesive = pairs.iter().any(|p| p.surface_energy > 0.0); // as KernelConstants::for_pairs
         let inverse: Vec<(f32, f32)> = model.inverse.iter().map(|&(a, b)| (a as f32, b as f32)).collect();
         let n_total = p.len() as u32;
         let n_free = p.n_free as u32;
@@ -92,11 +125,10 @@ impl GpuState {
             if s < k {
                 let slot = s * p.n_free + i; // slot-major, as slot_index() in common.wgsl
                 nbr[slot] = c.j;
-                hist_a[slot] = c.tangential_force.as_vec3().extend(c.reversal as f32);
-                let flags = u32::from(c.increasing) + 2 * u32::from(c.peeled); // as in contact_forces.wgsl
-                hist_b[slot] = Vec4::new(c.eta_max as f32, flags as f32, 0.0, c.contact_radius as f32);
+                let [a, b, h] = pack_history(c);
+                (hist_a[slot], hist_b[slot]) = (a, b);
                 if adhesive {
-                    hist_c[slot] = Vec4::new(c.plastic_force as f32, c.plastic_radius as f32, 0.0, 0.0);
+                    hist_c[slot] = h;
                 }
                 nbr_count[i] += 1;
             }

@@ -25,7 +25,7 @@
 //!
 //! Mirrored by `shaders/laws/adhesion.wgsl`: same names, same order.
 
-use super::normal::NormalContact;
+use super::normal::{NormalContact, NormalHistory};
 
 /// Newton iterations solving δ(a) = δ for the contact radius (quadratic convergence; the
 /// previous step's radius is within a few per cent).
@@ -82,16 +82,22 @@ pub fn jkr_normal(eta: f64, previous_radius: f64, e_star: f64, r_star: f64, surf
     Some(NormalContact { force: jkr_force(a, e_star, r_star, surface_energy), contact_radius: a })
 }
 
-/// Contact radius at first yield, eq. 2.18 (read with JKR's central pressure, see the module
-/// header): 2E*a/(πR*) − √(4ΓE*/(πa)) = σ_y. The left side is increasing and concave in a, so
-/// Newton from the Hertz root (a lower bound) converges monotonically [m].
+/// JKR's central contact pressure at contact radius `a`, 2E*a/(πR*) − √(4ΓE*/(πa)): the left
+/// side of eq. 2.18, read as explained in the module header [Pa]. Increasing in a.
+pub fn jkr_central_pressure(a: f64, e_star: f64, r_star: f64, surface_energy: f64) -> f64 {
+    let pi = std::f64::consts::PI;
+    2.0 * e_star * a / (pi * r_star) - (4.0 * surface_energy * e_star / (pi * a)).sqrt()
+}
+
+/// Contact radius at first yield, eq. 2.18: `jkr_central_pressure(a_y) = σ_y`. The pressure is
+/// increasing and concave in a, so Newton from the Hertz root (a lower bound) converges
+/// monotonically [m]. Solved once per contact, when it first yields.
 pub fn yield_radius(e_star: f64, r_star: f64, surface_energy: f64, yield_pressure: f64) -> f64 {
     let pi = std::f64::consts::PI;
     let mut a = pi * yield_pressure * r_star / (2.0 * e_star);
     for _ in 0..YIELD_ITERATIONS {
-        let adhesive = (4.0 * surface_energy * e_star / (pi * a)).sqrt();
-        let g = 2.0 * e_star * a / (pi * r_star) - adhesive - yield_pressure;
-        let slope = 2.0 * e_star / (pi * r_star) + 0.5 * adhesive / a;
+        let g = jkr_central_pressure(a, e_star, r_star, surface_energy) - yield_pressure;
+        let slope = 2.0 * e_star / (pi * r_star) + 0.5 * (4.0 * surface_energy * e_star / (pi * a)).sqrt() / a;
         a -= g / slope;
     }
     a
@@ -116,34 +122,21 @@ pub fn unloading_radius(r_star: f64, max_force: f64, max_radius: f64, e_star: f6
     r_star * f1_max / (max_force + (4.0 * pull_off_force(surface_energy, r_star) * f1_max).sqrt())
 }
 
-/// History of the adhesive normal law.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct AdhesiveNormalHistory {
-    /// Largest overlap reached [m].
-    pub eta_max: f64,
-    /// Contact radius of the last step [m]; 0 before first touch.
-    pub contact_radius: f64,
-    /// Once yielded: the force at the largest overlap [N].
-    pub plastic_force: f64,
-    /// Once yielded: the contact radius at the largest overlap [m]; 0 while elastic.
-    pub plastic_radius: f64,
-}
-
 /// The adhesive normal law at one instant.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct AdhesiveNormal {
     pub normal: NormalContact,
     /// Pull-off force of the curve in use: F_c, or F_cU after yield [N].
     pub pull_off: f64,
-    pub history: AdhesiveNormalHistory,
+    pub history: NormalHistory,
 }
 
 /// Thornton & Ning (1998): the adhesive normal contact at overlap `eta`. `yield_pressure` is
 /// `None` for an elastic pair. `None` when there is no contact (not touching, or broken); a
 /// zero contact radius when the flattened surfaces of a yielded contact are apart while the
 /// spheres still overlap.
-pub fn thornton_ning_normal(eta: f64, history: &AdhesiveNormalHistory, e_star: f64, r_star: f64, surface_energy: f64, yield_pressure: Option<f64>) -> Option<AdhesiveNormal> {
-    let yielded = history.plastic_radius > 0.0;
+pub fn thornton_ning_normal(eta: f64, history: &NormalHistory, e_star: f64, r_star: f64, surface_energy: f64, yield_pressure: Option<f64>) -> Option<AdhesiveNormal> {
+    let yielded = history.yield_radius > 0.0;
     if yielded && eta < history.eta_max {
         // Unloading / reloading on the flattened radius, eqs. 2.21–2.24, through (η_max, F_max).
         let r_p = unloading_radius(r_star, history.plastic_force, history.plastic_radius, e_star, surface_energy);
@@ -157,32 +150,31 @@ pub fn thornton_ning_normal(eta: f64, history: &AdhesiveNormalHistory, e_star: f
                 return None;
             }
             let apart = NormalContact { force: 0.0, contact_radius: 0.0 };
-            return Some(AdhesiveNormal { normal: apart, pull_off, history: AdhesiveNormalHistory { contact_radius: 0.0, ..*history } });
+            return Some(AdhesiveNormal { normal: apart, pull_off, history: NormalHistory { contact_radius: 0.0, ..*history } });
         };
-        let next = AdhesiveNormalHistory { contact_radius: normal.contact_radius, ..*history };
+        let next = NormalHistory { contact_radius: normal.contact_radius, ..*history };
         return Some(AdhesiveNormal { normal, pull_off, history: next });
     }
     // Elastic JKR (eqs. 2.15–2.17), or plastic loading at the elastic contact radius.
     let elastic = jkr_normal(eta, history.contact_radius, e_star, r_star, surface_energy)?;
     let a = elastic.contact_radius;
-    let eta_max = history.eta_max.max(eta);
     let pull_off = pull_off_force(surface_energy, r_star);
-    let mut next = AdhesiveNormalHistory { eta_max, contact_radius: a, ..*history };
+    let mut next = NormalHistory { eta_max: history.eta_max.max(eta), contact_radius: a, ..*history };
     let Some(p_y) = yield_pressure else {
         return Some(AdhesiveNormal { normal: elastic, pull_off, history: next });
     };
-    let a_y = yield_radius(e_star, r_star, surface_energy, p_y);
-    if !yielded && a < a_y {
+    if !yielded && jkr_central_pressure(a, e_star, r_star, surface_energy) < p_y {
         return Some(AdhesiveNormal { normal: elastic, pull_off, history: next });
     }
-    // Eq. 2.20 with k_n^p of eq. 2.19, from the last largest load (or from the yield point b).
+    // Eq. 2.20 with k_n^p of eq. 2.19, from the last largest load, or from the yield point b
+    // (whose radius is solved once and kept).
+    let a_y = if yielded { history.yield_radius } else { yield_radius(e_star, r_star, surface_energy, p_y) };
     let k_p = plastic_stiffness(a, a_y, e_star, r_star, surface_energy, p_y);
     let force = if yielded {
         history.plastic_force + k_p * (eta - history.eta_max)
     } else {
         jkr_force(a_y, e_star, r_star, surface_energy) + k_p * (eta - jkr_overlap(a_y, e_star, r_star, surface_energy))
     };
-    next.plastic_force = force;
-    next.plastic_radius = a;
+    (next.plastic_force, next.plastic_radius, next.yield_radius) = (force, a, a_y);
     Some(AdhesiveNormal { normal: NormalContact { force, contact_radius: a }, pull_off, history: next })
 }

@@ -3,8 +3,8 @@
 
 use glam::DVec3;
 
-use super::adhesion::{thornton_ning_normal, AdhesiveNormalHistory};
-use super::normal::thornton_normal;
+use super::adhesion::thornton_ning_normal;
+use super::normal::{thornton_normal, NormalHistory};
 use super::pair::PairParams;
 use super::tangential::{project_tangential, walton_braun_tangential, TangentialState};
 use super::tangential_adhesion::thornton_yin_tangential;
@@ -13,14 +13,8 @@ use super::tangential_adhesion::thornton_yin_tangential;
 /// `ContactHistory` slots keyed by the particle pair).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct ContactHistory {
-    /// Largest overlap reached by the contact [m] (drives the plastic branch).
-    pub eta_max: f64,
-    /// Adhesive contacts: the contact radius of the last step [m]; 0 before first touch.
-    pub contact_radius: f64,
-    /// Adhesive contacts once yielded: the force at the largest overlap [N].
-    pub plastic_force: f64,
-    /// Adhesive contacts once yielded: the contact radius at the largest overlap [m].
-    pub plastic_radius: f64,
+    /// The normal law's history (largest overlap; adhesive radii and plastic state).
+    pub normal: NormalHistory,
     /// Adhesive contacts: peeling has completed (eq. 2.25).
     pub peeled: bool,
     /// Tangential spring state.
@@ -74,17 +68,10 @@ pub fn contact_force(geo: &ContactGeometry, pair: &PairParams, history: &Contact
     let mut next = *history;
     let mut pull_off = 0.0;
     let normal = if adhesive {
-        let normal_history = AdhesiveNormalHistory {
-            eta_max: history.eta_max,
-            contact_radius: history.contact_radius,
-            plastic_force: history.plastic_force,
-            plastic_radius: history.plastic_radius,
-        };
-        let Some(adhesive_normal) = thornton_ning_normal(geo.overlap, &normal_history, e_star, geo.r_star, gamma, yield_pressure) else {
+        let Some(adhesive_normal) = thornton_ning_normal(geo.overlap, &history.normal, e_star, geo.r_star, gamma, yield_pressure) else {
             return (ContactOutput::default(), ContactHistory::default());
         };
-        let h = adhesive_normal.history;
-        (next.eta_max, next.contact_radius, next.plastic_force, next.plastic_radius) = (h.eta_max, h.contact_radius, h.plastic_force, h.plastic_radius);
+        next.normal = adhesive_normal.history;
         pull_off = adhesive_normal.pull_off;
         if adhesive_normal.normal.contact_radius <= 0.0 {
             // Flattened surfaces apart: no force, the tangential spring is released.
@@ -97,8 +84,8 @@ pub fn contact_force(geo: &ContactGeometry, pair: &PairParams, history: &Contact
         if !in_contact(geo.overlap) {
             return (ContactOutput::default(), ContactHistory::default());
         }
-        next.eta_max = history.eta_max.max(geo.overlap);
-        thornton_normal(geo.overlap, next.eta_max, e_star, geo.r_star, yield_pressure)
+        next.normal.eta_max = history.normal.eta_max.max(geo.overlap);
+        thornton_normal(geo.overlap, next.normal.eta_max, e_star, geo.r_star, yield_pressure)
     };
     // Damping (eq. 2.32); only an adhesive contact may pull.
     let approach_speed = geo.relative_velocity.dot(n);

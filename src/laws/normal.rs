@@ -23,6 +23,23 @@ pub struct NormalContact {
     pub contact_radius: f64,
 }
 
+/// History of a contact's normal law. The non-adhesive law reads only `eta_max`; the adhesive
+/// law (`adhesion.rs`) all of it.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct NormalHistory {
+    /// Largest overlap reached [m].
+    pub eta_max: f64,
+    /// Adhesive: the contact radius of the last step [m]; 0 before first touch (or while the
+    /// flattened surfaces of a yielded contact are apart).
+    pub contact_radius: f64,
+    /// Adhesive, once yielded: the force at the largest overlap [N].
+    pub plastic_force: f64,
+    /// Adhesive, once yielded: the contact radius at the largest overlap [m].
+    pub plastic_radius: f64,
+    /// Adhesive, once yielded: the yield radius a_y of eq. 2.18 [m]; 0 while elastic.
+    pub yield_radius: f64,
+}
+
 /// Overlap at first yield: the Hertz peak pressure 2E*a/(πR*) reaches p_y (eq. 2.18, Γ = 0).
 pub fn yield_overlap(e_star: f64, r_star: f64, yield_pressure: f64) -> f64 {
     let a_y = std::f64::consts::PI * yield_pressure * r_star / (2.0 * e_star);
