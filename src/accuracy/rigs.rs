@@ -25,6 +25,13 @@ pub fn scene(text: &str, what: &str) -> Scene {
     parse_scene(text, Path::new(what)).unwrap_or_else(|e| panic!("accuracy study scene {what}: {e}"))
 }
 
+/// The scene `text(dt)` gives, with dt = `dt_fraction` × its Hertz contact time (any fraction:
+/// the studies go past the guard). The contact time comes from a first parse.
+fn at_fraction(text: impl Fn(f64) -> String, dt_fraction: f64, what: &str) -> Scene {
+    let probe = scene(&text(1e-9), what);
+    scene(&text(dt_fraction * 10.0 * probe.time.dt_limit), what)
+}
+
 pub fn initial_state(scene: &Scene) -> SimState {
     SimState { step: 0, particles: initial_particles(scene).unwrap_or_else(|e| panic!("{}: {e}", scene.name)), contacts: Vec::new() }
 }
@@ -40,9 +47,7 @@ pub fn impact_scene(speed: f64, yield_stress: Option<f64>, dt_fraction: f64) -> 
              [time]\ndt = {dt:e}\nduration = 3.0e-6\nstats_interval = 1.0e-6\n"
         )
     };
-    let probe = scene(&text(1e-9), "impact");
-    let t_hertz = 10.0 * probe.time.dt_limit;
-    scene(&text(dt_fraction * t_hertz), "impact")
+    at_fraction(text, dt_fraction, "impact")
 }
 
 /// What a head-on impact did.
@@ -82,9 +87,9 @@ pub fn impact(scene: &Scene) -> Impact {
 /// in closed form: loading work (2/5)k η_y^{5/2} + F_y(η−η_y) + ½k_p(η−η_y)² = ½m*v² gives
 /// η_max; unloading is Hertzian on R*p and returns (2/5) F_max (η_max − η_p).
 pub fn thornton_restitution(m_star: f64, r_star: f64, e_star: f64, p_y: f64, speed: f64) -> f64 {
-    let k = 4.0 / 3.0 * e_star * r_star.sqrt();
-    let a_y = std::f64::consts::PI * p_y * r_star / (2.0 * e_star);
-    let eta_y = a_y * a_y / r_star;
+    use crate::laws::normal::{hertz_stiffness, yield_overlap};
+    let k = hertz_stiffness(e_star, r_star);
+    let eta_y = yield_overlap(e_star, r_star, p_y);
     let f_y = k * eta_y.powf(1.5);
     let k_p = std::f64::consts::PI * p_y * r_star;
     let energy = 0.5 * m_star * speed * speed;
@@ -97,7 +102,7 @@ pub fn thornton_restitution(m_star: f64, r_star: f64, e_star: f64, p_y: f64, spe
     let f_max = f_y + k_p * s;
     let ratio = (2.0 * f_max + f_y) / (3.0 * f_y);
     let r_p = r_star * (f_y / f_max) * ratio.powf(1.5);
-    let s_unload = (f_max / (4.0 / 3.0 * e_star * r_p.sqrt())).powf(2.0 / 3.0);
+    let s_unload = (f_max / hertz_stiffness(e_star, r_p)).powf(2.0 / 3.0);
     (0.4 * f_max * s_unload / energy).sqrt()
 }
 
@@ -111,8 +116,7 @@ pub fn bed_scene(dt_fraction: f64, duration: f64) -> Scene {
              [fill]\nlevel = 0.5\njitter = 0.02\n[time]\ndt = {dt:e}\nduration = {duration:e}\nstats_interval = {duration:e}\n"
         )
     };
-    let probe = scene(&text(1e-6), "elastic_bed");
-    scene(&text(dt_fraction * 10.0 * probe.time.dt_limit), "elastic_bed")
+    at_fraction(text, dt_fraction, "elastic_bed")
 }
 
 /// Kinetic + gravitational + Hertz elastic energy of a state [J] (positions at the step,
@@ -179,8 +183,7 @@ pub fn drum_scene(dt_fraction: f64, young: f64, extra_material: &str, extra: &st
              [time]\ndt = {dt:e}\nsettle = {settle:e}\nduration = {duration:e}\nstats_interval = {duration:e}\n"
         )
     };
-    let probe = scene(&text(1e-6), "cost_drum");
-    scene(&text(dt_fraction * 10.0 * probe.time.dt_limit), "cost_drum")
+    at_fraction(text, dt_fraction, "cost_drum")
 }
 
 /// Times `steps` GPU steps of `scene` after `warmup` untimed ones.

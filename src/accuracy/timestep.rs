@@ -56,7 +56,7 @@ pub fn contact_study(ctx: &GpuContext, fractions: &[f64], bed_duration: f64, cos
 /// Relative error of the temperature difference of two conducting spheres after `e_folds`
 /// e-folds, against exp(−e_folds), on the CPU reference; infinite if it went non-finite.
 pub fn conduction_error(ratio: f64, e_folds: f64) -> (f64, bool) {
-    let (scene, state, _) = rigs::conduction_pair(ratio, e_folds);
+    let (scene, state, rate) = rigs::conduction_pair(ratio, e_folds);
     let mut sim = CpuSimulation::new(&scene, &state);
     let mut overshoot = false;
     let mut step = 0;
@@ -67,7 +67,7 @@ pub fn conduction_error(ratio: f64, e_folds: f64) -> (f64, bool) {
         overshoot |= t[0] < t[1];
     }
     let t = &sim.state().particles.temperature;
-    let exact = 100.0 * (-(scene.time.total_steps as f64 * scene.time.dt) * rigs::conduction_pair(ratio, e_folds).2).exp();
+    let exact = 100.0 * (-rate * scene.time.total_steps as f64 * scene.time.dt).exp();
     let err = ((t[0] - t[1]) / exact - 1.0).abs();
     (if err.is_finite() { err } else { f64::INFINITY }, overshoot)
 }
