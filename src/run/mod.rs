@@ -62,6 +62,8 @@ pub enum RunError {
     NeckTimeStep { dt: f64, limit: f64, steps: f64 },
     #[error("time step {dt:.3e} s is too coarse for the heat exchange (eq. 2.35: dt·ΣHc/(ρcV) must stay below 0.2 for a particle with 12 contacts); the largest safe time step is {limit:.3e} s; lower time.dt, or pass --unsafe-dt to run anyway (the run still stops if the ratio is exceeded)")]
     ThermalTimeStep { dt: f64, limit: f64 },
+    #[error("the state went non-finite by step {step} although every batch passed its checks; state.json was not written")]
+    NonFiniteState { step: u64 },
     #[error("time step {dt:.3e} s exceeds the stability limit {limit:.3e} s (a tenth of the shortest Hertz contact time of the scene's materials); lower time.dt, use dt = \"auto\", or pass --unsafe-dt to run anyway at the risk of overlap runaway and NaN")]
     UnstableTimeStep { dt: f64, limit: f64 },
 }
@@ -274,7 +276,7 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, opts: &RunOptions) -> Result<R
     if !state.particles.is_finite() {
         eprintln!("{}: not written, the state holds non-finite values; stats.csv ends at the last good batch", state_path.display());
         result?;
-        return Err(StepError::NonFinite { particle: 0, count: 0, step: state.step }.into());
+        return Err(RunError::NonFiniteState { step: state.step });
     }
     if scene.heat.is_some() && matches!(scene.container, crate::scene::Container::Tumbler { .. }) {
         report::write_profiles(scene, &state)?;
