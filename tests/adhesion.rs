@@ -8,23 +8,10 @@ use kiln::cpu::CpuSimulation;
 use kiln::gpu::GpuSimulation;
 use std::f64::consts::PI;
 
-const R: f64 = 1.0e-4;
-const RHO: f64 = 2650.0;
-const E: f64 = 7.0e10;
-const NU: f64 = 0.3;
-const GAMMA: f64 = 0.2;
+use common::quartz::{e_star, jkr_break_radius, jkr_force, jkr_overlap, jkr_touch_radius, m_star, r_star, GAMMA};
 
-fn e_star() -> f64 {
-    E / (2.0 * (1.0 - NU * NU))
-}
-fn r_star() -> f64 {
-    R / 2.0
-}
 fn pull_off() -> f64 {
-    3.0 * PI * GAMMA * r_star()
-}
-fn m_star() -> f64 {
-    RHO * 4.0 / 3.0 * PI * R.powi(3) / 2.0
+    common::quartz::pull_off(r_star())
 }
 
 /// Break overlap of the JKR neck: dδ/da = 0 at a³ = πΓR*²/(4E*), where δ = −3a²/R*, i.e.
@@ -89,10 +76,9 @@ fn jkr_contact_snaps_on_pulls_off_and_breaks_where_the_closed_forms_say() {
 /// (δ_f), W = −∫ F dδ along the JKR curve, gives ½ m* V_s² = W. Integrated here from the
 /// closed-form curve parametrised by the contact radius.
 fn sticking_velocity() -> f64 {
-    let (e, r, g) = (e_star(), r_star(), GAMMA);
-    let force = |a: f64| 4.0 * e * a.powi(3) / (3.0 * r) - 4.0 * (PI * g * e * a.powi(3)).sqrt();
-    let overlap = |a: f64| a * a / r - 2.0 * (PI * g * a / e).sqrt();
-    let (a_break, a_touch) = ((PI * g * r * r / (4.0 * e)).cbrt(), (4.0 * PI * g * r * r / e).cbrt());
+    let r = r_star();
+    let (force, overlap) = (|a: f64| jkr_force(a, r), |a: f64| jkr_overlap(a, r));
+    let (a_break, a_touch) = (jkr_break_radius(r), jkr_touch_radius(r));
     let n = 20000;
     let mut work = 0.0;
     for k in 0..n {

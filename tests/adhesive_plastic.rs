@@ -12,47 +12,16 @@ use kiln::laws::tangential::TangentialState;
 use kiln::laws::tangential_adhesion::thornton_yin_tangential;
 use std::f64::consts::PI;
 
-const R: f64 = 1.0e-4;
-const RHO: f64 = 2650.0;
-const E: f64 = 7.0e10;
-const NU: f64 = 0.3;
-const GAMMA: f64 = 0.2;
-const MU: f64 = 0.35;
+use common::quartz::{e_star, g_star, jkr_break_radius, m_star, pull_off, r_star, GAMMA, MU, R};
+use common::quartz::{jkr_force as jkr_f, jkr_overlap as jkr_d, jkr_overlap_slope as jkr_dd};
+
 /// Limiting contact pressure of the reference's Fig. 5 (printed "0.3 MPa"; at 0.3 MPa every
 /// contact would yield below the snap-on radius, so read as 0.3 GPa).
 const SIGMA_Y: f64 = 3.0e8;
 
-fn e_star() -> f64 {
-    E / (2.0 * (1.0 - NU * NU))
-}
-fn g_star() -> f64 {
-    let g = E / (2.0 * (1.0 + NU));
-    g / (2.0 * (2.0 - NU))
-}
-fn r_star() -> f64 {
-    R / 2.0
-}
-fn m_star() -> f64 {
-    RHO * 4.0 / 3.0 * PI * R.powi(3) / 2.0
-}
-fn pull_off(r: f64) -> f64 {
-    3.0 * PI * GAMMA * r
-}
-
-// JKR curves on a curvature radius r, parametrised by the contact radius (Johnson 1985).
-fn jkr_f(a: f64, r: f64) -> f64 {
-    4.0 * e_star() * a.powi(3) / (3.0 * r) - 4.0 * (PI * GAMMA * e_star() * a.powi(3)).sqrt()
-}
-fn jkr_d(a: f64, r: f64) -> f64 {
-    a * a / r - 2.0 * (PI * GAMMA * a / e_star()).sqrt()
-}
-fn jkr_dd(a: f64, r: f64) -> f64 {
-    2.0 * a / r - (PI * GAMMA / (e_star() * a)).sqrt()
-}
 /// Contact radius on the stable JKR branch at overlap d, by bisection.
 fn jkr_a(d: f64, r: f64) -> f64 {
-    let a_break = (PI * GAMMA * r * r / (4.0 * e_star())).cbrt();
-    let (mut lo, mut hi) = (a_break, 1e-3);
+    let (mut lo, mut hi) = (jkr_break_radius(r), 1e-3);
     for _ in 0..200 {
         let mid = 0.5 * (lo + hi);
         if jkr_d(mid, r) < d { lo = mid } else { hi = mid }
