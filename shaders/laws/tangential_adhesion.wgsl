@@ -11,19 +11,17 @@ fn effective_hertz_force_with_tangential(normal_force: f32, pull_off: f32, f_t: 
     return normal_force + 2.0 * pull_off + sqrt(max(root, 0.0));
 }
 
-fn scaled_radius(a: f32, f_1: f32, normal_force: f32, pull_off: f32, e_star: f32, g_star: f32) -> f32 {
-    let f_1_normal = effective_hertz_force_with_tangential(normal_force, pull_off, 0.0, e_star, g_star);
+fn scaled_radius(a: f32, f_1: f32, f_1_normal: f32) -> f32 {
     if (f_1_normal <= 0.0) {
         return 0.0;
     }
     return a * pow(max(f_1, 0.0) / f_1_normal, 1.0 / 3.0);
 }
 
-fn adhesive_sliding_limit(mu: f32, normal_force: f32, pull_off: f32, e_star: f32, g_star: f32) -> f32 {
+fn adhesive_sliding_limit(mu: f32, normal_force: f32, pull_off: f32, f_1: f32) -> f32 {
     if (normal_force >= -0.3 * pull_off) {
         return max(mu * (normal_force + 2.0 * pull_off), 0.0); // eq. 2.29
     }
-    let f_1 = effective_hertz_force_with_tangential(normal_force, pull_off, 0.0, e_star, g_star);
     let s = max(1.0 - (f_1 - normal_force) / (3.0 * f_1), 0.0);
     return mu * f_1 * s * sqrt(s);
 }
@@ -37,17 +35,18 @@ struct AdhesiveTangential {
 fn thornton_yin_tangential(state: TangentialState, peeled: bool, slip: vec3<f32>, a: f32, normal_force: f32, pull_off: f32, mu: f32, e_star: f32, g_star: f32) -> AdhesiveTangential {
     let f_t = length(state.force);
     let peel = peeling_force(normal_force, pull_off, e_star, g_star);
-    let limit = adhesive_sliding_limit(mu, normal_force, pull_off, e_star, g_star);
+    let f_1_normal = effective_hertz_force_with_tangential(normal_force, pull_off, 0.0, e_star, g_star);
+    let limit = adhesive_sliding_limit(mu, normal_force, pull_off, f_1_normal);
     if (peeled || f_t >= peel) {
         // Peeled: micro-slip and sliding on the radius of eq. 2.26.
         let f_1 = normal_force + 2.0 * pull_off;
-        let a_peeled = scaled_radius(a, f_1, normal_force, pull_off, e_star, g_star);
+        let a_peeled = scaled_radius(a, f_1, f_1_normal);
         let next = walton_braun_tangential(state, slip, limit, 8.0 * g_star * a_peeled);
         return AdhesiveTangential(next, true, a_peeled);
     }
     // Peeling: no slip, the spot shrinks with F_t (eqs. 2.16-2.17, 2.27 with theta = 1).
     let f_1 = effective_hertz_force_with_tangential(normal_force, pull_off, f_t, e_star, g_star);
-    let a_t = scaled_radius(a, f_1, normal_force, pull_off, e_star, g_star);
+    let a_t = scaled_radius(a, f_1, f_1_normal);
     var force = state.force - slip * (8.0 * g_star * a_t);
     let now_peeled = length(force) >= peel;
     if (now_peeled && length(force) > limit) {

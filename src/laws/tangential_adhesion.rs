@@ -38,22 +38,22 @@ pub fn effective_hertz_force_with_tangential(normal_force: f64, pull_off: f64, f
     normal_force + 2.0 * pull_off + root.max(0.0).sqrt()
 }
 
-/// The contact radius `a` of the normal law rescaled to the effective Hertz force `f_1`
-/// (eq. 2.16: a ∝ F_1^{1/3}) [m].
-pub fn scaled_radius(a: f64, f_1: f64, normal_force: f64, pull_off: f64, e_star: f64, g_star: f64) -> f64 {
-    let f_1_normal = effective_hertz_force_with_tangential(normal_force, pull_off, 0.0, e_star, g_star);
+/// The contact radius `a` of the normal law, whose effective Hertz force is `f_1_normal`
+/// (eq. 2.17 with F_t = 0), rescaled to the effective Hertz force `f_1` (eq. 2.16:
+/// a ∝ F_1^{1/3}) [m].
+pub fn scaled_radius(a: f64, f_1: f64, f_1_normal: f64) -> f64 {
     if f_1_normal <= 0.0 {
         return 0.0;
     }
     a * (f_1.max(0.0) / f_1_normal).cbrt()
 }
 
-/// Sliding limit of an adhesive contact, eq. 2.31 [N].
-pub fn adhesive_sliding_limit(mu: f64, normal_force: f64, pull_off: f64, e_star: f64, g_star: f64) -> f64 {
+/// Sliding limit of an adhesive contact, eq. 2.31, with `f_1` the effective Hertz force of
+/// eq. 2.17 at F_t = 0 [N].
+pub fn adhesive_sliding_limit(mu: f64, normal_force: f64, pull_off: f64, f_1: f64) -> f64 {
     if normal_force >= -0.3 * pull_off {
         return (mu * (normal_force + 2.0 * pull_off)).max(0.0); // eq. 2.29
     }
-    let f_1 = effective_hertz_force_with_tangential(normal_force, pull_off, 0.0, e_star, g_star);
     let s = (1.0 - (f_1 - normal_force) / (3.0 * f_1)).max(0.0);
     mu * f_1 * s * s.sqrt()
 }
@@ -74,17 +74,18 @@ pub struct AdhesiveTangential {
 pub fn thornton_yin_tangential(state: TangentialState, peeled: bool, slip: DVec3, a: f64, normal_force: f64, pull_off: f64, mu: f64, e_star: f64, g_star: f64) -> AdhesiveTangential {
     let f_t = state.force.length();
     let peel = peeling_force(normal_force, pull_off, e_star, g_star);
-    let limit = adhesive_sliding_limit(mu, normal_force, pull_off, e_star, g_star);
+    let f_1_normal = effective_hertz_force_with_tangential(normal_force, pull_off, 0.0, e_star, g_star);
+    let limit = adhesive_sliding_limit(mu, normal_force, pull_off, f_1_normal);
     if peeled || f_t >= peel {
         // Peeled: micro-slip and sliding on the radius of eq. 2.26.
         let f_1 = normal_force + 2.0 * pull_off;
-        let a_peeled = scaled_radius(a, f_1, normal_force, pull_off, e_star, g_star);
+        let a_peeled = scaled_radius(a, f_1, f_1_normal);
         let next = walton_braun_tangential(state, slip, limit, 8.0 * g_star * a_peeled);
         return AdhesiveTangential { state: next, peeled: true, contact_radius: a_peeled };
     }
     // Peeling: no slip, the spot shrinks with F_t (eqs. 2.16–2.17, 2.27 with θ = 1).
     let f_1 = effective_hertz_force_with_tangential(normal_force, pull_off, f_t, e_star, g_star);
-    let a_t = scaled_radius(a, f_1, normal_force, pull_off, e_star, g_star);
+    let a_t = scaled_radius(a, f_1, f_1_normal);
     let mut force = state.force - slip * (8.0 * g_star * a_t);
     let now_peeled = force.length() >= peel;
     if now_peeled && force.length() > limit {
