@@ -38,16 +38,33 @@ pub struct BenchArgs {
 }
 
 /// The scenario text of a bench drum.
-pub fn drum_scene_text(diameter_d: u32, length_d: u32, physics: Physics, settle_steps: u64, steps: u64) -> String {
+pub fn drum_scene_text(
+    diameter_d: u32,
+    length_d: u32,
+    physics: Physics,
+    settle_steps: u64,
+    steps: u64,
+) -> String {
     let dt = 1.0e-5;
     let heat = physics == Physics::Heat;
     // Granular Bond number Bo_vdw = 2πΓR*/(m g) = 15 (eq. 3.1, the reference's base case): with
     // R* = 1 mm and m g = 3.29e-4 N, Γ = 0.785 J/m².
-    let adhesion = if physics == Physics::Adhesion { "surface_energy = 0.785" } else { "" };
+    let adhesion = if physics == Physics::Adhesion {
+        "surface_energy = 0.785"
+    } else {
+        ""
+    };
     // An orientation image makes the run advance quaternions (it is never rendered here).
-    let orientation = if physics == Physics::Orientation { "[[output.image]]\nname = \"faces\"\ncolor = \"orientation\"\nat = [0.0]" } else { "" };
+    let orientation = if physics == Physics::Orientation {
+        "[[output.image]]\nname = \"faces\"\ncolor = \"orientation\"\nat = [0.0]"
+    } else {
+        ""
+    };
     let (heat_material, heat_table) = if heat {
-        ("conductivity = 1.0\nheat_capacity = 840.0", "[heat]\ninitial_temperature = 300.0\nwall_temperature = 400.0")
+        (
+            "conductivity = 1.0\nheat_capacity = 840.0",
+            "[heat]\ninitial_temperature = 300.0\nwall_temperature = 400.0",
+        )
     } else {
         ("", "")
     };
@@ -136,9 +153,17 @@ impl BenchResult {
 }
 
 /// Settles and then times one drum.
-pub fn bench_case(ctx: &GpuContext, scene: &Scene, profile: bool) -> Result<BenchResult, Box<dyn std::error::Error>> {
+pub fn bench_case(
+    ctx: &GpuContext,
+    scene: &Scene,
+    profile: bool,
+) -> Result<BenchResult, Box<dyn std::error::Error>> {
     let particles = initial_particles(scene)?;
-    let state = SimState { step: 0, particles, contacts: Vec::new() };
+    let state = SimState {
+        step: 0,
+        particles,
+        contacts: Vec::new(),
+    };
     let mut sim = GpuSimulation::new(ctx, scene, &state)?;
     let settle = scene.time.settle_steps;
     sim.advance_to(settle)?;
@@ -159,7 +184,11 @@ pub fn bench_case(ctx: &GpuContext, scene: &Scene, profile: bool) -> Result<Benc
     };
     if profile {
         for (pass, secs) in sim.profile_passes(200)? {
-            println!("    {pass:<16} {:>9.1} us/call  {:>6.3} us/particle", secs * 1e6, secs * 1e6 / n_free as f64);
+            println!(
+                "    {pass:<16} {:>9.1} us/call  {:>6.3} us/particle",
+                secs * 1e6,
+                secs * 1e6 / n_free as f64
+            );
         }
     }
     Ok(result)
@@ -181,7 +210,10 @@ pub fn bench_render(ctx: &GpuContext) -> Result<(), Box<dyn std::error::Error>> 
     let n = position.len();
     let particles = crate::state::Particles {
         n_free: n,
-        velocity: position.iter().map(|p| DVec3::new(p.y, -p.x, 0.0)).collect(),
+        velocity: position
+            .iter()
+            .map(|p| DVec3::new(p.y, -p.x, 0.0))
+            .collect(),
         position,
         omega: vec![DVec3::ZERO; n],
         orientation: vec![DQuat::IDENTITY; n],
@@ -190,15 +222,35 @@ pub fn bench_render(ctx: &GpuContext) -> Result<(), Box<dyn std::error::Error>> 
         wall_reference: vec![],
         temperature: vec![],
     };
-    let state = SimState { step: 0, particles, contacts: vec![] };
-    let opts = crate::render::RenderOptions { width: 1920, height: 1080, coloring: crate::render::Coloring::Speed, view: crate::render::View::Oblique, show_walls: true, slice_thickness: None, field_map: false };
+    let state = SimState {
+        step: 0,
+        particles,
+        contacts: vec![],
+    };
+    let opts = crate::render::RenderOptions {
+        width: 1920,
+        height: 1080,
+        coloring: crate::render::Coloring::Speed,
+        view: crate::render::View::Oblique,
+        show_walls: true,
+        slice_thickness: None,
+        field_map: false,
+    };
     let start = Instant::now();
     let renderer = crate::render::Renderer::new(ctx);
-    println!("render pipeline created in {:.3} s", start.elapsed().as_secs_f64());
+    println!(
+        "render pipeline created in {:.3} s",
+        start.elapsed().as_secs_f64()
+    );
     for k in 0..3 {
         let t = Instant::now();
         let img = renderer.render(ctx, &scene, &state, &opts)?;
-        println!("render {k}: {n} particles at {}x{} in {:.3} s", img.width(), img.height(), t.elapsed().as_secs_f64());
+        println!(
+            "render {k}: {n} particles at {}x{} in {:.3} s",
+            img.width(),
+            img.height(),
+            t.elapsed().as_secs_f64()
+        );
     }
     Ok(())
 }
@@ -210,8 +262,14 @@ pub fn run_bench(args: &BenchArgs) -> Result<(), Box<dyn std::error::Error>> {
     if args.render {
         return bench_render(&ctx);
     }
-    println!("protocol: {} settling steps (untimed), {} timed steps at 5 rpm, dt = 1e-5 s", args.settle, args.steps);
-    println!("{:<14} {:>7} {:>6} {:>7} {:>8} {:>9} {:>14} {:>9} {:>10}", "case", "N", "walls", "steps", "dt [s]", "wall [s]", "p-steps/s", "rebuilds", "contacts/p");
+    println!(
+        "protocol: {} settling steps (untimed), {} timed steps at 5 rpm, dt = 1e-5 s",
+        args.settle, args.steps
+    );
+    println!(
+        "{:<14} {:>7} {:>6} {:>7} {:>8} {:>9} {:>14} {:>9} {:>10}",
+        "case", "N", "walls", "steps", "dt [s]", "wall [s]", "p-steps/s", "rebuilds", "contacts/p"
+    );
     let mut results: Vec<(&str, BenchResult)> = Vec::new();
     for case in &args.cases {
         let (d, l, physics) = case_geometry(case).ok_or_else(|| format!("unknown bench case \"{case}\"; known: d40, d40heat, d40adhesion, d40orientation, d80, d80l16"))?;
@@ -220,20 +278,43 @@ pub fn run_bench(args: &BenchArgs) -> Result<(), Box<dyn std::error::Error>> {
         let r = bench_case(&ctx, &scene, args.profile)?;
         println!(
             "{:<14} {:>7} {:>6} {:>7} {:>8.0e} {:>9.2} {:>14.3e} {:>9} {:>10.2}",
-            case, r.particles, r.wall_particles, r.steps, r.dt, r.seconds, r.particle_steps_per_second(), r.rebuilds, r.contacts_per_particle
+            case,
+            r.particles,
+            r.wall_particles,
+            r.steps,
+            r.dt,
+            r.seconds,
+            r.particle_steps_per_second(),
+            r.rebuilds,
+            r.contacts_per_particle
         );
         results.push((case.as_str(), r));
     }
     let cost = |r: &BenchResult| r.seconds / (r.particles as f64 * r.steps as f64);
     // The cost of each optional model: the d40 variants against d40, measured in this run.
     if let Some((_, base)) = results.iter().find(|(c, _)| *c == "d40") {
-        for (case, r) in results.iter().filter(|(c, _)| c.starts_with("d40") && *c != "d40") {
+        for (case, r) in results
+            .iter()
+            .filter(|(c, _)| c.starts_with("d40") && *c != "d40")
+        {
             let model = &case[3..];
-            println!("cost of {model}: {:.3} us per particle-step against {:.3} us without, x{:.2}", cost(r) * 1e6, cost(base) * 1e6, cost(r) / cost(base));
+            println!(
+                "cost of {model}: {:.3} us per particle-step against {:.3} us without, x{:.2}",
+                cost(r) * 1e6,
+                cost(base) * 1e6,
+                cost(r) / cost(base)
+            );
         }
     } else if let (Some((_, first)), Some((_, last))) = (results.first(), results.last()) {
         if results.len() > 1 {
-            println!("cost per particle-step: {:.3} us ({}) -> {:.3} us ({}), ratio {:.2}", cost(first) * 1e6, first.case, cost(last) * 1e6, last.case, cost(last) / cost(first));
+            println!(
+                "cost per particle-step: {:.3} us ({}) -> {:.3} us ({}), ratio {:.2}",
+                cost(first) * 1e6,
+                first.case,
+                cost(last) * 1e6,
+                last.case,
+                cost(last) / cost(first)
+            );
         }
     }
     println!("peers on this machine (../shared/peers/README.md, 2 MPI ranks): LIGGGHTS 5.7e6 (D40), 5.5e6 (D80); LAMMPS 3.7e6-5.7e6 (D40)");

@@ -12,7 +12,11 @@ use kiln::run::{run_scene, RunOptions};
 use kiln::scene::load_scene;
 
 #[derive(Parser)]
-#[command(name = "kiln", version, about = "GPU particle dynamics for fine, adhesive, heated powders")]
+#[command(
+    name = "kiln",
+    version,
+    about = "GPU particle dynamics for fine, adhesive, heated powders"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -93,7 +97,10 @@ fn parse_size(size: &str) -> Result<(u32, u32), String> {
     let max = kiln::render::MAX_IMAGE_SIDE;
     let bad = || format!("--size {size}: expected WIDTHxHEIGHT, each side 64..={max} pixels");
     let (w, h) = size.split_once('x').ok_or_else(bad)?;
-    let (w, h): (u32, u32) = (w.trim().parse().map_err(|_| bad())?, h.trim().parse().map_err(|_| bad())?);
+    let (w, h): (u32, u32) = (
+        w.trim().parse().map_err(|_| bad())?,
+        h.trim().parse().map_err(|_| bad())?,
+    );
     if !(64..=max).contains(&w) || !(64..=max).contains(&h) {
         return Err(bad());
     }
@@ -102,7 +109,14 @@ fn parse_size(size: &str) -> Result<(u32, u32), String> {
 
 fn execute(command: Command) -> Result<(), Box<dyn std::error::Error>> {
     match command {
-        Command::Run { scenario, resume, stop_at_step, output, unsafe_dt, quiet } => {
+        Command::Run {
+            scenario,
+            resume,
+            stop_at_step,
+            output,
+            unsafe_dt,
+            quiet,
+        } => {
             let mut scene = load_scene(&scenario)?;
             let output_overridden = output.is_some();
             if let Some(out) = output {
@@ -114,7 +128,13 @@ fn execute(command: Command) -> Result<(), Box<dyn std::error::Error>> {
             let flag = interrupt.clone();
             ctrlc::set_handler(move || flag.store(true, Ordering::Relaxed))?;
             eprintln!("kiln: {} on {}", scene.name, ctx.describe());
-            let opts = RunOptions { resume, stop_at_step, interrupt: Some(interrupt), progress: !quiet, allow_unsafe_dt: unsafe_dt };
+            let opts = RunOptions {
+                resume,
+                stop_at_step,
+                interrupt: Some(interrupt),
+                progress: !quiet,
+                allow_unsafe_dt: unsafe_dt,
+            };
             let s = run_scene(&ctx, &scene, &opts)?;
             let rate = s.particles as f64 * (s.steps as f64) / s.wall_seconds.max(1e-9);
             println!(
@@ -128,9 +148,17 @@ fn execute(command: Command) -> Result<(), Box<dyn std::error::Error>> {
                 s.rebuilds,
                 if s.skin_violations > 0 { format!(", WARNING {} skin violations", s.skin_violations) } else { String::new() }
             );
-            println!("statistics: {}\nstate:      {}", s.stats_path.display(), s.state_path.display());
+            println!(
+                "statistics: {}\nstate:      {}",
+                s.stats_path.display(),
+                s.state_path.display()
+            );
             if let Some(last) = s.images.last() {
-                println!("images:     {} written, last {}", s.images.len(), last.display());
+                println!(
+                    "images:     {} written, last {}",
+                    s.images.len(),
+                    last.display()
+                );
             }
             if let Some(h) = &s.heating {
                 println!(
@@ -157,20 +185,44 @@ fn execute(command: Command) -> Result<(), Box<dyn std::error::Error>> {
                 println!("wall contacts: {} ended, mean duration {:.3e} s, median {:.3e} s (wall_contacts.csv)", c.count, c.mean, c.median);
             }
             if !s.complete {
-                let output = if output_overridden { format!(" --output {}", scene.output.display()) } else { String::new() };
-                println!("resume with: kiln run {} --resume {}{output}", scenario.display(), s.state_path.display());
+                let output = if output_overridden {
+                    format!(" --output {}", scene.output.display())
+                } else {
+                    String::new()
+                };
+                println!(
+                    "resume with: kiln run {} --resume {}{output}",
+                    scenario.display(),
+                    s.state_path.display()
+                );
             }
         }
-        Command::Render { state, out, color, view, size, hide_walls, slice, field_map } => {
+        Command::Render {
+            state,
+            out,
+            color,
+            view,
+            size,
+            hide_walls,
+            slice,
+            field_map,
+        } => {
             let file = kiln::run::read_state_file(&state, None)?;
             if file.scenario.is_empty() {
-                return Err(format!("{}: the state file carries no scenario text (written by an older kiln)", state.display()).into());
+                return Err(format!(
+                    "{}: the state file carries no scenario text (written by an older kiln)",
+                    state.display()
+                )
+                .into());
             }
             let scene = kiln::scene::parse_scene(&file.scenario, &state)?;
             let (width, height) = parse_size(&size)?;
             if let Some(s) = slice {
                 if !(s.is_finite() && s > 0.0) {
-                    return Err(format!("--slice {s}: expected a positive thickness in particle diameters").into());
+                    return Err(format!(
+                        "--slice {s}: expected a positive thickness in particle diameters"
+                    )
+                    .into());
                 }
             }
             let opts = kiln::render::RenderOptions {
@@ -190,29 +242,56 @@ fn execute(command: Command) -> Result<(), Box<dyn std::error::Error>> {
             }
             let ctx = GpuContext::new()?;
             let img = kiln::render::Renderer::new(&ctx).render(&ctx, &scene, &file.state, &opts)?;
-            let out = out.unwrap_or_else(|| state.with_file_name(format!("{}_{color}.png", scene.name)));
-            img.save(&out).map_err(|e| format!("{}: {e}", out.display()))?;
-            println!("wrote {} ({width}x{height}, {color}, {view}, step {})", out.display(), file.state.step);
+            let out =
+                out.unwrap_or_else(|| state.with_file_name(format!("{}_{color}.png", scene.name)));
+            img.save(&out)
+                .map_err(|e| format!("{}: {e}", out.display()))?;
+            println!(
+                "wrote {} ({width}x{height}, {color}, {view}, step {})",
+                out.display(),
+                file.state.step
+            );
         }
         Command::Check { scenario } => {
             let scene = load_scene(&scenario)?;
             let particles = kiln::setup::initial_particles(&scene)?;
             let t = &scene.time;
-            println!("{}: {} free particles, {} wall particles", scene.name, particles.n_free, particles.len() - particles.n_free);
-            println!("dt = {:.3e} s (limit {:.3e} s), {} steps ({} settling), statistics every {} steps", t.dt, t.dt_limit, t.total_steps, t.settle_steps, t.stats_every);
+            println!(
+                "{}: {} free particles, {} wall particles",
+                scene.name,
+                particles.n_free,
+                particles.len() - particles.n_free
+            );
+            println!(
+                "dt = {:.3e} s (limit {:.3e} s), {} steps ({} settling), statistics every {} steps",
+                t.dt, t.dt_limit, t.total_steps, t.settle_steps, t.stats_every
+            );
             if let Some(limit) = t.thermal_dt_limit {
                 println!("heat: thermal time-step limit (eq. 2.35) {limit:.3e} s");
             }
             if let Some(limit) = t.neck_dt_limit {
-                println!("adhesion: time-step limit resolving the JKR neck in {} steps {limit:.3e} s", kiln::scene::NECK_STEPS);
+                println!(
+                    "adhesion: time-step limit resolving the JKR neck in {} steps {limit:.3e} s",
+                    kiln::scene::NECK_STEPS
+                );
             }
             let bonds = kiln::analysis::bond::scene_bond_numbers(&scene);
             if !bonds.is_empty() {
-                let list: Vec<String> = bonds.iter().map(|(pair, bo)| format!("{pair} {bo:.3}")).collect();
-                println!("granular Bond numbers Bo_vdw (eq. 3.1): {}", list.join(", "));
+                let list: Vec<String> = bonds
+                    .iter()
+                    .map(|(pair, bo)| format!("{pair} {bo:.3}"))
+                    .collect();
+                println!(
+                    "granular Bond numbers Bo_vdw (eq. 3.1): {}",
+                    list.join(", ")
+                );
             }
             if let Some(b) = kiln::analysis::bond::scene_binary_bond(&scene) {
-                let state = if b.predicts_mixing() { "mixed (the unlike pair binds strongest)" } else { "segregated" };
+                let state = if b.predicts_mixing() {
+                    "mixed (the unlike pair binds strongest)"
+                } else {
+                    "segregated"
+                };
                 println!("binary prediction (eqs. 3.2-3.3): R1 = Bo11/Bo12 = {:.3}, R2 = Bo22/Bo12 = {:.3}: {state}", b.ratio_1, b.ratio_2);
             }
             kiln::run::check_time_step(&scene, false)?;
@@ -221,12 +300,27 @@ fn execute(command: Command) -> Result<(), Box<dyn std::error::Error>> {
             let ctx = GpuContext::new()?;
             println!("adapter: {}", ctx.describe());
             let l = &ctx.limits;
-            println!("max storage buffers per stage: {}", l.max_storage_buffers_per_shader_stage);
-            println!("max storage binding size: {} MiB", l.max_storage_buffer_binding_size / (1 << 20));
+            println!(
+                "max storage buffers per stage: {}",
+                l.max_storage_buffers_per_shader_stage
+            );
+            println!(
+                "max storage binding size: {} MiB",
+                l.max_storage_buffer_binding_size / (1 << 20)
+            );
             println!("max buffer size: {} MiB", l.max_buffer_size / (1 << 20));
-            println!("max workgroups per dimension: {}", l.max_compute_workgroups_per_dimension);
-            println!("max invocations per workgroup: {}", l.max_compute_invocations_per_workgroup);
-            println!("min uniform offset alignment: {}", l.min_uniform_buffer_offset_alignment);
+            println!(
+                "max workgroups per dimension: {}",
+                l.max_compute_workgroups_per_dimension
+            );
+            println!(
+                "max invocations per workgroup: {}",
+                l.max_compute_invocations_per_workgroup
+            );
+            println!(
+                "min uniform offset alignment: {}",
+                l.min_uniform_buffer_offset_alignment
+            );
         }
         Command::Bench(args) => kiln::bench::run_bench(&args)?,
         Command::Accuracy(args) => kiln::accuracy::run_accuracy(&args)?,

@@ -45,15 +45,26 @@ impl Model {
     pub fn new(scene: &Scene, particles: &Particles) -> Self {
         let n_species = scene.species.len();
         let wall_material = match scene.container {
-            Container::Tumbler { wall_material, .. } | Container::Box { wall_material, .. } => wall_material,
+            Container::Tumbler { wall_material, .. } | Container::Box { wall_material, .. } => {
+                wall_material
+            }
             Container::Collision { .. } => scene.species[0].material,
         };
-        let material_of = |b: usize| if b < n_species { scene.species[b].material } else { wall_material };
+        let material_of = |b: usize| {
+            if b < n_species {
+                scene.species[b].material
+            } else {
+                wall_material
+            }
+        };
         let n_body_types = n_species + 1;
         let mut pairs = Vec::with_capacity(n_body_types * n_body_types);
         for a in 0..n_body_types {
             for b in 0..n_body_types {
-                pairs.push(PairParams::from_materials(&scene.materials[material_of(a)], &scene.materials[material_of(b)]));
+                pairs.push(PairParams::from_materials(
+                    &scene.materials[material_of(a)],
+                    &scene.materials[material_of(b)],
+                ));
             }
         }
         // Adhesion: a wall pair takes the wall material's Γ (the combining rule is for species).
@@ -61,7 +72,8 @@ impl Model {
         for a in 0..n_body_types {
             for b in 0..n_body_types {
                 if (a == wall) != (b == wall) {
-                    pairs[a * n_body_types + b].surface_energy = scene.materials[wall_material].surface_energy as f32;
+                    pairs[a * n_body_types + b].surface_energy =
+                        scene.materials[wall_material].surface_energy as f32;
                 }
             }
         }
@@ -87,7 +99,9 @@ impl Model {
                 }
                 let s = &scene.species[particles.body[i] as usize];
                 let m = &scene.materials[s.material];
-                1.0 / (m.density * m.heat_capacity.unwrap_or(0.0) * 4.0 / 3.0 * std::f64::consts::PI * s.radius.powi(3))
+                1.0 / (m.density * m.heat_capacity.unwrap_or(0.0) * 4.0 / 3.0
+                    * std::f64::consts::PI
+                    * s.radius.powi(3))
             })
             .collect();
         let inverse = (0..particles.len())
@@ -98,12 +112,19 @@ impl Model {
                 // From the species, not the particle's stored radius (a state file stores the
                 // GPU's f32 radius), so a resumed run gets bit-identical masses.
                 let r = scene.species[particles.body[i] as usize].radius;
-                let m = scene.materials[material_of(particles.body[i] as usize)].density * 4.0 / 3.0 * std::f64::consts::PI * r.powi(3);
+                let m = scene.materials[material_of(particles.body[i] as usize)].density * 4.0
+                    / 3.0
+                    * std::f64::consts::PI
+                    * r.powi(3);
                 (1.0 / m, 1.0 / (0.4 * m * r * r))
             })
             .collect();
         let r_max = scene.max_radius();
-        let r_min = scene.species.iter().map(|s| s.radius).fold(f64::INFINITY, f64::min);
+        let r_min = scene
+            .species
+            .iter()
+            .map(|s| s.radius)
+            .fold(f64::INFINITY, f64::min);
         let skin = SKIN_FRACTION * 2.0 * r_max;
         let reach = 2.0 * r_max + skin;
         let period_z = match scene.container {
@@ -115,7 +136,17 @@ impl Model {
         // plus wall particles; a large particle among small ones has up to (r_max/r_min)² more.
         let ratio = (r_max / r_min).max(1.0);
         let max_neighbors = ((24.0 * ratio * ratio).ceil() as u32).clamp(24, 256);
-        Model { pairs, n_body_types, period_z, skin, min_radius: r_min, grid, inverse, inverse_heat_capacity, max_neighbors }
+        Model {
+            pairs,
+            n_body_types,
+            period_z,
+            skin,
+            min_radius: r_min,
+            grid,
+            inverse,
+            inverse_heat_capacity,
+            max_neighbors,
+        }
     }
 
     /// Pair constants of two body types.
@@ -142,7 +173,11 @@ fn grid_for(scene: &Scene, particles: &Particles, reach: f64, period_z: Option<f
     hi += DVec3::splat(2.0 * reach);
     let count = |extent: f64| ((extent / reach).floor() as u32).max(1);
     let mut dims = [count(hi.x - lo.x), count(hi.y - lo.y), count(hi.z - lo.z)];
-    let mut cell_size = DVec3::new((hi.x - lo.x) / dims[0] as f64, (hi.y - lo.y) / dims[1] as f64, (hi.z - lo.z) / dims[2] as f64);
+    let mut cell_size = DVec3::new(
+        (hi.x - lo.x) / dims[0] as f64,
+        (hi.y - lo.y) / dims[1] as f64,
+        (hi.z - lo.z) / dims[2] as f64,
+    );
     if let Some(period) = period_z {
         // Cells tile the period exactly; with fewer than 3 of them the neighbour scan visits
         // only the distinct ones (see neighbors.wgsl).
@@ -150,5 +185,9 @@ fn grid_for(scene: &Scene, particles: &Particles, reach: f64, period_z: Option<f
         cell_size.z = period / dims[2] as f64;
         lo.z = 0.0;
     }
-    Grid { origin: lo, cell_size, dims }
+    Grid {
+        origin: lo,
+        cell_size,
+        dims,
+    }
 }

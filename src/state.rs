@@ -39,7 +39,10 @@ impl Particles {
     /// Whether every position, velocity, spin and temperature is finite.
     pub fn is_finite(&self) -> bool {
         let v = |xs: &[DVec3]| xs.iter().all(|x| x.is_finite());
-        v(&self.position) && v(&self.velocity) && v(&self.omega) && self.temperature.iter().all(|t| t.is_finite())
+        v(&self.position)
+            && v(&self.velocity)
+            && v(&self.omega)
+            && self.temperature.iter().all(|t| t.is_finite())
     }
     /// Whether there are no particles at all.
     pub fn is_empty(&self) -> bool {
@@ -78,7 +81,13 @@ pub struct PairHistory {
 }
 
 impl PairHistory {
-    pub fn new(i: u32, j: u32, normal: &NormalHistory, tangential: &TangentialState, peeled: bool) -> Self {
+    pub fn new(
+        i: u32,
+        j: u32,
+        normal: &NormalHistory,
+        tangential: &TangentialState,
+        peeled: bool,
+    ) -> Self {
         PairHistory {
             i,
             j,
@@ -96,7 +105,13 @@ impl PairHistory {
 
     /// The normal law's part of the history.
     pub fn normal_history(&self) -> NormalHistory {
-        NormalHistory { eta_max: self.eta_max, contact_radius: self.contact_radius, plastic_force: self.plastic_force, plastic_radius: self.plastic_radius, yield_radius: self.yield_radius }
+        NormalHistory {
+            eta_max: self.eta_max,
+            contact_radius: self.contact_radius,
+            plastic_force: self.plastic_force,
+            plastic_radius: self.plastic_radius,
+            yield_radius: self.yield_radius,
+        }
     }
 }
 

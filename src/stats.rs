@@ -39,16 +39,34 @@ impl Stats {
         write!(
             out,
             "{},{:e},{:e},{:e},{},{:e},{:e},{:e},{:e}",
-            self.step, self.time, self.kinetic_translational, self.kinetic_rotational, self.contacts, self.max_overlap, self.com_x, self.com_y, self.max_speed
+            self.step,
+            self.time,
+            self.kinetic_translational,
+            self.kinetic_rotational,
+            self.contacts,
+            self.max_overlap,
+            self.com_x,
+            self.com_y,
+            self.max_speed
         )?;
-        if let (Some(t), Some(h), Some(r)) = (self.mean_temperature, self.heat_content, self.max_thermal_ratio) {
+        if let (Some(t), Some(h), Some(r)) = (
+            self.mean_temperature,
+            self.heat_content,
+            self.max_thermal_ratio,
+        ) {
             write!(out, ",{t:e},{h:e},{r:e}")?;
         }
         writeln!(out)
     }
 
     /// From the GPU's reduced struct.
-    pub fn from_reduced(step: u64, dt: f64, r: &crate::gpu::params::Reduced, n_free: usize, heated: bool) -> Self {
+    pub fn from_reduced(
+        step: u64,
+        dt: f64,
+        r: &crate::gpu::params::Reduced,
+        n_free: usize,
+        heated: bool,
+    ) -> Self {
         let mass = (r.mass as f64).max(f64::MIN_POSITIVE);
         Stats {
             step,

@@ -6,7 +6,17 @@ mod common;
 use kiln::accuracy::{run_study, write_charts, write_csv, Study};
 
 fn series(study: &Study, error: &str) -> Vec<(f64, f64)> {
-    let mut s: Vec<(f64, f64)> = study.points.iter().map(|p| (p.knob, p.error(error).unwrap_or_else(|| panic!("{}: no {error}", study.name)))).collect();
+    let mut s: Vec<(f64, f64)> = study
+        .points
+        .iter()
+        .map(|p| {
+            (
+                p.knob,
+                p.error(error)
+                    .unwrap_or_else(|| panic!("{}: no {error}", study.name)),
+            )
+        })
+        .collect();
     s.sort_by(|a, b| a.0.total_cmp(&b.0));
     s
 }
@@ -16,9 +26,21 @@ fn series(study: &Study, error: &str) -> Vec<(f64, f64)> {
 fn assert_rising(study: &Study, error: &str, slack: f64) {
     let s = series(study, error);
     for w in s.windows(2) {
-        assert!(w[0].1 <= w[1].1 * (1.0 + slack) + 1e-12, "{}: {error} {:e} at {} above {:e} at {}", study.name, w[0].1, w[0].0, w[1].1, w[1].0);
+        assert!(
+            w[0].1 <= w[1].1 * (1.0 + slack) + 1e-12,
+            "{}: {error} {:e} at {} above {:e} at {}",
+            study.name,
+            w[0].1,
+            w[0].0,
+            w[1].1,
+            w[1].0
+        );
     }
-    assert!(s[0].1 < s[s.len() - 1].1, "{}: {error} does not grow with the knob: {s:?}", study.name);
+    assert!(
+        s[0].1 < s[s.len() - 1].1,
+        "{}: {error} does not grow with the knob: {s:?}",
+        study.name
+    );
 }
 
 #[test]
@@ -27,14 +49,25 @@ fn time_step_studies_trade_cost_for_error_and_write_their_charts() {
     let folder = std::env::temp_dir().join(format!("kiln_accuracy_{}", std::process::id()));
     std::fs::create_dir_all(&folder).unwrap();
     let contact = run_study(&ctx, "timestep", true).unwrap().remove(0);
-    for error in ["elastic_restitution", "plastic_restitution", "bed_energy_drift"] {
+    for error in [
+        "elastic_restitution",
+        "plastic_restitution",
+        "bed_energy_drift",
+    ] {
         assert_rising(&contact, error, 0.0);
     }
     // Cost rises as the step falls: wall seconds per simulated second fall with the fraction.
-    let mut by_fraction: Vec<_> = contact.points.iter().map(|p| (p.knob, p.cost.wall_per_simulated)).collect();
+    let mut by_fraction: Vec<_> = contact
+        .points
+        .iter()
+        .map(|p| (p.knob, p.cost.wall_per_simulated))
+        .collect();
     by_fraction.sort_by(|a, b| a.0.total_cmp(&b.0));
     for w in by_fraction.windows(2) {
-        assert!(w[0].1 > w[1].1, "cost must fall as dt grows: {by_fraction:?}");
+        assert!(
+            w[0].1 > w[1].1,
+            "cost must fall as dt grows: {by_fraction:?}"
+        );
     }
     let thermal = run_study(&ctx, "thermal", true).unwrap().remove(0);
     assert_rising(&thermal, "relaxation", 0.0);
@@ -47,7 +80,11 @@ fn time_step_studies_trade_cost_for_error_and_write_their_charts() {
             assert_eq!((img.width(), img.height()), (800, 560));
         }
     }
-    assert!(folder.join("timestep.csv").exists() && folder.join("timestep_cost.png").exists() && folder.join("thermal_timestep_error.png").exists());
+    assert!(
+        folder.join("timestep.csv").exists()
+            && folder.join("timestep_cost.png").exists()
+            && folder.join("thermal_timestep_error.png").exists()
+    );
     std::fs::remove_dir_all(&folder).ok();
 }
 
@@ -56,12 +93,24 @@ fn every_guard_sits_below_the_failure_point_its_sweep_finds() {
     let ctx = common::gpu();
     for study in run_study(&ctx, "stability", true).unwrap() {
         let guard = study.guard.unwrap();
-        let failure = study.failure.unwrap_or_else(|| panic!("{}: the sweep must reach failure", study.name));
+        let failure = study
+            .failure
+            .unwrap_or_else(|| panic!("{}: the sweep must reach failure", study.name));
         eprintln!("{}: guard {guard}, fails from {failure}", study.name);
-        assert!(guard < failure, "{}: guard {guard} at or above the failure point {failure}", study.name);
+        assert!(
+            guard < failure,
+            "{}: guard {guard} at or above the failure point {failure}",
+            study.name
+        );
         // Every point at or below the guard passed.
         for p in study.points.iter().filter(|p| p.knob <= guard) {
-            assert_eq!(p.error("failed"), Some(0.0), "{} fails at {} under the guard", study.name, p.knob);
+            assert_eq!(
+                p.error("failed"),
+                Some(0.0),
+                "{} fails at {} under the guard",
+                study.name,
+                p.knob
+            );
         }
     }
 }
@@ -71,20 +120,44 @@ fn f32_difference_from_the_cpu_reference_stays_small_and_stiffness_reduction_is_
     let ctx = common::gpu();
     let precision = run_study(&ctx, "precision", true).unwrap().remove(0);
     for p in &precision.points {
-        eprintln!("after {} steps: position {:.2e} d, velocity {:.2e}, force {:.2e} m g", p.knob, p.error("position").unwrap(), p.error("velocity").unwrap(), p.error("contact_force").unwrap());
-        assert!(p.error("position").unwrap() < 1e-4 && p.error("velocity").unwrap() < 1e-3 && p.error("contact_force").unwrap() < 1e-2, "{p:?}");
+        eprintln!(
+            "after {} steps: position {:.2e} d, velocity {:.2e}, force {:.2e} m g",
+            p.knob,
+            p.error("position").unwrap(),
+            p.error("velocity").unwrap(),
+            p.error("contact_force").unwrap()
+        );
+        assert!(
+            p.error("position").unwrap() < 1e-4
+                && p.error("velocity").unwrap() < 1e-3
+                && p.error("contact_force").unwrap() < 1e-2,
+            "{p:?}"
+        );
     }
     let stiffness = run_study(&ctx, "stiffness", true).unwrap().remove(0);
     let (stiff, soft) = (&stiffness.points[0], &stiffness.points[1]);
     assert!(stiff.knob > soft.knob);
-    assert!(soft.cost.wall_per_simulated < stiff.cost.wall_per_simulated, "a softer drum must cost less per simulated second: {stiffness:?}");
-    assert!(soft.error("angle_deg").unwrap().is_finite() && soft.error("heating_curve").unwrap().is_finite());
+    assert!(
+        soft.cost.wall_per_simulated < stiff.cost.wall_per_simulated,
+        "a softer drum must cost less per simulated second: {stiffness:?}"
+    );
+    assert!(
+        soft.error("angle_deg").unwrap().is_finite()
+            && soft.error("heating_curve").unwrap().is_finite()
+    );
 }
 
 fn bed_text(dt_fraction_of_hertz: f64, output: &std::path::Path) -> String {
     let probe = kiln::accuracy::rigs::bed_scene(0.05, 0.5);
     let dt = dt_fraction_of_hertz * 10.0 * probe.time.dt_limit;
-    format!("{}\n[output]\nfolder = \"{}\"\n", probe.source.replace(&format!("dt = {:e}", probe.time.dt), &format!("dt = {dt:e}")), output.display())
+    format!(
+        "{}\n[output]\nfolder = \"{}\"\n",
+        probe.source.replace(
+            &format!("dt = {:e}", probe.time.dt),
+            &format!("dt = {dt:e}")
+        ),
+        output.display()
+    )
 }
 
 #[test]
@@ -92,20 +165,39 @@ fn a_run_past_the_guard_is_refused_and_one_forced_past_it_stops_without_nan() {
     // 1.5x the guard (dt = 0.15 t_Hertz): refused at load, naming the limit.
     let dir = std::env::temp_dir().join(format!("kiln_unstable_{}", std::process::id()));
     let scene = common::scene(&bed_text(0.15, &dir));
-    let err = kiln::run::check_time_step(&scene, false).unwrap_err().to_string();
-    assert!(err.contains("stability limit") && err.contains(&format!("{:.3e}", scene.time.dt_limit)), "{err}");
+    let err = kiln::run::check_time_step(&scene, false)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("stability limit") && err.contains(&format!("{:.3e}", scene.time.dt_limit)),
+        "{err}"
+    );
     // Forced past it with the override at 3x the failure point the sweep finds (0.3): detected
     // and stopped with a message, and nothing written holds NaN.
     let scene = common::scene(&bed_text(1.0, &dir));
     let ctx = common::gpu();
-    let opts = kiln::run::RunOptions { allow_unsafe_dt: true, ..Default::default() };
-    let err = kiln::run::run_scene(&ctx, &scene, &opts).expect_err("an unstable run must stop").to_string();
+    let opts = kiln::run::RunOptions {
+        allow_unsafe_dt: true,
+        ..Default::default()
+    };
+    let err = kiln::run::run_scene(&ctx, &scene, &opts)
+        .expect_err("an unstable run must stop")
+        .to_string();
     eprintln!("{err}");
-    assert!(err.contains("unstable") || err.contains("non-finite"), "{err}");
+    assert!(
+        err.contains("unstable") || err.contains("non-finite"),
+        "{err}"
+    );
     let stats = std::fs::read_to_string(dir.join("stats.csv")).unwrap();
-    assert!(!stats.to_lowercase().contains("nan") && !stats.contains("inf"), "stats.csv holds non-finite values:\n{stats}");
+    assert!(
+        !stats.to_lowercase().contains("nan") && !stats.contains("inf"),
+        "stats.csv holds non-finite values:\n{stats}"
+    );
     if let Ok(state) = std::fs::read_to_string(dir.join("state.json")) {
-        assert!(!state.contains("NaN") && !state.contains("null"), "state.json holds non-finite values");
+        assert!(
+            !state.contains("NaN") && !state.contains("null"),
+            "state.json holds non-finite values"
+        );
     }
     std::fs::remove_dir_all(&dir).ok();
 }

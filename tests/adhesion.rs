@@ -8,7 +8,9 @@ use kiln::cpu::CpuSimulation;
 use kiln::gpu::GpuSimulation;
 use std::f64::consts::PI;
 
-use common::quartz::{e_star, jkr_break_radius, jkr_force, jkr_overlap, jkr_touch_radius, m_star, r_star, GAMMA};
+use common::quartz::{
+    e_star, jkr_break_radius, jkr_force, jkr_overlap, jkr_touch_radius, m_star, r_star, GAMMA,
+};
 
 fn pull_off() -> f64 {
     common::quartz::pull_off(r_star())
@@ -22,7 +24,10 @@ fn break_overlap() -> f64 {
 
 fn scene(speed: f64, gamma: f64, damping: f64) -> kiln::scene::Scene {
     let text = common::collision_text(speed, 0.0, None, 0.35, "2.0e-10")
-        .replace("friction = 0.35", &format!("friction = 0.35\nsurface_energy = {gamma:e}\ndamping = {damping:e}"))
+        .replace(
+            "friction = 0.35",
+            &format!("friction = 0.35\nsurface_energy = {gamma:e}\ndamping = {damping:e}"),
+        )
         .replace("duration = 2.0e-6", "duration = 4.0e-5");
     common::scene(&text)
 }
@@ -51,25 +56,50 @@ fn impact(speed: f64, gamma: f64, steps: u64) -> (Vec<(f64, f64)>, bool) {
 #[test]
 fn jkr_contact_snaps_on_pulls_off_and_breaks_where_the_closed_forms_say() {
     let (curve, separated) = impact(0.05, GAMMA, 2_000_000);
-    assert!(separated, "0.05 m/s is above the sticking velocity; the pair must separate");
+    assert!(
+        separated,
+        "0.05 m/s is above the sticking velocity; the pair must separate"
+    );
     let fc = pull_off();
     // Snap-on: the first contact step sits at δ ≈ 0, F = −8/9 F_c.
     let (d0, f0) = curve[0];
-    assert!(d0 >= 0.0 && d0 < 1e-3 * (-break_overlap()) + 0.05 * 1e-9, "first overlap {d0:e}");
-    assert!((f0 / (-8.0 / 9.0 * fc) - 1.0).abs() < 0.01, "snap-on force {f0:e} vs {:e}", -8.0 / 9.0 * fc);
+    assert!(
+        d0 >= 0.0 && d0 < 1e-3 * (-break_overlap()) + 0.05 * 1e-9,
+        "first overlap {d0:e}"
+    );
+    assert!(
+        (f0 / (-8.0 / 9.0 * fc) - 1.0).abs() < 0.01,
+        "snap-on force {f0:e} vs {:e}",
+        -8.0 / 9.0 * fc
+    );
     // Minimum −F_c on unloading.
     let f_min = curve.iter().map(|c| c.1).fold(f64::INFINITY, f64::min);
-    assert!((f_min / -fc - 1.0).abs() < 1e-3, "minimum force {f_min:e} vs {:e}", -fc);
+    assert!(
+        (f_min / -fc - 1.0).abs() < 1e-3,
+        "minimum force {f_min:e} vs {:e}",
+        -fc
+    );
     // Break at δ_f, where the curve reaches −5/9 F_c: the last contact step lies within 1 % of
     // δ_f. Near δ_f the radius moves as √(δ − δ_f), so one step of 8e-12 m before the break
     // (0.5 % of δ_f) still sits ~7 % of a above the break radius: its force is checked to 10 %.
     let (d_last, f_last) = *curve.last().unwrap();
-    assert!(d_last >= break_overlap() && (d_last / break_overlap() - 1.0).abs() < 0.01, "break overlap {d_last:e} vs {:e}", break_overlap());
-    assert!((f_last / (-5.0 / 9.0 * fc) - 1.0).abs() < 0.1, "force before the break {f_last:e} vs {:e}", -5.0 / 9.0 * fc);
+    assert!(
+        d_last >= break_overlap() && (d_last / break_overlap() - 1.0).abs() < 0.01,
+        "break overlap {d_last:e} vs {:e}",
+        break_overlap()
+    );
+    assert!(
+        (f_last / (-5.0 / 9.0 * fc) - 1.0).abs() < 0.1,
+        "force before the break {f_last:e} vs {:e}",
+        -5.0 / 9.0 * fc
+    );
     // The law's own break point is exactly the closed form's.
     let a_b = kiln::laws::adhesion::jkr_break_radius(e_star(), r_star(), GAMMA);
     let f_b = kiln::laws::adhesion::jkr_force(a_b, e_star(), r_star(), GAMMA);
-    assert!((f_b / (-5.0 / 9.0 * fc) - 1.0).abs() < 1e-12, "F(a_break) = {f_b:e}");
+    assert!(
+        (f_b / (-5.0 / 9.0 * fc) - 1.0).abs() < 1e-12,
+        "F(a_break) = {f_b:e}"
+    );
 }
 
 /// The sticking velocity: the kinetic energy the neck absorbs between touch (δ = 0) and break
@@ -82,7 +112,10 @@ fn sticking_velocity() -> f64 {
     let n = 20000;
     let mut work = 0.0;
     for k in 0..n {
-        let (a0, a1) = (a_break + (a_touch - a_break) * k as f64 / n as f64, a_break + (a_touch - a_break) * (k + 1) as f64 / n as f64);
+        let (a0, a1) = (
+            a_break + (a_touch - a_break) * k as f64 / n as f64,
+            a_break + (a_touch - a_break) * (k + 1) as f64 / n as f64,
+        );
         work -= 0.5 * (force(a0) + force(a1)) * (overlap(a1) - overlap(a0));
     }
     (2.0 * work / m_star()).sqrt()
@@ -104,8 +137,13 @@ fn vanishing_surface_energy_recovers_hertz() {
     use kiln::laws::normal::thornton_normal;
     for eta in [1e-9, 1e-8, 1e-7] {
         let hertz = thornton_normal(eta, eta, e_star(), r_star(), None).force;
-        let jkr = jkr_normal(eta, 1e-9, e_star(), r_star(), 1e-12).unwrap().force;
-        assert!((jkr / hertz - 1.0).abs() < 1e-3, "eta {eta:e}: JKR {jkr:e} vs Hertz {hertz:e}");
+        let jkr = jkr_normal(eta, 1e-9, e_star(), r_star(), 1e-12)
+            .unwrap()
+            .force;
+        assert!(
+            (jkr / hertz - 1.0).abs() < 1e-3,
+            "eta {eta:e}: JKR {jkr:e} vs Hertz {hertz:e}"
+        );
     }
 }
 
@@ -119,10 +157,19 @@ fn adhesive_collision_on_the_gpu_matches_the_cpu_reference() {
     let steps = 60_000;
     cpu.advance_to(steps);
     gpu.advance_to(steps).unwrap();
-    let (g, c) = (gpu.read_state().unwrap().particles, cpu.state().particles.clone());
-    let (vg, vc) = ((g.velocity[0] - g.velocity[1]).x, (c.velocity[0] - c.velocity[1]).x);
+    let (g, c) = (
+        gpu.read_state().unwrap().particles,
+        cpu.state().particles.clone(),
+    );
+    let (vg, vc) = (
+        (g.velocity[0] - g.velocity[1]).x,
+        (c.velocity[0] - c.velocity[1]).x,
+    );
     eprintln!("after the adhesive impact: relative velocity GPU {vg:.5e}, CPU {vc:.5e} m/s");
-    assert!(vc < 0.0 && vc > -0.05, "the pair rebounds slower than it came: {vc}");
+    assert!(
+        vc < 0.0 && vc > -0.05,
+        "the pair rebounds slower than it came: {vc}"
+    );
     // The outcome hinges on the neck's work; f32 rounding of 1e-8 m overlaps moves it ~1 %.
     assert!((vg / vc - 1.0).abs() < 0.03, "GPU {vg} vs CPU {vc}");
 }
@@ -134,10 +181,22 @@ fn time_step_too_coarse_for_the_neck_is_refused_with_the_bound() {
     assert_ne!(coarse, text);
     let scene = kiln::scene::parse_scene(&coarse, std::path::Path::new("coarse.toml")).unwrap();
     let limit = scene.time.neck_dt_limit.unwrap();
-    let err = kiln::run::check_time_step(&scene, false).unwrap_err().to_string();
-    assert!(err.contains("adhesive neck") && err.contains(&format!("{limit:.3e}")), "{err}");
+    let err = kiln::run::check_time_step(&scene, false)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("adhesive neck") && err.contains(&format!("{limit:.3e}")),
+        "{err}"
+    );
     // The bound: the break overlap over five steps at the impact speed.
     let expected = -break_overlap() / (5.0 * 0.5);
-    assert!((limit / expected - 1.0).abs() < 1e-9, "{limit:e} vs {expected:e}");
-    kiln::run::check_time_step(&kiln::scene::parse_scene(&text, std::path::Path::new("ok.toml")).unwrap(), false).unwrap();
+    assert!(
+        (limit / expected - 1.0).abs() < 1e-9,
+        "{limit:e} vs {expected:e}"
+    );
+    kiln::run::check_time_step(
+        &kiln::scene::parse_scene(&text, std::path::Path::new("ok.toml")).unwrap(),
+        false,
+    )
+    .unwrap();
 }

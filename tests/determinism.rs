@@ -43,10 +43,16 @@ fn identical_runs_write_identical_statistics() {
     let (a, b) = (dir.path().join("a"), dir.path().join("b"));
     run_scene(&ctx, &tiny_drum(&a), &RunOptions::default()).unwrap();
     run_scene(&ctx, &tiny_drum(&b), &RunOptions::default()).unwrap();
-    let (sa, sb) = (std::fs::read(a.join("stats.csv")).unwrap(), std::fs::read(b.join("stats.csv")).unwrap());
+    let (sa, sb) = (
+        std::fs::read(a.join("stats.csv")).unwrap(),
+        std::fs::read(b.join("stats.csv")).unwrap(),
+    );
     assert!(String::from_utf8_lossy(&sa).lines().count() > 10);
     assert_eq!(sa, sb, "two identical runs wrote different statistics");
-    assert_eq!(std::fs::read(a.join("state.json")).unwrap(), std::fs::read(b.join("state.json")).unwrap());
+    assert_eq!(
+        std::fs::read(a.join("state.json")).unwrap(),
+        std::fs::read(b.join("state.json")).unwrap()
+    );
 }
 
 #[test]
@@ -58,16 +64,38 @@ fn stopped_and_resumed_run_equals_straight_run() {
     assert!(full.complete);
     // Stop between two statistics rows, mid-rotation.
     let k = 1733;
-    let first = run_scene(&ctx, &tiny_drum(&split), &RunOptions { stop_at_step: Some(k), ..Default::default() }).unwrap();
+    let first = run_scene(
+        &ctx,
+        &tiny_drum(&split),
+        &RunOptions {
+            stop_at_step: Some(k),
+            ..Default::default()
+        },
+    )
+    .unwrap();
     assert!(!first.complete);
     let saved = read_state_file(&split.join("state.json"), None).unwrap();
     assert_eq!(saved.state.step, k);
     assert!(!saved.complete);
-    assert!(!saved.state.contacts.is_empty(), "the stopped state should carry contact histories");
-    let resumed = run_scene(&ctx, &tiny_drum(&split), &RunOptions { resume: Some(split.join("state.json")), ..Default::default() }).unwrap();
+    assert!(
+        !saved.state.contacts.is_empty(),
+        "the stopped state should carry contact histories"
+    );
+    let resumed = run_scene(
+        &ctx,
+        &tiny_drum(&split),
+        &RunOptions {
+            resume: Some(split.join("state.json")),
+            ..Default::default()
+        },
+    )
+    .unwrap();
     assert!(resumed.complete);
     let a = std::fs::read_to_string(straight.join("stats.csv")).unwrap();
     let b = std::fs::read_to_string(split.join("stats.csv")).unwrap();
     assert_eq!(a, b, "resumed statistics differ from the straight run");
-    assert_eq!(std::fs::read(straight.join("state.json")).unwrap(), std::fs::read(split.join("state.json")).unwrap());
+    assert_eq!(
+        std::fs::read(straight.join("state.json")).unwrap(),
+        std::fs::read(split.join("state.json")).unwrap()
+    );
 }

@@ -8,7 +8,13 @@ use kiln::stats::Stats;
 
 /// Steps both simulations one step at a time and compares the two particles every step.
 fn compare_collision(speed: f64, angle: f64, yield_stress: Option<f64>) {
-    let text = common::collision_text(speed, angle, yield_stress, 0.35, "\"auto\"\ndt_fraction = 0.01");
+    let text = common::collision_text(
+        speed,
+        angle,
+        yield_stress,
+        0.35,
+        "\"auto\"\ndt_fraction = 0.01",
+    );
     let scene = common::scene(&text);
     let state = common::initial_state(&scene);
     let ctx = common::gpu();
@@ -24,10 +30,15 @@ fn compare_collision(speed: f64, angle: f64, yield_stress: Option<f64>) {
         gpu.advance_to(step).unwrap();
         let g = gpu.read_state().unwrap().particles;
         let c = &cpu.state().particles;
-        let overlap = |p: &kiln::state::Particles| p.radius[0] + p.radius[1] - (p.position[1] - p.position[0]).length();
+        let overlap = |p: &kiln::state::Particles| {
+            p.radius[0] + p.radius[1] - (p.position[1] - p.position[0]).length()
+        };
         let (og, oc) = (overlap(&g), overlap(c));
         // Contact force on particle 0 from its velocity change (same definition for both).
-        let (fg, fc) = ((g.velocity[0] - v_prev.0) * mass / dt, (c.velocity[0] - v_prev.1) * mass / dt);
+        let (fg, fc) = (
+            (g.velocity[0] - v_prev.0) * mass / dt,
+            (c.velocity[0] - v_prev.1) * mass / dt,
+        );
         v_prev = (g.velocity[0], c.velocity[0]);
         peak_overlap = peak_overlap.max(oc);
         peak_force = peak_force.max(fc.length());
@@ -44,12 +55,27 @@ fn compare_collision(speed: f64, angle: f64, yield_stress: Option<f64>) {
         "collision v={speed} angle={angle}: max |Δoverlap| = {:.2e} of peak, |Δv| = {:.2e} of v, |ΔF| = {:.2e} of peak",
         worst[0] / peak_overlap, worst[1] / speed, worst[2] / peak_force
     );
-    assert!(steps_in_contact > 50, "the particles should collide ({steps_in_contact} steps in contact)");
+    assert!(
+        steps_in_contact > 50,
+        "the particles should collide ({steps_in_contact} steps in contact)"
+    );
     // f32 positions of 1e-4 m carry 6e-12 m of rounding, 5e-5 of the 1e-7 m peak overlap; a
     // hundred contact steps accumulate ~1e-3 of it. Velocities and forces inherit the same.
-    assert!(worst[0] < 2e-3 * peak_overlap, "overlap differs by {:e} m (peak {peak_overlap:e} m)", worst[0]);
-    assert!(worst[1] < 2e-3 * speed, "velocity differs by {:e} m/s", worst[1]);
-    assert!(worst[2] < 5e-3 * peak_force, "force differs by {:e} N (peak {peak_force:e} N)", worst[2]);
+    assert!(
+        worst[0] < 2e-3 * peak_overlap,
+        "overlap differs by {:e} m (peak {peak_overlap:e} m)",
+        worst[0]
+    );
+    assert!(
+        worst[1] < 2e-3 * speed,
+        "velocity differs by {:e} m/s",
+        worst[1]
+    );
+    assert!(
+        worst[2] < 5e-3 * peak_force,
+        "force differs by {:e} N (peak {peak_force:e} N)",
+        worst[2]
+    );
 }
 
 #[test]
@@ -100,7 +126,11 @@ stats_interval = 0.005
 fn small_drum_settling_and_tumbling_matches_cpu_reference() {
     let scene = common::scene(&small_drum_text());
     let state = common::initial_state(&scene);
-    assert!(state.particles.n_free > 100, "{} particles", state.particles.n_free);
+    assert!(
+        state.particles.n_free > 100,
+        "{} particles",
+        state.particles.n_free
+    );
     let ctx = common::gpu();
     let mut gpu = GpuSimulation::new(&ctx, &scene, &state).unwrap();
     let mut cpu = CpuSimulation::new(&scene, &state);
@@ -109,27 +139,59 @@ fn small_drum_settling_and_tumbling_matches_cpu_reference() {
     let window = 600;
     cpu.advance_to(window);
     gpu.advance_to(window).unwrap();
-    let (g, c) = (gpu.read_state().unwrap().particles, cpu.state().particles.clone());
-    let worst = (0..c.n_free).map(|i| (g.position[i] - c.position[i]).length()).fold(0.0, f64::max);
-    eprintln!("drum: {} particles, worst position difference after {window} steps {worst:.2e} m", c.n_free);
+    let (g, c) = (
+        gpu.read_state().unwrap().particles,
+        cpu.state().particles.clone(),
+    );
+    let worst = (0..c.n_free)
+        .map(|i| (g.position[i] - c.position[i]).length())
+        .fold(0.0, f64::max);
+    eprintln!(
+        "drum: {} particles, worst position difference after {window} steps {worst:.2e} m",
+        c.n_free
+    );
     // 1e-7 m is 5e-5 d: far below any contact overlap yet far above f32 rounding (1e-10 m here).
-    assert!(worst < 1.0e-7, "positions differ by up to {worst:e} m after {window} steps");
+    assert!(
+        worst < 1.0e-7,
+        "positions differ by up to {worst:e} m after {window} steps"
+    );
 
     // Statistics after settling and tumbling: kinetic energy and bed height.
     let end = scene.time.total_steps;
     cpu.advance_to(end);
     gpu.advance_to(end).unwrap();
-    let gs = Stats::from_reduced(end, scene.time.dt, gpu.reduced(), state.particles.n_free, false);
+    let gs = Stats::from_reduced(
+        end,
+        scene.time.dt,
+        gpu.reduced(),
+        state.particles.n_free,
+        false,
+    );
     let cs = cpu.stats();
     assert_eq!(gs.step, cs.step);
     let rel = |a: f64, b: f64| (a - b).abs() / b.abs().max(1e-30);
     // The bed is a near-rigid body in the rotating drum: its height is set by the fill, not by
     // chaotic detail; 2 % of the drum radius is 0.24 d.
     let radius = 0.5 * 12.0 * 0.0023;
-    assert!((gs.com_y - cs.com_y).abs() < 0.02 * radius, "bed height {} vs {}", gs.com_y, cs.com_y);
-    assert!((gs.com_x - cs.com_x).abs() < 0.05 * radius, "bed x {} vs {}", gs.com_x, cs.com_x);
+    assert!(
+        (gs.com_y - cs.com_y).abs() < 0.02 * radius,
+        "bed height {} vs {}",
+        gs.com_y,
+        cs.com_y
+    );
+    assert!(
+        (gs.com_x - cs.com_x).abs() < 0.05 * radius,
+        "bed x {} vs {}",
+        gs.com_x,
+        cs.com_x
+    );
     // Kinetic energy of a bed lifted by the wall: within 30 % (avalanches are chaotic).
-    assert!(rel(gs.kinetic_translational, cs.kinetic_translational) < 0.3, "KE {} vs {}", gs.kinetic_translational, cs.kinetic_translational);
+    assert!(
+        rel(gs.kinetic_translational, cs.kinetic_translational) < 0.3,
+        "KE {} vs {}",
+        gs.kinetic_translational,
+        cs.kinetic_translational
+    );
     let contacts = (gs.contacts as f64, cs.contacts as f64);
     eprintln!("drum at step {end}: GPU com ({:.5}, {:.5}) KE {:.3e} contacts {}; CPU com ({:.5}, {:.5}) KE {:.3e} contacts {}", gs.com_x, gs.com_y, gs.kinetic_translational, gs.contacts, cs.com_x, cs.com_y, cs.kinetic_translational, cs.contacts);
     assert!(rel(contacts.0, contacts.1) < 0.1, "contacts {contacts:?}");

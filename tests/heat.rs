@@ -52,7 +52,14 @@ fn row_of_particles(n_free: usize, walls: usize, overlap: f64, temps: &[f64]) ->
     let n = n_free + walls;
     let step = 2.0 * R - overlap;
     // Walls at both ends of the row when there are two: wall, free..., wall.
-    let order: Vec<usize> = if walls == 2 { std::iter::once(n_free).chain(0..n_free).chain(std::iter::once(n_free + 1)).collect() } else { (0..n).collect() };
+    let order: Vec<usize> = if walls == 2 {
+        std::iter::once(n_free)
+            .chain(0..n_free)
+            .chain(std::iter::once(n_free + 1))
+            .collect()
+    } else {
+        (0..n).collect()
+    };
     let mut position = vec![DVec3::ZERO; n];
     for (k, &i) in order.iter().enumerate() {
         position[i] = DVec3::new(k as f64 * step, 0.0, 0.0015);
@@ -90,15 +97,31 @@ fn two_touching_particles_relax_at_the_contact_rate() {
     cpu.advance_to(steps);
     let t = &cpu.state().particles.temperature;
     // Explicit Euler decays as (1 − rate dt)^n: relative error ≈ rate dt / 2 = 2e-4 here.
-    assert!(((t[0] - t[1]) / expected - 1.0).abs() < 1e-3, "CPU ΔT {} vs {expected}", t[0] - t[1]);
-    assert!((t[0] + t[1] - 700.0).abs() < 1e-9, "the mean must stay 350 K");
+    assert!(
+        ((t[0] - t[1]) / expected - 1.0).abs() < 1e-3,
+        "CPU ΔT {} vs {expected}",
+        t[0] - t[1]
+    );
+    assert!(
+        (t[0] + t[1] - 700.0).abs() < 1e-9,
+        "the mean must stay 350 K"
+    );
     let ctx = common::gpu();
     let mut gpu = GpuSimulation::new(&ctx, &scene, &state).unwrap();
     gpu.advance_to(steps).unwrap();
     let g = gpu.read_state().unwrap().particles.temperature;
     // f32 temperatures with Kahan-compensated increments: ΔT within 1e-4 of the CPU's.
-    assert!(((g[0] - g[1]) / (t[0] - t[1]) - 1.0).abs() < 1e-4, "GPU ΔT {} vs CPU {}", g[0] - g[1], t[0] - t[1]);
-    assert!((g[0] + g[1] - 700.0).abs() < 1e-3, "GPU mean {}", (g[0] + g[1]) / 2.0);
+    assert!(
+        ((g[0] - g[1]) / (t[0] - t[1]) - 1.0).abs() < 1e-4,
+        "GPU ΔT {} vs CPU {}",
+        g[0] - g[1],
+        t[0] - t[1]
+    );
+    assert!(
+        (g[0] + g[1] - 700.0).abs() < 1e-3,
+        "GPU mean {}",
+        (g[0] + g[1]) / 2.0
+    );
 }
 
 #[test]
@@ -112,22 +135,44 @@ fn static_column_between_hot_and_cold_walls_reaches_the_series_profile() {
         // Resistances in series: wall contacts 1/(ratio Hc), bed contacts 1/Hc.
         let (r_wall, r_bed) = (1.0 / ratio, 1.0);
         let total = 2.0 * r_wall + 2.0 * r_bed;
-        let expected = [r_wall, r_wall + r_bed, r_wall + 2.0 * r_bed].map(|r| 400.0 - 100.0 * r / total);
+        let expected =
+            [r_wall, r_wall + r_bed, r_wall + 2.0 * r_bed].map(|r| 400.0 - 100.0 * r / total);
         let mut cpu = CpuSimulation::new(&scene, &state);
         cpu.advance_to(40_000);
         let t = cpu.state().particles.temperature.clone();
         for k in 0..3 {
-            assert!((t[k] - expected[k]).abs() < 0.01, "ratio {ratio}: CPU T[{k}] = {} vs {}", t[k], expected[k]);
+            assert!(
+                (t[k] - expected[k]).abs() < 0.01,
+                "ratio {ratio}: CPU T[{k}] = {} vs {}",
+                t[k],
+                expected[k]
+            );
         }
-        assert_eq!((t[3], t[4]), (400.0, 300.0), "walls hold their temperatures");
+        assert_eq!(
+            (t[3], t[4]),
+            (400.0, 300.0),
+            "walls hold their temperatures"
+        );
         let ctx = common::gpu();
         let mut gpu = GpuSimulation::new(&ctx, &scene, &state).unwrap();
         gpu.advance_to(40_000).unwrap();
         let gs = gpu.read_state().unwrap().particles;
         let g = gs.temperature.clone();
-        eprintln!("ratio {ratio}: expected {expected:?}, CPU {:?}, GPU {:?}; GPU gaps {:?}", &t[..3], &g[..3], (0..4).map(|k| gs.position[[3,0,1,2,4][k+1]].x - gs.position[[3,0,1,2,4][k]].x).collect::<Vec<_>>());
+        eprintln!(
+            "ratio {ratio}: expected {expected:?}, CPU {:?}, GPU {:?}; GPU gaps {:?}",
+            &t[..3],
+            &g[..3],
+            (0..4)
+                .map(|k| gs.position[[3, 0, 1, 2, 4][k + 1]].x - gs.position[[3, 0, 1, 2, 4][k]].x)
+                .collect::<Vec<_>>()
+        );
         for k in 0..3 {
-            assert!((g[k] - expected[k]).abs() < 0.02, "ratio {ratio}: GPU T[{k}] = {} vs {}", g[k], expected[k]);
+            assert!(
+                (g[k] - expected[k]).abs() < 0.02,
+                "ratio {ratio}: GPU T[{k}] = {} vs {}",
+                g[k],
+                expected[k]
+            );
         }
     }
 }
@@ -170,7 +215,9 @@ stats_interval = 0.005
 
 fn heat_content(scene: &kiln::scene::Scene, p: &Particles) -> f64 {
     let model = kiln::model::Model::new(scene, p);
-    (0..p.n_free).map(|i| p.temperature[i] / model.inverse_heat_capacity[i]).sum()
+    (0..p.n_free)
+        .map(|i| p.temperature[i] / model.inverse_heat_capacity[i])
+        .sum()
 }
 
 #[test]
@@ -182,22 +229,37 @@ fn insulated_bed_conserves_heat_and_gpu_follows_cpu() {
     let mut cpu = CpuSimulation::new(&scene, &state);
     cpu.advance_to(end);
     let cpu_after = heat_content(&scene, &cpu.state().particles);
-    assert!(((cpu_after - before) / before).abs() < 1e-12, "CPU heat {before} -> {cpu_after}");
+    assert!(
+        ((cpu_after - before) / before).abs() < 1e-12,
+        "CPU heat {before} -> {cpu_after}"
+    );
     let ctx = common::gpu();
     let mut gpu = GpuSimulation::new(&ctx, &scene, &state).unwrap();
     gpu.advance_to(end).unwrap();
     let g = gpu.read_state().unwrap().particles;
     let gpu_after = heat_content(&scene, &g);
     // f32 round-off of each increment, compensated: 1e-6 of the heat content.
-    assert!(((gpu_after - before) / before).abs() < 1e-6, "GPU heat {before} -> {gpu_after}");
+    assert!(
+        ((gpu_after - before) / before).abs() < 1e-6,
+        "GPU heat {before} -> {gpu_after}"
+    );
     // Heat did flow from the hot half to the cold one, the same on both.
     let mean = |p: &Particles, s: u32| {
-        let v: Vec<f64> = (0..p.n_free).filter(|&i| p.body[i] == s).map(|i| p.temperature[i]).collect();
+        let v: Vec<f64> = (0..p.n_free)
+            .filter(|&i| p.body[i] == s)
+            .map(|i| p.temperature[i])
+            .collect();
         v.iter().sum::<f64>() / v.len() as f64
     };
     let (cold_cpu, cold_gpu) = (mean(&cpu.state().particles, 0), mean(&g, 0));
-    assert!(cold_cpu > 300.01, "the cold species warmed only to {cold_cpu}");
-    assert!((cold_gpu - cold_cpu).abs() < 0.02 * (cold_cpu - 300.0), "cold species: GPU {cold_gpu} vs CPU {cold_cpu}");
+    assert!(
+        cold_cpu > 300.01,
+        "the cold species warmed only to {cold_cpu}"
+    );
+    assert!(
+        (cold_gpu - cold_cpu).abs() < 0.02 * (cold_cpu - 300.0),
+        "cold species: GPU {cold_gpu} vs CPU {cold_cpu}"
+    );
 }
 
 #[test]
@@ -206,17 +268,38 @@ fn heated_scene_inputs_are_checked() {
     let refuse = |from: &str, to: &str| -> String {
         let text = base.replacen(from, to, 1);
         assert_ne!(text, base, "edit {from} did not apply");
-        kiln::scene::parse_scene(&text, std::path::Path::new("drum_heated.toml")).unwrap_err().to_string()
+        kiln::scene::parse_scene(&text, std::path::Path::new("drum_heated.toml"))
+            .unwrap_err()
+            .to_string()
     };
     let msg = refuse("conductivity = 1.0", "");
-    assert!(msg.contains("material[0].conductivity") && msg.contains("heated"), "{msg}");
+    assert!(
+        msg.contains("material[0].conductivity") && msg.contains("heated"),
+        "{msg}"
+    );
     let msg = refuse("conductivity = 1.0", "conductivity = -1.0");
-    assert!(msg.contains("material[0].conductivity") && msg.contains("positive"), "{msg}");
-    let msg = refuse("wall_conductance_ratio = 1.0", "wall_conductance_ratio = 0.0");
+    assert!(
+        msg.contains("material[0].conductivity") && msg.contains("positive"),
+        "{msg}"
+    );
+    let msg = refuse(
+        "wall_conductance_ratio = 1.0",
+        "wall_conductance_ratio = 0.0",
+    );
     assert!(msg.contains("heat.wall_conductance_ratio"), "{msg}");
-    let rig = heavy_scene("[container]\nkind = \"collision\"\nspeed = 0.01", "").source.replace("initial_temperature = 300.0", "initial_temperature = 300.0\nwall_temperature = 400.0");
-    let msg = kiln::scene::parse_scene(&rig, std::path::Path::new("rig.toml")).unwrap_err().to_string();
-    assert!(msg.contains("heat.wall_temperature") && msg.contains("no walls"), "{msg}");
+    let rig = heavy_scene("[container]\nkind = \"collision\"\nspeed = 0.01", "")
+        .source
+        .replace(
+            "initial_temperature = 300.0",
+            "initial_temperature = 300.0\nwall_temperature = 400.0",
+        );
+    let msg = kiln::scene::parse_scene(&rig, std::path::Path::new("rig.toml"))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        msg.contains("heat.wall_temperature") && msg.contains("no walls"),
+        "{msg}"
+    );
 }
 
 #[test]
@@ -224,15 +307,35 @@ fn heating_analysis_recovers_a_known_exponential_and_the_wetted_area() {
     use kiln::analysis::heating::{fit_line, heating_curve, wetted_wall_area};
     // ⟨T⟩ = T_W − (T_W − T_0) e^{−k t} has the log heating curve k t exactly.
     let (t0, tw, k) = (300.0, 400.0, 0.37);
-    let series: Vec<(f64, f64)> = (0..50).map(|i| (i as f64 * 0.1, tw - (tw - t0) * (-k * i as f64 * 0.1).exp())).collect();
+    let series: Vec<(f64, f64)> = (0..50)
+        .map(|i| (i as f64 * 0.1, tw - (tw - t0) * (-k * i as f64 * 0.1).exp()))
+        .collect();
     let fit = fit_line(&heating_curve(&series, t0, tw)).unwrap();
-    assert!((fit.slope - k).abs() < 1e-9 && fit.r_squared > 1.0 - 1e-12, "{fit:?}");
+    assert!(
+        (fit.slope - k).abs() < 1e-9 && fit.r_squared > 1.0 - 1e-12,
+        "{fit:?}"
+    );
     // A half-full circular drum wets half its circumference: π R L.
-    let drum = kiln::scene::Container::Tumbler { shape: kiln::scene::Shape::Circle, diameter: 0.2, length: 0.016, omega: 1.0, wall_material: 0 };
+    let drum = kiln::scene::Container::Tumbler {
+        shape: kiln::scene::Shape::Circle,
+        diameter: 0.2,
+        length: 0.016,
+        omega: 1.0,
+        wall_material: 0,
+    };
     let area = wetted_wall_area(&drum, 0.5).unwrap();
-    assert!((area / (std::f64::consts::PI * 0.1 * 0.016) - 1.0).abs() < 1e-3, "{area}");
+    assert!(
+        (area / (std::f64::consts::PI * 0.1 * 0.016) - 1.0).abs() < 1e-3,
+        "{area}"
+    );
     // A quarter-full square drum of side D wets the floor and D/4 up each side: 1.5 D L.
-    let square = kiln::scene::Container::Tumbler { shape: kiln::scene::Shape::Square, diameter: 0.2, length: 0.016, omega: 1.0, wall_material: 0 };
+    let square = kiln::scene::Container::Tumbler {
+        shape: kiln::scene::Shape::Square,
+        diameter: 0.2,
+        length: 0.016,
+        omega: 1.0,
+        wall_material: 0,
+    };
     let area = wetted_wall_area(&square, 0.25).unwrap();
     assert!((area / (1.5 * 0.2 * 0.016) - 1.0).abs() < 1e-3, "{area}");
 }
@@ -242,10 +345,21 @@ fn mixing_measures_separate_segregated_from_mixed_beds() {
     use kiln::analysis::mixing::{mixing, mixing_rate};
     // 40 × 40 particles on a unit grid: species by half (segregated) or alternating (mixed).
     let grid = |species: &dyn Fn(usize, usize) -> u32| {
-        let mut p = Particles { n_free: 1600, position: vec![], velocity: vec![], omega: vec![], orientation: vec![], radius: vec![], body: vec![], wall_reference: vec![], temperature: vec![] };
+        let mut p = Particles {
+            n_free: 1600,
+            position: vec![],
+            velocity: vec![],
+            omega: vec![],
+            orientation: vec![],
+            radius: vec![],
+            body: vec![],
+            wall_reference: vec![],
+            temperature: vec![],
+        };
         for i in 0..40 {
             for j in 0..40 {
-                p.position.push(DVec3::new(i as f64 + 0.5, j as f64 + 0.5, 0.0));
+                p.position
+                    .push(DVec3::new(i as f64 + 0.5, j as f64 + 0.5, 0.0));
                 p.body.push(species(i, j));
             }
         }
@@ -254,26 +368,54 @@ fn mixing_measures_separate_segregated_from_mixed_beds() {
     let segregated = mixing(&grid(&|i, _| (i >= 20) as u32), 0, 4.0).unwrap();
     let mixed = mixing(&grid(&|i, j| ((i + j) % 2) as u32), 0, 4.0).unwrap();
     // Segregated halves: every cell is pure, σ = 0.5; alternating: every cell holds 8 of 16.
-    assert!((segregated.intensity_of_segregation - 0.5 * (100f64 / 99.0).sqrt()).abs() < 1e-12, "{segregated:?}");
+    assert!(
+        (segregated.intensity_of_segregation - 0.5 * (100f64 / 99.0).sqrt()).abs() < 1e-12,
+        "{segregated:?}"
+    );
     assert!(segregated.lacey.abs() < 0.02, "{segregated:?}");
-    assert!(mixed.intensity_of_segregation < 1e-12 && mixed.poole < 1e-9, "{mixed:?}");
+    assert!(
+        mixed.intensity_of_segregation < 1e-12 && mixed.poole < 1e-9,
+        "{mixed:?}"
+    );
     // IS = 0.4 e^{-2π·0.05 t} gives k_mix = 0.05 back.
-    let series: Vec<(f64, f64)> = (0..30).map(|k| (k as f64, 0.4 * (-std::f64::consts::TAU * 0.05 * k as f64).exp())).collect();
+    let series: Vec<(f64, f64)> = (0..30)
+        .map(|k| {
+            (
+                k as f64,
+                0.4 * (-std::f64::consts::TAU * 0.05 * k as f64).exp(),
+            )
+        })
+        .collect();
     let (k_mix, fit) = mixing_rate(&series).unwrap();
-    assert!((k_mix - 0.05).abs() < 1e-12 && fit.r_squared > 0.999_999, "{k_mix}");
+    assert!(
+        (k_mix - 0.05).abs() < 1e-12 && fit.r_squared > 0.999_999,
+        "{k_mix}"
+    );
 }
 
 #[test]
 fn time_step_past_the_thermal_criterion_is_refused_with_the_safe_step() {
     // Tiny, highly conducting particles: eq. 2.35 binds long before the Hertz limit.
-    let text = std::fs::read_to_string("scenarios/drum_heated.toml").unwrap().replace("conductivity = 1.0 ", "conductivity = 1.0e6 ");
+    let text = std::fs::read_to_string("scenarios/drum_heated.toml")
+        .unwrap()
+        .replace("conductivity = 1.0 ", "conductivity = 1.0e6 ");
     let scene = kiln::scene::parse_scene(&text, std::path::Path::new("hot.toml")).unwrap();
     let limit = scene.time.thermal_dt_limit.unwrap();
-    assert!(limit < scene.time.dt, "limit {limit:e} should bind below dt {:e}", scene.time.dt);
-    let err = kiln::run::check_time_step(&scene, false).unwrap_err().to_string();
-    assert!(err.contains("eq. 2.35") && err.contains(&format!("{limit:.3e}")), "{err}");
+    assert!(
+        limit < scene.time.dt,
+        "limit {limit:e} should bind below dt {:e}",
+        scene.time.dt
+    );
+    let err = kiln::run::check_time_step(&scene, false)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("eq. 2.35") && err.contains(&format!("{limit:.3e}")),
+        "{err}"
+    );
     // The shipped scene is well inside the criterion.
-    let shipped = kiln::scene::load_scene(std::path::Path::new("scenarios/drum_heated.toml")).unwrap();
+    let shipped =
+        kiln::scene::load_scene(std::path::Path::new("scenarios/drum_heated.toml")).unwrap();
     assert!(shipped.time.thermal_dt_limit.unwrap() > 10.0 * shipped.time.dt);
 }
 
@@ -287,15 +429,31 @@ fn wall_contact_histogram_and_radial_profiles_summarise_known_inputs() {
     hist[3] = 10;
     let c = contact_times(&hist, 1e-3).unwrap();
     assert_eq!(c.count, 20);
-    assert!((c.median - 1e-3).abs() < 1e-12 && c.mean > 1e-3 && c.mean < 15e-3, "{c:?}");
+    assert!(
+        (c.median - 1e-3).abs() < 1e-12 && c.mean > 1e-3 && c.mean < 15e-3,
+        "{c:?}"
+    );
     // A bed filling y < 0 of a disc, tilted by 30°, hotter with distance from the axis.
     let tilt = 30f64.to_radians();
-    let mut p = Particles { n_free: 0, position: vec![], velocity: vec![], omega: vec![], orientation: vec![], radius: vec![], body: vec![], wall_reference: vec![], temperature: vec![] };
+    let mut p = Particles {
+        n_free: 0,
+        position: vec![],
+        velocity: vec![],
+        omega: vec![],
+        orientation: vec![],
+        radius: vec![],
+        body: vec![],
+        wall_reference: vec![],
+        temperature: vec![],
+    };
     for i in -40..=40 {
         for j in -40..0 {
             let (x, y) = (i as f64 * 0.01, j as f64 * 0.01);
             if x * x + y * y < 0.16 {
-                let (xr, yr) = (x * tilt.cos() - y * tilt.sin(), x * tilt.sin() + y * tilt.cos());
+                let (xr, yr) = (
+                    x * tilt.cos() - y * tilt.sin(),
+                    x * tilt.sin() + y * tilt.cos(),
+                );
                 p.position.push(DVec3::new(xr, yr, 0.0));
                 p.temperature.push(300.0 + 100.0 * (x * x + y * y).sqrt());
                 p.body.push(0);
@@ -304,7 +462,11 @@ fn wall_contact_histogram_and_radial_profiles_summarise_known_inputs() {
     }
     p.n_free = p.position.len();
     let angle = free_surface_angle(&p, 0.02).unwrap();
-    assert!((angle - tilt).abs() < 0.05, "surface at {} deg", angle.to_degrees());
+    assert!(
+        (angle - tilt).abs() < 0.05,
+        "surface at {} deg",
+        angle.to_degrees()
+    );
     let profiles = radial_profiles(&p, &[90.0], 0.02, 0.011).unwrap();
     // Perpendicular into the bed, T rises linearly with distance: 100 K per metre.
     for &(s, t, _) in &profiles[0].points {
@@ -329,8 +491,17 @@ fn heated_drum_on_the_gpu_heats_like_the_cpu_reference() {
     let ctx = common::gpu();
     let mut gpu = GpuSimulation::new(&ctx, &scene, &state).unwrap();
     gpu.advance_to(end).unwrap();
-    let rise = |p: &Particles| p.temperature[..p.n_free].iter().map(|t| t - 300.0).sum::<f64>() / p.n_free as f64;
-    let (c, g) = (rise(&cpu.state().particles), rise(&gpu.read_state().unwrap().particles));
+    let rise = |p: &Particles| {
+        p.temperature[..p.n_free]
+            .iter()
+            .map(|t| t - 300.0)
+            .sum::<f64>()
+            / p.n_free as f64
+    };
+    let (c, g) = (
+        rise(&cpu.state().particles),
+        rise(&gpu.read_state().unwrap().particles),
+    );
     eprintln!("mean temperature rise after {end} steps: CPU {c:.6} K, GPU {g:.6} K");
     assert!(c > 1e-3, "the bed should have warmed ({c} K)");
     // Same contacts from the same start; chaotic detail moves contact areas a little, so the

@@ -43,8 +43,18 @@ fn pair_state(orientation: [DQuat; 2], velocity: [DVec3; 2]) -> SimState {
 
 fn render(state: &SimState, coloring: Coloring) -> RgbaImage {
     let ctx = common::gpu();
-    let opts = RenderOptions { width: W, height: H, coloring, view: View::Axial, show_walls: true, slice_thickness: None, field_map: false };
-    Renderer::new(&ctx).render(&ctx, &two_species_scene(), state, &opts).unwrap()
+    let opts = RenderOptions {
+        width: W,
+        height: H,
+        coloring,
+        view: View::Axial,
+        show_walls: true,
+        slice_thickness: None,
+        field_map: false,
+    };
+    Renderer::new(&ctx)
+        .render(&ctx, &two_species_scene(), state, &opts)
+        .unwrap()
 }
 
 /// Pixel at the projected centre of the sphere at x = ±r (the camera frames the pair with a 4 %
@@ -59,13 +69,22 @@ fn sphere_centre_pixel(img: &RgbaImage, right: bool, dx: i64) -> [u8; 3] {
 
 #[test]
 fn species_colours_land_where_the_particles_are() {
-    let img = render(&pair_state([DQuat::IDENTITY; 2], [DVec3::ZERO; 2]), Coloring::Species);
+    let img = render(
+        &pair_state([DQuat::IDENTITY; 2], [DVec3::ZERO; 2]),
+        Coloring::Species,
+    );
     assert_eq!((img.width(), img.height()), (W, H));
     let left = sphere_centre_pixel(&img, false, 0);
     let right = sphere_centre_pixel(&img, true, 0);
     // Species 0 is dark blue, species 1 orange (shading scales them, hue survives).
-    assert!(left[2] > left[0] + 40 && left[2] > left[1], "left sphere {left:?} is not blue");
-    assert!(right[0] > right[2] + 80 && right[0] > right[1], "right sphere {right:?} is not orange");
+    assert!(
+        left[2] > left[0] + 40 && left[2] > left[1],
+        "left sphere {left:?} is not blue"
+    );
+    assert!(
+        right[0] > right[2] + 80 && right[0] > right[1],
+        "right sphere {right:?} is not orange"
+    );
     // Far from both spheres the background stays white.
     let corner = img.get_pixel(5, H - 5);
     assert_eq!([corner[0], corner[1], corner[2]], [255, 255, 255]);
@@ -73,17 +92,29 @@ fn species_colours_land_where_the_particles_are() {
 
 #[test]
 fn speed_colouring_draws_the_colour_bar() {
-    let img = render(&pair_state([DQuat::IDENTITY; 2], [DVec3::new(0.1, 0.0, 0.0), DVec3::ZERO]), Coloring::Speed);
+    let img = render(
+        &pair_state(
+            [DQuat::IDENTITY; 2],
+            [DVec3::new(0.1, 0.0, 0.0), DVec3::ZERO],
+        ),
+        Coloring::Speed,
+    );
     // The moving sphere shows the top of viridis (yellow), the resting one the bottom (purple).
     let fast = sphere_centre_pixel(&img, false, 0);
     let slow = sphere_centre_pixel(&img, true, 0);
-    assert!(fast[0] > 150 && fast[1] > 150 && fast[2] < 100, "fast sphere {fast:?}");
+    assert!(
+        fast[0] > 150 && fast[1] > 150 && fast[2] < 100,
+        "fast sphere {fast:?}"
+    );
     assert!(slow[2] > slow[1] && slow[0] < 120, "slow sphere {slow:?}");
     // The bar: 24 px wide at x = view width + 12, from y = title band + 40 downwards,
     // yellow at its top, purple at its bottom.
     let x = W - LEGEND + 12 + 12;
     let top = img.get_pixel(x, TITLE_BAND + 10 + 30 + 2);
-    assert!(top[0] > 200 && top[1] > 200 && top[2] < 100, "bar top {top:?}");
+    assert!(
+        top[0] > 200 && top[1] > 200 && top[2] < 100,
+        "bar top {top:?}"
+    );
 }
 
 #[test]
@@ -92,21 +123,36 @@ fn janus_particle_rotated_half_a_turn_swaps_its_faces() {
     let q = DQuat::from_rotation_y(std::f64::consts::FRAC_PI_2);
     let turned = DQuat::from_rotation_z(std::f64::consts::PI) * q;
     let a = render(&pair_state([q, q], [DVec3::ZERO; 2]), Coloring::Orientation);
-    let b = render(&pair_state([turned, turned], [DVec3::ZERO; 2]), Coloring::Orientation);
+    let b = render(
+        &pair_state([turned, turned], [DVec3::ZERO; 2]),
+        Coloring::Orientation,
+    );
     // Sample the left sphere a third of its radius left and right of its centre.
     let off = ((W - LEGEND) as f64 / 2.0 / 2.08 / 3.0) as i64;
-    let (al, ar) = (sphere_centre_pixel(&a, false, -off), sphere_centre_pixel(&a, false, off));
-    let (bl, br) = (sphere_centre_pixel(&b, false, -off), sphere_centre_pixel(&b, false, off));
+    let (al, ar) = (
+        sphere_centre_pixel(&a, false, -off),
+        sphere_centre_pixel(&a, false, off),
+    );
+    let (bl, br) = (
+        sphere_centre_pixel(&b, false, -off),
+        sphere_centre_pixel(&b, false, off),
+    );
     let yellow = |p: [u8; 3]| p[0] > 150 && p[1] > 150 && p[2] < 120;
     let blue = |p: [u8; 3]| p[2] as i32 > p[0] as i32 + 40;
     // Axis +x: the right half (normals along +x) is face A (blue), the left face B (yellow).
     assert!(blue(ar) && yellow(al), "before: left {al:?}, right {ar:?}");
-    assert!(blue(bl) && yellow(br), "after half a turn: left {bl:?}, right {br:?}");
+    assert!(
+        blue(bl) && yellow(br),
+        "after half a turn: left {bl:?}, right {br:?}"
+    );
 }
 
 #[test]
 fn rendering_the_same_state_twice_gives_identical_png_bytes() {
-    let state = pair_state([DQuat::from_rotation_x(0.3); 2], [DVec3::new(0.01, 0.0, 0.0); 2]);
+    let state = pair_state(
+        [DQuat::from_rotation_x(0.3); 2],
+        [DVec3::new(0.01, 0.0, 0.0); 2],
+    );
     let dir = tempfile::tempdir().unwrap();
     let (p, q) = (dir.path().join("a.png"), dir.path().join("b.png"));
     render(&state, Coloring::Orientation).save(&p).unwrap();
@@ -117,7 +163,10 @@ fn rendering_the_same_state_twice_gives_identical_png_bytes() {
 /// The two-sphere rig with heat: the left sphere at 300 K, the right one at 400 K.
 fn hot_and_cold_pair() -> (kiln::scene::Scene, SimState) {
     let text = common::collision_text(0.5, 0.0, None, 0.35, "1.0e-9")
-        .replace("friction = 0.35", "friction = 0.35\nconductivity = 1.0\nheat_capacity = 800.0")
+        .replace(
+            "friction = 0.35",
+            "friction = 0.35\nconductivity = 1.0\nheat_capacity = 800.0",
+        )
         .replace("[time]", "[heat]\ninitial_temperature = 300.0\n[time]");
     let mut state = pair_state([DQuat::IDENTITY; 2], [DVec3::ZERO; 2]);
     state.particles.temperature = vec![300.0, 400.0];
@@ -128,21 +177,53 @@ fn hot_and_cold_pair() -> (kiln::scene::Scene, SimState) {
 fn hot_particle_on_a_cold_bed_shows_the_hot_end_of_the_colour_map() {
     let (scene, state) = hot_and_cold_pair();
     let ctx = common::gpu();
-    let opts = RenderOptions { width: W, height: H, coloring: Coloring::Temperature, view: View::Axial, show_walls: true, slice_thickness: None, field_map: false };
-    let img = Renderer::new(&ctx).render(&ctx, &scene, &state, &opts).unwrap();
-    let (cold, hot) = (sphere_centre_pixel(&img, false, 0), sphere_centre_pixel(&img, true, 0));
+    let opts = RenderOptions {
+        width: W,
+        height: H,
+        coloring: Coloring::Temperature,
+        view: View::Axial,
+        show_walls: true,
+        slice_thickness: None,
+        field_map: false,
+    };
+    let img = Renderer::new(&ctx)
+        .render(&ctx, &scene, &state, &opts)
+        .unwrap();
+    let (cold, hot) = (
+        sphere_centre_pixel(&img, false, 0),
+        sphere_centre_pixel(&img, true, 0),
+    );
     // Viridis: yellow at the hot end, dark purple at the cold end.
-    assert!(hot[0] > 150 && hot[1] > 150 && hot[2] < 100, "hot particle {hot:?}");
-    assert!(cold[2] > cold[1] && cold[0] < 120 && cold[1] < 60, "cold particle {cold:?}");
+    assert!(
+        hot[0] > 150 && hot[1] > 150 && hot[2] < 100,
+        "hot particle {hot:?}"
+    );
+    assert!(
+        cold[2] > cold[1] && cold[0] < 120 && cold[1] < 60,
+        "cold particle {cold:?}"
+    );
 }
 
 #[test]
 fn field_map_shows_the_hot_particle_in_its_cell() {
     let (scene, state) = hot_and_cold_pair();
     let ctx = common::gpu();
-    let opts = RenderOptions { width: W, height: H, coloring: Coloring::Temperature, view: View::Axial, show_walls: true, slice_thickness: None, field_map: true };
-    let img = Renderer::new(&ctx).render(&ctx, &scene, &state, &opts).unwrap();
-    let (cold, hot) = (sphere_centre_pixel(&img, false, 0), sphere_centre_pixel(&img, true, 0));
+    let opts = RenderOptions {
+        width: W,
+        height: H,
+        coloring: Coloring::Temperature,
+        view: View::Axial,
+        show_walls: true,
+        slice_thickness: None,
+        field_map: true,
+    };
+    let img = Renderer::new(&ctx)
+        .render(&ctx, &scene, &state, &opts)
+        .unwrap();
+    let (cold, hot) = (
+        sphere_centre_pixel(&img, false, 0),
+        sphere_centre_pixel(&img, true, 0),
+    );
     // Flat cells (no shading): exactly the ends of viridis.
     assert_eq!(hot, kiln::render::colors::viridis(1.0), "hot cell");
     assert_eq!(cold, kiln::render::colors::viridis(0.0), "cold cell");
@@ -154,7 +235,11 @@ fn a_slice_keeps_only_the_particles_within_it() {
     let mut state = pair_state([DQuat::IDENTITY; 2], [DVec3::ZERO; 2]);
     let p = &mut state.particles;
     // Species 0 at both ends in depth, species 1 in the middle.
-    p.position = vec![DVec3::new(-2.0 * r, 0.0, 0.0), DVec3::new(0.0, 0.0, 5.0 * r), DVec3::new(2.0 * r, 0.0, 10.0 * r)];
+    p.position = vec![
+        DVec3::new(-2.0 * r, 0.0, 0.0),
+        DVec3::new(0.0, 0.0, 5.0 * r),
+        DVec3::new(2.0 * r, 0.0, 10.0 * r),
+    ];
     p.velocity = vec![DVec3::ZERO; 3];
     p.omega = vec![DVec3::ZERO; 3];
     p.orientation = vec![DQuat::IDENTITY; 3];
@@ -164,19 +249,45 @@ fn a_slice_keeps_only_the_particles_within_it() {
     let ctx = common::gpu();
     let renderer = Renderer::new(&ctx);
     let count = |img: &RgbaImage, blue: bool| {
-        img.enumerate_pixels().filter(|(_, y, _)| *y > TITLE_BAND).filter(|(x, _, _)| *x < W - LEGEND).filter(|(_, _, px)| {
-            let (r, b) = (px[0] as i32, px[2] as i32);
-            if blue { b > r + 40 } else { r > b + 80 }
-        })
-        .count()
+        img.enumerate_pixels()
+            .filter(|(_, y, _)| *y > TITLE_BAND)
+            .filter(|(x, _, _)| *x < W - LEGEND)
+            .filter(|(_, _, px)| {
+                let (r, b) = (px[0] as i32, px[2] as i32);
+                if blue {
+                    b > r + 40
+                } else {
+                    r > b + 80
+                }
+            })
+            .count()
     };
-    let mut opts = RenderOptions { width: W, height: H, coloring: Coloring::Species, view: View::Axial, show_walls: true, slice_thickness: None, field_map: false };
-    let all = renderer.render(&ctx, &two_species_scene(), &state, &opts).unwrap();
+    let mut opts = RenderOptions {
+        width: W,
+        height: H,
+        coloring: Coloring::Species,
+        view: View::Axial,
+        show_walls: true,
+        slice_thickness: None,
+        field_map: false,
+    };
+    let all = renderer
+        .render(&ctx, &two_species_scene(), &state, &opts)
+        .unwrap();
     assert!(count(&all, true) > 1000 && count(&all, false) > 1000);
     opts.slice_thickness = Some(2.0 * r);
-    let sliced = renderer.render(&ctx, &two_species_scene(), &state, &opts).unwrap();
-    assert_eq!(count(&sliced, true), 0, "particles outside the slice were drawn");
-    assert!(count(&sliced, false) > 1000, "the particle inside the slice is missing");
+    let sliced = renderer
+        .render(&ctx, &two_species_scene(), &state, &opts)
+        .unwrap();
+    assert_eq!(
+        count(&sliced, true),
+        0,
+        "particles outside the slice were drawn"
+    );
+    assert!(
+        count(&sliced, false) > 1000,
+        "the particle inside the slice is missing"
+    );
 }
 
 #[test]
@@ -184,11 +295,28 @@ fn line_plot_writes_a_labelled_png() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("plot.png");
     let points: Vec<(f64, f64)> = (0..20).map(|i| (i as f64, (i as f64).sqrt())).collect();
-    kiln::render::plot::line_plot(&path, "test", "x [s]", "y [K]", &[kiln::render::plot::Series { name: "sqrt", points: &points, markers: false }]).unwrap();
+    kiln::render::plot::line_plot(
+        &path,
+        "test",
+        "x [s]",
+        "y [K]",
+        &[kiln::render::plot::Series {
+            name: "sqrt",
+            points: &points,
+            markers: false,
+        }],
+    )
+    .unwrap();
     let img = image::open(&path).unwrap().to_rgba8();
     assert_eq!((img.width(), img.height()), (800, 560));
     // The curve's colour (dark blue) and dark axis/label pixels are present.
-    let blue = img.pixels().filter(|p| p[0] < 60 && p[1] < 90 && p[2] > 120).count();
-    let dark = img.pixels().filter(|p| p[0] < 60 && p[1] < 60 && p[2] < 60).count();
+    let blue = img
+        .pixels()
+        .filter(|p| p[0] < 60 && p[1] < 90 && p[2] > 120)
+        .count();
+    let dark = img
+        .pixels()
+        .filter(|p| p[0] < 60 && p[1] < 60 && p[2] < 60)
+        .count();
     assert!(blue > 200 && dark > 500, "blue {blue}, dark {dark}");
 }

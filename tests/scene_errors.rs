@@ -49,19 +49,30 @@ fn the_good_scene_loads() {
 #[test]
 fn negative_radius_is_refused_with_key_and_range() {
     let msg = refused("radius = 0.001", "radius = -0.001");
-    assert!(msg.contains("scenarios/bad.toml") && msg.contains("species[0].radius") && msg.contains("positive"), "{msg}");
+    assert!(
+        msg.contains("scenarios/bad.toml")
+            && msg.contains("species[0].radius")
+            && msg.contains("positive"),
+        "{msg}"
+    );
 }
 
 #[test]
 fn poisson_ratio_of_one_half_is_refused() {
     let msg = refused("poisson = 0.3", "poisson = 0.5");
-    assert!(msg.contains("material[0].poisson") && msg.contains("(-1, 0.5)"), "{msg}");
+    assert!(
+        msg.contains("material[0].poisson") && msg.contains("(-1, 0.5)"),
+        "{msg}"
+    );
 }
 
 #[test]
 fn fill_level_outside_unit_interval_is_refused() {
     let msg = refused("level = 0.4", "level = 1.2");
-    assert!(msg.contains("fill.level") && msg.contains("(0, 1)"), "{msg}");
+    assert!(
+        msg.contains("fill.level") && msg.contains("(0, 1)"),
+        "{msg}"
+    );
 }
 
 #[test]
@@ -73,14 +84,24 @@ fn unknown_key_is_refused_with_its_name_and_line() {
 #[test]
 fn unknown_material_names_the_known_ones() {
     let msg = refused("material = \"m\"", "material = \"steel\"");
-    assert!(msg.contains("species[0].material") && msg.contains("defined: m"), "{msg}");
+    assert!(
+        msg.contains("species[0].material") && msg.contains("defined: m"),
+        "{msg}"
+    );
 }
 
 #[test]
 fn time_step_above_the_stability_limit_is_refused_with_the_limit() {
     let scene = common::scene(&GOOD.replace("dt = 1.0e-5", "dt = 1.0e-3"));
-    let err = kiln::run::check_time_step(&scene, false).unwrap_err().to_string();
-    assert!(err.contains("stability limit") && err.contains(&format!("{:.3e}", scene.time.dt_limit)) && err.contains("--unsafe-dt"), "{err}");
+    let err = kiln::run::check_time_step(&scene, false)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("stability limit")
+            && err.contains(&format!("{:.3e}", scene.time.dt_limit))
+            && err.contains("--unsafe-dt"),
+        "{err}"
+    );
     // The explicit override lets it through.
     kiln::run::check_time_step(&scene, true).unwrap();
 }
@@ -92,12 +113,15 @@ fn every_shipped_scenario_loads_and_fills() {
         let path = entry.unwrap().path();
         if path.extension().is_some_and(|e| e == "toml") {
             let scene = kiln::scene::load_scene(&path).unwrap_or_else(|e| panic!("{e}"));
-            kiln::run::check_time_step(&scene, false).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-            let p = kiln::setup::initial_particles(&scene).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+            kiln::run::check_time_step(&scene, false)
+                .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+            let p = kiln::setup::initial_particles(&scene)
+                .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
             assert!(p.n_free >= 2, "{}", path.display());
             // The fill starts without overlaps (free–free and free–wall; z periodic).
             let period = match scene.container {
-                kiln::scene::Container::Tumbler { length, .. } | kiln::scene::Container::Box { length, .. } => Some(length),
+                kiln::scene::Container::Tumbler { length, .. }
+                | kiln::scene::Container::Box { length, .. } => Some(length),
                 kiln::scene::Container::Collision { .. } => None,
             };
             for i in 0..p.n_free {
@@ -106,7 +130,11 @@ fn every_shipped_scenario_loads_and_fills() {
                     if let Some(l) = period {
                         d.z -= l * (d.z / l).round();
                     }
-                    assert!(d.length() >= p.radius[i] + p.radius[j], "{}: particles {i} and {j} overlap at the start", path.display());
+                    assert!(
+                        d.length() >= p.radius[i] + p.radius[j],
+                        "{}: particles {i} and {j} overlap at the start",
+                        path.display()
+                    );
                 }
             }
             seen += 1;
@@ -134,21 +162,33 @@ fn an_image_series_loads() {
 #[test]
 fn unknown_colouring_is_refused() {
     let msg = refused_image("color = \"species\"", "color = \"rainbow\"");
-    assert!(msg.contains("output.image[0].color") && msg.contains("species, speed, orientation"), "{msg}");
+    assert!(
+        msg.contains("output.image[0].color") && msg.contains("species, speed, orientation"),
+        "{msg}"
+    );
 }
 
 #[test]
 fn zero_and_enormous_image_sizes_are_refused() {
     let msg = refused_image("color = \"species\"", "color = \"species\"\nwidth = 0");
-    assert!(msg.contains("output.image[0].width") && msg.contains("64..=8192"), "{msg}");
-    let msg = refused_image("color = \"species\"", "color = \"species\"\nheight = 100000");
+    assert!(
+        msg.contains("output.image[0].width") && msg.contains("64..=8192"),
+        "{msg}"
+    );
+    let msg = refused_image(
+        "color = \"species\"",
+        "color = \"species\"\nheight = 100000",
+    );
     assert!(msg.contains("output.image[0].height"), "{msg}");
 }
 
 #[test]
 fn snapshot_time_beyond_the_run_is_refused() {
     let msg = refused_image("every = 0.005", "at = [0.005, 0.5]");
-    assert!(msg.contains("output.image[0].at") && msg.contains("within the run"), "{msg}");
+    assert!(
+        msg.contains("output.image[0].at") && msg.contains("within the run"),
+        "{msg}"
+    );
 }
 
 #[test]
@@ -159,7 +199,9 @@ fn unwritable_output_folder_is_refused_before_the_run() {
     let mut scene = common::scene(GOOD);
     scene.output = blocker.join("out");
     let ctx = common::gpu();
-    let err = kiln::run::run_scene(&ctx, &scene, &kiln::run::RunOptions::default()).unwrap_err().to_string();
+    let err = kiln::run::run_scene(&ctx, &scene, &kiln::run::RunOptions::default())
+        .unwrap_err()
+        .to_string();
     assert!(err.contains("out"), "{err}");
     assert!(!scene.output.exists());
 }

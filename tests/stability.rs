@@ -17,7 +17,10 @@ fn a_non_finite_contact_stops_the_run_naming_the_pair() {
     match sim.advance_to(10) {
         Err(e @ StepError::NonFiniteContact { i: 0, j: 1, .. }) => {
             let msg = e.to_string();
-            assert!(msg.contains("particles 0 and 1") && msg.contains("step"), "{msg}");
+            assert!(
+                msg.contains("particles 0 and 1") && msg.contains("step"),
+                "{msg}"
+            );
         }
         other => panic!("expected a non-finite contact error for pair (0, 1), got {other:?}"),
     }

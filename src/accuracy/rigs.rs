@@ -22,7 +22,8 @@ pub struct Cost {
 }
 
 pub fn scene(text: &str, what: &str) -> Scene {
-    parse_scene(text, Path::new(what)).unwrap_or_else(|e| panic!("accuracy study scene {what}: {e}"))
+    parse_scene(text, Path::new(what))
+        .unwrap_or_else(|e| panic!("accuracy study scene {what}: {e}"))
 }
 
 /// The scene `text(dt)` gives, with dt = `dt_fraction` × its Hertz contact time (any fraction:
@@ -33,13 +34,19 @@ fn at_fraction(text: impl Fn(f64) -> String, dt_fraction: f64, what: &str) -> Sc
 }
 
 pub fn initial_state(scene: &Scene) -> SimState {
-    SimState { step: 0, particles: initial_particles(scene).unwrap_or_else(|e| panic!("{}: {e}", scene.name)), contacts: Vec::new() }
+    SimState {
+        step: 0,
+        particles: initial_particles(scene).unwrap_or_else(|e| panic!("{}: {e}", scene.name)),
+        contacts: Vec::new(),
+    }
 }
 
 /// Two 100 µm quartz spheres of the reference's collision tests, head-on at `speed`, with the
 /// time step `dt_fraction` of the Hertz contact time (any fraction: the studies pass the guard).
 pub fn impact_scene(speed: f64, yield_stress: Option<f64>, dt_fraction: f64) -> Scene {
-    let yield_line = yield_stress.map(|y| format!("yield_stress = {y:e}")).unwrap_or_default();
+    let yield_line = yield_stress
+        .map(|y| format!("yield_stress = {y:e}"))
+        .unwrap_or_default();
     let text = |dt: f64| {
         format!(
             "name = \"impact\"\n[[material]]\nname = \"quartz\"\nyoung = 7.0e10\npoisson = 0.3\ndensity = 2650.0\nfriction = 0.35\n{yield_line}\n\
@@ -63,7 +70,9 @@ pub struct Impact {
 
 /// Runs an impact on the f64 CPU reference (its discretisation error alone, no f32 rounding).
 pub fn impact(scene: &Scene) -> Impact {
-    let crate::scene::Container::Collision { speed, .. } = scene.container else { panic!("not a collision rig") };
+    let crate::scene::Container::Collision { speed, .. } = scene.container else {
+        panic!("not a collision rig")
+    };
     let mut sim = CpuSimulation::new(scene, &initial_state(scene));
     let (mut peak, mut touching_steps, mut started) = (0.0f64, 0u64, false);
     for _ in 0..scene.time.total_steps {
@@ -80,7 +89,12 @@ pub fn impact(scene: &Scene) -> Impact {
     let n = (p.position[1] - p.position[0]).normalize_or_zero();
     let separation = (p.velocity[1] - p.velocity[0]).dot(n);
     let finite = p.is_finite() && peak.is_finite();
-    Impact { restitution: separation / speed, peak_overlap: peak, contact_time: touching_steps as f64 * scene.time.dt, finite }
+    Impact {
+        restitution: separation / speed,
+        peak_overlap: peak,
+        contact_time: touching_steps as f64 * scene.time.dt,
+        finite,
+    }
 }
 
 /// Restitution of Thornton's elastic–perfectly-plastic law (eqs. 2.3–2.9 as kiln reads them)
@@ -128,7 +142,8 @@ pub fn total_energy(scene: &Scene, model: &Model, state: &SimState) -> f64 {
     for i in 0..p.n_free {
         let (inv_m, inv_i) = model.inverse[i];
         let m = 1.0 / inv_m;
-        e += 0.5 * m * p.velocity[i].length_squared() + 0.5 * p.omega[i].length_squared() / inv_i - m * g.dot(p.position[i]);
+        e += 0.5 * m * p.velocity[i].length_squared() + 0.5 * p.omega[i].length_squared() / inv_i
+            - m * g.dot(p.position[i]);
     }
     for i in 0..p.n_free {
         for j in i + 1..p.len() {
@@ -156,8 +171,12 @@ pub fn bed_energy_drift(scene: &Scene, sample: u64) -> f64 {
     let e0 = total_energy(scene, &model, &state);
     // Scale: the potential energy the bed can release, Σ m g (y − y_lowest).
     let p = &state.particles;
-    let lowest = (0..p.n_free).map(|i| p.position[i].y).fold(f64::INFINITY, f64::min);
-    let scale: f64 = (0..p.n_free).map(|i| scene.gravity.length() * (p.position[i].y - lowest) / model.inverse[i].0).sum();
+    let lowest = (0..p.n_free)
+        .map(|i| p.position[i].y)
+        .fold(f64::INFINITY, f64::min);
+    let scale: f64 = (0..p.n_free)
+        .map(|i| scene.gravity.length() * (p.position[i].y - lowest) / model.inverse[i].0)
+        .sum();
     let mut worst = 0.0f64;
     let mut step = 0;
     while step < scene.time.total_steps {
@@ -174,7 +193,14 @@ pub fn bed_energy_drift(scene: &Scene, sample: u64) -> f64 {
 
 /// A drum of 4 mm beads (20 d across, 4 d long, half full, 10 rpm, E = 30 MPa, damped) at
 /// `dt_fraction` of the Hertz contact time, with optional extra material lines.
-pub fn drum_scene(dt_fraction: f64, young: f64, extra_material: &str, extra: &str, settle: f64, duration: f64) -> Scene {
+pub fn drum_scene(
+    dt_fraction: f64,
+    young: f64,
+    extra_material: &str,
+    extra: &str,
+    settle: f64,
+    duration: f64,
+) -> Scene {
     let text = |dt: f64| {
         format!(
             "name = \"cost_drum\"\n[[material]]\nname = \"bead\"\nyoung = {young:e}\npoisson = 0.3\ndensity = 1000.0\nfriction = 0.35\ndamping = 1.3e-5\n{extra_material}\n\
@@ -187,7 +213,12 @@ pub fn drum_scene(dt_fraction: f64, young: f64, extra_material: &str, extra: &st
 }
 
 /// Times `steps` GPU steps of `scene` after `warmup` untimed ones.
-pub fn gpu_cost(ctx: &GpuContext, scene: &Scene, warmup: u64, steps: u64) -> Result<Cost, crate::gpu::StepError> {
+pub fn gpu_cost(
+    ctx: &GpuContext,
+    scene: &Scene,
+    warmup: u64,
+    steps: u64,
+) -> Result<Cost, crate::gpu::StepError> {
     let state = initial_state(scene);
     let mut sim = GpuSimulation::new(ctx, scene, &state)?;
     sim.advance_to(warmup)?;
@@ -195,7 +226,10 @@ pub fn gpu_cost(ctx: &GpuContext, scene: &Scene, warmup: u64, steps: u64) -> Res
     sim.advance_to(warmup + steps)?;
     let seconds = start.elapsed().as_secs_f64();
     let n = state.particles.n_free as f64;
-    Ok(Cost { particle_steps_per_second: n * steps as f64 / seconds, wall_per_simulated: seconds / (steps as f64 * scene.time.dt) })
+    Ok(Cost {
+        particle_steps_per_second: n * steps as f64 / seconds,
+        wall_per_simulated: seconds / (steps as f64 * scene.time.dt),
+    })
 }
 
 /// Two touching, immovable (very heavy) spheres at fixed overlap exchanging heat, with the time

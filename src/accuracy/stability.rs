@@ -17,14 +17,26 @@ pub fn contact_stability(fractions: &[f64], bed_duration: f64) -> Study {
     let mut failure = None;
     for &f in fractions {
         let impact = rigs::impact(&rigs::impact_scene(IMPACT_SPEED, None, f));
-        let restitution_error = if impact.finite { (impact.restitution - 1.0).abs() } else { f64::INFINITY };
+        let restitution_error = if impact.finite {
+            (impact.restitution - 1.0).abs()
+        } else {
+            f64::INFINITY
+        };
         let bed = rigs::bed_scene(f, bed_duration);
         let drift = rigs::bed_energy_drift(&bed, (bed.time.total_steps / 50).max(1));
         let failed = !(restitution_error <= RESTITUTION_FAILURE && drift <= BED_DRIFT_FAILURE);
         if failed && failure.is_none() {
             failure = Some(f);
         }
-        points.push(Point { knob: f, cost: Cost::default(), errors: vec![("elastic_restitution", restitution_error), ("bed_energy_drift", drift), ("failed", if failed { 1.0 } else { 0.0 })] });
+        points.push(Point {
+            knob: f,
+            cost: Cost::default(),
+            errors: vec![
+                ("elastic_restitution", restitution_error),
+                ("bed_energy_drift", drift),
+                ("failed", if failed { 1.0 } else { 0.0 }),
+            ],
+        });
     }
     Study {
         name: "stability_contact",
@@ -50,7 +62,14 @@ pub fn thermal_stability(ratios: &[f64]) -> Study {
         if failed && failure.is_none() {
             failure = Some(r);
         }
-        points.push(Point { knob: r, cost: Cost::default(), errors: vec![("relaxation", err.min(1e6)), ("failed", if failed { 1.0 } else { 0.0 })] });
+        points.push(Point {
+            knob: r,
+            cost: Cost::default(),
+            errors: vec![
+                ("relaxation", err.min(1e6)),
+                ("failed", if failed { 1.0 } else { 0.0 }),
+            ],
+        });
     }
     Study {
         name: "stability_heat",

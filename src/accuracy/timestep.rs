@@ -18,7 +18,12 @@ pub fn impact_constants() -> (f64, f64, f64) {
 }
 
 /// Contact time-step fractions: errors of impacts and of an undamped bed, cost of a drum.
-pub fn contact_study(ctx: &GpuContext, fractions: &[f64], bed_duration: f64, cost_steps: u64) -> Result<Study, crate::gpu::StepError> {
+pub fn contact_study(
+    ctx: &GpuContext,
+    fractions: &[f64],
+    bed_duration: f64,
+    cost_steps: u64,
+) -> Result<Study, crate::gpu::StepError> {
     let (m, r, e) = impact_constants();
     let overlap_exact = hertz_max_overlap(m, r, e, IMPACT_SPEED);
     let plastic_exact = rigs::thornton_restitution(m, r, e, YIELD_PRESSURE, IMPACT_SPEED);
@@ -35,9 +40,15 @@ pub fn contact_study(ctx: &GpuContext, fractions: &[f64], bed_duration: f64, cos
             knob: f,
             cost,
             errors: vec![
-                ("peak_overlap", (elastic.peak_overlap / overlap_exact - 1.0).abs()),
+                (
+                    "peak_overlap",
+                    (elastic.peak_overlap / overlap_exact - 1.0).abs(),
+                ),
                 ("elastic_restitution", (elastic.restitution - 1.0).abs()),
-                ("plastic_restitution", (plastic.restitution - plastic_exact).abs()),
+                (
+                    "plastic_restitution",
+                    (plastic.restitution - plastic_exact).abs(),
+                ),
                 ("bed_energy_drift", drift),
             ],
         });
@@ -75,12 +86,20 @@ pub fn conduction_error(ratio: f64, e_folds: f64) -> (f64, bool) {
 /// Heat time-step fractions of eq. 2.35's ratio: relaxation error of two spheres. No cost
 /// column: in a drum the contact step binds long before heat does (`contact_bound_ratio`).
 pub fn thermal_study(ratios: &[f64]) -> Study {
-    let points = ratios.iter().map(|&r| Point { knob: r, cost: Cost::default(), errors: vec![("relaxation", conduction_error(r, 1.0).0)] }).collect();
+    let points = ratios
+        .iter()
+        .map(|&r| Point {
+            knob: r,
+            cost: Cost::default(),
+            errors: vec![("relaxation", conduction_error(r, 1.0).0)],
+        })
+        .collect();
     Study {
         name: "thermal_timestep",
         title: "heat time step",
         knob: "dt ΣHc / C (eq. 2.35)",
-        error_meaning: "relative error of the temperature difference of two spheres after one e-fold",
+        error_meaning:
+            "relative error of the temperature difference of two spheres after one e-fold",
         points,
         guard: Some(crate::gpu::simulation::THERMAL_RATIO_LIMIT),
         failure: None,
@@ -90,7 +109,14 @@ pub fn thermal_study(ratios: &[f64]) -> Study {
 /// The ratio dt·ΣHc/C (12 Hertz-deep contacts) of a heated drum of 4 mm beads at the default
 /// contact step (0.05 of the Hertz time), for conductivity `k` and heat capacity `c`.
 pub fn contact_bound_ratio(k: f64, c: f64) -> f64 {
-    let drum = rigs::drum_scene(0.05, 3.0e7, &format!("conductivity = {k:e}\nheat_capacity = {c:e}"), "[heat]\ninitial_temperature = 300.0\nwall_temperature = 400.0", 0.0, 1.0);
+    let drum = rigs::drum_scene(
+        0.05,
+        3.0e7,
+        &format!("conductivity = {k:e}\nheat_capacity = {c:e}"),
+        "[heat]\ninitial_temperature = 300.0\nwall_temperature = 400.0",
+        0.0,
+        1.0,
+    );
     let limit = drum.time.thermal_dt_limit.expect("heated");
     crate::gpu::simulation::THERMAL_RATIO_LIMIT * drum.time.dt / limit
 }

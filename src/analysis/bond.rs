@@ -6,10 +6,18 @@ use crate::scene::{Container, Scene};
 
 /// Bo_vdw,ij = 2πΓ_ij R* / ((4/3)π g (R³ρ)_min), eq. 3.1: the adhesive force over the weight of
 /// the lighter particle (an immovable wall counts as infinitely heavy).
-pub fn bond_number(surface_energy: f64, r_i: f64, rho_i: f64, r_j: f64, rho_j: f64, gravity: f64) -> f64 {
+pub fn bond_number(
+    surface_energy: f64,
+    r_i: f64,
+    rho_i: f64,
+    r_j: f64,
+    rho_j: f64,
+    gravity: f64,
+) -> f64 {
     let r_star = r_i * r_j / (r_i + r_j);
     let lighter = (r_i.powi(3) * rho_i).min(r_j.powi(3) * rho_j);
-    2.0 * std::f64::consts::PI * surface_energy * r_star / (4.0 / 3.0 * std::f64::consts::PI * gravity * lighter)
+    2.0 * std::f64::consts::PI * surface_energy * r_star
+        / (4.0 / 3.0 * std::f64::consts::PI * gravity * lighter)
 }
 
 /// The Bond numbers of a binary system and what they predict (eqs. 3.2–3.3).
@@ -36,29 +44,50 @@ impl BinaryBond {
 pub fn binary_ratios(alpha: f64, beta: f64, phi: f64) -> (f64, f64) {
     let mass_ratio = alpha * beta.powi(3); // (R1³ρ1)/(R2³ρ2)
     let lighter = mass_ratio.min(1.0);
-    (phi * (beta + 1.0) / 2.0 * lighter / mass_ratio, (beta + 1.0) / (2.0 * beta) * lighter / phi)
+    (
+        phi * (beta + 1.0) / 2.0 * lighter / mass_ratio,
+        (beta + 1.0) / (2.0 * beta) * lighter / phi,
+    )
 }
 
 /// Bond numbers of every species pair of an adhesive scene, and of each species with the
 /// wall: `(label, Bo)`. Empty when nothing adheres.
 pub fn scene_bond_numbers(scene: &Scene) -> Vec<(String, f64)> {
     let g = scene.gravity.length();
-    let gamma = |a: usize, b: usize| (scene.materials[a].surface_energy * scene.materials[b].surface_energy).sqrt();
+    let gamma = |a: usize, b: usize| {
+        (scene.materials[a].surface_energy * scene.materials[b].surface_energy).sqrt()
+    };
     let mut out = Vec::new();
     for (i, a) in scene.species.iter().enumerate() {
         let ma = &scene.materials[a.material];
         for b in &scene.species[i..] {
             let mb = &scene.materials[b.material];
-            let bo = bond_number(gamma(a.material, b.material), a.radius, ma.density, b.radius, mb.density, g);
+            let bo = bond_number(
+                gamma(a.material, b.material),
+                a.radius,
+                ma.density,
+                b.radius,
+                mb.density,
+                g,
+            );
             if bo > 0.0 {
                 out.push((format!("{}-{}", a.name, b.name), bo));
             }
         }
-        if let Container::Tumbler { wall_material, .. } | Container::Box { wall_material, .. } = scene.container {
+        if let Container::Tumbler { wall_material, .. } | Container::Box { wall_material, .. } =
+            scene.container
+        {
             let wall_gamma = scene.materials[wall_material].surface_energy;
             // A flat wall of particles: R* of the species against wall particles of the largest
             // species' size, the wall immovable.
-            let bo = bond_number(wall_gamma, a.radius, ma.density, scene.max_radius(), f64::INFINITY, g);
+            let bo = bond_number(
+                wall_gamma,
+                a.radius,
+                ma.density,
+                scene.max_radius(),
+                f64::INFINITY,
+                g,
+            );
             if bo > 0.0 {
                 out.push((format!("{}-wall", a.name), bo));
             }
@@ -75,9 +104,38 @@ pub fn scene_binary_bond(scene: &Scene) -> Option<BinaryBond> {
     let g = scene.gravity.length();
     let (s1, s2) = (&scene.species[0], &scene.species[1]);
     let (m1, m2) = (&scene.materials[s1.material], &scene.materials[s2.material]);
-    let bo = |ga: f64, gb: f64, ra: f64, rhoa: f64, rb: f64, rhob: f64| bond_number((ga * gb).sqrt(), ra, rhoa, rb, rhob, g);
-    let bo_11 = bo(m1.surface_energy, m1.surface_energy, s1.radius, m1.density, s1.radius, m1.density);
-    let bo_22 = bo(m2.surface_energy, m2.surface_energy, s2.radius, m2.density, s2.radius, m2.density);
-    let bo_12 = bo(m1.surface_energy, m2.surface_energy, s1.radius, m1.density, s2.radius, m2.density);
-    (bo_12 > 0.0).then(|| BinaryBond { bo_11, bo_22, bo_12, ratio_1: bo_11 / bo_12, ratio_2: bo_22 / bo_12 })
+    let bo = |ga: f64, gb: f64, ra: f64, rhoa: f64, rb: f64, rhob: f64| {
+        bond_number((ga * gb).sqrt(), ra, rhoa, rb, rhob, g)
+    };
+    let bo_11 = bo(
+        m1.surface_energy,
+        m1.surface_energy,
+        s1.radius,
+        m1.density,
+        s1.radius,
+        m1.density,
+    );
+    let bo_22 = bo(
+        m2.surface_energy,
+        m2.surface_energy,
+        s2.radius,
+        m2.density,
+        s2.radius,
+        m2.density,
+    );
+    let bo_12 = bo(
+        m1.surface_energy,
+        m2.surface_energy,
+        s1.radius,
+        m1.density,
+        s2.radius,
+        m2.density,
+    );
+    (bo_12 > 0.0).then(|| BinaryBond {
+        bo_11,
+        bo_22,
+        bo_12,
+        ratio_1: bo_11 / bo_12,
+        ratio_2: bo_22 / bo_12,
+    })
 }

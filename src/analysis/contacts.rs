@@ -22,7 +22,12 @@ pub fn contact_times(histogram: &[u32], dt: f64) -> Option<ContactTimes> {
     }
     let edge = |b: usize| (1u64 << b) as f64 * dt;
     let centre = |b: usize| (edge(b) * (edge(b + 1) - dt)).sqrt().max(edge(b));
-    let mean = histogram.iter().enumerate().map(|(b, &c)| c as f64 * centre(b)).sum::<f64>() / count as f64;
+    let mean = histogram
+        .iter()
+        .enumerate()
+        .map(|(b, &c)| c as f64 * centre(b))
+        .sum::<f64>()
+        / count as f64;
     let mut seen = 0u64;
     let mut median = 0.0;
     for (b, &c) in histogram.iter().enumerate() {
@@ -32,6 +37,16 @@ pub fn contact_times(histogram: &[u32], dt: f64) -> Option<ContactTimes> {
             break;
         }
     }
-    let bins = histogram.iter().enumerate().filter(|(_, &c)| c > 0).map(|(b, &c)| (edge(b), edge(b + 1) - dt, c)).collect();
-    Some(ContactTimes { count, mean, median, bins })
+    let bins = histogram
+        .iter()
+        .enumerate()
+        .filter(|(_, &c)| c > 0)
+        .map(|(b, &c)| (edge(b), edge(b + 1) - dt, c))
+        .collect();
+    Some(ContactTimes {
+        count,
+        mean,
+        median,
+        bins,
+    })
 }

@@ -21,7 +21,9 @@ pub fn fit_line(points: &[(f64, f64)]) -> Option<LineFit> {
     if points.len() < 2 {
         return None;
     }
-    let (mt, my) = points.iter().fold((0.0, 0.0), |(a, b), &(t, y)| (a + t / n, b + y / n));
+    let (mt, my) = points
+        .iter()
+        .fold((0.0, 0.0), |(a, b), &(t, y)| (a + t / n, b + y / n));
     let (mut stt, mut sty, mut syy) = (0.0, 0.0, 0.0);
     for &(t, y) in points {
         stt += (t - mt) * (t - mt);
@@ -32,19 +34,40 @@ pub fn fit_line(points: &[(f64, f64)]) -> Option<LineFit> {
         return None;
     }
     let slope = sty / stt;
-    let r_squared = if syy > 0.0 { sty * sty / (stt * syy) } else { 1.0 };
-    Some(LineFit { slope, intercept: my - slope * mt, r_squared, points: points.len() })
+    let r_squared = if syy > 0.0 {
+        sty * sty / (stt * syy)
+    } else {
+        1.0
+    };
+    Some(LineFit {
+        slope,
+        intercept: my - slope * mt,
+        r_squared,
+        points: points.len(),
+    })
 }
 
 /// The log heating curve ln((T_W − T_0)/(T_W − ⟨T⟩)) at each (t, ⟨T⟩).
 pub fn heating_curve(mean_temperature: &[(f64, f64)], t0: f64, tw: f64) -> Vec<(f64, f64)> {
-    mean_temperature.iter().filter(|&&(_, t)| (tw - t) * (tw - t0) > 0.0).map(|&(time, t)| (time, ((tw - t0) / (tw - t)).ln())).collect()
+    mean_temperature
+        .iter()
+        .filter(|&&(_, t)| (tw - t) * (tw - t0) > 0.0)
+        .map(|&(time, t)| (time, ((tw - t0) / (tw - t)).ln()))
+        .collect()
 }
 
 /// Wall area wetted by a bed filling `fill` of a tumbler's cross-section at rest [m²]: the
 /// outline's length below the bed's flat surface, times the axial length.
 pub fn wetted_wall_area(container: &Container, fill: f64) -> Option<f64> {
-    let Container::Tumbler { shape, diameter, length, .. } = *container else { return None };
+    let Container::Tumbler {
+        shape,
+        diameter,
+        length,
+        ..
+    } = *container
+    else {
+        return None;
+    };
     let a = diameter / 2.0;
     let b = match shape {
         Shape::Ellipse { aspect } => aspect * a,
@@ -53,20 +76,28 @@ pub fn wetted_wall_area(container: &Container, fill: f64) -> Option<f64> {
     let width = |y: f64| -> f64 {
         match shape {
             Shape::Square => diameter,
-            Shape::Circle | Shape::Ellipse { .. } => 2.0 * a * (1.0 - (y / b).powi(2)).max(0.0).sqrt(),
+            Shape::Circle | Shape::Ellipse { .. } => {
+                2.0 * a * (1.0 - (y / b).powi(2)).max(0.0).sqrt()
+            }
         }
     };
     // Height of the free surface: bisection on the area below it.
     const STEPS: usize = 2000;
     let area_below = |h: f64| -> f64 {
         let dy = (h + b) / STEPS as f64;
-        (0..STEPS).map(|k| width(-b + (k as f64 + 0.5) * dy) * dy).sum()
+        (0..STEPS)
+            .map(|k| width(-b + (k as f64 + 0.5) * dy) * dy)
+            .sum()
     };
     let total = area_below(b);
     let (mut lo, mut hi) = (-b, b);
     for _ in 0..60 {
         let mid = 0.5 * (lo + hi);
-        if area_below(mid) < fill * total { lo = mid } else { hi = mid }
+        if area_below(mid) < fill * total {
+            lo = mid
+        } else {
+            hi = mid
+        }
     }
     let h = 0.5 * (lo + hi);
     // Outline length below h.
@@ -81,7 +112,8 @@ pub fn wetted_wall_area(container: &Container, fill: f64) -> Option<f64> {
             (0..n)
                 .filter_map(|k| {
                     let (p, q) = (point(k), point(k + 1));
-                    (0.5 * (p.1 + q.1) < h).then(|| ((q.0 - p.0).powi(2) + (q.1 - p.1).powi(2)).sqrt())
+                    (0.5 * (p.1 + q.1) < h)
+                        .then(|| ((q.0 - p.0).powi(2) + (q.1 - p.1).powi(2)).sqrt())
                 })
                 .sum()
         }
@@ -91,6 +123,10 @@ pub fn wetted_wall_area(container: &Container, fill: f64) -> Option<f64> {
 
 /// h_T [W/(m² K)] from the heating curve's slope [1/s], the bed's heat capacity [J/K] and the
 /// wetted wall area [m²] (eq. 6.3).
-pub fn apparent_heat_transfer_coefficient(slope: f64, bed_heat_capacity: f64, wall_area: f64) -> f64 {
+pub fn apparent_heat_transfer_coefficient(
+    slope: f64,
+    bed_heat_capacity: f64,
+    wall_area: f64,
+) -> f64 {
     slope * bed_heat_capacity / wall_area
 }

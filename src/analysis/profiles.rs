@@ -19,18 +19,32 @@ pub fn free_surface_angle(p: &Particles, cell: f64) -> Option<f64> {
     use std::collections::BTreeMap;
     let mut top: BTreeMap<i64, f64> = BTreeMap::new();
     for x in &p.position[..p.n_free] {
-        let e = top.entry((x.x / cell).floor() as i64).or_insert(f64::NEG_INFINITY);
+        let e = top
+            .entry((x.x / cell).floor() as i64)
+            .or_insert(f64::NEG_INFINITY);
         *e = e.max(x.y);
     }
-    let points: Vec<(f64, f64)> = top.iter().map(|(&k, &y)| ((k as f64 + 0.5) * cell, y)).collect();
+    let points: Vec<(f64, f64)> = top
+        .iter()
+        .map(|(&k, &y)| ((k as f64 + 0.5) * cell, y))
+        .collect();
     // Drop the outermost columns, where the surface meets the wall.
-    let inner = if points.len() > 4 { &points[1..points.len() - 1] } else { &points[..] };
+    let inner = if points.len() > 4 {
+        &points[1..points.len() - 1]
+    } else {
+        &points[..]
+    };
     super::heating::fit_line(inner).map(|f| f.slope.atan())
 }
 
 /// Profiles along lines from the axis (origin of x–y) at `angles_deg` from the free surface,
 /// turning into the bed; particles within `half_width` of a line, binned by distance `cell`.
-pub fn radial_profiles(p: &Particles, angles_deg: &[f64], cell: f64, half_width: f64) -> Option<Vec<Profile>> {
+pub fn radial_profiles(
+    p: &Particles,
+    angles_deg: &[f64],
+    cell: f64,
+    half_width: f64,
+) -> Option<Vec<Profile>> {
     if p.temperature.len() < p.n_free {
         return None;
     }
@@ -58,8 +72,16 @@ pub fn radial_profiles(p: &Particles, angles_deg: &[f64], cell: f64, half_width:
                     bins[k].0 += p.temperature[i];
                     bins[k].1 += 1;
                 }
-                let points = bins.iter().enumerate().filter(|(_, b)| b.1 > 0).map(|(k, b)| ((k as f64 + 0.5) * cell, b.0 / b.1 as f64, b.1)).collect();
-                Profile { angle_deg: deg, points }
+                let points = bins
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, b)| b.1 > 0)
+                    .map(|(k, b)| ((k as f64 + 0.5) * cell, b.0 / b.1 as f64, b.1))
+                    .collect();
+                Profile {
+                    angle_deg: deg,
+                    points,
+                }
             })
             .collect(),
     )

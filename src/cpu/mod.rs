@@ -38,11 +38,30 @@ impl CpuSimulation {
             .contacts
             .iter()
             .map(|c| {
-                let tangential = crate::laws::tangential::TangentialState { force: c.tangential_force, reversal: c.reversal, increasing: c.increasing };
-                ((c.i, c.j), ContactHistory { normal: c.normal_history(), peeled: c.peeled, tangential })
+                let tangential = crate::laws::tangential::TangentialState {
+                    force: c.tangential_force,
+                    reversal: c.reversal,
+                    increasing: c.increasing,
+                };
+                (
+                    (c.i, c.j),
+                    ContactHistory {
+                        normal: c.normal_history(),
+                        peeled: c.peeled,
+                        tangential,
+                    },
+                )
             })
             .collect();
-        CpuSimulation { scene: scene.clone(), model, state: state.clone(), history, contacts: 0, max_overlap: 0.0, max_thermal_ratio: 0.0 }
+        CpuSimulation {
+            scene: scene.clone(),
+            model,
+            state: state.clone(),
+            history,
+            contacts: 0,
+            max_overlap: 0.0,
+            max_thermal_ratio: 0.0,
+        }
     }
 
     pub fn state(&self) -> &SimState {
@@ -89,7 +108,12 @@ impl CpuSimulation {
                 let u_i = p.velocity[i] + p.omega[i].cross(nrm * lever_i);
                 let u_j = p.velocity[j] + p.omega[j].cross(-nrm * lever_j);
                 let r_star = p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]);
-                let geo = ContactGeometry { normal: nrm, overlap, r_star, relative_velocity: u_i - u_j };
+                let geo = ContactGeometry {
+                    normal: nrm,
+                    overlap,
+                    r_star,
+                    relative_velocity: u_i - u_j,
+                };
                 let pair = self.model.pair(p.body[i], p.body[j]);
                 let (out, hist) = contact_force(&geo, pair, &old.unwrap_or_default(), dt);
                 if out.open {
@@ -100,7 +124,11 @@ impl CpuSimulation {
                     self.history.remove(&key);
                 }
                 if i == 0 && j == 1 {
-                    record = PairRecord { overlap, force: out.force, contact_radius: out.contact_radius };
+                    record = PairRecord {
+                        overlap,
+                        force: out.force,
+                        contact_radius: out.contact_radius,
+                    };
                 }
                 force[i] += out.force;
                 torque[i] += out.torque_per_lever * lever_i;
@@ -123,7 +151,9 @@ impl CpuSimulation {
         }
         self.contacts = contacts;
         self.max_overlap = deepest;
-        self.max_thermal_ratio = (0..heat.len()).map(|i| dt * conductance_sum[i] * self.model.inverse_heat_capacity[i]).fold(0.0, f64::max);
+        self.max_thermal_ratio = (0..heat.len())
+            .map(|i| dt * conductance_sum[i] * self.model.inverse_heat_capacity[i])
+            .fold(0.0, f64::max);
         let p = &mut self.state.particles;
         for (i, q) in heat.iter().enumerate() {
             p.temperature[i] += dt * q * self.model.inverse_heat_capacity[i]; // eq. 2.34
@@ -177,7 +207,11 @@ impl CpuSimulation {
     /// Statistics at the current step.
     pub fn stats(&self) -> Stats {
         let p = &self.state.particles;
-        let mut s = Stats { step: self.state.step, time: self.state.step as f64 * self.scene.time.dt, ..Default::default() };
+        let mut s = Stats {
+            step: self.state.step,
+            time: self.state.step as f64 * self.scene.time.dt,
+            ..Default::default()
+        };
         let mut mass = 0.0;
         for i in 0..p.n_free {
             let (inv_m, inv_i) = self.model.inverse[i];
@@ -196,7 +230,11 @@ impl CpuSimulation {
         if !p.temperature.is_empty() {
             let n = p.n_free as f64;
             s.mean_temperature = Some(p.temperature[..p.n_free].iter().sum::<f64>() / n);
-            s.heat_content = Some((0..p.n_free).map(|i| p.temperature[i] / self.model.inverse_heat_capacity[i]).sum());
+            s.heat_content = Some(
+                (0..p.n_free)
+                    .map(|i| p.temperature[i] / self.model.inverse_heat_capacity[i])
+                    .sum(),
+            );
             s.max_thermal_ratio = Some(self.max_thermal_ratio);
         }
         s

@@ -54,10 +54,25 @@ pub static KERNELS: &[KernelSpec] = &[
         uses_laws: true,
         uses_clock: false,
         bindings: &[
-            ("params", Uniform), ("pos", Read), ("vel", Read), ("omega", Read), ("body", Read), ("pairs", Read),
-            ("nbr", Read), ("nbr_count", Read), ("nbr_first_owned", Read), ("partner", Read), ("hist_a", ReadWrite), ("hist_b", ReadWrite),
-            ("hist_c", ReadWrite), ("slot_force", ReadWrite), ("slot_torque", ReadWrite), ("temp", Read), ("slot_heat", ReadWrite),
-            ("contact_times", ReadWrite), ("flags", ReadWrite),
+            ("params", Uniform),
+            ("pos", Read),
+            ("vel", Read),
+            ("omega", Read),
+            ("body", Read),
+            ("pairs", Read),
+            ("nbr", Read),
+            ("nbr_count", Read),
+            ("nbr_first_owned", Read),
+            ("partner", Read),
+            ("hist_a", ReadWrite),
+            ("hist_b", ReadWrite),
+            ("hist_c", ReadWrite),
+            ("slot_force", ReadWrite),
+            ("slot_torque", ReadWrite),
+            ("temp", Read),
+            ("slot_heat", ReadWrite),
+            ("contact_times", ReadWrite),
+            ("flags", ReadWrite),
         ],
     },
     KernelSpec {
@@ -67,9 +82,18 @@ pub static KERNELS: &[KernelSpec] = &[
         uses_laws: false,
         uses_clock: true,
         bindings: &[
-            ("params", Uniform), ("pos", ReadWrite), ("vel", ReadWrite), ("omega", ReadWrite), ("quat", ReadWrite),
-            ("wall_ref", Read), ("nbr_count", Read), ("slot_force", Read), ("slot_torque", Read), ("contact_stats", ReadWrite),
-            ("temp", ReadWrite), ("slot_heat", Read),
+            ("params", Uniform),
+            ("pos", ReadWrite),
+            ("vel", ReadWrite),
+            ("omega", ReadWrite),
+            ("quat", ReadWrite),
+            ("wall_ref", Read),
+            ("nbr_count", Read),
+            ("slot_force", Read),
+            ("slot_torque", Read),
+            ("contact_stats", ReadWrite),
+            ("temp", ReadWrite),
+            ("slot_heat", Read),
         ],
     },
     KernelSpec {
@@ -78,7 +102,13 @@ pub static KERNELS: &[KernelSpec] = &[
         uses_grid: true,
         uses_laws: false,
         uses_clock: false,
-        bindings: &[("params", Uniform), ("pos", Read), ("cell_of", ReadWrite), ("cell_rank", ReadWrite), ("cell_count", ReadWrite)],
+        bindings: &[
+            ("params", Uniform),
+            ("pos", Read),
+            ("cell_of", ReadWrite),
+            ("cell_rank", ReadWrite),
+            ("cell_count", ReadWrite),
+        ],
     },
     KernelSpec {
         entry: "bin_scan",
@@ -86,7 +116,11 @@ pub static KERNELS: &[KernelSpec] = &[
         uses_grid: true,
         uses_laws: false,
         uses_clock: false,
-        bindings: &[("params", Uniform), ("cell_count", ReadWrite), ("cell_start", ReadWrite)],
+        bindings: &[
+            ("params", Uniform),
+            ("cell_count", ReadWrite),
+            ("cell_start", ReadWrite),
+        ],
     },
     KernelSpec {
         entry: "bin_scatter",
@@ -94,7 +128,13 @@ pub static KERNELS: &[KernelSpec] = &[
         uses_grid: true,
         uses_laws: false,
         uses_clock: false,
-        bindings: &[("params", Uniform), ("cell_of", Read), ("cell_rank", Read), ("cell_start", Read), ("cell_sorted", ReadWrite)],
+        bindings: &[
+            ("params", Uniform),
+            ("cell_of", Read),
+            ("cell_rank", Read),
+            ("cell_start", Read),
+            ("cell_sorted", ReadWrite),
+        ],
     },
     KernelSpec {
         entry: "build_neighbors",
@@ -103,8 +143,14 @@ pub static KERNELS: &[KernelSpec] = &[
         uses_laws: false,
         uses_clock: false,
         bindings: &[
-            ("params", Uniform), ("pos", Read), ("cell_start", Read), ("cell_sorted", Read),
-            ("nbr_new", ReadWrite), ("nbr_count_new", ReadWrite), ("nbr_first_owned", ReadWrite), ("flags", ReadWrite),
+            ("params", Uniform),
+            ("pos", Read),
+            ("cell_start", Read),
+            ("cell_sorted", Read),
+            ("nbr_new", ReadWrite),
+            ("nbr_count_new", ReadWrite),
+            ("nbr_first_owned", ReadWrite),
+            ("flags", ReadWrite),
         ],
     },
     KernelSpec {
@@ -114,9 +160,18 @@ pub static KERNELS: &[KernelSpec] = &[
         uses_laws: false,
         uses_clock: false,
         bindings: &[
-            ("params", Uniform), ("nbr", Read), ("nbr_count", Read), ("nbr_new", Read), ("nbr_count_new", Read),
-            ("hist_a", Read), ("hist_b", Read), ("hist_c", Read), ("hist_a_new", ReadWrite), ("hist_b_new", ReadWrite),
-            ("hist_c_new", ReadWrite), ("partner", ReadWrite),
+            ("params", Uniform),
+            ("nbr", Read),
+            ("nbr_count", Read),
+            ("nbr_new", Read),
+            ("nbr_count_new", Read),
+            ("hist_a", Read),
+            ("hist_b", Read),
+            ("hist_c", Read),
+            ("hist_a_new", ReadWrite),
+            ("hist_b_new", ReadWrite),
+            ("hist_c_new", ReadWrite),
+            ("partner", ReadWrite),
         ],
     },
     KernelSpec {
@@ -126,8 +181,14 @@ pub static KERNELS: &[KernelSpec] = &[
         uses_laws: false,
         uses_clock: false,
         bindings: &[
-            ("params", Uniform), ("pos", Read), ("vel", Read), ("omega", Read), ("pos_build", Read),
-            ("contact_stats", Read), ("temp", Read), ("partials", ReadWrite),
+            ("params", Uniform),
+            ("pos", Read),
+            ("vel", Read),
+            ("omega", Read),
+            ("pos_build", Read),
+            ("contact_stats", Read),
+            ("temp", Read),
+            ("partials", ReadWrite),
         ],
     },
     KernelSpec {
@@ -136,7 +197,11 @@ pub static KERNELS: &[KernelSpec] = &[
         uses_grid: false,
         uses_laws: false,
         uses_clock: false,
-        bindings: &[("params", Uniform), ("partials", Read), ("reduced", ReadWrite)],
+        bindings: &[
+            ("params", Uniform),
+            ("partials", Read),
+            ("reduced", ReadWrite),
+        ],
     },
 ];
 
@@ -145,8 +210,10 @@ pub fn wgsl_type(name: &str) -> &'static str {
     match name {
         "params" => "StepParams",
         "pairs" => "array<PairParams>",
-        "pos" | "vel" | "omega" | "quat" | "wall_ref" | "pos_build" | "hist_a" | "hist_b" | "hist_c" | "hist_a_new" | "hist_b_new" | "hist_c_new"
-        | "slot_force" | "slot_torque" => "array<vec4<f32>>",
+        "pos" | "vel" | "omega" | "quat" | "wall_ref" | "pos_build" | "hist_a" | "hist_b"
+        | "hist_c" | "hist_a_new" | "hist_b_new" | "hist_c_new" | "slot_force" | "slot_torque" => {
+            "array<vec4<f32>>"
+        }
         "contact_stats" => "array<vec4<f32>>",
         "temp" => "array<vec4<f32>>",
         "slot_heat" => "array<vec2<f32>>",
@@ -179,7 +246,12 @@ pub struct KernelConstants {
 
 impl KernelConstants {
     /// The constants a pair table needs.
-    pub fn for_pairs(max_neighbors: u32, pairs: &[crate::laws::PairParams], heat: bool, orientation: bool) -> Self {
+    pub fn for_pairs(
+        max_neighbors: u32,
+        pairs: &[crate::laws::PairParams],
+        heat: bool,
+        orientation: bool,
+    ) -> Self {
         KernelConstants {
             max_neighbors,
             plastic: pairs.iter().any(|p| p.plastic == 1),
@@ -227,7 +299,10 @@ pub fn compose(spec: &KernelSpec, constants: KernelConstants) -> String {
             Read => "storage, read",
             ReadWrite => "storage, read_write",
         };
-        s.push_str(&format!("@group(0) @binding({b}) var<{space}> {name}: {};\n", wgsl_type(name)));
+        s.push_str(&format!(
+            "@group(0) @binding({b}) var<{space}> {name}: {};\n",
+            wgsl_type(name)
+        ));
     }
     if spec.uses_clock {
         s.push_str("@group(1) @binding(0) var<uniform> clock: StepClock;\n");
@@ -258,7 +333,9 @@ impl GpuKernels {
                 ty: wgpu::BindingType::Buffer {
                     ty: wgpu::BufferBindingType::Uniform,
                     has_dynamic_offset: true,
-                    min_binding_size: wgpu::BufferSize::new(std::mem::size_of::<super::params::StepClock>() as u64),
+                    min_binding_size: wgpu::BufferSize::new(std::mem::size_of::<
+                        super::params::StepClock,
+                    >() as u64),
                 },
                 count: None,
             }],
@@ -267,7 +344,10 @@ impl GpuKernels {
             .iter()
             .map(|spec| {
                 let source = compose(spec, constants);
-                let desc = wgpu::ShaderModuleDescriptor { label: Some(spec.entry), source: wgpu::ShaderSource::Wgsl(source.into()) };
+                let desc = wgpu::ShaderModuleDescriptor {
+                    label: Some(spec.entry),
+                    source: wgpu::ShaderSource::Wgsl(source.into()),
+                };
                 let module = device.create_shader_module(desc);
                 let entries: Vec<_> = file_bindings(spec)
                     .into_iter()
@@ -288,14 +368,21 @@ impl GpuKernels {
                         count: None,
                     })
                     .collect();
-                let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor { label: Some(spec.entry), entries: &entries });
-                let groups: Vec<Option<&wgpu::BindGroupLayout>> =
-                    if spec.uses_clock { vec![Some(&layout), Some(&clock_layout)] } else { vec![Some(&layout)] };
-                let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
                     label: Some(spec.entry),
-                    bind_group_layouts: &groups,
-                    immediate_size: 0,
+                    entries: &entries,
                 });
+                let groups: Vec<Option<&wgpu::BindGroupLayout>> = if spec.uses_clock {
+                    vec![Some(&layout), Some(&clock_layout)]
+                } else {
+                    vec![Some(&layout)]
+                };
+                let pipeline_layout =
+                    device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                        label: Some(spec.entry),
+                        bind_group_layouts: &groups,
+                        immediate_size: 0,
+                    });
                 let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
                     label: Some(spec.entry),
                     layout: Some(&pipeline_layout),
@@ -307,7 +394,10 @@ impl GpuKernels {
                 (spec.entry, Kernel { pipeline, layout })
             })
             .collect();
-        GpuKernels { kernels, clock_layout }
+        GpuKernels {
+            kernels,
+            clock_layout,
+        }
     }
 
     /// The kernel with this entry name.

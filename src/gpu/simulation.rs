@@ -40,15 +40,40 @@ pub enum StepError {
     #[error("a particle has {found} neighbours within the skin but lists hold {capacity}; the packing is denser than kiln sizes lists for (overlaps far too large?)")]
     NeighborOverflow { found: u32, capacity: u32 },
     #[error("at step {step} a particle exchanges heat too fast for the time step: dt·ΣHc/C = {ratio:.3} > {limit} (eq. 2.35); the largest safe time step is {safe_dt:.3e} s")]
-    ThermalStep { step: u64, ratio: f64, limit: f64, safe_dt: f64 },
+    ThermalStep {
+        step: u64,
+        ratio: f64,
+        limit: f64,
+        safe_dt: f64,
+    },
     #[error("{what} needs {needed} but this adapter allows {limit}; run a smaller scene or use a GPU with larger limits")]
-    TooLarge { what: String, needed: u64, limit: u64 },
+    TooLarge {
+        what: String,
+        needed: u64,
+        limit: u64,
+    },
     #[error("the contact between particles {i} and {j} went non-finite by step {step} ({state}); the time step is probably too coarse for this contact law")]
-    NonFiniteContact { i: u32, j: u32, step: u64, state: String },
+    NonFiniteContact {
+        i: u32,
+        j: u32,
+        step: u64,
+        state: String,
+    },
     #[error("particle {particle} has a non-finite position or velocity at step {step} ({count} particles affected); the time step is probably too large for the contact stiffness")]
-    NonFinite { particle: u32, count: u32, step: u64 },
+    NonFinite {
+        particle: u32,
+        count: u32,
+        step: u64,
+    },
     #[error("the integration went unstable by step {step}: an overlap of {overlap:.3e} m is {fraction:.2} of the smallest radius (the run stops above {limit}); dt = {dt:.3e} s against the scene's stability limit {dt_limit:.3e} s (a tenth of the shortest Hertz contact time): lower time.dt")]
-    OverlapRunaway { step: u64, overlap: f64, fraction: f64, limit: f64, dt: f64, dt_limit: f64 },
+    OverlapRunaway {
+        step: u64,
+        overlap: f64,
+        fraction: f64,
+        limit: f64,
+        dt: f64,
+        dt_limit: f64,
+    },
 }
 
 /// Counters of the neighbour-list machinery.
@@ -101,7 +126,12 @@ impl<'a> GpuSimulation<'a> {
             skin: model.skin as f32,
         };
         let device = &ctx.device;
-        let constants = KernelConstants::for_pairs(model.max_neighbors, &model.pairs, scene.heat.is_some(), scene.tracks_orientation());
+        let constants = KernelConstants::for_pairs(
+            model.max_neighbors,
+            &model.pairs,
+            scene.heat.is_some(),
+            scene.tracks_orientation(),
+        );
         let gpu_state = GpuState::new(device, &params, &model, state, constants.adhesion);
         let kernels = GpuKernels::new(device, constants);
         let bind_groups = super::kernels::KERNELS
@@ -111,13 +141,21 @@ impl<'a> GpuSimulation<'a> {
                     .into_iter()
                     .enumerate()
                     .filter(|(_, (name, _))| spec.bindings.iter().any(|(n, _)| n == name))
-                    .map(|(b, (name, _))| wgpu::BindGroupEntry { binding: b as u32, resource: gpu_state.buffer(name).as_entire_binding() })
+                    .map(|(b, (name, _))| wgpu::BindGroupEntry {
+                        binding: b as u32,
+                        resource: gpu_state.buffer(name).as_entire_binding(),
+                    })
                     .collect();
-                let group = device.create_bind_group(&wgpu::BindGroupDescriptor { label: Some(spec.entry), layout: &kernels.get(spec.entry).layout, entries: &entries });
+                let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+                    label: Some(spec.entry),
+                    layout: &kernels.get(spec.entry).layout,
+                    entries: &entries,
+                });
                 (spec.entry, group)
             })
             .collect();
-        let clock_stride = (std::mem::size_of::<StepClock>() as u64).next_multiple_of(ctx.limits.min_uniform_buffer_offset_alignment as u64);
+        let clock_stride = (std::mem::size_of::<StepClock>() as u64)
+            .next_multiple_of(ctx.limits.min_uniform_buffer_offset_alignment as u64);
         let clock = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("clock"),
             size: clock_stride * MAX_BATCH,
@@ -156,7 +194,15 @@ impl<'a> GpuSimulation<'a> {
             step: state.step,
             rebuild_due: true,
             // The first batch is sized from the uploaded speeds (a resumed bed is moving).
-            last: Reduced { max_speed: state.particles.velocity.iter().map(|v| v.length()).fold(0.0, f64::max) as f32, ..Default::default() },
+            last: Reduced {
+                max_speed: state
+                    .particles
+                    .velocity
+                    .iter()
+                    .map(|v| v.length())
+                    .fold(0.0, f64::max) as f32,
+                ..Default::default()
+            },
             counters: ListCounters::default(),
         })
     }
@@ -181,7 +227,13 @@ impl<'a> GpuSimulation<'a> {
         &self.model
     }
 
-    fn dispatch(&self, pass: &mut wgpu::ComputePass<'_>, entry: &'static str, threads: u32, per_group: u32) {
+    fn dispatch(
+        &self,
+        pass: &mut wgpu::ComputePass<'_>,
+        entry: &'static str,
+        threads: u32,
+        per_group: u32,
+    ) {
         pass.set_pipeline(&self.kernels.get(entry).pipeline);
         pass.set_bind_group(0, &self.bind_groups[entry], &[]);
         pass.dispatch_workgroups(threads.div_ceil(per_group).max(1), 1, 1);
@@ -195,7 +247,10 @@ impl<'a> GpuSimulation<'a> {
             encoder.clear_buffer(self.state.buffer(name), 0, None);
         }
         {
-            let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("rebuild"), timestamp_writes: None });
+            let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+                label: Some("rebuild"),
+                timestamp_writes: None,
+            });
             let (n_free, n_total) = (self.state.n_free, self.state.n_total);
             self.dispatch(&mut pass, "bin_count", n_total, WORKGROUP_SIZE);
             self.dispatch(&mut pass, "bin_scan", 1, 1);
@@ -203,7 +258,14 @@ impl<'a> GpuSimulation<'a> {
             self.dispatch(&mut pass, "build_neighbors", n_free, WORKGROUP_SIZE);
             self.dispatch(&mut pass, "carry_history", n_free, WORKGROUP_SIZE);
         }
-        for (from, to) in [("nbr_new", "nbr"), ("nbr_count_new", "nbr_count"), ("hist_a_new", "hist_a"), ("hist_b_new", "hist_b"), ("hist_c_new", "hist_c"), ("pos", "pos_build")] {
+        for (from, to) in [
+            ("nbr_new", "nbr"),
+            ("nbr_count_new", "nbr_count"),
+            ("hist_a_new", "hist_a"),
+            ("hist_b_new", "hist_b"),
+            ("hist_c_new", "hist_c"),
+            ("pos", "pos_build"),
+        ] {
             let (a, b) = (self.state.buffer(from), self.state.buffer(to));
             encoder.copy_buffer_to_buffer(a, 0, b, 0, a.size().min(b.size()));
         }
@@ -216,9 +278,15 @@ impl<'a> GpuSimulation<'a> {
         for k in 0..count {
             let after = self.step + k + 1;
             let angle = self.scene.container_angle(after);
-            let c = StepClock { wall_cos: angle.cos() as f32, wall_sin: angle.sin() as f32, wall_omega: self.scene.container_omega(after) as f32, _pad: 0.0 };
+            let c = StepClock {
+                wall_cos: angle.cos() as f32,
+                wall_sin: angle.sin() as f32,
+                wall_omega: self.scene.container_omega(after) as f32,
+                _pad: 0.0,
+            };
             let at = k as usize * stride;
-            bytes[at..at + std::mem::size_of::<StepClock>()].copy_from_slice(bytemuck::bytes_of(&c));
+            bytes[at..at + std::mem::size_of::<StepClock>()]
+                .copy_from_slice(bytemuck::bytes_of(&c));
         }
         self.ctx.queue.write_buffer(&self.clock, 0, &bytes);
     }
@@ -228,7 +296,9 @@ impl<'a> GpuSimulation<'a> {
         debug_assert!(count >= 1 && count <= MAX_BATCH);
         self.write_clock(count);
         let device = &self.ctx.device;
-        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("batch") });
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("batch"),
+        });
         let rebuilt = self.rebuild_due;
         if rebuilt {
             encoder.clear_buffer(self.state.buffer("flags"), 0, None);
@@ -236,7 +306,10 @@ impl<'a> GpuSimulation<'a> {
             self.counters.rebuilds += 1;
         }
         {
-            let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("steps"), timestamp_writes: None });
+            let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+                label: Some("steps"),
+                timestamp_writes: None,
+            });
             let (n_free, n_total) = (self.state.n_free, self.state.n_total);
             let contact = &self.kernels.get("contact_forces").pipeline;
             let integrate = &self.kernels.get("integrate").pipeline;
@@ -254,8 +327,20 @@ impl<'a> GpuSimulation<'a> {
             self.dispatch(&mut pass, "reduce_partial", n_total, REDUCE_THREADS);
             self.dispatch(&mut pass, "reduce_final", 1, 1);
         }
-        encoder.copy_buffer_to_buffer(self.state.buffer("reduced"), 0, &self.readback, 0, REDUCED_BYTES);
-        encoder.copy_buffer_to_buffer(self.state.buffer("flags"), 0, &self.readback, REDUCED_BYTES, 16);
+        encoder.copy_buffer_to_buffer(
+            self.state.buffer("reduced"),
+            0,
+            &self.readback,
+            0,
+            REDUCED_BYTES,
+        );
+        encoder.copy_buffer_to_buffer(
+            self.state.buffer("flags"),
+            0,
+            &self.readback,
+            REDUCED_BYTES,
+            16,
+        );
         self.ctx.queue.submit([encoder.finish()]);
         let bytes = read_buffer(self.ctx, &self.readback, 0, REDUCED_BYTES + 16)?;
         let r = REDUCED_BYTES as usize;
@@ -264,22 +349,41 @@ impl<'a> GpuSimulation<'a> {
         let bad_contact: u32 = *bytemuck::from_bytes(&bytes[r + 4..r + 8]);
         self.step += count;
         if rebuilt && overflow > 0 {
-            return Err(StepError::NeighborOverflow { found: overflow, capacity: self.state.max_neighbors });
+            return Err(StepError::NeighborOverflow {
+                found: overflow,
+                capacity: self.state.max_neighbors,
+            });
         }
         if bad_contact != 0 {
             return Err(self.non_finite_contact(u32::MAX - bad_contact));
         }
         if self.last.max_thermal_ratio as f64 > THERMAL_RATIO_LIMIT {
             let dt = self.scene.time.dt;
-            return Err(StepError::ThermalStep { step: self.step, ratio: self.last.max_thermal_ratio as f64, limit: THERMAL_RATIO_LIMIT, safe_dt: dt * THERMAL_RATIO_LIMIT / self.last.max_thermal_ratio as f64 });
+            return Err(StepError::ThermalStep {
+                step: self.step,
+                ratio: self.last.max_thermal_ratio as f64,
+                limit: THERMAL_RATIO_LIMIT,
+                safe_dt: dt * THERMAL_RATIO_LIMIT / self.last.max_thermal_ratio as f64,
+            });
         }
         if self.last.non_finite > 0 {
-            return Err(StepError::NonFinite { particle: self.last.first_non_finite, count: self.last.non_finite, step: self.step });
+            return Err(StepError::NonFinite {
+                particle: self.last.first_non_finite,
+                count: self.last.non_finite,
+                step: self.step,
+            });
         }
         let fraction = self.last.max_overlap as f64 / self.model.min_radius;
         if fraction > OVERLAP_RUNAWAY_FRACTION {
             let t = &self.scene.time;
-            return Err(StepError::OverlapRunaway { step: self.step, overlap: self.last.max_overlap as f64, fraction, limit: OVERLAP_RUNAWAY_FRACTION, dt: t.dt, dt_limit: t.dt_limit });
+            return Err(StepError::OverlapRunaway {
+                step: self.step,
+                overlap: self.last.max_overlap as f64,
+                fraction,
+                limit: OVERLAP_RUNAWAY_FRACTION,
+                dt: t.dt,
+                dt_limit: t.dt_limit,
+            });
         }
         let half_skin = 0.5 * self.model.skin;
         let moved = self.last.max_displacement as f64;
@@ -295,14 +399,31 @@ impl<'a> GpuSimulation<'a> {
     fn non_finite_contact(&self, slot: u32) -> StepError {
         let read = |name: &str| self.download(name).unwrap_or_default();
         let n_free = self.state.n_free.max(1);
-        let (i, j) = (slot % n_free, bytemuck::cast_slice::<u8, u32>(&read("nbr")).get(slot as usize).copied().unwrap_or(u32::MAX));
-        let vec4_at = |name: &str| bytemuck::cast_slice::<u8, [f32; 4]>(&read(name)).get(slot as usize).copied().unwrap_or([f32::NAN; 4]);
+        let (i, j) = (
+            slot % n_free,
+            bytemuck::cast_slice::<u8, u32>(&read("nbr"))
+                .get(slot as usize)
+                .copied()
+                .unwrap_or(u32::MAX),
+        );
+        let vec4_at = |name: &str| {
+            bytemuck::cast_slice::<u8, [f32; 4]>(&read(name))
+                .get(slot as usize)
+                .copied()
+                .unwrap_or([f32::NAN; 4])
+        };
         let (a, b) = (vec4_at("hist_a"), vec4_at("hist_b"));
         StepError::NonFiniteContact {
             i,
             j,
             step: self.step,
-            state: format!("tangential force {:?}, reversal {}, largest overlap {}, JKR radius {}", &a[..3], a[3], b[0], b[3]),
+            state: format!(
+                "tangential force {:?}, reversal {}, largest overlap {}, JKR radius {}",
+                &a[..3],
+                a[3],
+                b[0],
+                b[3]
+            ),
         }
     }
 
@@ -326,7 +447,11 @@ impl<'a> GpuSimulation<'a> {
 
     /// Length of the next batch.
     fn safe_batch(&self) -> u64 {
-        let moved = if self.rebuild_due { 0.0 } else { self.last.max_displacement as f64 };
+        let moved = if self.rebuild_due {
+            0.0
+        } else {
+            self.last.max_displacement as f64
+        };
         self.safe_steps(moved)
     }
 
@@ -354,7 +479,12 @@ impl<'a> GpuSimulation<'a> {
             usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
-        let mut encoder = self.ctx.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("leading particles") });
+        let mut encoder = self
+            .ctx
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("leading particles"),
+            });
         encoder.copy_buffer_to_buffer(self.state.buffer("pos"), 0, &staging, 0, bytes);
         encoder.copy_buffer_to_buffer(self.state.buffer("vel"), 0, &staging, bytes, bytes);
         self.ctx.queue.submit([encoder.finish()]);
@@ -381,7 +511,12 @@ impl<'a> GpuSimulation<'a> {
             Ok(bytemuck::cast_slice(&read_buffer(self.ctx, b, 0, b.size())?).to_vec())
         };
         let n = self.state.n_total as usize;
-        let (pos, vel, omega, quat) = (read4("pos")?, read4("vel")?, read4("omega")?, read4("quat")?);
+        let (pos, vel, omega, quat) = (
+            read4("pos")?,
+            read4("vel")?,
+            read4("omega")?,
+            read4("quat")?,
+        );
         let (nbr, count) = (read_u32("nbr")?, read_u32("nbr_count")?);
         let (hist_a, hist_b, hist_c) = (read4("hist_a")?, read4("hist_b")?, read4("hist_c")?);
         let radius_of = |i: usize| pos[i].w as f64;
@@ -391,16 +526,31 @@ impl<'a> GpuSimulation<'a> {
             position: (0..n).map(|i| v3(pos[i])).collect(),
             velocity: (0..n).map(|i| v3(vel[i])).collect(),
             omega: (0..n).map(|i| v3(omega[i])).collect(),
-            orientation: (0..n).map(|i| DQuat::from_xyzw(quat[i].x as f64, quat[i].y as f64, quat[i].z as f64, quat[i].w as f64)).collect(),
+            orientation: (0..n)
+                .map(|i| {
+                    DQuat::from_xyzw(
+                        quat[i].x as f64,
+                        quat[i].y as f64,
+                        quat[i].z as f64,
+                        quat[i].w as f64,
+                    )
+                })
+                .collect(),
             radius: (0..n).map(radius_of).collect(),
             body: read_u32("body")?[..n].to_vec(),
             wall_reference: Vec::new(),
             temperature: Vec::new(),
         };
-        particles.wall_reference = read4("wall_ref")?[..n - particles.n_free].iter().map(|v| v3(*v)).collect();
+        particles.wall_reference = read4("wall_ref")?[..n - particles.n_free]
+            .iter()
+            .map(|v| v3(*v))
+            .collect();
         if self.scene.heat.is_some() {
             let temp: Vec<[f32; 4]> = bytemuck::cast_slice(&self.download("temp")?).to_vec();
-            particles.temperature = temp[..n].iter().map(|t| t[0] as f64 + t[1] as f64).collect();
+            particles.temperature = temp[..n]
+                .iter()
+                .map(|t| t[0] as f64 + t[1] as f64)
+                .collect();
         }
         let mut contacts = Vec::new();
         for i in 0..particles.n_free {
@@ -409,11 +559,19 @@ impl<'a> GpuSimulation<'a> {
                 let j = nbr[slot];
                 if j as usize > i && (hist_b[slot].x > 0.0 || hist_b[slot].w > 0.0) {
                     let c = hist_c.get(slot).copied().unwrap_or(Vec4::ZERO);
-                    contacts.push(super::state::unpack_history(i as u32, j, [hist_a[slot], hist_b[slot], c]));
+                    contacts.push(super::state::unpack_history(
+                        i as u32,
+                        j,
+                        [hist_a[slot], hist_b[slot], c],
+                    ));
                 }
             }
         }
-        Ok(SimState { step: self.step, particles, contacts })
+        Ok(SimState {
+            step: self.step,
+            particles,
+            contacts,
+        })
     }
 }
 
@@ -424,18 +582,31 @@ fn check_limits(ctx: &GpuContext, model: &Model, state: &SimState) -> Result<(),
     let slots = state.particles.n_free as u64 * model.max_neighbors as u64 + 1;
     let largest = (slots * 16).max(n * 16);
     if largest > l.max_storage_buffer_binding_size as u64 {
-        return Err(StepError::TooLarge { what: format!("the contact slot buffer ({slots} slots of 16 bytes)"), needed: largest, limit: l.max_storage_buffer_binding_size as u64 });
+        return Err(StepError::TooLarge {
+            what: format!("the contact slot buffer ({slots} slots of 16 bytes)"),
+            needed: largest,
+            limit: l.max_storage_buffer_binding_size as u64,
+        });
     }
     let groups = n.div_ceil(WORKGROUP_SIZE as u64);
     if groups > l.max_compute_workgroups_per_dimension as u64 {
-        return Err(StepError::TooLarge { what: format!("a dispatch over {n} particles"), needed: groups, limit: l.max_compute_workgroups_per_dimension as u64 });
+        return Err(StepError::TooLarge {
+            what: format!("a dispatch over {n} particles"),
+            needed: groups,
+            limit: l.max_compute_workgroups_per_dimension as u64,
+        });
     }
     Ok(())
 }
 
 /// Copies `size` bytes of `buffer` from `offset` to the host (the buffer must be COPY_SRC, or
 /// MAP_READ itself).
-pub(crate) fn read_buffer(ctx: &GpuContext, buffer: &wgpu::Buffer, offset: u64, size: u64) -> Result<Vec<u8>, GpuError> {
+pub(crate) fn read_buffer(
+    ctx: &GpuContext,
+    buffer: &wgpu::Buffer,
+    offset: u64,
+    size: u64,
+) -> Result<Vec<u8>, GpuError> {
     let staging;
     let target = if buffer.usage().contains(wgpu::BufferUsages::MAP_READ) {
         buffer
@@ -446,19 +617,37 @@ pub(crate) fn read_buffer(ctx: &GpuContext, buffer: &wgpu::Buffer, offset: u64, 
             usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
-        let mut encoder = ctx.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("download") });
+        let mut encoder = ctx
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("download"),
+            });
         encoder.copy_buffer_to_buffer(buffer, offset, &staging, 0, size);
         ctx.queue.submit([encoder.finish()]);
         &staging
     };
-    let range = if std::ptr::eq(target, buffer) { offset..offset + size } else { 0..size };
+    let range = if std::ptr::eq(target, buffer) {
+        offset..offset + size
+    } else {
+        0..size
+    };
     let (tx, rx) = std::sync::mpsc::channel();
     target.map_async(wgpu::MapMode::Read, range.clone(), move |r| {
         let _ = tx.send(r);
     });
-    ctx.device.poll(wgpu::PollType::Wait { submission_index: None, timeout: None }).map_err(|e| GpuError::Readback(e.to_string()))?;
-    rx.recv().map_err(|e| GpuError::Readback(e.to_string()))?.map_err(|e| GpuError::Readback(e.to_string()))?;
-    let bytes = target.get_mapped_range(range).map_err(|e| GpuError::Readback(format!("{e:?}")))?.to_vec();
+    ctx.device
+        .poll(wgpu::PollType::Wait {
+            submission_index: None,
+            timeout: None,
+        })
+        .map_err(|e| GpuError::Readback(e.to_string()))?;
+    rx.recv()
+        .map_err(|e| GpuError::Readback(e.to_string()))?
+        .map_err(|e| GpuError::Readback(e.to_string()))?;
+    let bytes = target
+        .get_mapped_range(range)
+        .map_err(|e| GpuError::Readback(format!("{e:?}")))?
+        .to_vec();
     target.unmap();
     Ok(bytes)
 }
@@ -468,27 +657,50 @@ impl GpuSimulation<'_> {
     /// rebuild. For profiling only: it advances the state without the step's pairing of passes.
     pub fn profile_passes(&mut self, calls: u32) -> Result<Vec<(&'static str, f64)>, StepError> {
         let mut out = Vec::new();
-        let time = |sim: &Self, label: &'static str, record: &dyn Fn(&Self, &mut wgpu::CommandEncoder)| -> Result<(&'static str, f64), StepError> {
-            let mut encoder = sim.ctx.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some(label) });
+        let time = |sim: &Self,
+                    label: &'static str,
+                    record: &dyn Fn(&Self, &mut wgpu::CommandEncoder)|
+         -> Result<(&'static str, f64), StepError> {
+            let mut encoder = sim
+                .ctx
+                .device
+                .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some(label) });
             record(sim, &mut encoder);
             let start = std::time::Instant::now();
             sim.ctx.queue.submit([encoder.finish()]);
-            sim.ctx.device.poll(wgpu::PollType::Wait { submission_index: None, timeout: None }).map_err(|e| GpuError::Readback(e.to_string()))?;
+            sim.ctx
+                .device
+                .poll(wgpu::PollType::Wait {
+                    submission_index: None,
+                    timeout: None,
+                })
+                .map_err(|e| GpuError::Readback(e.to_string()))?;
             Ok((label, start.elapsed().as_secs_f64()))
         };
         let (label, secs) = time(self, "rebuild", &|sim, enc| sim.queue_rebuild(enc))?;
         out.push((label, secs));
         self.write_clock(1);
-        for (entry, threads) in [("contact_forces", self.state.n_free), ("integrate", self.state.n_total), ("reduce_partial", self.state.n_total)] {
+        for (entry, threads) in [
+            ("contact_forces", self.state.n_free),
+            ("integrate", self.state.n_total),
+            ("reduce_partial", self.state.n_total),
+        ] {
             let (label, secs) = time(self, entry, &|sim, enc| {
-                let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some(entry), timestamp_writes: None });
+                let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
+                    label: Some(entry),
+                    timestamp_writes: None,
+                });
                 for _ in 0..calls {
                     pass.set_pipeline(&sim.kernels.get(entry).pipeline);
                     pass.set_bind_group(0, &sim.bind_groups[entry], &[]);
                     if entry == "integrate" {
                         pass.set_bind_group(1, &sim.clock_group, &[0]);
                     }
-                    let per = if entry == "reduce_partial" { REDUCE_THREADS } else { WORKGROUP_SIZE };
+                    let per = if entry == "reduce_partial" {
+                        REDUCE_THREADS
+                    } else {
+                        WORKGROUP_SIZE
+                    };
                     pass.dispatch_workgroups(threads.div_ceil(per).max(1), 1, 1);
                 }
             })?;

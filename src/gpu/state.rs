@@ -31,7 +31,12 @@ pub fn pack_history(c: &PairHistory) -> [Vec4; 3] {
     [
         c.tangential_force.as_vec3().extend(c.reversal as f32),
         Vec4::new(c.eta_max as f32, flags as f32, 0.0, c.contact_radius as f32),
-        Vec4::new(c.plastic_force as f32, c.plastic_radius as f32, c.yield_radius as f32, 0.0),
+        Vec4::new(
+            c.plastic_force as f32,
+            c.plastic_radius as f32,
+            c.yield_radius as f32,
+            0.0,
+        ),
     ]
 }
 
@@ -63,27 +68,59 @@ impl GpuState {
     /// only the open contacts, so that the first neighbour build carries them by pair.
     /// `adhesive`: the kernels adhere (`KernelConstants::adhesion`), so the plastic history
     /// buffer gets a slot per contact.
-    pub fn new(device: &wgpu::Device, params: &StepParams, model: &Model, state: &SimState, adhesive: bool) -> Self {
+    pub fn new(
+        device: &wgpu::Device,
+        params: &StepParams,
+        model: &Model,
+        state: &SimState,
+        adhesive: bool,
+    ) -> Self {
         let p: &Particles = &state.particles;
         let max_neighbors = model.max_neighbors;
         let pairs = &model.pairs;
-        let inverse: Vec<(f32, f32)> = model.inverse.iter().map(|&(a, b)| (a as f32, b as f32)).collect();
+        let inverse: Vec<(f32, f32)> = model
+            .inverse
+            .iter()
+            .map(|&(a, b)| (a as f32, b as f32))
+            .collect();
         let n_total = p.len() as u32;
         let n_free = p.n_free as u32;
         let k = max_neighbors as usize;
         let slots = p.n_free * k + 1; // + the always-zero spare slot
         let mut buffers = HashMap::new();
-        let usage = wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_SRC | wgpu::BufferUsages::COPY_DST;
+        let usage = wgpu::BufferUsages::STORAGE
+            | wgpu::BufferUsages::UNIFORM
+            | wgpu::BufferUsages::COPY_SRC
+            | wgpu::BufferUsages::COPY_DST;
         let mut init = |name: &'static str, bytes: &[u8]| {
-            let bytes = if bytes.is_empty() { &[0u8; 16][..] } else { bytes };
-            let buf = device.create_buffer_init(&wgpu::util::BufferInitDescriptor { label: Some(name), contents: bytes, usage });
+            let bytes = if bytes.is_empty() {
+                &[0u8; 16][..]
+            } else {
+                bytes
+            };
+            let buf = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some(name),
+                contents: bytes,
+                usage,
+            });
             buffers.insert(name, buf);
         };
         let f = |x: f64| x as f32;
-        let pos = vec4s((0..p.len()).map(|i| Vec4::new(f(p.position[i].x), f(p.position[i].y), f(p.position[i].z), f(p.radius[i]))));
+        let pos = vec4s((0..p.len()).map(|i| {
+            Vec4::new(
+                f(p.position[i].x),
+                f(p.position[i].y),
+                f(p.position[i].z),
+                f(p.radius[i]),
+            )
+        }));
         let vel = vec4s((0..p.len()).map(|i| p.velocity[i].as_vec3().extend(inverse[i].0)));
         let omega = vec4s((0..p.len()).map(|i| p.omega[i].as_vec3().extend(inverse[i].1)));
-        let quat = vec4s(p.orientation.iter().map(|q| Vec4::new(f(q.x), f(q.y), f(q.z), f(q.w))));
+        let quat = vec4s(
+            p.orientation
+                .iter()
+                .map(|q| Vec4::new(f(q.x), f(q.y), f(q.z), f(q.w))),
+        );
         let wall_ref = vec4s(p.wall_reference.iter().map(|r| r.as_vec3().extend(0.0)));
         init("params", bytemuck::bytes_of(params));
         init("pos", bytemuck::cast_slice(&pos));
@@ -101,14 +138,23 @@ impl GpuState {
             (0..p.len())
                 .map(|i| {
                     let hi = p.temperature[i] as f32;
-                    [hi, (p.temperature[i] - hi as f64) as f32, model.inverse_heat_capacity[i] as f32, 0.0]
+                    [
+                        hi,
+                        (p.temperature[i] - hi as f64) as f32,
+                        model.inverse_heat_capacity[i] as f32,
+                        0.0,
+                    ]
                 })
                 .collect()
         } else {
             Vec::new()
         };
         init("temp", bytemuck::cast_slice(&temp));
-        let slot_heat = if heated { vec![[0.0f32; 2]; slots] } else { Vec::new() };
+        let slot_heat = if heated {
+            vec![[0.0f32; 2]; slots]
+        } else {
+            Vec::new()
+        };
         init("slot_heat", bytemuck::cast_slice(&slot_heat));
 
         // Open contacts as the old lists (sorted by j within each i).
@@ -137,7 +183,10 @@ impl GpuState {
         init("nbr_new", bytemuck::cast_slice(&nbr));
         init("nbr_count", bytemuck::cast_slice(&nbr_count));
         init("nbr_count_new", bytemuck::cast_slice(&nbr_count));
-        init("nbr_first_owned", bytemuck::cast_slice(&vec![0u32; p.n_free.max(1)]));
+        init(
+            "nbr_first_owned",
+            bytemuck::cast_slice(&vec![0u32; p.n_free.max(1)]),
+        );
         init("hist_a", bytemuck::cast_slice(&hist_a));
         init("hist_b", bytemuck::cast_slice(&hist_b));
         init("hist_c", bytemuck::cast_slice(&hist_c));
@@ -147,7 +196,10 @@ impl GpuState {
             init(name, bytemuck::cast_slice(&zeros4));
         }
         init("partner", bytemuck::cast_slice(&vec![0u32; slots]));
-        init("contact_stats", bytemuck::cast_slice(&vec![[0.0f32; 4]; p.n_free.max(1)]));
+        init(
+            "contact_stats",
+            bytemuck::cast_slice(&vec![[0.0f32; 4]; p.n_free.max(1)]),
+        );
         let n_cells = params.n_cells as usize;
         init("cell_count", bytemuck::cast_slice(&vec![0u32; n_cells]));
         init("cell_start", bytemuck::cast_slice(&vec![0u32; n_cells + 1]));
@@ -155,11 +207,25 @@ impl GpuState {
             init(name, bytemuck::cast_slice(&vec![0u32; p.len().max(1)]));
         }
         init("flags", bytemuck::cast_slice(&[0u32; 4]));
-        init("contact_times", bytemuck::cast_slice(&[0u32; CONTACT_TIME_BINS]));
-        let n_partials = (p.len() as u32).div_ceil(super::kernels::REDUCE_THREADS).max(1) as usize;
-        init("partials", bytemuck::cast_slice(&vec![Reduced::default(); n_partials]));
+        init(
+            "contact_times",
+            bytemuck::cast_slice(&[0u32; CONTACT_TIME_BINS]),
+        );
+        let n_partials = (p.len() as u32)
+            .div_ceil(super::kernels::REDUCE_THREADS)
+            .max(1) as usize;
+        init(
+            "partials",
+            bytemuck::cast_slice(&vec![Reduced::default(); n_partials]),
+        );
         init("reduced", bytemuck::bytes_of(&Reduced::default()));
-        GpuState { buffers, n_free, n_total, max_neighbors, n_cells: params.n_cells }
+        GpuState {
+            buffers,
+            n_free,
+            n_total,
+            max_neighbors,
+            n_cells: params.n_cells,
+        }
     }
 
     pub fn buffer(&self, name: &str) -> &wgpu::Buffer {

@@ -41,7 +41,8 @@ pub fn pull_off_force(surface_energy: f64, r_star: f64) -> f64 {
 
 /// JKR force at contact radius `a` on curvature radius `r_star` [N].
 pub fn jkr_force(a: f64, e_star: f64, r_star: f64, surface_energy: f64) -> f64 {
-    4.0 * e_star * a * a * a / (3.0 * r_star) - 4.0 * (std::f64::consts::PI * surface_energy * e_star * a * a * a).sqrt()
+    4.0 * e_star * a * a * a / (3.0 * r_star)
+        - 4.0 * (std::f64::consts::PI * surface_energy * e_star * a * a * a).sqrt()
 }
 
 /// JKR overlap at contact radius `a` [m].
@@ -63,23 +64,39 @@ pub fn jkr_touch_radius(e_star: f64, r_star: f64, surface_energy: f64) -> f64 {
 /// had last step (`0` when the surfaces have not touched yet). `None` when there is no contact:
 /// not yet touching, or the neck has broken (the caller drops the history; a contact that
 /// re-forms starts fresh).
-pub fn jkr_normal(eta: f64, previous_radius: f64, e_star: f64, r_star: f64, surface_energy: f64) -> Option<NormalContact> {
+pub fn jkr_normal(
+    eta: f64,
+    previous_radius: f64,
+    e_star: f64,
+    r_star: f64,
+    surface_energy: f64,
+) -> Option<NormalContact> {
     let a_break = jkr_break_radius(e_star, r_star, surface_energy);
     let established = previous_radius > 0.0;
-    if (!established && eta < 0.0) || (established && eta < jkr_overlap(a_break, e_star, r_star, surface_energy)) {
+    if (!established && eta < 0.0)
+        || (established && eta < jkr_overlap(a_break, e_star, r_star, surface_energy))
+    {
         return None;
     }
     // δ(a) is convex and increasing for a > a_break, so Newton converges from either side;
     // start at a lower bound of the root near it: a ≥ √(Rη) (δ ≤ a²/R), a ≥ a_touch when
     // η ≥ 0, a ≥ a_break always, or last step's radius.
-    let floor = if eta >= 0.0 { jkr_touch_radius(e_star, r_star, surface_energy).max((r_star * eta).sqrt()) } else { a_break };
+    let floor = if eta >= 0.0 {
+        jkr_touch_radius(e_star, r_star, surface_energy).max((r_star * eta).sqrt())
+    } else {
+        a_break
+    };
     let mut a = previous_radius.max(floor);
     for _ in 0..JKR_ITERATIONS {
         let g = jkr_overlap(a, e_star, r_star, surface_energy) - eta;
-        let slope = 2.0 * a / r_star - (std::f64::consts::PI * surface_energy / (e_star * a)).sqrt();
+        let slope =
+            2.0 * a / r_star - (std::f64::consts::PI * surface_energy / (e_star * a)).sqrt();
         a = (a - g / slope.max(1e-30)).max(a_break);
     }
-    Some(NormalContact { force: jkr_force(a, e_star, r_star, surface_energy), contact_radius: a })
+    Some(NormalContact {
+        force: jkr_force(a, e_star, r_star, surface_energy),
+        contact_radius: a,
+    })
 }
 
 /// JKR's central contact pressure at contact radius `a`, 2E*a/(πR*) − √(4ΓE*/(πa)): the left
@@ -97,7 +114,8 @@ pub fn yield_radius(e_star: f64, r_star: f64, surface_energy: f64, yield_pressur
     let mut a = pi * yield_pressure * r_star / (2.0 * e_star);
     for _ in 0..YIELD_ITERATIONS {
         let g = jkr_central_pressure(a, e_star, r_star, surface_energy) - yield_pressure;
-        let slope = 2.0 * e_star / (pi * r_star) + 0.5 * (4.0 * surface_energy * e_star / (pi * a)).sqrt() / a;
+        let slope = 2.0 * e_star / (pi * r_star)
+            + 0.5 * (4.0 * surface_energy * e_star / (pi * a)).sqrt() / a;
         a -= g / slope;
     }
     a
@@ -109,15 +127,29 @@ pub fn effective_hertz_force(a: f64, e_star: f64, r_star: f64) -> f64 {
 }
 
 /// Plastic stiffness k_n^p of eq. 2.19 at contact radius `a` past the yield radius `a_y` [N/m].
-pub fn plastic_stiffness(a: f64, a_y: f64, e_star: f64, r_star: f64, surface_energy: f64, yield_pressure: f64) -> f64 {
+pub fn plastic_stiffness(
+    a: f64,
+    a_y: f64,
+    e_star: f64,
+    r_star: f64,
+    surface_energy: f64,
+    yield_pressure: f64,
+) -> f64 {
     let root_f1 = effective_hertz_force(a, e_star, r_star).sqrt();
     let root_fc = pull_off_force(surface_energy, r_star).sqrt();
-    (3.0 * std::f64::consts::PI * r_star * yield_pressure * root_f1 - 2.0 * e_star * a_y * root_fc) / (3.0 * root_f1 - root_fc)
+    (3.0 * std::f64::consts::PI * r_star * yield_pressure * root_f1 - 2.0 * e_star * a_y * root_fc)
+        / (3.0 * root_f1 - root_fc)
 }
 
 /// Flattened curvature radius R*p of eq. 2.21 (F_t = 0), from the largest (plastic) force and
 /// the contact radius it was reached with [m].
-pub fn unloading_radius(r_star: f64, max_force: f64, max_radius: f64, e_star: f64, surface_energy: f64) -> f64 {
+pub fn unloading_radius(
+    r_star: f64,
+    max_force: f64,
+    max_radius: f64,
+    e_star: f64,
+    surface_energy: f64,
+) -> f64 {
     let f1_max = effective_hertz_force(max_radius, e_star, r_star);
     r_star * f1_max / (max_force + (4.0 * pull_off_force(surface_energy, r_star) * f1_max).sqrt())
 }
@@ -135,46 +167,107 @@ pub struct AdhesiveNormal {
 /// `None` for an elastic pair. `None` when there is no contact (not touching, or broken); a
 /// zero contact radius when the flattened surfaces of a yielded contact are apart while the
 /// spheres still overlap.
-pub fn thornton_ning_normal(eta: f64, history: &NormalHistory, e_star: f64, r_star: f64, surface_energy: f64, yield_pressure: Option<f64>) -> Option<AdhesiveNormal> {
+pub fn thornton_ning_normal(
+    eta: f64,
+    history: &NormalHistory,
+    e_star: f64,
+    r_star: f64,
+    surface_energy: f64,
+    yield_pressure: Option<f64>,
+) -> Option<AdhesiveNormal> {
     let yielded = history.yield_radius > 0.0;
     if yielded && eta < history.eta_max {
         // Unloading / reloading on the flattened radius, eqs. 2.21–2.24, through (η_max, F_max).
-        let r_p = unloading_radius(r_star, history.plastic_force, history.plastic_radius, e_star, surface_energy);
-        let shift = history.eta_max - jkr_overlap(history.plastic_radius, e_star, r_p, surface_energy);
+        let r_p = unloading_radius(
+            r_star,
+            history.plastic_force,
+            history.plastic_radius,
+            e_star,
+            surface_energy,
+        );
+        let shift =
+            history.eta_max - jkr_overlap(history.plastic_radius, e_star, r_p, surface_energy);
         let pull_off = pull_off_force(surface_energy, r_p);
-        let Some(normal) = jkr_normal(eta - shift, history.contact_radius, e_star, r_p, surface_energy) else {
+        let Some(normal) = jkr_normal(
+            eta - shift,
+            history.contact_radius,
+            e_star,
+            r_p,
+            surface_energy,
+        ) else {
             // The neck broke (or has not re-formed) on the flattened surfaces: they are apart
             // although the undeformed spheres would overlap. The plastic history is kept while
             // they overlap, so that a return touches the flattened surface, not the sphere.
             if eta <= 0.0 {
                 return None;
             }
-            let apart = NormalContact { force: 0.0, contact_radius: 0.0 };
-            return Some(AdhesiveNormal { normal: apart, pull_off, history: NormalHistory { contact_radius: 0.0, ..*history } });
+            let apart = NormalContact {
+                force: 0.0,
+                contact_radius: 0.0,
+            };
+            return Some(AdhesiveNormal {
+                normal: apart,
+                pull_off,
+                history: NormalHistory {
+                    contact_radius: 0.0,
+                    ..*history
+                },
+            });
         };
-        let next = NormalHistory { contact_radius: normal.contact_radius, ..*history };
-        return Some(AdhesiveNormal { normal, pull_off, history: next });
+        let next = NormalHistory {
+            contact_radius: normal.contact_radius,
+            ..*history
+        };
+        return Some(AdhesiveNormal {
+            normal,
+            pull_off,
+            history: next,
+        });
     }
     // Elastic JKR (eqs. 2.15–2.17), or plastic loading at the elastic contact radius.
     let elastic = jkr_normal(eta, history.contact_radius, e_star, r_star, surface_energy)?;
     let a = elastic.contact_radius;
     let pull_off = pull_off_force(surface_energy, r_star);
-    let mut next = NormalHistory { eta_max: history.eta_max.max(eta), contact_radius: a, ..*history };
+    let mut next = NormalHistory {
+        eta_max: history.eta_max.max(eta),
+        contact_radius: a,
+        ..*history
+    };
     let Some(p_y) = yield_pressure else {
-        return Some(AdhesiveNormal { normal: elastic, pull_off, history: next });
+        return Some(AdhesiveNormal {
+            normal: elastic,
+            pull_off,
+            history: next,
+        });
     };
     if !yielded && jkr_central_pressure(a, e_star, r_star, surface_energy) < p_y {
-        return Some(AdhesiveNormal { normal: elastic, pull_off, history: next });
+        return Some(AdhesiveNormal {
+            normal: elastic,
+            pull_off,
+            history: next,
+        });
     }
     // Eq. 2.20 with k_n^p of eq. 2.19, from the last largest load, or from the yield point b
     // (whose radius is solved once and kept).
-    let a_y = if yielded { history.yield_radius } else { yield_radius(e_star, r_star, surface_energy, p_y) };
+    let a_y = if yielded {
+        history.yield_radius
+    } else {
+        yield_radius(e_star, r_star, surface_energy, p_y)
+    };
     let k_p = plastic_stiffness(a, a_y, e_star, r_star, surface_energy, p_y);
     let force = if yielded {
         history.plastic_force + k_p * (eta - history.eta_max)
     } else {
-        jkr_force(a_y, e_star, r_star, surface_energy) + k_p * (eta - jkr_overlap(a_y, e_star, r_star, surface_energy))
+        jkr_force(a_y, e_star, r_star, surface_energy)
+            + k_p * (eta - jkr_overlap(a_y, e_star, r_star, surface_energy))
     };
     (next.plastic_force, next.plastic_radius, next.yield_radius) = (force, a, a_y);
-    Some(AdhesiveNormal { normal: NormalContact { force, contact_radius: a }, pull_off, history: next })
+    Some(AdhesiveNormal {
+        normal: NormalContact {
+            force,
+            contact_radius: a,
+        },
+        pull_off,
+        history: next,
+    })
 }

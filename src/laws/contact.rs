@@ -58,7 +58,12 @@ pub fn in_contact(overlap: f64) -> bool {
 }
 
 /// Evaluates one contact over a step of length `dt`, returning its effect and new history.
-pub fn contact_force(geo: &ContactGeometry, pair: &PairParams, history: &ContactHistory, dt: f64) -> (ContactOutput, ContactHistory) {
+pub fn contact_force(
+    geo: &ContactGeometry,
+    pair: &PairParams,
+    history: &ContactHistory,
+    dt: f64,
+) -> (ContactOutput, ContactHistory) {
     let n = geo.normal;
     let e_star = pair.e_star as f64;
     let gamma = pair.surface_energy as f64;
@@ -68,7 +73,14 @@ pub fn contact_force(geo: &ContactGeometry, pair: &PairParams, history: &Contact
     let mut next = *history;
     let mut pull_off = 0.0;
     let normal = if adhesive {
-        let Some(adhesive_normal) = thornton_ning_normal(geo.overlap, &history.normal, e_star, geo.r_star, gamma, yield_pressure) else {
+        let Some(adhesive_normal) = thornton_ning_normal(
+            geo.overlap,
+            &history.normal,
+            e_star,
+            geo.r_star,
+            gamma,
+            yield_pressure,
+        ) else {
             return (ContactOutput::default(), ContactHistory::default());
         };
         next.normal = adhesive_normal.history;
@@ -77,7 +89,13 @@ pub fn contact_force(geo: &ContactGeometry, pair: &PairParams, history: &Contact
             // Flattened surfaces apart: no force, the tangential spring is released.
             next.tangential = TangentialState::default();
             next.peeled = false;
-            return (ContactOutput { open: true, ..ContactOutput::default() }, next);
+            return (
+                ContactOutput {
+                    open: true,
+                    ..ContactOutput::default()
+                },
+                next,
+            );
         }
         adhesive_normal.normal
     } else {
@@ -85,26 +103,55 @@ pub fn contact_force(geo: &ContactGeometry, pair: &PairParams, history: &Contact
             return (ContactOutput::default(), ContactHistory::default());
         }
         next.normal.eta_max = history.normal.eta_max.max(geo.overlap);
-        thornton_normal(geo.overlap, next.normal.eta_max, e_star, geo.r_star, yield_pressure)
+        thornton_normal(
+            geo.overlap,
+            next.normal.eta_max,
+            e_star,
+            geo.r_star,
+            yield_pressure,
+        )
     };
     // Damping (eq. 2.32); only an adhesive contact may pull.
     let approach_speed = geo.relative_velocity.dot(n);
     let damping = pair.damping as f64 * 2.0 * normal.contact_radius * approach_speed;
-    let normal_force = if adhesive { normal.force + damping } else { (normal.force + damping).max(0.0) };
+    let normal_force = if adhesive {
+        normal.force + damping
+    } else {
+        (normal.force + damping).max(0.0)
+    };
     // Tangential: Thornton–Yin peeling and sliding (eqs. 2.25–2.31) for adhesive pairs, else
     // Walton–Braun (eqs. 2.10–2.13) with the Coulomb limit of the contact law's force.
     let slip = (geo.relative_velocity - n * approach_speed) * dt;
     let (mu, g_star) = (pair.mu as f64, pair.g_star as f64);
-    let carried = TangentialState { force: project_tangential(history.tangential.force, n), ..history.tangential };
+    let carried = TangentialState {
+        force: project_tangential(history.tangential.force, n),
+        ..history.tangential
+    };
     let mut contact_radius = normal.contact_radius;
     if adhesive {
-        let t = thornton_yin_tangential(carried, history.peeled, slip, normal.contact_radius, normal.force, pull_off, mu, e_star, g_star);
+        let t = thornton_yin_tangential(
+            carried,
+            history.peeled,
+            slip,
+            normal.contact_radius,
+            normal.force,
+            pull_off,
+            mu,
+            e_star,
+            g_star,
+        );
         (next.tangential, next.peeled, contact_radius) = (t.state, t.peeled, t.contact_radius);
     } else {
         let limit = (mu * normal.force).max(0.0);
-        next.tangential = walton_braun_tangential(carried, slip, limit, 8.0 * g_star * normal.contact_radius);
+        next.tangential =
+            walton_braun_tangential(carried, slip, limit, 8.0 * g_star * normal.contact_radius);
     }
     let force = -n * normal_force + next.tangential.force;
-    let out = ContactOutput { force, torque_per_lever: n.cross(next.tangential.force), contact_radius, open: true };
+    let out = ContactOutput {
+        force,
+        torque_per_lever: n.cross(next.tangential.force),
+        contact_radius,
+        open: true,
+    };
     (out, next)
 }

@@ -53,13 +53,25 @@ pub fn hertz_stiffness(e_star: f64, r_star: f64) -> f64 {
 
 /// Evaluates the normal law at overlap `eta` given the contact's largest overlap `eta_max`
 /// (already updated to include `eta`). `yield_pressure` is `None` for an elastic pair.
-pub fn thornton_normal(eta: f64, eta_max: f64, e_star: f64, r_star: f64, yield_pressure: Option<f64>) -> NormalContact {
-    let zero = NormalContact { force: 0.0, contact_radius: 0.0 };
+pub fn thornton_normal(
+    eta: f64,
+    eta_max: f64,
+    e_star: f64,
+    r_star: f64,
+    yield_pressure: Option<f64>,
+) -> NormalContact {
+    let zero = NormalContact {
+        force: 0.0,
+        contact_radius: 0.0,
+    };
     if eta <= 0.0 {
         return zero;
     }
     let k_e = hertz_stiffness(e_star, r_star);
-    let elastic = NormalContact { force: k_e * eta * eta.sqrt(), contact_radius: (r_star * eta).sqrt() }; // eq. 2.3
+    let elastic = NormalContact {
+        force: k_e * eta * eta.sqrt(),
+        contact_radius: (r_star * eta).sqrt(),
+    }; // eq. 2.3
     let Some(p_y) = yield_pressure else {
         return elastic;
     };
@@ -71,7 +83,10 @@ pub fn thornton_normal(eta: f64, eta_max: f64, e_star: f64, r_star: f64, yield_p
     let k_p = std::f64::consts::PI * p_y * r_star; // Thornton (1997); see the module header.
     if eta >= eta_max {
         // Plastic loading, eq. 2.7.
-        return NormalContact { force: f_y + k_p * (eta - eta_y), contact_radius: (r_star * eta).sqrt() };
+        return NormalContact {
+            force: f_y + k_p * (eta - eta_y),
+            contact_radius: (r_star * eta).sqrt(),
+        };
     }
     // Unloading / reloading below η_max on the flattened radius, eqs. 2.8–2.9.
     let f_max = f_y + k_p * (eta_max - eta_y);
@@ -83,5 +98,8 @@ pub fn thornton_normal(eta: f64, eta_max: f64, e_star: f64, r_star: f64, yield_p
     if s <= 0.0 {
         return zero;
     }
-    NormalContact { force: k_u * s * s.sqrt(), contact_radius: (r_p * s).sqrt() }
+    NormalContact {
+        force: k_u * s * s.sqrt(),
+        contact_radius: (r_p * s).sqrt(),
+    }
 }

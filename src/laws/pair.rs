@@ -37,7 +37,8 @@ pub struct PairParams {
 impl PairParams {
     /// Combines two materials into the constants of their contact.
     pub fn from_materials(a: &Material, b: &Material) -> Self {
-        let e_star = 1.0 / ((1.0 - a.poisson * a.poisson) / a.young + (1.0 - b.poisson * b.poisson) / b.young);
+        let e_star = 1.0
+            / ((1.0 - a.poisson * a.poisson) / a.young + (1.0 - b.poisson * b.poisson) / b.young);
         let shear = |m: &Material| m.young / (2.0 * (1.0 + m.poisson));
         let g_star = 1.0 / ((2.0 - a.poisson) / shear(a) + (2.0 - b.poisson) / shear(b));
         let (plastic, yield_pressure) = match (a.yield_stress, b.yield_stress) {

@@ -32,19 +32,36 @@ pub fn project_tangential(force: DVec3, n: DVec3) -> DVec3 {
     let magnitude = force.length();
     let in_plane = force - n * n.dot(force);
     let len = in_plane.length();
-    if len > 0.0 { in_plane * (magnitude / len) } else { DVec3::ZERO }
+    if len > 0.0 {
+        in_plane * (magnitude / len)
+    } else {
+        DVec3::ZERO
+    }
 }
 
 /// Advances the tangential force by the tangential displacement `slip` = v_t Δt of this step,
 /// given the Coulomb limit μF_n and the initial stiffness k_t0 (eqs. 2.10–2.12).
 /// `state.force` must already lie in the tangent plane (see [`project_tangential`]).
-pub fn walton_braun_tangential(state: TangentialState, slip: DVec3, limit: f64, k_t0: f64) -> TangentialState {
+pub fn walton_braun_tangential(
+    state: TangentialState,
+    slip: DVec3,
+    limit: f64,
+    k_t0: f64,
+) -> TangentialState {
     if limit <= 0.0 {
-        return TangentialState { force: DVec3::ZERO, reversal: 0.0, increasing: true };
+        return TangentialState {
+            force: DVec3::ZERO,
+            reversal: 0.0,
+            increasing: true,
+        };
     }
     let t = state.force.length();
     let increasing = t == 0.0 || state.force.dot(slip) <= 0.0;
-    let mut reversal = if increasing != state.increasing { t } else { state.reversal };
+    let mut reversal = if increasing != state.increasing {
+        t
+    } else {
+        state.reversal
+    };
     let ratio = if increasing {
         (t - reversal) / (limit - reversal) // eq. 2.11
     } else {
@@ -62,5 +79,9 @@ pub fn walton_braun_tangential(state: TangentialState, slip: DVec3, limit: f64, 
     if magnitude > limit {
         force *= limit / magnitude; // Amontons–Coulomb sliding, |F_t| ≤ μF_n
     }
-    TangentialState { force, reversal, increasing: now_increasing }
+    TangentialState {
+        force,
+        reversal,
+        increasing: now_increasing,
+    }
 }

@@ -33,8 +33,15 @@ pub fn peeling_force(normal_force: f64, pull_off: f64, e_star: f64, g_star: f64)
 }
 
 /// Effective Hertz force of eq. 2.17 with a tangential force `f_t` [N].
-pub fn effective_hertz_force_with_tangential(normal_force: f64, pull_off: f64, f_t: f64, e_star: f64, g_star: f64) -> f64 {
-    let root = 4.0 * normal_force * pull_off + 4.0 * pull_off * pull_off - f_t * f_t * e_star / (4.0 * g_star);
+pub fn effective_hertz_force_with_tangential(
+    normal_force: f64,
+    pull_off: f64,
+    f_t: f64,
+    e_star: f64,
+    g_star: f64,
+) -> f64 {
+    let root = 4.0 * normal_force * pull_off + 4.0 * pull_off * pull_off
+        - f_t * f_t * e_star / (4.0 * g_star);
     normal_force + 2.0 * pull_off + root.max(0.0).sqrt()
 }
 
@@ -71,17 +78,32 @@ pub struct AdhesiveTangential {
 /// Advances the tangential force of an adhesive contact by the tangential displacement `slip`
 /// of this step. `a` and `normal_force` come from the normal law, `pull_off` is its F_c (F_cU
 /// after yield); `state.force` must lie in the tangent plane.
-pub fn thornton_yin_tangential(state: TangentialState, peeled: bool, slip: DVec3, a: f64, normal_force: f64, pull_off: f64, mu: f64, e_star: f64, g_star: f64) -> AdhesiveTangential {
+pub fn thornton_yin_tangential(
+    state: TangentialState,
+    peeled: bool,
+    slip: DVec3,
+    a: f64,
+    normal_force: f64,
+    pull_off: f64,
+    mu: f64,
+    e_star: f64,
+    g_star: f64,
+) -> AdhesiveTangential {
     let f_t = state.force.length();
     let peel = peeling_force(normal_force, pull_off, e_star, g_star);
-    let f_1_normal = effective_hertz_force_with_tangential(normal_force, pull_off, 0.0, e_star, g_star);
+    let f_1_normal =
+        effective_hertz_force_with_tangential(normal_force, pull_off, 0.0, e_star, g_star);
     let limit = adhesive_sliding_limit(mu, normal_force, pull_off, f_1_normal);
     if peeled || f_t >= peel {
         // Peeled: micro-slip and sliding on the radius of eq. 2.26.
         let f_1 = normal_force + 2.0 * pull_off;
         let a_peeled = scaled_radius(a, f_1, f_1_normal);
         let next = walton_braun_tangential(state, slip, limit, 8.0 * g_star * a_peeled);
-        return AdhesiveTangential { state: next, peeled: true, contact_radius: a_peeled };
+        return AdhesiveTangential {
+            state: next,
+            peeled: true,
+            contact_radius: a_peeled,
+        };
     }
     // Peeling: no slip, the spot shrinks with F_t (eqs. 2.16–2.17, 2.27 with θ = 1).
     let f_1 = effective_hertz_force_with_tangential(normal_force, pull_off, f_t, e_star, g_star);
@@ -91,5 +113,13 @@ pub fn thornton_yin_tangential(state: TangentialState, peeled: bool, slip: DVec3
     if now_peeled && force.length() > limit {
         force *= limit / force.length(); // F_n < F*: the force drops to the sliding limit
     }
-    AdhesiveTangential { state: TangentialState { force, reversal: 0.0, increasing: true }, peeled: now_peeled, contact_radius: a_t }
+    AdhesiveTangential {
+        state: TangentialState {
+            force,
+            reversal: 0.0,
+            increasing: true,
+        },
+        peeled: now_peeled,
+        contact_radius: a_t,
+    }
 }

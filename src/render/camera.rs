@@ -31,12 +31,16 @@ impl Camera {
     pub fn fit(view: View, spheres: &[Sphere], aspect: f64) -> Camera {
         let rotation = match view {
             View::Axial => DMat3::IDENTITY,
-            View::Oblique => DMat3::from_rotation_x(25f64.to_radians()) * DMat3::from_rotation_y(-30f64.to_radians()),
+            View::Oblique => {
+                DMat3::from_rotation_x(25f64.to_radians())
+                    * DMat3::from_rotation_y(-30f64.to_radians())
+            }
         };
         let mut lo = DVec3::splat(f64::INFINITY);
         let mut hi = DVec3::splat(f64::NEG_INFINITY);
         for s in spheres {
-            let c = rotation * DVec3::new(s.center[0] as f64, s.center[1] as f64, s.center[2] as f64);
+            let c =
+                rotation * DVec3::new(s.center[0] as f64, s.center[1] as f64, s.center[2] as f64);
             let r = DVec3::splat(s.radius as f64);
             lo = lo.min(c - r);
             hi = hi.max(c + r);
@@ -55,7 +59,13 @@ impl Camera {
         }
         // The camera sits in front of the nearest sphere, looking along −z (view space).
         let depth = (hi.z - lo.z).max(1e-9);
-        Camera { rotation, center: DVec3::new(center.x, center.y, hi.z + 0.01 * depth), half_extent: (hx.max(1e-12), hy.max(1e-12)), near: 0.0, far: 1.02 * depth }
+        Camera {
+            rotation,
+            center: DVec3::new(center.x, center.y, hi.z + 0.01 * depth),
+            half_extent: (hx.max(1e-12), hy.max(1e-12)),
+            near: 0.0,
+            far: 1.02 * depth,
+        }
     }
 
     pub fn uniform(&self) -> CameraUniform {

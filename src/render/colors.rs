@@ -35,7 +35,11 @@ const VIRIDIS: [[u8; 3]; 9] = [
 
 /// Viridis at `t` in [0, 1] (clamped), sRGB.
 pub fn viridis(t: f64) -> [u8; 3] {
-    let t = if t.is_finite() { t.clamp(0.0, 1.0) } else { 0.0 };
+    let t = if t.is_finite() {
+        t.clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
     let x = t * (VIRIDIS.len() - 1) as f64;
     let k = (x.floor() as usize).min(VIRIDIS.len() - 2);
     let f = x - k as f64;
@@ -47,7 +51,11 @@ pub fn viridis(t: f64) -> [u8; 3] {
 pub fn to_linear(c: [u8; 3]) -> [f32; 4] {
     let f = |v: u8| {
         let s = v as f32 / 255.0;
-        if s <= 0.04045 { s / 12.92 } else { ((s + 0.055) / 1.055).powf(2.4) }
+        if s <= 0.04045 {
+            s / 12.92
+        } else {
+            ((s + 0.055) / 1.055).powf(2.4)
+        }
     };
     [f(c[0]), f(c[1]), f(c[2]), 1.0]
 }

@@ -2,9 +2,9 @@
 //! offscreen texture (wgpu), copied to a buffer, then titled, legended and written as PNG.
 
 mod camera;
+pub mod colors;
 pub mod field;
 pub mod plot;
-pub mod colors;
 pub mod text;
 
 use bytemuck::{Pod, Zeroable};
@@ -49,20 +49,52 @@ impl Renderer {
             label: Some("render_spheres"),
             source: wgpu::ShaderSource::Wgsl(include_str!("../../shaders/render.wgsl").into()),
         });
-        let entry = |binding, ty| wgpu::BindGroupLayoutEntry { binding, visibility: wgpu::ShaderStages::VERTEX_FRAGMENT, ty, count: None };
+        let entry = |binding, ty| wgpu::BindGroupLayoutEntry {
+            binding,
+            visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+            ty,
+            count: None,
+        };
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("render_spheres"),
             entries: &[
-                entry(0, wgpu::BindingType::Buffer { ty: wgpu::BufferBindingType::Uniform, has_dynamic_offset: false, min_binding_size: None }),
-                entry(1, wgpu::BindingType::Buffer { ty: wgpu::BufferBindingType::Storage { read_only: true }, has_dynamic_offset: false, min_binding_size: None }),
+                entry(
+                    0,
+                    wgpu::BindingType::Buffer {
+                        ty: wgpu::BufferBindingType::Uniform,
+                        has_dynamic_offset: false,
+                        min_binding_size: None,
+                    },
+                ),
+                entry(
+                    1,
+                    wgpu::BindingType::Buffer {
+                        ty: wgpu::BufferBindingType::Storage { read_only: true },
+                        has_dynamic_offset: false,
+                        min_binding_size: None,
+                    },
+                ),
             ],
         });
-        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor { label: Some("render_spheres"), bind_group_layouts: &[Some(&layout)], immediate_size: 0 });
+        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("render_spheres"),
+            bind_group_layouts: &[Some(&layout)],
+            immediate_size: 0,
+        });
         let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
             label: Some("render_spheres"),
             layout: Some(&pipeline_layout),
-            vertex: wgpu::VertexState { module: &module, entry_point: Some("vs_sphere"), compilation_options: Default::default(), buffers: &[] },
-            primitive: wgpu::PrimitiveState { topology: wgpu::PrimitiveTopology::TriangleList, cull_mode: None, ..Default::default() },
+            vertex: wgpu::VertexState {
+                module: &module,
+                entry_point: Some("vs_sphere"),
+                compilation_options: Default::default(),
+                buffers: &[],
+            },
+            primitive: wgpu::PrimitiveState {
+                topology: wgpu::PrimitiveTopology::TriangleList,
+                cull_mode: None,
+                ..Default::default()
+            },
             depth_stencil: Some(wgpu::DepthStencilState {
                 format: DEPTH_FORMAT,
                 depth_write_enabled: Some(true),
@@ -75,7 +107,11 @@ impl Renderer {
                 module: &module,
                 entry_point: Some("fs_sphere"),
                 compilation_options: Default::default(),
-                targets: &[Some(wgpu::ColorTargetState { format: TARGET_FORMAT, blend: None, write_mask: wgpu::ColorWrites::ALL })],
+                targets: &[Some(wgpu::ColorTargetState {
+                    format: TARGET_FORMAT,
+                    blend: None,
+                    write_mask: wgpu::ColorWrites::ALL,
+                })],
             }),
             multiview_mask: None,
             cache: None,
@@ -84,7 +120,13 @@ impl Renderer {
     }
 
     /// Draws `state` of `scene` as an image with a title line and a legend.
-    pub fn render(&self, ctx: &GpuContext, scene: &Scene, state: &SimState, opts: &RenderOptions) -> Result<RgbaImage, GpuError> {
+    pub fn render(
+        &self,
+        ctx: &GpuContext,
+        scene: &Scene,
+        state: &SimState,
+        opts: &RenderOptions,
+    ) -> Result<RgbaImage, GpuError> {
         let (width, height) = (opts.width, opts.height);
         let view_w = width.saturating_sub(LEGEND_WIDTH).max(16);
         let view_h = height.saturating_sub(TITLE_BAND).max(16);
@@ -92,42 +134,109 @@ impl Renderer {
         let mut img = if opts.field_map {
             let mut img = RgbaImage::from_pixel(width, height, image::Rgba([255, 255, 255, 255]));
             let (map, range) = field_map(scene, state, opts, view_w as f64 / view_h as f64);
-            field::draw_field(&mut img, &map, (0, TITLE_BAND, view_w, view_h), range, opts.show_walls);
+            field::draw_field(
+                &mut img,
+                &map,
+                (0, TITLE_BAND, view_w, view_h),
+                range,
+                opts.show_walls,
+            );
             img
         } else {
             let camera = Camera::fit(opts.view, &spheres, view_w as f64 / view_h as f64);
-            let pixels = self.draw(ctx, &camera.uniform(), &spheres, (width, height), (0, TITLE_BAND, view_w, view_h))?;
-            RgbaImage::from_raw(width, height, pixels).ok_or_else(|| GpuError::Readback("image size mismatch".into()))?
+            let pixels = self.draw(
+                ctx,
+                &camera.uniform(),
+                &spheres,
+                (width, height),
+                (0, TITLE_BAND, view_w, view_h),
+            )?;
+            RgbaImage::from_raw(width, height, pixels)
+                .ok_or_else(|| GpuError::Readback("image size mismatch".into()))?
         };
         annotate(&mut img, scene, state, opts, view_w, speed_max);
         Ok(img)
     }
 
-    fn draw(&self, ctx: &GpuContext, camera: &CameraUniform, spheres: &[Sphere], size: (u32, u32), viewport: (u32, u32, u32, u32)) -> Result<Vec<u8>, GpuError> {
+    fn draw(
+        &self,
+        ctx: &GpuContext,
+        camera: &CameraUniform,
+        spheres: &[Sphere],
+        size: (u32, u32),
+        viewport: (u32, u32, u32, u32),
+    ) -> Result<Vec<u8>, GpuError> {
         use wgpu::util::DeviceExt;
         let device = &ctx.device;
         let (width, height) = size;
-        let extent = wgpu::Extent3d { width, height, depth_or_array_layers: 1 };
-        let texture = |format, usage| {
-            device.create_texture(&wgpu::TextureDescriptor { label: Some("render_target"), size: extent, mip_level_count: 1, sample_count: 1, dimension: wgpu::TextureDimension::D2, format, usage, view_formats: &[] })
+        let extent = wgpu::Extent3d {
+            width,
+            height,
+            depth_or_array_layers: 1,
         };
-        let colour = texture(TARGET_FORMAT, wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC);
+        let texture = |format, usage| {
+            device.create_texture(&wgpu::TextureDescriptor {
+                label: Some("render_target"),
+                size: extent,
+                mip_level_count: 1,
+                sample_count: 1,
+                dimension: wgpu::TextureDimension::D2,
+                format,
+                usage,
+                view_formats: &[],
+            })
+        };
+        let colour = texture(
+            TARGET_FORMAT,
+            wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+        );
         let depth = texture(DEPTH_FORMAT, wgpu::TextureUsages::RENDER_ATTACHMENT);
-        let (colour_view, depth_view) = (colour.create_view(&Default::default()), depth.create_view(&Default::default()));
-        let camera_buf = device.create_buffer_init(&wgpu::util::BufferInitDescriptor { label: Some("camera"), contents: bytemuck::bytes_of(camera), usage: wgpu::BufferUsages::UNIFORM });
+        let (colour_view, depth_view) = (
+            colour.create_view(&Default::default()),
+            depth.create_view(&Default::default()),
+        );
+        let camera_buf = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("camera"),
+            contents: bytemuck::bytes_of(camera),
+            usage: wgpu::BufferUsages::UNIFORM,
+        });
         let dummy = [Sphere::default()];
-        let sphere_bytes: &[u8] = if spheres.is_empty() { bytemuck::cast_slice(&dummy) } else { bytemuck::cast_slice(spheres) };
-        let sphere_buf = device.create_buffer_init(&wgpu::util::BufferInitDescriptor { label: Some("spheres"), contents: sphere_bytes, usage: wgpu::BufferUsages::STORAGE });
+        let sphere_bytes: &[u8] = if spheres.is_empty() {
+            bytemuck::cast_slice(&dummy)
+        } else {
+            bytemuck::cast_slice(spheres)
+        };
+        let sphere_buf = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("spheres"),
+            contents: sphere_bytes,
+            usage: wgpu::BufferUsages::STORAGE,
+        });
         let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("render_spheres"),
             layout: &self.layout,
-            entries: &[wgpu::BindGroupEntry { binding: 0, resource: camera_buf.as_entire_binding() }, wgpu::BindGroupEntry { binding: 1, resource: sphere_buf.as_entire_binding() }],
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: camera_buf.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: sphere_buf.as_entire_binding(),
+                },
+            ],
         });
         // Rows of a texture copy are padded to 256 bytes.
         let row = width * 4;
         let padded = row.next_multiple_of(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT);
-        let readback = device.create_buffer(&wgpu::BufferDescriptor { label: Some("render_readback"), size: (padded * height) as u64, usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ, mapped_at_creation: false });
-        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("render") });
+        let readback = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("render_readback"),
+            size: (padded * height) as u64,
+            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+            mapped_at_creation: false,
+        });
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("render"),
+        });
         {
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: Some("render_spheres"),
@@ -135,11 +244,17 @@ impl Renderer {
                     view: &colour_view,
                     depth_slice: None,
                     resolve_target: None,
-                    ops: wgpu::Operations { load: wgpu::LoadOp::Clear(wgpu::Color::WHITE), store: wgpu::StoreOp::Store },
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(wgpu::Color::WHITE),
+                        store: wgpu::StoreOp::Store,
+                    },
                 })],
                 depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
                     view: &depth_view,
-                    depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Discard }),
+                    depth_ops: Some(wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(1.0),
+                        store: wgpu::StoreOp::Discard,
+                    }),
                     stencil_ops: None,
                 }),
                 timestamp_writes: None,
@@ -153,15 +268,29 @@ impl Renderer {
             pass.draw(0..6, 0..spheres.len() as u32);
         }
         encoder.copy_texture_to_buffer(
-            wgpu::TexelCopyTextureInfo { texture: &colour, mip_level: 0, origin: wgpu::Origin3d::ZERO, aspect: wgpu::TextureAspect::All },
-            wgpu::TexelCopyBufferInfo { buffer: &readback, layout: wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(padded), rows_per_image: Some(height) } },
+            wgpu::TexelCopyTextureInfo {
+                texture: &colour,
+                mip_level: 0,
+                origin: wgpu::Origin3d::ZERO,
+                aspect: wgpu::TextureAspect::All,
+            },
+            wgpu::TexelCopyBufferInfo {
+                buffer: &readback,
+                layout: wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(padded),
+                    rows_per_image: Some(height),
+                },
+            },
             extent,
         );
         ctx.queue.submit([encoder.finish()]);
-        let bytes = crate::gpu::simulation::read_buffer(ctx, &readback, 0, (padded * height) as u64)?;
+        let bytes =
+            crate::gpu::simulation::read_buffer(ctx, &readback, 0, (padded * height) as u64)?;
         let mut pixels = Vec::with_capacity((row * height) as usize);
         for r in 0..height as usize {
-            pixels.extend_from_slice(&bytes[r * padded as usize..r * padded as usize + row as usize]);
+            pixels
+                .extend_from_slice(&bytes[r * padded as usize..r * padded as usize + row as usize]);
         }
         Ok(pixels)
     }
@@ -174,25 +303,43 @@ pub fn temperature_range(_scene: &Scene, state: &SimState) -> (f64, f64) {
     let t = &p.temperature[..p.n_free.min(p.temperature.len())];
     let lo = t.iter().copied().fold(f64::INFINITY, f64::min);
     let hi = t.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    if lo.is_finite() && hi.is_finite() { (lo, hi.max(lo + 1e-6)) } else { (0.0, 1.0) }
+    if lo.is_finite() && hi.is_finite() {
+        (lo, hi.max(lo + 1e-6))
+    } else {
+        (0.0, 1.0)
+    }
 }
 
 /// Whether particle i lies in the view's slice (all do without one).
 fn in_slice(state: &SimState, opts: &RenderOptions, i: usize) -> bool {
-    let Some(thickness) = opts.slice_thickness else { return true };
+    let Some(thickness) = opts.slice_thickness else {
+        return true;
+    };
     let p = &state.particles;
-    let (lo, hi) = p.position.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| (a.min(x.z), b.max(x.z)));
+    let (lo, hi) = p
+        .position
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
+            (a.min(x.z), b.max(x.z))
+        });
     (p.position[i].z - 0.5 * (lo + hi)).abs() <= 0.5 * thickness
 }
 
 /// The binned field of the colouring's quantity and its colour range.
-fn field_map(scene: &Scene, state: &SimState, opts: &RenderOptions, aspect: f64) -> (field::FieldMap, (f64, f64)) {
+fn field_map(
+    scene: &Scene,
+    state: &SimState,
+    opts: &RenderOptions,
+    aspect: f64,
+) -> (field::FieldMap, (f64, f64)) {
     let p = &state.particles;
     let keep = |i: usize| in_slice(state, opts, i);
     let cell = 2.0 * scene.max_radius();
     match opts.coloring {
         Coloring::Temperature => {
-            let map = field::bin_field(p, cell, aspect, keep, |i| p.temperature.get(i).copied().unwrap_or(0.0));
+            let map = field::bin_field(p, cell, aspect, keep, |i| {
+                p.temperature.get(i).copied().unwrap_or(0.0)
+            });
             (map, temperature_range(scene, state))
         }
         Coloring::Speed => {
@@ -200,14 +347,27 @@ fn field_map(scene: &Scene, state: &SimState, opts: &RenderOptions, aspect: f64)
             let top = map.mean.iter().flatten().copied().fold(1e-12, f64::max);
             (map, (0.0, top))
         }
-        Coloring::Species | Coloring::Orientation => (field::bin_field(p, cell, aspect, keep, |i| if p.body[i] == 0 { 1.0 } else { 0.0 }), (0.0, 1.0)),
+        Coloring::Species | Coloring::Orientation => (
+            field::bin_field(p, cell, aspect, keep, |i| {
+                if p.body[i] == 0 {
+                    1.0
+                } else {
+                    0.0
+                }
+            }),
+            (0.0, 1.0),
+        ),
     }
 }
 
 /// The spheres to draw and the speed that maps to the top of the colour bar.
 fn spheres(scene: &Scene, state: &SimState, opts: &RenderOptions) -> (Vec<Sphere>, f64) {
     let p = &state.particles;
-    let speed_max = p.velocity[..p.n_free].iter().map(|v| v.length()).fold(0.0, f64::max).max(1e-12);
+    let speed_max = p.velocity[..p.n_free]
+        .iter()
+        .map(|v| v.length())
+        .fold(0.0, f64::max)
+        .max(1e-12);
     let range = temperature_range(scene, state);
     let n_species = scene.species.len() as u32;
     let mut out = Vec::with_capacity(p.len());
@@ -221,7 +381,8 @@ fn spheres(scene: &Scene, state: &SimState, opts: &RenderOptions) -> (Vec<Sphere
         } else {
             match opts.coloring {
                 Coloring::Species => {
-                    let c = SPECIES_PALETTE[(p.body[i].min(n_species) as usize) % SPECIES_PALETTE.len()];
+                    let c = SPECIES_PALETTE
+                        [(p.body[i].min(n_species) as usize) % SPECIES_PALETTE.len()];
                     (c, c, false)
                 }
                 Coloring::Speed => {
@@ -241,7 +402,12 @@ fn spheres(scene: &Scene, state: &SimState, opts: &RenderOptions) -> (Vec<Sphere
         out.push(Sphere {
             center: p.position[i].as_vec3().to_array(),
             radius: p.radius[i] as f32,
-            axis: [axis.x as f32, axis.y as f32, axis.z as f32, if janus { 1.0 } else { 0.0 }],
+            axis: [
+                axis.x as f32,
+                axis.y as f32,
+                axis.z as f32,
+                if janus { 1.0 } else { 0.0 },
+            ],
             colour_a: to_linear(a),
             colour_b: to_linear(b),
         });
@@ -255,7 +421,14 @@ pub fn face_axis(q: DQuat) -> DVec3 {
 }
 
 /// Title line (scene, time, revolutions) and legend.
-fn annotate(img: &mut RgbaImage, scene: &Scene, state: &SimState, opts: &RenderOptions, view_w: u32, speed_max: f64) {
+fn annotate(
+    img: &mut RgbaImage,
+    scene: &Scene,
+    state: &SimState,
+    opts: &RenderOptions,
+    view_w: u32,
+    speed_max: f64,
+) {
     let t = state.step as f64 * scene.time.dt;
     let mut title = format!("{}  t = {:.3} s", scene.name, t);
     if let Container::Tumbler { omega, .. } = scene.container {
@@ -277,7 +450,14 @@ fn annotate(img: &mut RgbaImage, scene: &Scene, state: &SimState, opts: &RenderO
         }
         Coloring::Species => {
             for (s, sp) in scene.species.iter().enumerate() {
-                text::fill(img, x, y, 18, 18, SPECIES_PALETTE[s % SPECIES_PALETTE.len()]);
+                text::fill(
+                    img,
+                    x,
+                    y,
+                    18,
+                    18,
+                    SPECIES_PALETTE[s % SPECIES_PALETTE.len()],
+                );
                 text::draw_text(img, x + 26, y + 1, 2, [0, 0, 0], &sp.name);
                 y += 28;
             }
@@ -293,10 +473,29 @@ fn annotate(img: &mut RgbaImage, scene: &Scene, state: &SimState, opts: &RenderO
         Coloring::Temperature => {
             let (lo, hi) = temperature_range(scene, state);
             let h = (img.height() as i64 - y - 90).clamp(40, 360) as u32;
-            let digits = if hi - lo < 0.1 { 4 } else if hi - lo < 10.0 { 2 } else { 1 };
-            let labels = [format!("{lo:.digits$}"), format!("{:.digits$}", 0.5 * (lo + hi)), format!("{hi:.digits$}")];
+            let digits = if hi - lo < 0.1 {
+                4
+            } else if hi - lo < 10.0 {
+                2
+            } else {
+                1
+            };
+            let labels = [
+                format!("{lo:.digits$}"),
+                format!("{:.digits$}", 0.5 * (lo + hi)),
+                format!("{hi:.digits$}"),
+            ];
             text::draw_text(img, x, y, 2, [0, 0, 0], "T [K]");
-            text::colour_bar(img, x, y + 30, 24, h, viridis, [&labels[0], &labels[1], &labels[2]], 2);
+            text::colour_bar(
+                img,
+                x,
+                y + 30,
+                24,
+                h,
+                viridis,
+                [&labels[0], &labels[1], &labels[2]],
+                2,
+            );
             y += 30 + h as i64 + 24;
         }
         Coloring::Orientation => {

@@ -44,26 +44,74 @@ pub enum Scale {
 }
 
 /// Writes a line plot of `series` to `path` (800 × 560 px).
-pub fn line_plot(path: &Path, title: &str, x_label: &str, y_label: &str, series: &[Series<'_>]) -> Result<(), PlotError> {
-    scaled_plot(path, title, x_label, y_label, (Scale::Linear, Scale::Linear), series)
+pub fn line_plot(
+    path: &Path,
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    series: &[Series<'_>],
+) -> Result<(), PlotError> {
+    scaled_plot(
+        path,
+        title,
+        x_label,
+        y_label,
+        (Scale::Linear, Scale::Linear),
+        series,
+    )
 }
 
 /// Writes a plot of `series` with the given (x, y) axis scales. Log axes are drawn over log10
 /// of the values with ticks labelled in the values themselves.
-pub fn scaled_plot(path: &Path, title: &str, x_label: &str, y_label: &str, scales: (Scale, Scale), series: &[Series<'_>]) -> Result<(), PlotError> {
+pub fn scaled_plot(
+    path: &Path,
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    scales: (Scale, Scale),
+    series: &[Series<'_>],
+) -> Result<(), PlotError> {
     let map = |v: f64, scale: Scale| match scale {
         Scale::Linear => v,
         Scale::Log if v > 0.0 => v.log10(),
         Scale::Log => f64::NAN,
     };
-    let mapped: Vec<Vec<(f64, f64)>> = series.iter().map(|s| s.points.iter().map(|&(x, y)| (map(x, scales.0), map(y, scales.1))).filter(|p| p.0.is_finite() && p.1.is_finite()).collect()).collect();
-    let series: Vec<Series<'_>> = series.iter().zip(&mapped).map(|(s, m)| Series { name: s.name, points: m, markers: s.markers }).collect();
-    let fail = |e: &dyn std::fmt::Display| PlotError { path: path.display().to_string(), reason: e.to_string() };
+    let mapped: Vec<Vec<(f64, f64)>> = series
+        .iter()
+        .map(|s| {
+            s.points
+                .iter()
+                .map(|&(x, y)| (map(x, scales.0), map(y, scales.1)))
+                .filter(|p| p.0.is_finite() && p.1.is_finite())
+                .collect()
+        })
+        .collect();
+    let series: Vec<Series<'_>> = series
+        .iter()
+        .zip(&mapped)
+        .map(|(s, m)| Series {
+            name: s.name,
+            points: m,
+            markers: s.markers,
+        })
+        .collect();
+    let fail = |e: &dyn std::fmt::Display| PlotError {
+        path: path.display().to_string(),
+        reason: e.to_string(),
+    };
     REGISTER.call_once(|| {
         let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, FONT);
     });
-    let all = series.iter().flat_map(|s| s.points.iter()).filter(|p| p.0.is_finite() && p.1.is_finite());
-    let (mut x0, mut x1, mut y0, mut y1) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
+    let all = series
+        .iter()
+        .flat_map(|s| s.points.iter())
+        .filter(|p| p.0.is_finite() && p.1.is_finite());
+    let (mut x0, mut x1, mut y0, mut y1) = (
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+    );
     for &(x, y) in all {
         x0 = x0.min(x);
         x1 = x1.max(x);
@@ -106,21 +154,37 @@ pub fn scaled_plot(path: &Path, title: &str, x_label: &str, y_label: &str, scale
         })
         .draw()
         .map_err(|e| fail(&e))?;
-    let palette = [RGBColor(31, 58, 147), RGBColor(242, 142, 43), RGBColor(140, 20, 30), RGBColor(40, 150, 60), RGBColor(120, 190, 235), RGBColor(95, 45, 140)];
+    let palette = [
+        RGBColor(31, 58, 147),
+        RGBColor(242, 142, 43),
+        RGBColor(140, 20, 30),
+        RGBColor(40, 150, 60),
+        RGBColor(120, 190, 235),
+        RGBColor(95, 45, 140),
+    ];
     for (k, s) in series.iter().enumerate() {
         let colour = palette[k % palette.len()];
         if s.markers {
             chart
-                .draw_series(s.points.iter().map(|&(x, y)| Circle::new((x, y), 3, colour.filled())))
+                .draw_series(
+                    s.points
+                        .iter()
+                        .map(|&(x, y)| Circle::new((x, y), 3, colour.filled())),
+                )
                 .map_err(|e| fail(&e))?
                 .label(s.name)
                 .legend(move |(x, y)| Circle::new((x + 10, y), 3, colour.filled()));
         } else {
             chart
-                .draw_series(LineSeries::new(s.points.iter().copied(), colour.stroke_width(2)))
+                .draw_series(LineSeries::new(
+                    s.points.iter().copied(),
+                    colour.stroke_width(2),
+                ))
                 .map_err(|e| fail(&e))?
                 .label(s.name)
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2)));
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
+                });
         }
     }
     chart

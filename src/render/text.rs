@@ -8,11 +8,21 @@ use image::{Rgba, RgbaImage};
 pub fn draw_text(img: &mut RgbaImage, x: i64, y: i64, scale: u32, colour: [u8; 3], text: &str) {
     let mut cx = x;
     for ch in text.chars() {
-        let glyph = font8x8::BASIC_FONTS.get(ch).or_else(|| font8x8::LATIN_FONTS.get(ch)).unwrap_or([0; 8]);
+        let glyph = font8x8::BASIC_FONTS
+            .get(ch)
+            .or_else(|| font8x8::LATIN_FONTS.get(ch))
+            .unwrap_or([0; 8]);
         for (row, bits) in glyph.iter().enumerate() {
             for col in 0..8 {
                 if bits & (1 << col) != 0 {
-                    fill(img, cx + (col * scale) as i64, y + (row as u32 * scale) as i64, scale, scale, colour);
+                    fill(
+                        img,
+                        cx + (col * scale) as i64,
+                        y + (row as u32 * scale) as i64,
+                        scale,
+                        scale,
+                        colour,
+                    );
                 }
             }
         }
@@ -29,14 +39,27 @@ pub fn text_width(text: &str, scale: u32) -> u32 {
 pub fn fill(img: &mut RgbaImage, x: i64, y: i64, w: u32, h: u32, colour: [u8; 3]) {
     for py in y.max(0)..(y + h as i64).min(img.height() as i64) {
         for px in x.max(0)..(x + w as i64).min(img.width() as i64) {
-            img.put_pixel(px as u32, py as u32, Rgba([colour[0], colour[1], colour[2], 255]));
+            img.put_pixel(
+                px as u32,
+                py as u32,
+                Rgba([colour[0], colour[1], colour[2], 255]),
+            );
         }
     }
 }
 
 /// A vertical colour bar at (x, y) of size w × h, `map(t)` from t = 0 (bottom) to 1 (top),
 /// labelled with `labels` (bottom, middle, top) to its right.
-pub fn colour_bar(img: &mut RgbaImage, x: i64, y: i64, w: u32, h: u32, map: impl Fn(f64) -> [u8; 3], labels: [&str; 3], scale: u32) {
+pub fn colour_bar(
+    img: &mut RgbaImage,
+    x: i64,
+    y: i64,
+    w: u32,
+    h: u32,
+    map: impl Fn(f64) -> [u8; 3],
+    labels: [&str; 3],
+    scale: u32,
+) {
     for k in 0..h {
         let t = 1.0 - k as f64 / (h - 1).max(1) as f64;
         fill(img, x, y + k as i64, w, 1, map(t));

@@ -55,7 +55,10 @@ pub enum RunError {
     #[error("cannot build the initial fill: {0}")]
     Fill(#[from] crate::setup::FillError),
     #[error("{path}: {source}")]
-    Io { path: PathBuf, source: std::io::Error },
+    Io {
+        path: PathBuf,
+        source: std::io::Error,
+    },
     #[error("{path}: not a kiln state file ({reason})")]
     BadState { path: PathBuf, reason: String },
     #[error("time step {dt:.3e} s is too coarse for the adhesive neck: from touch to break (the JKR pull-off overlap) it must span at least {steps} steps at the scene's characteristic speed, which needs dt <= {limit:.3e} s; lower time.dt (or dt_fraction), or pass --unsafe-dt")]
@@ -69,7 +72,10 @@ pub enum RunError {
 }
 
 fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> RunError + '_ {
-    move |source| RunError::Io { path: path.to_owned(), source }
+    move |source| RunError::Io {
+        path: path.to_owned(),
+        source,
+    }
 }
 
 /// How to run.
@@ -113,15 +119,25 @@ pub struct RunSummary {
 /// Refuses a time step above the scene's stability limit unless overridden.
 pub fn check_time_step(scene: &Scene, allow_unsafe: bool) -> Result<(), RunError> {
     if scene.time.dt > scene.time.dt_limit && !allow_unsafe {
-        return Err(RunError::UnstableTimeStep { dt: scene.time.dt, limit: scene.time.dt_limit });
+        return Err(RunError::UnstableTimeStep {
+            dt: scene.time.dt,
+            limit: scene.time.dt_limit,
+        });
     }
     if let Some(limit) = scene.time.neck_dt_limit {
         if scene.time.dt > limit && !allow_unsafe {
-            return Err(RunError::NeckTimeStep { dt: scene.time.dt, limit, steps: crate::scene::NECK_STEPS });
+            return Err(RunError::NeckTimeStep {
+                dt: scene.time.dt,
+                limit,
+                steps: crate::scene::NECK_STEPS,
+            });
         }
     }
     match scene.time.thermal_dt_limit {
-        Some(limit) if scene.time.dt > limit && !allow_unsafe => Err(RunError::ThermalTimeStep { dt: scene.time.dt, limit }),
+        Some(limit) if scene.time.dt > limit && !allow_unsafe => Err(RunError::ThermalTimeStep {
+            dt: scene.time.dt,
+            limit,
+        }),
         _ => Ok(()),
     }
 }
@@ -129,15 +145,24 @@ pub fn check_time_step(scene: &Scene, allow_unsafe: bool) -> Result<(), RunError
 /// Reads a state file and checks it belongs to `scene`.
 pub fn read_state_file(path: &Path, scene: Option<&Scene>) -> Result<StateFile, RunError> {
     let text = std::fs::read_to_string(path).map_err(io_err(path))?;
-    let file: StateFile = serde_json::from_str(&text).map_err(|e| RunError::BadState { path: path.to_owned(), reason: e.to_string() })?;
+    let file: StateFile = serde_json::from_str(&text).map_err(|e| RunError::BadState {
+        path: path.to_owned(),
+        reason: e.to_string(),
+    })?;
     if file.format != STATE_FORMAT {
-        return Err(RunError::BadState { path: path.to_owned(), reason: format!("format \"{}\", expected \"{STATE_FORMAT}\"", file.format) });
+        return Err(RunError::BadState {
+            path: path.to_owned(),
+            reason: format!("format \"{}\", expected \"{STATE_FORMAT}\"", file.format),
+        });
     }
     if let Some(scene) = scene {
         if file.scene != scene.name || file.dt != scene.time.dt {
             return Err(RunError::BadState {
                 path: path.to_owned(),
-                reason: format!("it was written by scene \"{}\" with dt = {:e} s, not \"{}\" with dt = {:e} s", file.scene, file.dt, scene.name, scene.time.dt),
+                reason: format!(
+                    "it was written by scene \"{}\" with dt = {:e} s, not \"{}\" with dt = {:e} s",
+                    file.scene, file.dt, scene.name, scene.time.dt
+                ),
             });
         }
     }
@@ -149,8 +174,14 @@ pub fn write_state_file(path: &Path, file: &StateFile) -> Result<(), RunError> {
     let tmp = path.with_extension("json.tmp");
     {
         let mut out = std::io::BufWriter::new(std::fs::File::create(&tmp).map_err(io_err(&tmp))?);
-        serde_json::to_writer(&mut out, file).map_err(|e| RunError::Io { path: tmp.clone(), source: e.into() })?;
-        let f = out.into_inner().map_err(|e| RunError::Io { path: tmp.clone(), source: e.into_error() })?;
+        serde_json::to_writer(&mut out, file).map_err(|e| RunError::Io {
+            path: tmp.clone(),
+            source: e.into(),
+        })?;
+        let f = out.into_inner().map_err(|e| RunError::Io {
+            path: tmp.clone(),
+            source: e.into_error(),
+        })?;
         f.sync_all().map_err(io_err(&tmp))?;
     }
     std::fs::rename(&tmp, path).map_err(io_err(path))
@@ -165,13 +196,22 @@ fn truncate_stats(path: &Path, step: u64) -> Result<Vec<String>, RunError> {
     Ok(text
         .lines()
         .skip(1)
-        .filter(|l| l.split(',').next().and_then(|s| s.parse::<u64>().ok()).is_some_and(|s| s <= step))
+        .filter(|l| {
+            l.split(',')
+                .next()
+                .and_then(|s| s.parse::<u64>().ok())
+                .is_some_and(|s| s <= step)
+        })
         .map(str::to_owned)
         .collect())
 }
 
 /// Runs a scene on the GPU.
-pub fn run_scene(ctx: &GpuContext, scene: &Scene, opts: &RunOptions) -> Result<RunSummary, RunError> {
+pub fn run_scene(
+    ctx: &GpuContext,
+    scene: &Scene,
+    opts: &RunOptions,
+) -> Result<RunSummary, RunError> {
     check_time_step(scene, opts.allow_unsafe_dt)?;
     std::fs::create_dir_all(&scene.output).map_err(io_err(&scene.output))?;
     // Refuse an unwritable output folder now, not hours into the run.
@@ -186,10 +226,22 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, opts: &RunOptions) -> Result<R
             let rows = truncate_stats(&stats_path, file.state.step)?;
             (file.state, rows)
         }
-        None => (SimState { step: 0, particles: initial_particles(scene)?, contacts: Vec::new() }, Vec::new()),
+        None => (
+            SimState {
+                step: 0,
+                particles: initial_particles(scene)?,
+                contacts: Vec::new(),
+            },
+            Vec::new(),
+        ),
     };
-    let mut csv = std::io::BufWriter::new(std::fs::File::create(&stats_path).map_err(io_err(&stats_path))?);
-    let heat_columns = if scene.heat.is_some() { crate::stats::CSV_HEAT_COLUMNS } else { "" };
+    let mut csv =
+        std::io::BufWriter::new(std::fs::File::create(&stats_path).map_err(io_err(&stats_path))?);
+    let heat_columns = if scene.heat.is_some() {
+        crate::stats::CSV_HEAT_COLUMNS
+    } else {
+        ""
+    };
     writeln!(csv, "{CSV_HEADER}{heat_columns}").map_err(io_err(&stats_path))?;
     for row in &kept_rows {
         writeln!(csv, "{row}").map_err(io_err(&stats_path))?;
@@ -198,12 +250,28 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, opts: &RunOptions) -> Result<R
     let renderer = (!scene.images.is_empty()).then(|| crate::render::Renderer::new(ctx));
     let mut sim = GpuSimulation::new(ctx, scene, &initial)?;
     // Snapshot steps still ahead, across all series.
-    let mut shots: Vec<(u64, usize)> = scene.images.iter().enumerate().flat_map(|(k, s)| s.steps.iter().map(move |&st| (st, k))).filter(|&(st, _)| st > sim.step() || (st == 0 && sim.step() == 0)).collect();
+    let mut shots: Vec<(u64, usize)> = scene
+        .images
+        .iter()
+        .enumerate()
+        .flat_map(|(k, s)| s.steps.iter().map(move |&st| (st, k)))
+        .filter(|&(st, _)| st > sim.step() || (st == 0 && sim.step() == 0))
+        .collect();
     shots.sort_unstable();
     let mut images_written = Vec::new();
-    take_snapshots(ctx, scene, renderer.as_ref(), &sim, &mut shots, &mut images_written)?;
+    take_snapshots(
+        ctx,
+        scene,
+        renderer.as_ref(),
+        &sim,
+        &mut shots,
+        &mut images_written,
+    )?;
     let t = &scene.time;
-    let end = opts.stop_at_step.unwrap_or(t.total_steps).min(t.total_steps);
+    let end = opts
+        .stop_at_step
+        .unwrap_or(t.total_steps)
+        .min(t.total_steps);
     let bar = progress_bar(opts.progress, t.total_steps, sim.step());
     let start = std::time::Instant::now();
     let first_step = sim.step();
@@ -213,10 +281,12 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, opts: &RunOptions) -> Result<R
     let mut energies: Vec<(f64, f64, f64)> = Vec::new();
     // Mixing of species 0 in tumblers with several species, sampled at no more than about 200
     // statistics rows (each sample downloads the particles).
-    let track_mixing = scene.species.len() >= 2 && matches!(scene.container, crate::scene::Container::Tumbler { .. });
+    let track_mixing = scene.species.len() >= 2
+        && matches!(scene.container, crate::scene::Container::Tumbler { .. });
     let mixing_every = (t.total_steps / t.stats_every / 200).max(1);
     let mut mixing_rows: Vec<(f64, crate::analysis::mixing::Mixing)> = Vec::new();
-    let mut collision = matches!(scene.container, crate::scene::Container::Collision { .. }).then(|| report::CollisionRecorder::new(scene, &initial));
+    let mut collision = matches!(scene.container, crate::scene::Container::Collision { .. })
+        .then(|| report::CollisionRecorder::new(scene, &initial));
     let mut interrupted = false;
     let mut result: Result<(), RunError> = Ok(());
     while sim.step() < end {
@@ -225,7 +295,11 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, opts: &RunOptions) -> Result<R
         let target = next.min(end).min(next_shot);
         // Advance in slices so that an interrupt is noticed within a fraction of a second; a
         // collision rig goes step by step so that its contact force history is exact.
-        let slice = if collision.is_some() { 1 } else { 4 * crate::gpu::simulation::MAX_BATCH };
+        let slice = if collision.is_some() {
+            1
+        } else {
+            4 * crate::gpu::simulation::MAX_BATCH
+        };
         let slice_end = (sim.step() + slice).min(target);
         if let Err(e) = sim.advance_to(slice_end) {
             result = Err(e.into());
@@ -236,12 +310,26 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, opts: &RunOptions) -> Result<R
             recorder.record(&pos, &vel, t.dt);
         }
         if sim.step() % t.stats_every == 0 {
-            last = Stats::from_reduced(sim.step(), t.dt, sim.reduced(), particles, scene.heat.is_some());
+            last = Stats::from_reduced(
+                sim.step(),
+                t.dt,
+                sim.reduced(),
+                particles,
+                scene.heat.is_some(),
+            );
             last.write_csv_row(&mut csv).map_err(io_err(&stats_path))?;
-            energies.push((last.time, last.kinetic_translational, last.kinetic_rotational));
+            energies.push((
+                last.time,
+                last.kinetic_translational,
+                last.kinetic_rotational,
+            ));
             if track_mixing && (sim.step() / t.stats_every) % mixing_every == 0 {
                 let state = sim.read_state()?;
-                if let Some(m) = crate::analysis::mixing::mixing(&state.particles, 0, MIXING_CELL_DIAMETERS * 2.0 * scene.max_radius()) {
+                if let Some(m) = crate::analysis::mixing::mixing(
+                    &state.particles,
+                    0,
+                    MIXING_CELL_DIAMETERS * 2.0 * scene.max_radius(),
+                ) {
                     mixing_rows.push((last.time, m));
                 }
             }
@@ -249,7 +337,14 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, opts: &RunOptions) -> Result<R
                 temperatures.push((last.time, mean));
             }
         }
-        if let Err(e) = take_snapshots(ctx, scene, renderer.as_ref(), &sim, &mut shots, &mut images_written) {
+        if let Err(e) = take_snapshots(
+            ctx,
+            scene,
+            renderer.as_ref(),
+            &sim,
+            &mut shots,
+            &mut images_written,
+        ) {
             result = Err(e);
             break;
         }
@@ -259,7 +354,11 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, opts: &RunOptions) -> Result<R
             let rate = (done - first_step) as f64 / start.elapsed().as_secs_f64().max(1e-9);
             bar.set_message(format!("t={:.4}s {:.0} steps/s", done as f64 * t.dt, rate));
         }
-        if opts.interrupt.as_ref().is_some_and(|f| f.load(Ordering::Relaxed)) {
+        if opts
+            .interrupt
+            .as_ref()
+            .is_some_and(|f| f.load(Ordering::Relaxed))
+        {
             interrupted = true;
             break;
         }
@@ -281,13 +380,35 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, opts: &RunOptions) -> Result<R
     if scene.heat.is_some() && matches!(scene.container, crate::scene::Container::Tumbler { .. }) {
         report::write_profiles(scene, &state)?;
     }
-    let file = StateFile { format: STATE_FORMAT.into(), scene: scene.name.clone(), dt: t.dt, time: state.step as f64 * t.dt, complete, scenario: scene.source.clone(), state };
+    let file = StateFile {
+        format: STATE_FORMAT.into(),
+        scene: scene.name.clone(),
+        dt: t.dt,
+        time: state.step as f64 * t.dt,
+        complete,
+        scenario: scene.source.clone(),
+        state,
+    };
     write_state_file(&state_path, &file)?;
     result?;
     let counters = sim.counters();
-    let heating = report::heating_summary(scene, &initial, &temperatures, &scene.output.join("heating.csv"))?;
-    let mixing = report::mixing_summary(scene, &mixing_rows, heating.as_ref(), &scene.output.join("mixing.csv"))?;
-    let wall_contacts = if scene.heat.is_some() { report::wall_contacts(scene, &sim.wall_contact_durations()?)? } else { None };
+    let heating = report::heating_summary(
+        scene,
+        &initial,
+        &temperatures,
+        &scene.output.join("heating.csv"),
+    )?;
+    let mixing = report::mixing_summary(
+        scene,
+        &mixing_rows,
+        heating.as_ref(),
+        &scene.output.join("mixing.csv"),
+    )?;
+    let wall_contacts = if scene.heat.is_some() {
+        report::wall_contacts(scene, &sim.wall_contact_durations()?)?
+    } else {
+        None
+    };
     report::energy_plot(scene, &energies)?;
     if let Some(recorder) = &collision {
         recorder.write(scene)?;
@@ -310,8 +431,17 @@ pub fn run_scene(ctx: &GpuContext, scene: &Scene, opts: &RunOptions) -> Result<R
 }
 
 /// Renders the snapshots due at the simulation's current step.
-fn take_snapshots(ctx: &GpuContext, scene: &Scene, renderer: Option<&crate::render::Renderer>, sim: &GpuSimulation, shots: &mut Vec<(u64, usize)>, written: &mut Vec<PathBuf>) -> Result<(), RunError> {
-    let Some(renderer) = renderer else { return Ok(()) };
+fn take_snapshots(
+    ctx: &GpuContext,
+    scene: &Scene,
+    renderer: Option<&crate::render::Renderer>,
+    sim: &GpuSimulation,
+    shots: &mut Vec<(u64, usize)>,
+    written: &mut Vec<PathBuf>,
+) -> Result<(), RunError> {
+    let Some(renderer) = renderer else {
+        return Ok(());
+    };
     while let Some(&(step, k)) = shots.first() {
         if step != sim.step() {
             break;
@@ -319,9 +449,16 @@ fn take_snapshots(ctx: &GpuContext, scene: &Scene, renderer: Option<&crate::rend
         shots.remove(0);
         let series = &scene.images[k];
         let state = sim.read_state()?;
-        let img = renderer.render(ctx, scene, &state, &series.options).map_err(StepError::from)?;
-        let path = scene.output.join(format!("{}_{:08}.png", series.name, step));
-        img.save(&path).map_err(|e| RunError::Io { path: path.clone(), source: std::io::Error::other(e) })?;
+        let img = renderer
+            .render(ctx, scene, &state, &series.options)
+            .map_err(StepError::from)?;
+        let path = scene
+            .output
+            .join(format!("{}_{:08}.png", series.name, step));
+        img.save(&path).map_err(|e| RunError::Io {
+            path: path.clone(),
+            source: std::io::Error::other(e),
+        })?;
         written.push(path);
     }
     Ok(())
@@ -332,7 +469,8 @@ fn progress_bar(enabled: bool, total: u64, at: u64) -> Option<indicatif::Progres
         return None;
     }
     let bar = indicatif::ProgressBar::new(total);
-    let style = indicatif::ProgressStyle::with_template("{bar:24} {percent:>3}% {msg} ETA {eta}").unwrap_or_else(|_| indicatif::ProgressStyle::default_bar());
+    let style = indicatif::ProgressStyle::with_template("{bar:24} {percent:>3}% {msg} ETA {eta}")
+        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar());
     bar.set_style(style);
     bar.set_position(at);
     Some(bar)

@@ -53,14 +53,33 @@ pub(super) fn energy_plot(scene: &Scene, energies: &[(f64, f64, f64)]) -> Result
         &format!("{}: kinetic energy (this session)", scene.name),
         "time [s]",
         "kinetic energy [J]",
-        &[Series { name: "translational", points: &translational, markers: false }, Series { name: "rotational", points: &rotational, markers: false }],
+        &[
+            Series {
+                name: "translational",
+                points: &translational,
+                markers: false,
+            },
+            Series {
+                name: "rotational",
+                points: &rotational,
+                markers: false,
+            },
+        ],
     )
-    .map_err(|e| RunError::Io { path: path.clone(), source: std::io::Error::other(e) })
+    .map_err(|e| RunError::Io {
+        path: path.clone(),
+        source: std::io::Error::other(e),
+    })
 }
 
 /// Wall-contact durations of this session, as wall_contacts.csv.
-pub(super) fn wall_contacts(scene: &Scene, histogram: &[u32]) -> Result<Option<crate::analysis::contacts::ContactTimes>, RunError> {
-    let Some(c) = crate::analysis::contacts::contact_times(histogram, scene.time.dt) else { return Ok(None) };
+pub(super) fn wall_contacts(
+    scene: &Scene,
+    histogram: &[u32],
+) -> Result<Option<crate::analysis::contacts::ContactTimes>, RunError> {
+    let Some(c) = crate::analysis::contacts::contact_times(histogram, scene.time.dt) else {
+        return Ok(None);
+    };
     let path = scene.output.join("wall_contacts.csv");
     let mut out = String::from("duration_from_s,duration_to_s,contacts\n");
     for (lo, hi, n) in &c.bins {
@@ -71,24 +90,50 @@ pub(super) fn wall_contacts(scene: &Scene, histogram: &[u32]) -> Result<Option<c
 }
 
 /// Fits the heating curve of a heated tumbler's run and writes it as CSV (time, ⟨T⟩, log curve).
-pub(super) fn heating_summary(scene: &Scene, initial: &SimState, rows: &[(f64, f64)], path: &Path) -> Result<Option<HeatingSummary>, RunError> {
-    use crate::analysis::heating::{apparent_heat_transfer_coefficient, fit_line, heating_curve, wetted_wall_area};
-    let Some(heat) = &scene.heat else { return Ok(None) };
-    let Some(tw) = heat.wall_temperature else { return Ok(None) };
-    let Some(area) = wetted_wall_area(&scene.container, scene.fill.level) else { return Ok(None) };
+pub(super) fn heating_summary(
+    scene: &Scene,
+    initial: &SimState,
+    rows: &[(f64, f64)],
+    path: &Path,
+) -> Result<Option<HeatingSummary>, RunError> {
+    use crate::analysis::heating::{
+        apparent_heat_transfer_coefficient, fit_line, heating_curve, wetted_wall_area,
+    };
+    let Some(heat) = &scene.heat else {
+        return Ok(None);
+    };
+    let Some(tw) = heat.wall_temperature else {
+        return Ok(None);
+    };
+    let Some(area) = wetted_wall_area(&scene.container, scene.fill.level) else {
+        return Ok(None);
+    };
     let t0 = heat.initial_temperature;
     let curve = heating_curve(rows, t0, tw);
-    let mut out = String::from("time_s,mean_temperature_K,log_heating_curve
-");
+    let mut out = String::from(
+        "time_s,mean_temperature_K,log_heating_curve
+",
+    );
     for (&(time, mean), &(_, y)) in rows.iter().zip(&curve) {
-        out.push_str(&format!("{time:e},{mean:e},{y:e}
-"));
+        out.push_str(&format!(
+            "{time:e},{mean:e},{y:e}
+"
+        ));
     }
     std::fs::write(path, out).map_err(io_err(path))?;
     let settle = scene.time.settle_steps as f64 * scene.time.dt;
-    let rotating: Vec<(f64, f64)> = curve.iter().copied().filter(|&(time, _)| time > settle).collect();
-    let Some(fit) = fit_line(&rotating) else { return Ok(None) };
-    let line: Vec<(f64, f64)> = rotating.iter().map(|&(t, _)| (t, fit.intercept + fit.slope * t)).collect();
+    let rotating: Vec<(f64, f64)> = curve
+        .iter()
+        .copied()
+        .filter(|&(time, _)| time > settle)
+        .collect();
+    let Some(fit) = fit_line(&rotating) else {
+        return Ok(None);
+    };
+    let line: Vec<(f64, f64)> = rotating
+        .iter()
+        .map(|&(t, _)| (t, fit.intercept + fit.slope * t))
+        .collect();
     let plot_path = path.with_extension("png");
     line_plot(
         &plot_path,
@@ -96,54 +141,119 @@ pub(super) fn heating_summary(scene: &Scene, initial: &SimState, rows: &[(f64, f
         "time [s]",
         "ln((T_W - T_0) / (T_W - <T>))",
         &[
-            Series { name: "simulated", points: &curve, markers: true },
-            Series { name: &format!("fit after settling, slope {:.3e} 1/s, R2 {:.3}", fit.slope, fit.r_squared), points: &line, markers: false },
+            Series {
+                name: "simulated",
+                points: &curve,
+                markers: true,
+            },
+            Series {
+                name: &format!(
+                    "fit after settling, slope {:.3e} 1/s, R2 {:.3}",
+                    fit.slope, fit.r_squared
+                ),
+                points: &line,
+                markers: false,
+            },
         ],
     )
-    .map_err(|e| RunError::Io { path: plot_path.clone(), source: std::io::Error::other(e) })?;
+    .map_err(|e| RunError::Io {
+        path: plot_path.clone(),
+        source: std::io::Error::other(e),
+    })?;
     let model = crate::model::Model::new(scene, &initial.particles);
-    let capacity: f64 = model.inverse_heat_capacity[..initial.particles.n_free].iter().map(|c| 1.0 / c).sum();
+    let capacity: f64 = model.inverse_heat_capacity[..initial.particles.n_free]
+        .iter()
+        .map(|c| 1.0 / c)
+        .sum();
     let final_mean_temperature = rows.last().map_or(t0, |r| r.1);
-    Ok(Some(HeatingSummary { h_t: apparent_heat_transfer_coefficient(fit.slope, capacity, area), fit, final_mean_temperature, path: path.to_owned() }))
+    Ok(Some(HeatingSummary {
+        h_t: apparent_heat_transfer_coefficient(fit.slope, capacity, area),
+        fit,
+        final_mean_temperature,
+        path: path.to_owned(),
+    }))
 }
 
 /// Fits the mixing rate, writes mixing.csv and mixing.png, and forms Pe and Nu when heated.
-pub(super) fn mixing_summary(scene: &Scene, rows: &[(f64, crate::analysis::mixing::Mixing)], heating: Option<&HeatingSummary>, path: &Path) -> Result<Option<MixingSummary>, RunError> {
+pub(super) fn mixing_summary(
+    scene: &Scene,
+    rows: &[(f64, crate::analysis::mixing::Mixing)],
+    heating: Option<&HeatingSummary>,
+    path: &Path,
+) -> Result<Option<MixingSummary>, RunError> {
     if rows.len() < 3 {
         return Ok(None);
     }
     let mut out = String::from("time_s,intensity_of_segregation,lacey,poole,cells\n");
     for (t, m) in rows {
-        out.push_str(&format!("{t:e},{:e},{:e},{:e},{}\n", m.intensity_of_segregation, m.lacey, m.poole, m.cells));
+        out.push_str(&format!(
+            "{t:e},{:e},{:e},{:e},{}\n",
+            m.intensity_of_segregation, m.lacey, m.poole, m.cells
+        ));
     }
     std::fs::write(path, out).map_err(io_err(path))?;
     let settle = scene.time.settle_steps as f64 * scene.time.dt;
-    let series: Vec<(f64, f64)> = rows.iter().map(|(t, m)| (*t, m.intensity_of_segregation)).collect();
-    let rotating: Vec<(f64, f64)> = series.iter().copied().filter(|(t, _)| *t > settle).collect();
-    let Some((k_mix, fit)) = crate::analysis::mixing::mixing_rate(&rotating) else { return Ok(None) };
+    let series: Vec<(f64, f64)> = rows
+        .iter()
+        .map(|(t, m)| (*t, m.intensity_of_segregation))
+        .collect();
+    let rotating: Vec<(f64, f64)> = series
+        .iter()
+        .copied()
+        .filter(|(t, _)| *t > settle)
+        .collect();
+    let Some((k_mix, fit)) = crate::analysis::mixing::mixing_rate(&rotating) else {
+        return Ok(None);
+    };
     // A rate only means something if IS decays; Pe is not formed otherwise.
     let decays = k_mix > 0.0;
-    let line: Vec<(f64, f64)> = rotating.iter().map(|&(t, _)| (t, (fit.intercept + fit.slope * t).exp())).collect();
+    let line: Vec<(f64, f64)> = rotating
+        .iter()
+        .map(|&(t, _)| (t, (fit.intercept + fit.slope * t).exp()))
+        .collect();
     let plot_path = path.with_extension("png");
     line_plot(
         &plot_path,
-        &format!("{}: Intensity of Segregation of {}", scene.name, scene.species[0].name),
+        &format!(
+            "{}: Intensity of Segregation of {}",
+            scene.name, scene.species[0].name
+        ),
         "time [s]",
         "IS (eq. 2.43)",
         &[
-            Series { name: "simulated", points: &series, markers: true },
-            Series { name: &format!("IS = C0 exp(-2 pi k_mix t), k_mix = {k_mix:.3e} 1/s"), points: &line, markers: false },
+            Series {
+                name: "simulated",
+                points: &series,
+                markers: true,
+            },
+            Series {
+                name: &format!("IS = C0 exp(-2 pi k_mix t), k_mix = {k_mix:.3e} 1/s"),
+                points: &line,
+                markers: false,
+            },
         ],
     )
-    .map_err(|e| RunError::Io { path: plot_path.clone(), source: std::io::Error::other(e) })?;
+    .map_err(|e| RunError::Io {
+        path: plot_path.clone(),
+        source: std::io::Error::other(e),
+    })?;
     let (mut peclet, mut nusselt) = (None, None);
-    if let (true, Some(_), crate::scene::Container::Tumbler { shape, diameter, .. }) = (decays, &scene.heat, &scene.container) {
+    if let (
+        true,
+        Some(_),
+        crate::scene::Container::Tumbler {
+            shape, diameter, ..
+        },
+    ) = (decays, &scene.heat, &scene.container)
+    {
         let m = &scene.materials[scene.species[0].material];
         if let (Some(k), Some(c)) = (m.conductivity, m.heat_capacity) {
             let area = match shape {
                 crate::scene::Shape::Circle => std::f64::consts::PI * diameter * diameter / 4.0,
                 crate::scene::Shape::Square => diameter * diameter,
-                crate::scene::Shape::Ellipse { aspect } => std::f64::consts::PI * aspect * diameter * diameter / 4.0,
+                crate::scene::Shape::Ellipse { aspect } => {
+                    std::f64::consts::PI * aspect * diameter * diameter / 4.0
+                }
             };
             let lambda = (4.0 * area / std::f64::consts::PI).sqrt();
             let alpha = k / (m.density * c);
@@ -152,30 +262,71 @@ pub(super) fn mixing_summary(scene: &Scene, rows: &[(f64, crate::analysis::mixin
         }
     }
     let last = rows[rows.len() - 1].1;
-    Ok(Some(MixingSummary { k_mix, fit, last, peclet, nusselt, path: path.to_owned() }))
+    Ok(Some(MixingSummary {
+        k_mix,
+        fit,
+        last,
+        peclet,
+        nusselt,
+        path: path.to_owned(),
+    }))
 }
 
 /// Temperature along radial planes at the scene's profile angles to the free surface, as
 /// profiles.csv and profiles.png.
 pub(super) fn write_profiles(scene: &Scene, state: &SimState) -> Result<(), RunError> {
     let d = 2.0 * scene.max_radius();
-    let Some(heat) = &scene.heat else { return Ok(()) };
-    let Some(profiles) = crate::analysis::profiles::radial_profiles(&state.particles, &heat.profile_angles, d, d) else { return Ok(()) };
+    let Some(heat) = &scene.heat else {
+        return Ok(());
+    };
+    let Some(profiles) =
+        crate::analysis::profiles::radial_profiles(&state.particles, &heat.profile_angles, d, d)
+    else {
+        return Ok(());
+    };
     let path = scene.output.join("profiles.csv");
-    let mut out = String::from("angle_from_surface_deg,distance_from_axis_m,mean_temperature_K,particles\n");
+    let mut out =
+        String::from("angle_from_surface_deg,distance_from_axis_m,mean_temperature_K,particles\n");
     for p in &profiles {
         for (s, temp, n) in &p.points {
             out.push_str(&format!("{},{s:e},{temp:e},{n}\n", p.angle_deg));
         }
     }
     std::fs::write(&path, out).map_err(io_err(&path))?;
-    let curves: Vec<(String, Vec<(f64, f64)>)> = profiles.iter().map(|p| (format!("{} deg", p.angle_deg), p.points.iter().map(|&(s, temp, _)| (s, temp)).collect())).collect();
-    let series: Vec<Series> = curves.iter().map(|(name, pts)| Series { name, points: pts, markers: false }).collect();
+    let curves: Vec<(String, Vec<(f64, f64)>)> = profiles
+        .iter()
+        .map(|p| {
+            (
+                format!("{} deg", p.angle_deg),
+                p.points.iter().map(|&(s, temp, _)| (s, temp)).collect(),
+            )
+        })
+        .collect();
+    let series: Vec<Series> = curves
+        .iter()
+        .map(|(name, pts)| Series {
+            name,
+            points: pts,
+            markers: false,
+        })
+        .collect();
     let plot = scene.output.join("profiles.png");
-    line_plot(&plot, &format!("{}: temperature along radial planes, t = {:.3} s", scene.name, state.step as f64 * scene.time.dt), "distance from the axis [m]", "mean temperature [K]", &series)
-        .map_err(|e| RunError::Io { path: plot.clone(), source: std::io::Error::other(e) })
+    line_plot(
+        &plot,
+        &format!(
+            "{}: temperature along radial planes, t = {:.3} s",
+            scene.name,
+            state.step as f64 * scene.time.dt
+        ),
+        "distance from the axis [m]",
+        "mean temperature [K]",
+        &series,
+    )
+    .map_err(|e| RunError::Io {
+        path: plot.clone(),
+        source: std::io::Error::other(e),
+    })
 }
-
 
 /// The contact force history of a two-particle collision rig, exact per step: the force on
 /// particle 0 is m (v_{n+1/2} − v_{n−1/2}) / dt in the leapfrog scheme.
@@ -190,7 +341,12 @@ pub(super) struct CollisionRecorder {
 impl CollisionRecorder {
     pub(super) fn new(scene: &Scene, initial: &SimState) -> Self {
         let model = crate::model::Model::new(scene, &initial.particles);
-        CollisionRecorder { mass: 1.0 / model.inverse[0].0, previous_velocity: initial.particles.velocity[0], step: initial.step, rows: Vec::new() }
+        CollisionRecorder {
+            mass: 1.0 / model.inverse[0].0,
+            previous_velocity: initial.particles.velocity[0],
+            step: initial.step,
+            rows: Vec::new(),
+        }
     }
 
     /// Records the step that produced positions (xyz, radius) and velocities `pos`, `vel` of
@@ -206,7 +362,8 @@ impl CollisionRecorder {
         self.previous_velocity = velocity;
         let normal = -force.dot(n);
         let tangential = (force + n * normal).length();
-        self.rows.push((self.step as f64 * dt, overlap, normal, tangential));
+        self.rows
+            .push((self.step as f64 * dt, overlap, normal, tangential));
     }
 
     /// collision.csv and collision.png (normal force against overlap; forces against time).
@@ -219,17 +376,43 @@ impl CollisionRecorder {
         std::fs::write(&path, out).map_err(io_err(&path))?;
         // Only the stretch where the particles interact (forces come from f32 velocity
         // differences, so rounding noise of free flight is cut at 1e-4 of the peak).
-        let peak = self.rows.iter().map(|r| r.2.abs().max(r.3.abs())).fold(0.0, f64::max);
-        let active: Vec<&(f64, f64, f64, f64)> = self.rows.iter().filter(|r| r.2.abs().max(r.3.abs()) > 1e-4 * peak).collect();
+        let peak = self
+            .rows
+            .iter()
+            .map(|r| r.2.abs().max(r.3.abs()))
+            .fold(0.0, f64::max);
+        let active: Vec<&(f64, f64, f64, f64)> = self
+            .rows
+            .iter()
+            .filter(|r| r.2.abs().max(r.3.abs()) > 1e-4 * peak)
+            .collect();
         if active.len() < 2 {
             return Ok(());
         }
         let curve: Vec<(f64, f64)> = active.iter().map(|r| (r.1, r.2)).collect();
-        let plot = |name: &str, title: &str, x: &str, y: &str, series: &[Series<'_>]| -> Result<(), RunError> {
+        let plot = |name: &str,
+                    title: &str,
+                    x: &str,
+                    y: &str,
+                    series: &[Series<'_>]|
+         -> Result<(), RunError> {
             let p = scene.output.join(name);
-            line_plot(&p, title, x, y, series).map_err(|e| RunError::Io { path: p.clone(), source: std::io::Error::other(e) })
+            line_plot(&p, title, x, y, series).map_err(|e| RunError::Io {
+                path: p.clone(),
+                source: std::io::Error::other(e),
+            })
         };
-        plot("collision.png", &format!("{}: normal force against overlap", scene.name), "overlap [m]", "normal force [N]", &[Series { name: "normal force", points: &curve, markers: false }])?;
+        plot(
+            "collision.png",
+            &format!("{}: normal force against overlap", scene.name),
+            "overlap [m]",
+            "normal force [N]",
+            &[Series {
+                name: "normal force",
+                points: &curve,
+                markers: false,
+            }],
+        )?;
         let normal: Vec<(f64, f64)> = active.iter().map(|r| (r.0, r.2)).collect();
         let tangential: Vec<(f64, f64)> = active.iter().map(|r| (r.0, r.3)).collect();
         plot(
@@ -237,7 +420,18 @@ impl CollisionRecorder {
             &format!("{}: contact forces", scene.name),
             "time [s]",
             "force [N]",
-            &[Series { name: "normal", points: &normal, markers: false }, Series { name: "tangential", points: &tangential, markers: false }],
+            &[
+                Series {
+                    name: "normal",
+                    points: &normal,
+                    markers: false,
+                },
+                Series {
+                    name: "tangential",
+                    points: &tangential,
+                    markers: false,
+                },
+            ],
         )
     }
 }

@@ -70,7 +70,9 @@ pub enum Shape {
     Circle,
     Square,
     /// Ellipse with minor/major axis ratio B̄ (the vertical axis is the minor one at rest).
-    Ellipse { aspect: f64 },
+    Ellipse {
+        aspect: f64,
+    },
 }
 
 /// The container and its motion.
@@ -87,7 +89,12 @@ pub enum Container {
         /// Index of the wall particles' material.
         wall_material: usize,
     },
-    Box { width: f64, height: f64, length: f64, wall_material: usize },
+    Box {
+        width: f64,
+        height: f64,
+        length: f64,
+        wall_material: usize,
+    },
     Collision {
         /// Relative impact speed [m/s].
         speed: f64,
@@ -169,7 +176,9 @@ impl Scene {
     /// Janus particles). Spheres' contact laws do not depend on orientation, so other scenes
     /// skip the quaternion update (the CPU reference always advances it).
     pub fn tracks_orientation(&self) -> bool {
-        self.images.iter().any(|im| im.options.coloring == output::Coloring::Orientation)
+        self.images
+            .iter()
+            .any(|im| im.options.coloring == output::Coloring::Orientation)
     }
 
     /// Radius of the largest species [m].
@@ -188,7 +197,9 @@ impl Scene {
     /// Rotation angle of the container after `step` steps [rad] (clockwise positive).
     pub fn container_angle(&self, step: u64) -> f64 {
         match self.container {
-            Container::Tumbler { omega, .. } => omega * step.saturating_sub(self.time.settle_steps) as f64 * self.time.dt,
+            Container::Tumbler { omega, .. } => {
+                omega * step.saturating_sub(self.time.settle_steps) as f64 * self.time.dt
+            }
             _ => 0.0,
         }
     }

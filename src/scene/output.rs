@@ -21,7 +21,9 @@ impl std::str::FromStr for Coloring {
             "speed" => Ok(Coloring::Speed),
             "orientation" => Ok(Coloring::Orientation),
             "temperature" => Ok(Coloring::Temperature),
-            other => Err(format!("unknown colouring \"{other}\"; known: species, speed, orientation, temperature")),
+            other => Err(format!(
+                "unknown colouring \"{other}\"; known: species, speed, orientation, temperature"
+            )),
         }
     }
 }
@@ -70,7 +72,15 @@ pub struct RenderOptions {
 impl Default for RenderOptions {
     /// 1280 × 960 (4:3 fits a drum cross-section and its legend), species, axial, walls shown.
     fn default() -> Self {
-        RenderOptions { width: 1280, height: 960, coloring: Coloring::Species, view: View::Axial, show_walls: true, slice_thickness: None, field_map: false }
+        RenderOptions {
+            width: 1280,
+            height: 960,
+            coloring: Coloring::Species,
+            view: View::Axial,
+            show_walls: true,
+            slice_thickness: None,
+            field_map: false,
+        }
     }
 }
 

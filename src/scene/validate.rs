@@ -14,23 +14,42 @@ use crate::laws::timestep::hertz_contact_time;
 #[derive(Debug, thiserror::Error)]
 pub enum SceneError {
     #[error("cannot read scenario {path}: {source}")]
-    Io { path: PathBuf, source: std::io::Error },
+    Io {
+        path: PathBuf,
+        source: std::io::Error,
+    },
     #[error("{path}: {message}")]
     Parse { path: PathBuf, message: String },
     #[error("{path}: `{key}` = {value}: {reason}")]
-    Invalid { path: PathBuf, key: String, value: String, reason: String },
+    Invalid {
+        path: PathBuf,
+        key: String,
+        value: String,
+        reason: String,
+    },
 }
 
 /// Reads and validates a scenario file.
 pub fn load_scene(path: &Path) -> Result<Scene, SceneError> {
-    let text = std::fs::read_to_string(path).map_err(|source| SceneError::Io { path: path.to_owned(), source })?;
+    let text = std::fs::read_to_string(path).map_err(|source| SceneError::Io {
+        path: path.to_owned(),
+        source,
+    })?;
     parse_scene(&text, path)
 }
 
 /// Parses and validates scenario text; `path` is used in messages and to resolve the output folder.
 pub fn parse_scene(text: &str, path: &Path) -> Result<Scene, SceneError> {
-    let file: SceneFile = toml::from_str(text).map_err(|e| SceneError::Parse { path: path.to_owned(), message: e.to_string() })?;
-    let mut scene = Checker { path, heated: None, diameter: 0.0 }.scene(file)?;
+    let file: SceneFile = toml::from_str(text).map_err(|e| SceneError::Parse {
+        path: path.to_owned(),
+        message: e.to_string(),
+    })?;
+    let mut scene = Checker {
+        path,
+        heated: None,
+        diameter: 0.0,
+    }
+    .scene(file)?;
     scene.source = text.to_owned();
     Ok(scene)
 }
@@ -44,12 +63,29 @@ struct Checker<'a> {
 }
 
 impl Checker<'_> {
-    fn bad(&self, key: impl Into<String>, value: impl std::fmt::Display, reason: impl Into<String>) -> SceneError {
-        SceneError::Invalid { path: self.path.to_owned(), key: key.into(), value: value.to_string(), reason: reason.into() }
+    fn bad(
+        &self,
+        key: impl Into<String>,
+        value: impl std::fmt::Display,
+        reason: impl Into<String>,
+    ) -> SceneError {
+        SceneError::Invalid {
+            path: self.path.to_owned(),
+            key: key.into(),
+            value: value.to_string(),
+            reason: reason.into(),
+        }
     }
 
     /// Checks `lo < value < hi` (open bounds where `open`), naming the key on failure.
-    fn range(&self, key: &str, value: f64, lo: f64, hi: f64, what: &str) -> Result<f64, SceneError> {
+    fn range(
+        &self,
+        key: &str,
+        value: f64,
+        lo: f64,
+        hi: f64,
+        what: &str,
+    ) -> Result<f64, SceneError> {
         if value.is_finite() && value > lo && value < hi {
             Ok(value)
         } else {
@@ -57,11 +93,23 @@ impl Checker<'_> {
         }
     }
 
-    fn material_index(&self, key: &str, name: &str, materials: &[Material]) -> Result<usize, SceneError> {
-        materials.iter().position(|m| m.name == name).ok_or_else(|| {
-            let known: Vec<_> = materials.iter().map(|m| m.name.as_str()).collect();
-            self.bad(key, format!("\"{name}\""), format!("no such material; defined: {}", known.join(", ")))
-        })
+    fn material_index(
+        &self,
+        key: &str,
+        name: &str,
+        materials: &[Material],
+    ) -> Result<usize, SceneError> {
+        materials
+            .iter()
+            .position(|m| m.name == name)
+            .ok_or_else(|| {
+                let known: Vec<_> = materials.iter().map(|m| m.name.as_str()).collect();
+                self.bad(
+                    key,
+                    format!("\"{name}\""),
+                    format!("no such material; defined: {}", known.join(", ")),
+                )
+            })
     }
 
     fn scene(&mut self, f: SceneFile) -> Result<Scene, SceneError> {
@@ -73,28 +121,62 @@ impl Checker<'_> {
             let k = |field: &str| format!("material[{i}].{field}");
             materials.push(Material {
                 name: m.name.clone(),
-                young: self.range(&k("young"), m.young, 0.0, f64::INFINITY, "a positive modulus in Pa")?,
+                young: self.range(
+                    &k("young"),
+                    m.young,
+                    0.0,
+                    f64::INFINITY,
+                    "a positive modulus in Pa",
+                )?,
                 poisson: self.range(&k("poisson"), m.poisson, -1.0, 0.5, "in (-1, 0.5)")?,
-                density: self.range(&k("density"), m.density, 0.0, f64::INFINITY, "a positive density in kg/m3")?,
+                density: self.range(
+                    &k("density"),
+                    m.density,
+                    0.0,
+                    f64::INFINITY,
+                    "a positive density in kg/m3",
+                )?,
                 friction: self.range(&k("friction"), m.friction, -1e-300, f64::INFINITY, ">= 0")?,
                 yield_stress: match m.yield_stress {
-                    Some(y) => Some(self.range(&k("yield_stress"), y, 0.0, f64::INFINITY, "a positive stress in Pa (omit it for an elastic material)")?),
+                    Some(y) => Some(self.range(
+                        &k("yield_stress"),
+                        y,
+                        0.0,
+                        f64::INFINITY,
+                        "a positive stress in Pa (omit it for an elastic material)",
+                    )?),
                     None => None,
                 },
                 damping: match m.damping {
-                    Some(c) => self.range(&k("damping"), c, -1e-300, f64::INFINITY, ">= 0 seconds")?,
+                    Some(c) => {
+                        self.range(&k("damping"), c, -1e-300, f64::INFINITY, ">= 0 seconds")?
+                    }
                     None => 0.0,
                 },
                 surface_energy: match m.surface_energy {
-                    Some(g) => self.range(&k("surface_energy"), g, -1e-300, f64::INFINITY, ">= 0 J/m2")?,
+                    Some(g) => {
+                        self.range(&k("surface_energy"), g, -1e-300, f64::INFINITY, ">= 0 J/m2")?
+                    }
                     None => 0.0,
                 },
                 conductivity: match m.conductivity {
-                    Some(c) => Some(self.range(&k("conductivity"), c, 0.0, f64::INFINITY, "a positive conductivity in W/(m K)")?),
+                    Some(c) => Some(self.range(
+                        &k("conductivity"),
+                        c,
+                        0.0,
+                        f64::INFINITY,
+                        "a positive conductivity in W/(m K)",
+                    )?),
                     None => None,
                 },
                 heat_capacity: match m.heat_capacity {
-                    Some(c) => Some(self.range(&k("heat_capacity"), c, 0.0, f64::INFINITY, "a positive specific heat in J/(kg K)")?),
+                    Some(c) => Some(self.range(
+                        &k("heat_capacity"),
+                        c,
+                        0.0,
+                        f64::INFINITY,
+                        "a positive specific heat in J/(kg K)",
+                    )?),
                     None => None,
                 },
             });
@@ -108,14 +190,38 @@ impl Checker<'_> {
             species.push(Species {
                 name: s.name.clone(),
                 material: self.material_index(&k("material"), &s.material, &materials)?,
-                radius: self.range(&k("radius"), s.radius, 0.0, f64::INFINITY, "a positive radius in m")?,
+                radius: self.range(
+                    &k("radius"),
+                    s.radius,
+                    0.0,
+                    f64::INFINITY,
+                    "a positive radius in m",
+                )?,
                 share: match s.share {
-                    Some(v) => self.range(&k("share"), v, 0.0, f64::INFINITY, "a positive share of the bed volume")?,
+                    Some(v) => self.range(
+                        &k("share"),
+                        v,
+                        0.0,
+                        f64::INFINITY,
+                        "a positive share of the bed volume",
+                    )?,
                     None => 1.0,
                 },
                 initial_temperature: match (s.initial_temperature, &f.heat) {
-                    (Some(t), Some(_)) => self.range(&k("initial_temperature"), t, 0.0, f64::INFINITY, "a positive absolute temperature in K")?,
-                    (Some(t), None) => return Err(self.bad(k("initial_temperature"), t, "only a scene with a [heat] table has temperatures")),
+                    (Some(t), Some(_)) => self.range(
+                        &k("initial_temperature"),
+                        t,
+                        0.0,
+                        f64::INFINITY,
+                        "a positive absolute temperature in K",
+                    )?,
+                    (Some(t), None) => {
+                        return Err(self.bad(
+                            k("initial_temperature"),
+                            t,
+                            "only a scene with a [heat] table has temperatures",
+                        ))
+                    }
                     (None, Some(h)) => h.initial_temperature,
                     (None, None) => 0.0,
                 },
@@ -130,7 +236,13 @@ impl Checker<'_> {
         let fill = self.fill(&f.fill, &container)?;
         let gravity = match f.gravity {
             Some(g) if g.iter().all(|c| c.is_finite()) => DVec3::from(g),
-            Some(g) => return Err(self.bad("gravity", format!("{g:?}"), "must be three finite numbers in m/s2")),
+            Some(g) => {
+                return Err(self.bad(
+                    "gravity",
+                    format!("{g:?}"),
+                    "must be three finite numbers in m/s2",
+                ))
+            }
             None if matches!(container, Container::Collision { .. }) => DVec3::ZERO,
             None => DVec3::new(0.0, -9.81, 0.0),
         };
@@ -144,77 +256,191 @@ impl Checker<'_> {
             Some(folder) => PathBuf::from(folder),
             None => PathBuf::from("out").join(&f.name),
         };
-        let images = f.output.image.iter().enumerate().map(|(k, im)| self.image_series(k, im, &time, &container)).collect::<Result<_, _>>()?;
-        Ok(Scene { name: f.name, materials, species, container, fill, gravity, heat, time, output, images, source: String::new() })
+        let images = f
+            .output
+            .image
+            .iter()
+            .enumerate()
+            .map(|(k, im)| self.image_series(k, im, &time, &container))
+            .collect::<Result<_, _>>()?;
+        Ok(Scene {
+            name: f.name,
+            materials,
+            species,
+            container,
+            fill,
+            gravity,
+            heat,
+            time,
+            output,
+            images,
+            source: String::new(),
+        })
     }
 
-    fn heat(&self, h: &super::file::HeatFile, materials: &[Material], species: &[Species], container: &Container) -> Result<Heat, SceneError> {
-        let initial_temperature = self.range("heat.initial_temperature", h.initial_temperature, 0.0, f64::INFINITY, "a positive absolute temperature in K")?;
+    fn heat(
+        &self,
+        h: &super::file::HeatFile,
+        materials: &[Material],
+        species: &[Species],
+        container: &Container,
+    ) -> Result<Heat, SceneError> {
+        let initial_temperature = self.range(
+            "heat.initial_temperature",
+            h.initial_temperature,
+            0.0,
+            f64::INFINITY,
+            "a positive absolute temperature in K",
+        )?;
         let wall_temperature = match (h.wall_temperature, container) {
-            (Some(t), Container::Collision { .. }) => return Err(self.bad("heat.wall_temperature", t, "a collision rig has no walls to heat")),
-            (Some(t), _) => Some(self.range("heat.wall_temperature", t, 0.0, f64::INFINITY, "a positive absolute temperature in K")?),
+            (Some(t), Container::Collision { .. }) => {
+                return Err(self.bad(
+                    "heat.wall_temperature",
+                    t,
+                    "a collision rig has no walls to heat",
+                ))
+            }
+            (Some(t), _) => Some(self.range(
+                "heat.wall_temperature",
+                t,
+                0.0,
+                f64::INFINITY,
+                "a positive absolute temperature in K",
+            )?),
             (None, _) => None,
         };
-        let wall_conductance_ratio = self.range("heat.wall_conductance_ratio", h.wall_conductance_ratio.unwrap_or(1.0), 0.0, f64::INFINITY, "a positive ratio Hc_WP / Hc_PP")?;
+        let wall_conductance_ratio = self.range(
+            "heat.wall_conductance_ratio",
+            h.wall_conductance_ratio.unwrap_or(1.0),
+            0.0,
+            f64::INFINITY,
+            "a positive ratio Hc_WP / Hc_PP",
+        )?;
         // Every material in thermal contact needs both properties.
         let mut used: Vec<usize> = species.iter().map(|s| s.material).collect();
-        if let (Container::Tumbler { wall_material, .. } | Container::Box { wall_material, .. }, Some(_)) = (container, wall_temperature) {
+        if let (
+            Container::Tumbler { wall_material, .. } | Container::Box { wall_material, .. },
+            Some(_),
+        ) = (container, wall_temperature)
+        {
             used.push(*wall_material);
         }
         for &m in &used {
             let mat = &materials[m];
-            for (field, value) in [("conductivity", mat.conductivity), ("heat_capacity", mat.heat_capacity)] {
+            for (field, value) in [
+                ("conductivity", mat.conductivity),
+                ("heat_capacity", mat.heat_capacity),
+            ] {
                 if value.is_none() {
-                    return Err(self.bad(format!("material[{m}].{field}"), "(missing)", format!("material \"{}\" is used in a heated scene and needs {field}", mat.name)));
+                    return Err(self.bad(
+                        format!("material[{m}].{field}"),
+                        "(missing)",
+                        format!(
+                            "material \"{}\" is used in a heated scene and needs {field}",
+                            mat.name
+                        ),
+                    ));
                 }
             }
         }
-        let profile_angles = h.profile_angles.clone().unwrap_or_else(|| vec![30.0, 60.0, 90.0, 120.0, 150.0]);
+        let profile_angles = h
+            .profile_angles
+            .clone()
+            .unwrap_or_else(|| vec![30.0, 60.0, 90.0, 120.0, 150.0]);
         for &a in &profile_angles {
-            self.range("heat.profile_angles", a, 0.0, 180.0, "angles in (0, 180) degrees from the free surface into the bed")?;
+            self.range(
+                "heat.profile_angles",
+                a,
+                0.0,
+                180.0,
+                "angles in (0, 180) degrees from the free surface into the bed",
+            )?;
         }
-        Ok(Heat { wall_temperature, wall_conductance_ratio, initial_temperature, profile_angles })
+        Ok(Heat {
+            wall_temperature,
+            wall_conductance_ratio,
+            initial_temperature,
+            profile_angles,
+        })
     }
 
-    fn image_series(&self, k: usize, im: &super::file::ImageFile, time: &TimeControl, container: &Container) -> Result<ImageSeries, SceneError> {
+    fn image_series(
+        &self,
+        k: usize,
+        im: &super::file::ImageFile,
+        time: &TimeControl,
+        container: &Container,
+    ) -> Result<ImageSeries, SceneError> {
         let key = |field: &str| format!("output.image[{k}].{field}");
         let side = |field: &str, v: Option<u32>, default: u32| -> Result<u32, SceneError> {
             let v = v.unwrap_or(default);
-            if (64..=MAX_IMAGE_SIDE).contains(&v) { Ok(v) } else { Err(self.bad(key(field), v, format!("must be in 64..={MAX_IMAGE_SIDE} pixels"))) }
+            if (64..=MAX_IMAGE_SIDE).contains(&v) {
+                Ok(v)
+            } else {
+                Err(self.bad(
+                    key(field),
+                    v,
+                    format!("must be in 64..={MAX_IMAGE_SIDE} pixels"),
+                ))
+            }
         };
         let defaults = RenderOptions::default();
         let options = RenderOptions {
             width: side("width", im.width, defaults.width)?,
             height: side("height", im.height, defaults.height)?,
             coloring: match &im.color {
-                Some(c) => c.parse().map_err(|e: String| self.bad(key("color"), format!("\"{c}\""), e))?,
+                Some(c) => c
+                    .parse()
+                    .map_err(|e: String| self.bad(key("color"), format!("\"{c}\""), e))?,
                 None => defaults.coloring,
             },
             view: match &im.view {
-                Some(v) => v.parse().map_err(|e: String| self.bad(key("view"), format!("\"{v}\""), e))?,
+                Some(v) => v
+                    .parse()
+                    .map_err(|e: String| self.bad(key("view"), format!("\"{v}\""), e))?,
                 None => defaults.view,
             },
             show_walls: im.show_walls.unwrap_or(true),
             slice_thickness: match im.slice_d {
-                Some(s) => Some(self.range(&key("slice_d"), s, 0.0, 1e6, "a positive thickness in particle diameters")? * self.diameter),
+                Some(s) => Some(
+                    self.range(
+                        &key("slice_d"),
+                        s,
+                        0.0,
+                        1e6,
+                        "a positive thickness in particle diameters",
+                    )? * self.diameter,
+                ),
                 None => None,
             },
             field_map: im.field_map.unwrap_or(false),
         };
         if options.field_map && options.view != super::output::View::Axial {
-            return Err(self.bad(key("field_map"), "true", "field maps are cross-sections: use view = \"axial\""));
+            return Err(self.bad(
+                key("field_map"),
+                "true",
+                "field maps are cross-sections: use view = \"axial\"",
+            ));
         }
         let dt = time.dt;
         let end = time.total_steps;
         let every_steps = |every: f64, what: &str| -> Result<Vec<u64>, SceneError> {
             let n = (every / dt).round() as u64;
             if !(every.is_finite() && n >= 1) {
-                return Err(self.bad(key(what), every, "must be a positive interval of at least one time step"));
+                return Err(self.bad(
+                    key(what),
+                    every,
+                    "must be a positive interval of at least one time step",
+                ));
             }
             Ok((1..=end / n).map(|m| m * n).collect())
         };
         if options.coloring == super::output::Coloring::Temperature && self.heated.is_none() {
-            return Err(self.bad(key("color"), "\"temperature\"", "the scene has no [heat] table, so no temperatures"));
+            return Err(self.bad(
+                key("color"),
+                "\"temperature\"",
+                "the scene has no [heat] table, so no temperatures",
+            ));
         }
         let steps = match (im.every, im.every_revolutions, &im.at) {
             (Some(e), None, None) => every_steps(e, "every")?,
@@ -223,16 +449,32 @@ impl Checker<'_> {
                     // Revolutions count from the end of settling.
                     let per = r * std::f64::consts::TAU / omega;
                     let n = (per / dt).round().max(1.0) as u64;
-                    (1..).map(|m| time.settle_steps + m * n).take_while(|&s| s <= end).collect()
+                    (1..)
+                        .map(|m| time.settle_steps + m * n)
+                        .take_while(|&s| s <= end)
+                        .collect()
                 }
-                _ => return Err(self.bad(key("every_revolutions"), r, "only a rotating tumbler counts revolutions; use `every` [s]")),
+                _ => {
+                    return Err(self.bad(
+                        key("every_revolutions"),
+                        r,
+                        "only a rotating tumbler counts revolutions; use `every` [s]",
+                    ))
+                }
             },
             (None, None, Some(at)) => {
                 let mut steps = Vec::new();
                 for &t in at {
                     let s = (t / dt).round();
                     if !(t.is_finite() && t >= 0.0) || s as u64 > end {
-                        return Err(self.bad(key("at"), t, format!("snapshot times must lie within the run, 0..={:.6} s", end as f64 * dt)));
+                        return Err(self.bad(
+                            key("at"),
+                            t,
+                            format!(
+                                "snapshot times must lie within the run, 0..={:.6} s",
+                                end as f64 * dt
+                            ),
+                        ));
                     }
                     steps.push(s as u64);
                 }
@@ -240,44 +482,154 @@ impl Checker<'_> {
                 steps.dedup();
                 steps
             }
-            _ => return Err(self.bad(key("every"), "(schedule)", "give exactly one of every [s], every_revolutions or at = [times in s]")),
+            _ => {
+                return Err(self.bad(
+                    key("every"),
+                    "(schedule)",
+                    "give exactly one of every [s], every_revolutions or at = [times in s]",
+                ))
+            }
         };
-        Ok(ImageSeries { name: im.name.clone().unwrap_or_else(|| format!("image{k}")), steps, options })
+        Ok(ImageSeries {
+            name: im.name.clone().unwrap_or_else(|| format!("image{k}")),
+            steps,
+            options,
+        })
     }
 
-    fn container(&self, c: &ContainerFile, d: f64, materials: &[Material]) -> Result<Container, SceneError> {
+    fn container(
+        &self,
+        c: &ContainerFile,
+        d: f64,
+        materials: &[Material],
+    ) -> Result<Container, SceneError> {
         let wall = |key: &str, name: &Option<String>| match name {
             Some(n) => self.material_index(key, n, materials),
             None => Ok(0),
         };
         Ok(match c {
-            ContainerFile::Tumbler { shape, diameter_d, aspect, length_d, rpm, wall_material } => {
+            ContainerFile::Tumbler {
+                shape,
+                diameter_d,
+                aspect,
+                length_d,
+                rpm,
+                wall_material,
+            } => {
                 let shape = match (shape.as_str(), aspect) {
                     ("circle", None) => Shape::Circle,
                     ("square", None) => Shape::Square,
-                    ("ellipse", Some(a)) => Shape::Ellipse { aspect: self.range("container.aspect", *a, 0.0, 1.0 + 1e-12, "in (0, 1]")? },
-                    ("ellipse", None) => return Err(self.bad("container.aspect", "(missing)", "an ellipse needs aspect = minor/major axis ratio in (0, 1]")),
-                    ("circle" | "square", Some(a)) => return Err(self.bad("container.aspect", a, "only an ellipse takes an aspect ratio")),
-                    (other, _) => return Err(self.bad("container.shape", format!("\"{other}\""), "must be one of circle, square, ellipse")),
+                    ("ellipse", Some(a)) => Shape::Ellipse {
+                        aspect: self.range(
+                            "container.aspect",
+                            *a,
+                            0.0,
+                            1.0 + 1e-12,
+                            "in (0, 1]",
+                        )?,
+                    },
+                    ("ellipse", None) => {
+                        return Err(self.bad(
+                            "container.aspect",
+                            "(missing)",
+                            "an ellipse needs aspect = minor/major axis ratio in (0, 1]",
+                        ))
+                    }
+                    ("circle" | "square", Some(a)) => {
+                        return Err(self.bad(
+                            "container.aspect",
+                            a,
+                            "only an ellipse takes an aspect ratio",
+                        ))
+                    }
+                    (other, _) => {
+                        return Err(self.bad(
+                            "container.shape",
+                            format!("\"{other}\""),
+                            "must be one of circle, square, ellipse",
+                        ))
+                    }
                 };
                 Container::Tumbler {
                     shape,
-                    diameter: d * self.range("container.diameter_d", *diameter_d, 4.0, 1e5, "in particle diameters, > 4")?,
-                    length: d * self.range("container.length_d", *length_d, 2.999, 1e5, "in particle diameters, >= 3 (the periodic axis needs 3 cells)")?,
-                    omega: self.range("container.rpm", *rpm, -1e-300, 1e4, "in rpm, >= 0")? * std::f64::consts::TAU / 60.0,
+                    diameter: d * self.range(
+                        "container.diameter_d",
+                        *diameter_d,
+                        4.0,
+                        1e5,
+                        "in particle diameters, > 4",
+                    )?,
+                    length: d * self.range(
+                        "container.length_d",
+                        *length_d,
+                        2.999,
+                        1e5,
+                        "in particle diameters, >= 3 (the periodic axis needs 3 cells)",
+                    )?,
+                    omega: self.range("container.rpm", *rpm, -1e-300, 1e4, "in rpm, >= 0")?
+                        * std::f64::consts::TAU
+                        / 60.0,
                     wall_material: wall("container.wall_material", wall_material)?,
                 }
             }
-            ContainerFile::Box { width_d, height_d, length_d, wall_material } => Container::Box {
-                width: d * self.range("container.width_d", *width_d, 1.0, 1e5, "in particle diameters, > 1")?,
-                height: d * self.range("container.height_d", *height_d, 1.0, 1e5, "in particle diameters, > 1")?,
-                length: d * self.range("container.length_d", *length_d, 2.999, 1e5, "in particle diameters, >= 3")?,
+            ContainerFile::Box {
+                width_d,
+                height_d,
+                length_d,
+                wall_material,
+            } => Container::Box {
+                width: d * self.range(
+                    "container.width_d",
+                    *width_d,
+                    1.0,
+                    1e5,
+                    "in particle diameters, > 1",
+                )?,
+                height: d * self.range(
+                    "container.height_d",
+                    *height_d,
+                    1.0,
+                    1e5,
+                    "in particle diameters, > 1",
+                )?,
+                length: d * self.range(
+                    "container.length_d",
+                    *length_d,
+                    2.999,
+                    1e5,
+                    "in particle diameters, >= 3",
+                )?,
                 wall_material: wall("container.wall_material", wall_material)?,
             },
-            ContainerFile::Collision { speed, angle_deg, gap } => Container::Collision {
-                speed: self.range("container.speed", *speed, 0.0, 1e4, "a positive speed in m/s")?,
-                angle: self.range("container.angle_deg", angle_deg.unwrap_or(0.0), -1e-9, 90.0, "in [0, 90) degrees")?.to_radians(),
-                gap: self.range("container.gap", gap.unwrap_or(0.01), 0.0, 10.0, "in (0, 10) radii")? * d / 2.0,
+            ContainerFile::Collision {
+                speed,
+                angle_deg,
+                gap,
+            } => Container::Collision {
+                speed: self.range(
+                    "container.speed",
+                    *speed,
+                    0.0,
+                    1e4,
+                    "a positive speed in m/s",
+                )?,
+                angle: self
+                    .range(
+                        "container.angle_deg",
+                        angle_deg.unwrap_or(0.0),
+                        -1e-9,
+                        90.0,
+                        "in [0, 90) degrees",
+                    )?
+                    .to_radians(),
+                gap: self.range(
+                    "container.gap",
+                    gap.unwrap_or(0.01),
+                    0.0,
+                    10.0,
+                    "in (0, 10) radii",
+                )? * d
+                    / 2.0,
             },
         })
     }
@@ -286,7 +638,13 @@ impl Checker<'_> {
         let needs_level = !matches!(container, Container::Collision { .. });
         let level = match (f.level, needs_level) {
             (Some(l), true) => self.range("fill.level", l, 0.0, 1.0, "in (0, 1)")?,
-            (None, true) => return Err(self.bad("fill.level", "(missing)", "a fill level in (0, 1) is needed for this container")),
+            (None, true) => {
+                return Err(self.bad(
+                    "fill.level",
+                    "(missing)",
+                    "a fill level in (0, 1) is needed for this container",
+                ))
+            }
             (_, false) => 0.0,
         };
         let arrangement = match f.arrangement.as_deref().unwrap_or("mixed") {
@@ -294,44 +652,131 @@ impl Checker<'_> {
             "left_right" => Arrangement::LeftRight,
             "core_periphery" => Arrangement::CorePeriphery,
             "bottom_top" => Arrangement::BottomTop,
-            other => return Err(self.bad("fill.arrangement", format!("\"{other}\""), "must be one of mixed, left_right, core_periphery, bottom_top")),
+            other => {
+                return Err(self.bad(
+                    "fill.arrangement",
+                    format!("\"{other}\""),
+                    "must be one of mixed, left_right, core_periphery, bottom_top",
+                ))
+            }
         };
         Ok(Fill {
             level,
             arrangement,
-            packing: self.range("fill.packing", f.packing.unwrap_or(0.6), 0.0, 0.74, "a solid fraction in (0, 0.74)")?,
-            jitter: self.range("fill.jitter", f.jitter.unwrap_or(0.01), -1e-300, 0.05, "in [0, 0.05) diameters (larger jitter makes initial overlaps)")?,
+            packing: self.range(
+                "fill.packing",
+                f.packing.unwrap_or(0.6),
+                0.0,
+                0.74,
+                "a solid fraction in (0, 0.74)",
+            )?,
+            jitter: self.range(
+                "fill.jitter",
+                f.jitter.unwrap_or(0.01),
+                -1e-300,
+                0.05,
+                "in [0, 0.05) diameters (larger jitter makes initial overlaps)",
+            )?,
             seed: f.seed.unwrap_or(1),
         })
     }
 
-    fn time(&self, f: &SceneFile, materials: &[Material], species: &[Species], container: &Container, g: DVec3) -> Result<TimeControl, SceneError> {
+    fn time(
+        &self,
+        f: &SceneFile,
+        materials: &[Material],
+        species: &[Species],
+        container: &Container,
+        g: DVec3,
+    ) -> Result<TimeControl, SceneError> {
         let t = &f.time;
         // Characteristic impact speed: the rig's, or a fall across the container, or the wall's.
         let v = match *container {
             Container::Collision { speed, .. } => speed,
-            Container::Tumbler { diameter, omega, .. } => (2.0 * g.length() * diameter).sqrt().max(omega * diameter / 2.0),
+            Container::Tumbler {
+                diameter, omega, ..
+            } => (2.0 * g.length() * diameter)
+                .sqrt()
+                .max(omega * diameter / 2.0),
             Container::Box { height, .. } => (2.0 * g.length() * height).sqrt(),
         }
         .max(0.01);
         let contact_time = contact_time(materials, species, container, v);
         let dt_limit = contact_time / 10.0;
-        let thermal_dt_limit = self.heated.as_ref().map(|h| thermal_dt_limit(materials, species, container, h, v));
+        let thermal_dt_limit = self
+            .heated
+            .as_ref()
+            .map(|h| thermal_dt_limit(materials, species, container, h, v));
         let neck_dt_limit = neck_dt_limit(materials, species, container, v);
         let dt = match &t.dt {
-            DtFile::Seconds(s) => self.range("time.dt", *s, 0.0, f64::INFINITY, "a positive time step in s, or \"auto\"")?,
-            DtFile::Keyword(k) if k == "auto" => contact_time * self.range("time.dt_fraction", t.dt_fraction.unwrap_or(0.05), 0.0, 0.1 + 1e-12, "in (0, 0.1] of the Hertz contact time")?,
-            DtFile::Keyword(k) => return Err(self.bad("time.dt", format!("\"{k}\""), "must be a time step in s or \"auto\"")),
+            DtFile::Seconds(s) => self.range(
+                "time.dt",
+                *s,
+                0.0,
+                f64::INFINITY,
+                "a positive time step in s, or \"auto\"",
+            )?,
+            DtFile::Keyword(k) if k == "auto" => {
+                contact_time
+                    * self.range(
+                        "time.dt_fraction",
+                        t.dt_fraction.unwrap_or(0.05),
+                        0.0,
+                        0.1 + 1e-12,
+                        "in (0, 0.1] of the Hertz contact time",
+                    )?
+            }
+            DtFile::Keyword(k) => {
+                return Err(self.bad(
+                    "time.dt",
+                    format!("\"{k}\""),
+                    "must be a time step in s or \"auto\"",
+                ))
+            }
         };
-        let settle = self.range("time.settle", t.settle.unwrap_or(0.0), -1e-300, f64::INFINITY, ">= 0 s")?;
+        let settle = self.range(
+            "time.settle",
+            t.settle.unwrap_or(0.0),
+            -1e-300,
+            f64::INFINITY,
+            ">= 0 s",
+        )?;
         let run = match (t.duration, t.revolutions, container) {
             (Some(d), None, _) => self.range("time.duration", d, 0.0, f64::INFINITY, "> 0 s")?,
-            (None, Some(r), Container::Tumbler { omega, .. }) if *omega > 0.0 => self.range("time.revolutions", r, 0.0, f64::INFINITY, "> 0")? * std::f64::consts::TAU / omega,
-            (None, Some(r), _) => return Err(self.bad("time.revolutions", r, "only a rotating tumbler counts revolutions; give time.duration")),
-            (Some(_), Some(_), _) => return Err(self.bad("time.duration", "(with time.revolutions)", "give one of duration or revolutions")),
-            (None, None, _) => return Err(self.bad("time.duration", "(missing)", "give time.duration [s] or time.revolutions")),
+            (None, Some(r), Container::Tumbler { omega, .. }) if *omega > 0.0 => {
+                self.range("time.revolutions", r, 0.0, f64::INFINITY, "> 0")?
+                    * std::f64::consts::TAU
+                    / omega
+            }
+            (None, Some(r), _) => {
+                return Err(self.bad(
+                    "time.revolutions",
+                    r,
+                    "only a rotating tumbler counts revolutions; give time.duration",
+                ))
+            }
+            (Some(_), Some(_), _) => {
+                return Err(self.bad(
+                    "time.duration",
+                    "(with time.revolutions)",
+                    "give one of duration or revolutions",
+                ))
+            }
+            (None, None, _) => {
+                return Err(self.bad(
+                    "time.duration",
+                    "(missing)",
+                    "give time.duration [s] or time.revolutions",
+                ))
+            }
         };
-        let stats = self.range("time.stats_interval", t.stats_interval, 0.0, f64::INFINITY, "> 0 s")?;
+        let stats = self.range(
+            "time.stats_interval",
+            t.stats_interval,
+            0.0,
+            f64::INFINITY,
+            "> 0 s",
+        )?;
         let steps = |s: f64| (s / dt).round() as u64;
         Ok(TimeControl {
             dt,
@@ -350,15 +795,32 @@ pub const NECK_STEPS: f64 = 5.0;
 
 /// The largest step resolving every adhesive pair's neck in `NECK_STEPS` steps at speed `v`;
 /// `None` without adhesion.
-fn neck_dt_limit(materials: &[Material], species: &[Species], container: &Container, v: f64) -> Option<f64> {
+fn neck_dt_limit(
+    materials: &[Material],
+    species: &[Species],
+    container: &Container,
+    v: f64,
+) -> Option<f64> {
     let wall = match container {
-        Container::Tumbler { wall_material, .. } | Container::Box { wall_material, .. } => Some(*wall_material),
+        Container::Tumbler { wall_material, .. } | Container::Box { wall_material, .. } => {
+            Some(*wall_material)
+        }
         Container::Collision { .. } => None,
     };
     let r_wall = species.iter().map(|s| s.radius).fold(0.0, f64::max);
     let mut limit: Option<f64> = None;
     for (k, a) in species.iter().enumerate() {
-        let mut partners: Vec<(usize, f64, f64)> = species[k..].iter().map(|b| (b.material, b.radius, (materials[a.material].surface_energy * materials[b.material].surface_energy).sqrt())).collect();
+        let mut partners: Vec<(usize, f64, f64)> = species[k..]
+            .iter()
+            .map(|b| {
+                (
+                    b.material,
+                    b.radius,
+                    (materials[a.material].surface_energy * materials[b.material].surface_energy)
+                        .sqrt(),
+                )
+            })
+            .collect();
         if let Some(w) = wall {
             partners.push((w, r_wall, materials[w].surface_energy));
         }
@@ -367,9 +829,12 @@ fn neck_dt_limit(materials: &[Material], species: &[Species], container: &Contai
                 continue;
             }
             let (ma, mb) = (&materials[a.material], &materials[mb]);
-            let e_star = 1.0 / ((1.0 - ma.poisson.powi(2)) / ma.young + (1.0 - mb.poisson.powi(2)) / mb.young);
+            let e_star = 1.0
+                / ((1.0 - ma.poisson.powi(2)) / ma.young + (1.0 - mb.poisson.powi(2)) / mb.young);
             let r_star = a.radius * rb / (a.radius + rb);
-            let neck = 3.0 * (std::f64::consts::PI * gamma / (4.0 * e_star)).powf(2.0 / 3.0) * r_star.cbrt();
+            let neck = 3.0
+                * (std::f64::consts::PI * gamma / (4.0 * e_star)).powf(2.0 / 3.0)
+                * r_star.cbrt();
             let dt = neck / (NECK_STEPS * v);
             limit = Some(limit.map_or(dt, |l: f64| l.min(dt)));
         }
@@ -383,10 +848,19 @@ const THERMAL_COORDINATION: f64 = 12.0;
 /// Largest dt with dt·ΣHc/C ≤ 0.2 (the run-time guard's ratio, eq. 2.35) when a particle has
 /// `THERMAL_COORDINATION` contacts as deep as a Hertz impact at speed `v` with its stiffest,
 /// best-conducting partner (walls by Hc_WP/Hc_PP).
-fn thermal_dt_limit(materials: &[Material], species: &[Species], container: &Container, heat: &Heat, v: f64) -> f64 {
+fn thermal_dt_limit(
+    materials: &[Material],
+    species: &[Species],
+    container: &Container,
+    heat: &Heat,
+    v: f64,
+) -> f64 {
     use crate::laws::timestep::hertz_max_overlap;
     let wall = match (container, heat.wall_temperature) {
-        (Container::Tumbler { wall_material, .. } | Container::Box { wall_material, .. }, Some(_)) => Some(*wall_material),
+        (
+            Container::Tumbler { wall_material, .. } | Container::Box { wall_material, .. },
+            Some(_),
+        ) => Some(*wall_material),
         _ => None,
     };
     let r_wall = species.iter().map(|s| s.radius).fold(0.0, f64::max);
@@ -396,20 +870,40 @@ fn thermal_dt_limit(materials: &[Material], species: &[Species], container: &Con
         let volume = 4.0 / 3.0 * std::f64::consts::PI * s.radius.powi(3);
         let capacity = m.density * m.heat_capacity.unwrap_or(f64::INFINITY) * volume;
         let mass = m.density * volume;
-        let mut partners: Vec<(usize, f64, f64, f64)> = species.iter().map(|o| (o.material, o.radius, 1.0, materials[o.material].density * 4.0 / 3.0 * std::f64::consts::PI * o.radius.powi(3))).collect();
+        let mut partners: Vec<(usize, f64, f64, f64)> = species
+            .iter()
+            .map(|o| {
+                (
+                    o.material,
+                    o.radius,
+                    1.0,
+                    materials[o.material].density * 4.0 / 3.0
+                        * std::f64::consts::PI
+                        * o.radius.powi(3),
+                )
+            })
+            .collect();
         if let Some(w) = wall {
             partners.push((w, r_wall, heat.wall_conductance_ratio, f64::INFINITY));
         }
         for (pm, pr, ratio, pmass) in partners {
             let o = &materials[pm];
-            let e_star = 1.0 / ((1.0 - m.poisson.powi(2)) / m.young + (1.0 - o.poisson.powi(2)) / o.young);
+            let e_star =
+                1.0 / ((1.0 - m.poisson.powi(2)) / m.young + (1.0 - o.poisson.powi(2)) / o.young);
             let r_star = s.radius * pr / (s.radius + pr);
-            let m_star = if pmass.is_finite() { mass * pmass / (mass + pmass) } else { mass };
+            let m_star = if pmass.is_finite() {
+                mass * pmass / (mass + pmass)
+            } else {
+                mass
+            };
             let a = (r_star * hertz_max_overlap(m_star, r_star, e_star, v)).sqrt();
             let (ka, kb) = (m.conductivity.unwrap_or(0.0), o.conductivity.unwrap_or(0.0));
             let hc = ratio * 2.0 * 2.0 * ka * kb / (ka + kb).max(f64::MIN_POSITIVE) * a;
             if hc > 0.0 {
-                limit = limit.min(crate::gpu::simulation::THERMAL_RATIO_LIMIT * capacity / (THERMAL_COORDINATION * hc));
+                limit = limit.min(
+                    crate::gpu::simulation::THERMAL_RATIO_LIMIT * capacity
+                        / (THERMAL_COORDINATION * hc),
+                );
             }
         }
     }
@@ -417,9 +911,16 @@ fn thermal_dt_limit(materials: &[Material], species: &[Species], container: &Con
 }
 
 /// Shortest Hertz contact time over all species pairs and species–wall pairs at speed `v`.
-pub(crate) fn contact_time(materials: &[Material], species: &[Species], container: &Container, v: f64) -> f64 {
+pub(crate) fn contact_time(
+    materials: &[Material],
+    species: &[Species],
+    container: &Container,
+    v: f64,
+) -> f64 {
     let wall_material = match container {
-        Container::Tumbler { wall_material, .. } | Container::Box { wall_material, .. } => Some(*wall_material),
+        Container::Tumbler { wall_material, .. } | Container::Box { wall_material, .. } => {
+            Some(*wall_material)
+        }
         Container::Collision { .. } => None,
     };
     let wall_radius = species.iter().map(|s| s.radius).fold(0.0, f64::max);
@@ -431,11 +932,17 @@ pub(crate) fn contact_time(materials: &[Material], species: &[Species], containe
     for (i, &(ma, ra)) in bodies.iter().enumerate() {
         for &(mb, rb) in &bodies[..=i.min(species.len() - 1)] {
             let (a, b) = (&materials[ma], &materials[mb]);
-            let e_star = 1.0 / ((1.0 - a.poisson.powi(2)) / a.young + (1.0 - b.poisson.powi(2)) / b.young);
-            let mass = |m: &Material, r: f64| m.density * 4.0 / 3.0 * std::f64::consts::PI * r.powi(3);
+            let e_star =
+                1.0 / ((1.0 - a.poisson.powi(2)) / a.young + (1.0 - b.poisson.powi(2)) / b.young);
+            let mass =
+                |m: &Material, r: f64| m.density * 4.0 / 3.0 * std::f64::consts::PI * r.powi(3);
             let (m1, m2) = (mass(a, ra), mass(b, rb));
             // A wall particle is immovable: the effective mass is the free particle's.
-            let m_star = if i >= species.len() { m2 } else { m1 * m2 / (m1 + m2) };
+            let m_star = if i >= species.len() {
+                m2
+            } else {
+                m1 * m2 / (m1 + m2)
+            };
             let r_star = ra * rb / (ra + rb);
             best = best.min(hertz_contact_time(m_star, r_star, e_star, v));
         }

@@ -18,7 +18,9 @@ pub enum FillError {
 /// Whether `p` (container frame) lies inside the cross-section with `margin` to spare.
 fn inside(container: &Container, p: DVec3, margin: f64) -> bool {
     match *container {
-        Container::Tumbler { shape, diameter, .. } => {
+        Container::Tumbler {
+            shape, diameter, ..
+        } => {
             let h = diameter / 2.0 - margin;
             match shape {
                 Shape::Circle => p.x * p.x + p.y * p.y <= h * h,
@@ -29,7 +31,9 @@ fn inside(container: &Container, p: DVec3, margin: f64) -> bool {
                 }
             }
         }
-        Container::Box { width, height, .. } => p.x.abs() <= width / 2.0 - margin && p.y >= margin && p.y <= height - margin,
+        Container::Box { width, height, .. } => {
+            p.x.abs() <= width / 2.0 - margin && p.y >= margin && p.y <= height - margin
+        }
         Container::Collision { .. } => true,
     }
 }
@@ -37,15 +41,27 @@ fn inside(container: &Container, p: DVec3, margin: f64) -> bool {
 /// Volume of the container's interior [m³].
 fn container_volume(container: &Container) -> f64 {
     match *container {
-        Container::Tumbler { shape, diameter, length, .. } => {
+        Container::Tumbler {
+            shape,
+            diameter,
+            length,
+            ..
+        } => {
             let area = match shape {
                 Shape::Circle => std::f64::consts::PI * diameter * diameter / 4.0,
                 Shape::Square => diameter * diameter,
-                Shape::Ellipse { aspect } => std::f64::consts::PI * aspect * diameter * diameter / 4.0,
+                Shape::Ellipse { aspect } => {
+                    std::f64::consts::PI * aspect * diameter * diameter / 4.0
+                }
             };
             area * length
         }
-        Container::Box { width, height, length, .. } => width * height * length,
+        Container::Box {
+            width,
+            height,
+            length,
+            ..
+        } => width * height * length,
         Container::Collision { .. } => 0.0,
     }
 }
@@ -56,16 +72,31 @@ pub fn initial_particles(scene: &Scene) -> Result<Particles, FillError> {
     let d = 2.0 * r_max;
     let wall_body = scene.species.len() as u32;
     let (free, species) = match scene.container {
-        Container::Collision { speed, angle, gap } => return Ok(collision_pair(scene, speed, angle, gap)),
+        Container::Collision { speed, angle, gap } => {
+            return Ok(collision_pair(scene, speed, angle, gap))
+        }
         ref c => lattice_fill(scene, c, d)?,
     };
     let walls = match scene.container {
-        Container::Tumbler { shape, diameter, length, .. } => tumbler_wall(shape, diameter, length, r_max),
-        Container::Box { width, height, length, .. } => box_wall(width, height, length, r_max),
+        Container::Tumbler {
+            shape,
+            diameter,
+            length,
+            ..
+        } => tumbler_wall(shape, diameter, length, r_max),
+        Container::Box {
+            width,
+            height,
+            length,
+            ..
+        } => box_wall(width, height, length, r_max),
         Container::Collision { .. } => Vec::new(),
     };
     let n_free = free.len();
-    let mut radius: Vec<f64> = species.iter().map(|&s| scene.species[s as usize].radius).collect();
+    let mut radius: Vec<f64> = species
+        .iter()
+        .map(|&s| scene.species[s as usize].radius)
+        .collect();
     radius.extend(std::iter::repeat_n(r_max, walls.len()));
     let mut body = species;
     body.extend(std::iter::repeat_n(wall_body, walls.len()));
@@ -74,7 +105,13 @@ pub fn initial_particles(scene: &Scene) -> Result<Particles, FillError> {
     let n = position.len();
     let temperature = match &scene.heat {
         Some(h) => (0..n)
-            .map(|i| if i < n_free { scene.species[body[i] as usize].initial_temperature } else { h.wall_temperature.unwrap_or(h.initial_temperature) })
+            .map(|i| {
+                if i < n_free {
+                    scene.species[body[i] as usize].initial_temperature
+                } else {
+                    h.wall_temperature.unwrap_or(h.initial_temperature)
+                }
+            })
             .collect(),
         None => Vec::new(),
     };
@@ -91,7 +128,11 @@ pub fn initial_particles(scene: &Scene) -> Result<Particles, FillError> {
     })
 }
 
-fn lattice_fill(scene: &Scene, container: &Container, d: f64) -> Result<(Vec<DVec3>, Vec<u32>), FillError> {
+fn lattice_fill(
+    scene: &Scene,
+    container: &Container,
+    d: f64,
+) -> Result<(Vec<DVec3>, Vec<u32>), FillError> {
     let length = match *container {
         Container::Tumbler { length, .. } | Container::Box { length, .. } => length,
         Container::Collision { .. } => unreachable!("collision rigs have no lattice"),
@@ -99,7 +140,11 @@ fn lattice_fill(scene: &Scene, container: &Container, d: f64) -> Result<(Vec<DVe
     // Count: fill level × volume × packing / mean particle volume (shares are by volume).
     let vol = |r: f64| 4.0 / 3.0 * std::f64::consts::PI * r.powi(3);
     let bed_volume = scene.fill.level * container_volume(container) * scene.fill.packing;
-    let counts: Vec<usize> = scene.species.iter().map(|s| (bed_volume * s.share / vol(s.radius)).round() as usize).collect();
+    let counts: Vec<usize> = scene
+        .species
+        .iter()
+        .map(|s| (bed_volume * s.share / vol(s.radius)).round() as usize)
+        .collect();
     let wanted: usize = counts.iter().sum();
 
     // Hexagonal lattice: triangular layers in the cross-section (rows a apart along x, a√3/2
@@ -118,8 +163,14 @@ fn lattice_fill(scene: &Scene, container: &Container, d: f64) -> Result<(Vec<DVe
     let dz = length / n_layers as f64;
     let row = a * 3f64.sqrt() / 2.0;
     let (lo, hi) = match *container {
-        Container::Tumbler { diameter, .. } => (DVec3::new(-diameter / 2.0, -diameter / 2.0, 0.0), DVec3::new(diameter / 2.0, diameter / 2.0, 0.0)),
-        Container::Box { width, height, .. } => (DVec3::new(-width / 2.0, 0.0, 0.0), DVec3::new(width / 2.0, height, 0.0)),
+        Container::Tumbler { diameter, .. } => (
+            DVec3::new(-diameter / 2.0, -diameter / 2.0, 0.0),
+            DVec3::new(diameter / 2.0, diameter / 2.0, 0.0),
+        ),
+        Container::Box { width, height, .. } => (
+            DVec3::new(-width / 2.0, 0.0, 0.0),
+            DVec3::new(width / 2.0, height, 0.0),
+        ),
         Container::Collision { .. } => unreachable!(),
     };
     let n_x = ((hi.x - lo.x) / a).ceil() as i64 + 1;
@@ -133,16 +184,28 @@ fn lattice_fill(scene: &Scene, container: &Container, d: f64) -> Result<(Vec<DVe
             let shift = if j.rem_euclid(2) == 1 { 0.5 * a } else { 0.0 };
             for i in -n_x..=n_x {
                 let p = DVec3::new(i as f64 * a + shift + bx, j as f64 * row + by, z);
-                if p.x >= lo.x && p.x <= hi.x && p.y >= lo.y && p.y <= hi.y && inside(container, p, 0.55 * d) {
+                if p.x >= lo.x
+                    && p.x <= hi.x
+                    && p.y >= lo.y
+                    && p.y <= hi.y
+                    && inside(container, p, 0.55 * d)
+                {
                     sites.push(p);
                 }
             }
         }
     }
     if sites.len() < wanted {
-        return Err(FillError::TooFull { sites: sites.len(), wanted });
+        return Err(FillError::TooFull {
+            sites: sites.len(),
+            wanted,
+        });
     }
-    sites.sort_by(|p, q| (p.y, p.x, p.z).partial_cmp(&(q.y, q.x, q.z)).unwrap_or(std::cmp::Ordering::Equal));
+    sites.sort_by(|p, q| {
+        (p.y, p.x, p.z)
+            .partial_cmp(&(q.y, q.x, q.z))
+            .unwrap_or(std::cmp::Ordering::Equal)
+    });
     sites.truncate(wanted);
     let mut rng = SplitMix(scene.fill.seed);
     for p in &mut sites {
@@ -154,7 +217,12 @@ fn lattice_fill(scene: &Scene, container: &Container, d: f64) -> Result<(Vec<DVe
 }
 
 /// Species per site: sites are ordered by the arrangement's key and handed out species by species.
-fn assign_species(scene: &Scene, sites: &[DVec3], counts: &[usize], rng: &mut SplitMix) -> Vec<u32> {
+fn assign_species(
+    scene: &Scene,
+    sites: &[DVec3],
+    counts: &[usize],
+    rng: &mut SplitMix,
+) -> Vec<u32> {
     let mut order: Vec<usize> = (0..sites.len()).collect();
     let key = |i: usize| -> f64 {
         let p = sites[i];
@@ -175,7 +243,12 @@ fn assign_species(scene: &Scene, sites: &[DVec3], counts: &[usize], rng: &mut Sp
         }
     } else {
         let keys: Vec<f64> = (0..sites.len()).map(key).collect();
-        order.sort_by(|&p, &q| keys[p].partial_cmp(&keys[q]).unwrap_or(std::cmp::Ordering::Equal).then(p.cmp(&q)));
+        order.sort_by(|&p, &q| {
+            keys[p]
+                .partial_cmp(&keys[q])
+                .unwrap_or(std::cmp::Ordering::Equal)
+                .then(p.cmp(&q))
+        });
     }
     let mut species = vec![0u32; sites.len()];
     let mut next = 0;
@@ -205,7 +278,10 @@ fn collision_pair(scene: &Scene, speed: f64, angle: f64, gap: f64) -> Particles 
         body: vec![s1, s2],
         wall_reference: Vec::new(),
         temperature: match scene.heat {
-            Some(_) => vec![scene.species[0].initial_temperature, scene.species[s2 as usize].initial_temperature],
+            Some(_) => vec![
+                scene.species[0].initial_temperature,
+                scene.species[s2 as usize].initial_temperature,
+            ],
             None => Vec::new(),
         },
     }

@@ -9,7 +9,9 @@ use crate::scene::Shape;
 /// normals. `outline(t)` for t in [0, 1) traces the curve.
 fn sample_outline(outline: impl Fn(f64) -> DVec3, spacing: f64) -> Vec<(DVec3, DVec3)> {
     const FINE: usize = 4096;
-    let pts: Vec<DVec3> = (0..=FINE).map(|k| outline(k as f64 / FINE as f64)).collect();
+    let pts: Vec<DVec3> = (0..=FINE)
+        .map(|k| outline(k as f64 / FINE as f64))
+        .collect();
     let mut arc = vec![0.0];
     for k in 0..FINE {
         arc.push(arc[k] + (pts[k + 1] - pts[k]).length());
@@ -40,7 +42,9 @@ pub fn tumbler_wall(shape: Shape, diameter: f64, length: f64, wall_radius: f64) 
         let phi = std::f64::consts::TAU * t;
         match shape {
             Shape::Circle => DVec3::new(half * phi.cos(), half * phi.sin(), 0.0),
-            Shape::Ellipse { aspect } => DVec3::new(half * phi.cos(), aspect * half * phi.sin(), 0.0),
+            Shape::Ellipse { aspect } => {
+                DVec3::new(half * phi.cos(), aspect * half * phi.sin(), 0.0)
+            }
             Shape::Square => {
                 // Perimeter of the square walked at constant speed, counter-clockwise from (h, -h).
                 let u = 4.0 * t.fract(); // t = 1 closes the loop at t = 0

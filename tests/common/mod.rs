@@ -12,7 +12,8 @@ use kiln::state::SimState;
 
 /// A GPU device; tests that need one fail (not skip) without it, so CI cannot pass silently.
 pub fn gpu() -> GpuContext {
-    GpuContext::new().unwrap_or_else(|e| panic!("GPU tests need an adapter (CI installs lavapipe): {e}"))
+    GpuContext::new()
+        .unwrap_or_else(|e| panic!("GPU tests need an adapter (CI installs lavapipe): {e}"))
 }
 
 pub fn scene(text: &str) -> Scene {
@@ -20,7 +21,11 @@ pub fn scene(text: &str) -> Scene {
 }
 
 pub fn initial_state(scene: &Scene) -> SimState {
-    SimState { step: 0, particles: initial_particles(scene).expect("fill"), contacts: Vec::new() }
+    SimState {
+        step: 0,
+        particles: initial_particles(scene).expect("fill"),
+        contacts: Vec::new(),
+    }
 }
 
 /// The soft bead material of the small test drums (E = 10 MPa keeps dt = 1e-5 s stable); tests
@@ -28,8 +33,16 @@ pub fn initial_state(scene: &Scene) -> SimState {
 pub const SOFT_BEAD: &str = "[[material]]\nname = \"bead\"\nyoung = 1.0e7\npoisson = 0.3\ndensity = 1000.0\nfriction = 0.35\ndamping = 5.0e-5\n";
 
 /// Two 100 µm quartz-like spheres of the reference's collision tests (section 2.1.1.3).
-pub fn collision_text(speed: f64, angle_deg: f64, yield_stress: Option<f64>, friction: f64, dt: &str) -> String {
-    let yield_line = yield_stress.map(|y| format!("yield_stress = {y:e}")).unwrap_or_default();
+pub fn collision_text(
+    speed: f64,
+    angle_deg: f64,
+    yield_stress: Option<f64>,
+    friction: f64,
+    dt: &str,
+) -> String {
+    let yield_line = yield_stress
+        .map(|y| format!("yield_stress = {y:e}"))
+        .unwrap_or_default();
     format!(
         r#"
 name = "collision"
