@@ -9,7 +9,7 @@
 // re-forms. Slots of pairs that were not open already hold zeros and are not written again:
 // most listed pairs are apart, and their writes were most of the pass's memory traffic.
 fn clear_contact(slot: u32, hb: vec4<f32>) {
-    if (hb.x == 0.0 && hb.w == 0.0) {
+    if (!history_is_open(hb)) {
         // Not open last step either: its slots already hold zeros (a rebuild clears them all).
         return;
     }
@@ -24,12 +24,25 @@ fn clear_contact(slot: u32, hb: vec4<f32>) {
     }
     if (MODEL_HEAT && nbr[slot] >= params.n_free) {
         // Wall contact durations, in steps, binned by powers of two.
-        atomicAdd(&contact_times[min(firstLeadingBit(max(u32(hb.z), 1u)), 31u)], 1u);
+        atomicAdd(&contact_times[min(firstLeadingBit(max(u32(history_age(hb)), 1u)), 31u)], 1u);
     }
-    hist_a[slot] = vec4<f32>(0.0);
-    hist_b[slot] = vec4<f32>(0.0);
+    store_history(slot, PackedHistory(vec4<f32>(0.0), vec4<f32>(0.0), vec4<f32>(0.0)));
+}
+
+// The packed history of a slot; its third part exists only in adhesive scenes.
+fn load_history(slot: u32) -> PackedHistory {
+    var c = vec4<f32>(0.0);
     if (MODEL_ADHESION) {
-        hist_c[slot] = vec4<f32>(0.0);
+        c = hist_c[slot];
+    }
+    return PackedHistory(hist_a[slot], hist_b[slot], c);
+}
+
+fn store_history(slot: u32, p: PackedHistory) {
+    hist_a[slot] = p.a;
+    hist_b[slot] = p.b;
+    if (MODEL_ADHESION) {
+        hist_c[slot] = p.c;
     }
 }
 
@@ -57,7 +70,7 @@ fn contact_forces(@builtin(global_invocation_id) gid: vec3<u32>) {
         var queue = in_contact(pi.w + pj.w - length(d));
         if (!queue) {
             let hb = hist_b[slot];
-            queue = MODEL_ADHESION && hb.w > 0.0;
+            queue = MODEL_ADHESION && history_holds_neck(hb);
             if (!queue) {
                 clear_contact(slot, hb);
             }
@@ -81,20 +94,11 @@ fn contact_forces(@builtin(global_invocation_id) gid: vec3<u32>) {
         let u_i = vi + cross(wi, lever_i * n);
         let u_j = vel[j].xyz + cross(omega[j].xyz, -lever_j * n);
         let geo = ContactGeometry(n, overlap, pi.w * pj.w / (pi.w + pj.w), u_i - u_j);
-        let ha = hist_a[slot];
-        let hb = hist_b[slot];
-        // hb.y packs the flags: 1 = tangential force increasing, 2 = peeled.
-        let bits = u32(hb.y);
-        var hc = vec4<f32>(0.0);
-        if (MODEL_ADHESION) {
-            hc = hist_c[slot];
-        }
-        let normal_history = NormalHistory(hb.x, hb.w, hc.x, hc.y, hc.z);
-        let history = ContactHistory(normal_history, (bits & 2u) != 0u, TangentialState(ha.xyz, ha.w, (bits & 1u) != 0u));
+        let packed = load_history(slot);
         let pair = pairs[pair_index(bi, body[j])];
-        let result = contact_force(geo, pair, history, params.dt);
+        let result = contact_force(geo, pair, unpack_history(packed), params.dt);
         if (!result.out.open) {
-            clear_contact(slot, hb); // an adhesive neck that broke
+            clear_contact(slot, packed.b); // an adhesive neck that broke
             continue;
         }
         let h = result.history;
@@ -103,13 +107,7 @@ fn contact_forces(@builtin(global_invocation_id) gid: vec3<u32>) {
             // smallest slot, so the report is the same however threads interleave.
             atomicMax(&flags[1], 0xffffffffu - slot);
         }
-        hist_a[slot] = vec4<f32>(h.tangential.force, h.tangential.reversal);
-        // z: the contact's age in steps (statistics only; exact in f32 up to 2^24 steps).
-        let new_bits = select(0u, 1u, h.tangential.increasing) + select(0u, 2u, h.peeled);
-        hist_b[slot] = vec4<f32>(h.normal.eta_max, f32(new_bits), hb.z + 1.0, h.normal.contact_radius);
-        if (MODEL_ADHESION) {
-            hist_c[slot] = vec4<f32>(h.normal.plastic_force, h.normal.plastic_radius, h.normal.yield_radius, 0.0);
-        }
+        store_history(slot, pack_history(h, history_age(packed.b) + 1.0));
         // w: the overlap (statistics) and, in the owner's torque slot, 1 per open contact.
         let tpl = result.out.torque_per_lever;
         slot_force[slot] = vec4<f32>(result.out.force, overlap);

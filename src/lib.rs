@@ -45,6 +45,7 @@ pub mod bench;
 pub mod cpu;
 pub mod gpu;
 pub mod laws;
+pub mod materials;
 pub mod model;
 pub mod render;
 pub mod run;

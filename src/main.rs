@@ -272,7 +272,7 @@ fn execute(command: Command) -> Result<(), Box<dyn std::error::Error>> {
             if let Some(limit) = t.neck_dt_limit {
                 println!(
                     "adhesion: time-step limit resolving the JKR neck in {} steps {limit:.3e} s",
-                    kiln::scene::NECK_STEPS
+                    kiln::laws::timestep::NECK_STEPS
                 );
             }
             let bonds = kiln::analysis::bond::scene_bond_numbers(&scene);

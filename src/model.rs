@@ -3,7 +3,7 @@
 
 use glam::DVec3;
 
-use crate::laws::PairParams;
+use crate::materials::{sphere_moment_of_inertia, Pair, PairTable};
 use crate::scene::{Container, Scene};
 use crate::state::Particles;
 
@@ -21,10 +21,8 @@ pub struct Grid {
 /// Derived constants of a run.
 #[derive(Clone, Debug)]
 pub struct Model {
-    /// Pair constants, `n_body_types × n_body_types`, row-major.
-    pub pairs: Vec<PairParams>,
-    /// Species + 1 (the wall).
-    pub n_body_types: usize,
+    /// The scene's pair constants (species, then the wall).
+    pub pairs: PairTable,
     /// Period of z [m] when the container is periodic along its axis.
     pub period_z: Option<f64>,
     /// Verlet skin [m].
@@ -43,80 +41,26 @@ pub struct Model {
 
 impl Model {
     pub fn new(scene: &Scene, particles: &Particles) -> Self {
-        let n_species = scene.species.len();
-        let wall_material = match scene.container {
-            Container::Tumbler { wall_material, .. } | Container::Box { wall_material, .. } => {
-                wall_material
-            }
-            Container::Collision { .. } => scene.species[0].material,
-        };
-        let material_of = |b: usize| {
-            if b < n_species {
-                scene.species[b].material
-            } else {
-                wall_material
-            }
-        };
-        let n_body_types = n_species + 1;
-        let mut pairs = Vec::with_capacity(n_body_types * n_body_types);
-        for a in 0..n_body_types {
-            for b in 0..n_body_types {
-                pairs.push(PairParams::from_materials(
-                    &scene.materials[material_of(a)],
-                    &scene.materials[material_of(b)],
-                ));
-            }
-        }
-        // Adhesion: a wall pair takes the wall material's Γ (the combining rule is for species).
-        let wall = n_species;
-        for a in 0..n_body_types {
-            for b in 0..n_body_types {
-                if (a == wall) != (b == wall) {
-                    pairs[a * n_body_types + b].surface_energy =
-                        scene.materials[wall_material].surface_energy as f32;
-                }
-            }
-        }
-        // Heat: wall pairs scaled by Hc_WP/Hc_PP, or insulated; no heat, no conductance.
-        for a in 0..n_body_types {
-            for b in 0..n_body_types {
-                let p = &mut pairs[a * n_body_types + b];
-                p.conductance = match &scene.heat {
-                    None => 0.0,
-                    Some(_) if a == wall && b == wall => 0.0,
-                    Some(h) if a == wall || b == wall => match h.wall_temperature {
-                        Some(_) => (p.conductance as f64 * h.wall_conductance_ratio) as f32,
-                        None => 0.0,
-                    },
-                    Some(_) => p.conductance,
-                };
-            }
-        }
+        let pairs = scene.pairs.clone();
+        // Per particle from its body type, not from the particle's stored radius (a state file
+        // stores the GPU's f32 radius), so a resumed run gets bit-identical masses.
+        let free_body =
+            |i: usize| (i < particles.n_free).then(|| pairs.body(particles.body[i] as usize));
         let inverse_heat_capacity = (0..particles.len())
             .map(|i| {
-                if i >= particles.n_free || scene.heat.is_none() {
-                    return 0.0;
-                }
-                let s = &scene.species[particles.body[i] as usize];
-                let m = &scene.materials[s.material];
-                1.0 / (m.density * m.heat_capacity.unwrap_or(0.0) * 4.0 / 3.0
-                    * std::f64::consts::PI
-                    * s.radius.powi(3))
+                free_body(i)
+                    .and_then(|b| b.heat_capacity)
+                    .map_or(0.0, |c| 1.0 / c)
             })
             .collect();
         let inverse = (0..particles.len())
             .map(|i| {
-                if i >= particles.n_free {
-                    return (0.0, 0.0);
-                }
-                // From the species, not the particle's stored radius (a state file stores the
-                // GPU's f32 radius), so a resumed run gets bit-identical masses.
-                let r = scene.species[particles.body[i] as usize].radius;
-                let m = scene.materials[material_of(particles.body[i] as usize)].density * 4.0
-                    / 3.0
-                    * std::f64::consts::PI
-                    * r.powi(3);
-                (1.0 / m, 1.0 / (0.4 * m * r * r))
+                free_body(i).map_or((0.0, 0.0), |b| {
+                    (
+                        1.0 / b.mass,
+                        1.0 / sphere_moment_of_inertia(b.mass, b.radius),
+                    )
+                })
             })
             .collect();
         let r_max = scene.max_radius();
@@ -138,7 +82,6 @@ impl Model {
         let max_neighbors = ((24.0 * ratio * ratio).ceil() as u32).clamp(24, 256);
         Model {
             pairs,
-            n_body_types,
             period_z,
             skin,
             min_radius: r_min,
@@ -149,9 +92,14 @@ impl Model {
         }
     }
 
+    /// Number of body types (species + 1, the wall).
+    pub fn n_body_types(&self) -> usize {
+        self.pairs.len()
+    }
+
     /// Pair constants of two body types.
-    pub fn pair(&self, a: u32, b: u32) -> &PairParams {
-        &self.pairs[a as usize * self.n_body_types + b as usize]
+    pub fn pair(&self, a: u32, b: u32) -> &Pair {
+        self.pairs.pair(a as usize, b as usize)
     }
 }
 

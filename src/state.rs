@@ -3,6 +3,7 @@
 
 use glam::{DQuat, DVec3};
 
+use crate::laws::history::ContactHistory;
 use crate::laws::normal::NormalHistory;
 use crate::laws::tangential::TangentialState;
 use serde::{Deserialize, Serialize};
@@ -50,7 +51,8 @@ impl Particles {
     }
 }
 
-/// One contact's history, keyed by the particle pair (i < j), as stored in state files.
+/// One contact's history, keyed by the particle pair (i < j), as stored in state files: the
+/// fields of [`ContactHistory`], flat.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct PairHistory {
     pub i: u32,
@@ -81,36 +83,40 @@ pub struct PairHistory {
 }
 
 impl PairHistory {
-    pub fn new(
-        i: u32,
-        j: u32,
-        normal: &NormalHistory,
-        tangential: &TangentialState,
-        peeled: bool,
-    ) -> Self {
+    /// The record of the contact between particles i < j.
+    pub fn new(i: u32, j: u32, h: &ContactHistory) -> Self {
+        let (n, t) = (&h.normal, &h.tangential);
         PairHistory {
             i,
             j,
-            eta_max: normal.eta_max,
-            tangential_force: tangential.force,
-            reversal: tangential.reversal,
-            increasing: tangential.increasing,
-            contact_radius: normal.contact_radius,
-            plastic_force: normal.plastic_force,
-            plastic_radius: normal.plastic_radius,
-            yield_radius: normal.yield_radius,
-            peeled,
+            eta_max: n.eta_max,
+            tangential_force: t.force,
+            reversal: t.reversal,
+            increasing: t.increasing,
+            contact_radius: n.contact_radius,
+            plastic_force: n.plastic_force,
+            plastic_radius: n.plastic_radius,
+            yield_radius: n.yield_radius,
+            peeled: h.peeled,
         }
     }
 
-    /// The normal law's part of the history.
-    pub fn normal_history(&self) -> NormalHistory {
-        NormalHistory {
-            eta_max: self.eta_max,
-            contact_radius: self.contact_radius,
-            plastic_force: self.plastic_force,
-            plastic_radius: self.plastic_radius,
-            yield_radius: self.yield_radius,
+    /// The contact's history.
+    pub fn history(&self) -> ContactHistory {
+        ContactHistory {
+            normal: NormalHistory {
+                eta_max: self.eta_max,
+                contact_radius: self.contact_radius,
+                plastic_force: self.plastic_force,
+                plastic_radius: self.plastic_radius,
+                yield_radius: self.yield_radius,
+            },
+            peeled: self.peeled,
+            tangential: TangentialState {
+                force: self.tangential_force,
+                reversal: self.reversal,
+                increasing: self.increasing,
+            },
         }
     }
 }

@@ -58,29 +58,4 @@ impl Stats {
         }
         writeln!(out)
     }
-
-    /// From the GPU's reduced struct.
-    pub fn from_reduced(
-        step: u64,
-        dt: f64,
-        r: &crate::gpu::params::Reduced,
-        n_free: usize,
-        heated: bool,
-    ) -> Self {
-        let mass = (r.mass as f64).max(f64::MIN_POSITIVE);
-        Stats {
-            step,
-            time: step as f64 * dt,
-            kinetic_translational: r.kinetic_translational as f64,
-            kinetic_rotational: r.kinetic_rotational as f64,
-            contacts: r.contacts as u64,
-            max_overlap: r.max_overlap as f64,
-            com_x: r.com_x as f64 / mass,
-            com_y: r.com_y as f64 / mass,
-            max_speed: r.max_speed as f64,
-            mean_temperature: heated.then(|| r.temperature_sum as f64 / n_free.max(1) as f64),
-            heat_content: heated.then_some(r.heat_content as f64),
-            max_thermal_ratio: heated.then_some(r.max_thermal_ratio as f64),
-        }
-    }
 }

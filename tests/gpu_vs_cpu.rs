@@ -4,7 +4,6 @@ mod common;
 
 use kiln::cpu::CpuSimulation;
 use kiln::gpu::GpuSimulation;
-use kiln::stats::Stats;
 
 /// Steps both simulations one step at a time and compares the two particles every step.
 fn compare_collision(speed: f64, angle: f64, yield_stress: Option<f64>) {
@@ -160,13 +159,7 @@ fn small_drum_settling_and_tumbling_matches_cpu_reference() {
     let end = scene.time.total_steps;
     cpu.advance_to(end);
     gpu.advance_to(end).unwrap();
-    let gs = Stats::from_reduced(
-        end,
-        scene.time.dt,
-        gpu.reduced(),
-        state.particles.n_free,
-        false,
-    );
+    let gs = gpu.stats();
     let cs = cpu.stats();
     assert_eq!(gs.step, cs.step);
     let rel = |a: f64, b: f64| (a - b).abs() / b.abs().max(1e-30);

@@ -2,8 +2,7 @@
 //! mirrors of the WGSL structs have the WGSL's sizes and field offsets.
 
 use kiln::gpu::kernels::{compose, KernelConstants, KERNELS};
-use kiln::gpu::params::{Reduced, StepClock, StepParams};
-use kiln::laws::PairParams;
+use kiln::gpu::params::{PairParams, Reduced, StepClock, StepParams};
 
 fn module(entry: &str) -> naga::Module {
     let spec = KERNELS.iter().find(|k| k.entry == entry).expect("kernel");

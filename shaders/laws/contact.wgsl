@@ -1,12 +1,6 @@
 // One contact in the fixed sub-model order: geometry -> normal -> damping -> tangential -> torque.
 // Mirror of src/laws/contact.rs.
 
-struct ContactHistory {
-    normal: NormalHistory,        // largest overlap; adhesive radii and plastic state
-    peeled: bool,                 // adhesive contacts: peeling has completed (eq. 2.25)
-    tangential: TangentialState,
-}
-
 struct ContactGeometry {
     normal: vec3<f32>,            // unit normal from i to j
     overlap: f32,                 // [m]
@@ -24,10 +18,6 @@ struct ContactOutput {
 struct ContactResult {
     out: ContactOutput,
     history: ContactHistory,
-}
-
-fn empty_history() -> ContactHistory {
-    return ContactHistory(NormalHistory(0.0, 0.0, 0.0, 0.0, 0.0), false, TangentialState(vec3<f32>(0.0), 0.0, false));
 }
 
 fn no_contact() -> ContactResult {

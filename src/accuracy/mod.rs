@@ -140,10 +140,12 @@ pub fn run_study(
                 )?]
             }
         }
-        other => return Err(format!(
+        other => {
+            return Err(format!(
             "unknown study \"{other}\"; known: timestep, thermal, stability, precision, stiffness"
         )
-        .into()),
+            .into())
+        }
     })
 }
 

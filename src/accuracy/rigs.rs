@@ -154,7 +154,7 @@ pub fn total_energy(scene: &Scene, model: &Model, state: &SimState) -> f64 {
             let eta = p.radius[i] + p.radius[j] - d.length();
             if eta > 0.0 {
                 let r_star = p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]);
-                let k = 4.0 / 3.0 * model.pair(p.body[i], p.body[j]).e_star as f64 * r_star.sqrt();
+                let k = 4.0 / 3.0 * model.pair(p.body[i], p.body[j]).e_star * r_star.sqrt();
                 e += 0.4 * k * eta.powf(2.5);
             }
         }

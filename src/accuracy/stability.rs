@@ -77,7 +77,7 @@ pub fn thermal_stability(ratios: &[f64]) -> Study {
         knob: "dt ΣHc / C (eq. 2.35)",
         error_meaning: "relative error after three e-folds (fails on overshoot or growth)",
         points,
-        guard: Some(crate::gpu::simulation::THERMAL_RATIO_LIMIT),
+        guard: Some(crate::laws::timestep::THERMAL_RATIO_LIMIT),
         failure,
     }
 }

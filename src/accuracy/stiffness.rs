@@ -6,7 +6,6 @@ use super::rigs;
 use super::{Point, Study};
 use crate::analysis::{mixing::mixing, profiles::free_surface_angle};
 use crate::gpu::{GpuContext, GpuSimulation};
-use crate::stats::Stats;
 
 /// What one drum run produced.
 struct DrumRun {
@@ -42,13 +41,7 @@ fn drum_run(
     let span = t.total_steps - t.settle_steps;
     for k in 1..=samples {
         sim.advance_to(t.settle_steps + span * k as u64 / samples as u64)?;
-        let stats = Stats::from_reduced(
-            sim.step(),
-            t.dt,
-            sim.reduced(),
-            state.particles.n_free,
-            true,
-        );
+        let stats = sim.stats();
         temperature.push(stats.mean_temperature.unwrap_or(f64::NAN));
         let p = sim.read_state()?.particles;
         segregation.push(mixing(&p, 0, cell).map_or(f64::NAN, |m| m.intensity_of_segregation));

@@ -101,7 +101,7 @@ pub fn thermal_study(ratios: &[f64]) -> Study {
         error_meaning:
             "relative error of the temperature difference of two spheres after one e-fold",
         points,
-        guard: Some(crate::gpu::simulation::THERMAL_RATIO_LIMIT),
+        guard: Some(crate::laws::timestep::THERMAL_RATIO_LIMIT),
         failure: None,
     }
 }
@@ -118,5 +118,5 @@ pub fn contact_bound_ratio(k: f64, c: f64) -> f64 {
         1.0,
     );
     let limit = drum.time.thermal_dt_limit.expect("heated");
-    crate::gpu::simulation::THERMAL_RATIO_LIMIT * drum.time.dt / limit
+    crate::laws::timestep::THERMAL_RATIO_LIMIT * drum.time.dt / limit
 }

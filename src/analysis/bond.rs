@@ -2,7 +2,8 @@
 //! give for a binary system (eqs. 3.2–3.5): the asymptotic state is mixed when the unlike pair
 //! binds strongest (both ratios below one), segregated otherwise.
 
-use crate::scene::{Container, Scene};
+use crate::materials::{effective_radius, PairTable};
+use crate::scene::Scene;
 
 /// Bo_vdw,ij = 2πΓ_ij R* / ((4/3)π g (R³ρ)_min), eq. 3.1: the adhesive force over the weight of
 /// the lighter particle (an immovable wall counts as infinitely heavy).
@@ -14,7 +15,7 @@ pub fn bond_number(
     rho_j: f64,
     gravity: f64,
 ) -> f64 {
-    let r_star = r_i * r_j / (r_i + r_j);
+    let r_star = effective_radius(r_i, r_j);
     let lighter = (r_i.powi(3) * rho_i).min(r_j.powi(3) * rho_j);
     2.0 * std::f64::consts::PI * surface_energy * r_star
         / (4.0 / 3.0 * std::f64::consts::PI * gravity * lighter)
@@ -50,50 +51,32 @@ pub fn binary_ratios(alpha: f64, beta: f64, phi: f64) -> (f64, f64) {
     )
 }
 
+/// Eq. 3.1 over a pair of body types of the table: Γ of the pair (its mixing or wall rule),
+/// R* of the two radii, and the lighter particle's mass (the wall is immovable).
+fn table_bond_number(table: &PairTable, a: usize, b: usize, gravity: f64) -> f64 {
+    let (ba, bb) = (table.body(a), table.body(b));
+    let r_star = effective_radius(ba.radius, bb.radius);
+    2.0 * std::f64::consts::PI * table.pair(a, b).surface_energy * r_star
+        / (gravity * ba.mass.min(bb.mass))
+}
+
 /// Bond numbers of every species pair of an adhesive scene, and of each species with the
-/// wall: `(label, Bo)`. Empty when nothing adheres.
+/// wall (wall particles of the largest species' size): `(label, Bo)`. Empty when nothing
+/// adheres.
 pub fn scene_bond_numbers(scene: &Scene) -> Vec<(String, f64)> {
     let g = scene.gravity.length();
-    let gamma = |a: usize, b: usize| {
-        (scene.materials[a].surface_energy * scene.materials[b].surface_energy).sqrt()
-    };
-    let mut out = Vec::new();
-    for (i, a) in scene.species.iter().enumerate() {
-        let ma = &scene.materials[a.material];
-        for b in &scene.species[i..] {
-            let mb = &scene.materials[b.material];
-            let bo = bond_number(
-                gamma(a.material, b.material),
-                a.radius,
-                ma.density,
-                b.radius,
-                mb.density,
-                g,
-            );
-            if bo > 0.0 {
-                out.push((format!("{}-{}", a.name, b.name), bo));
-            }
-        }
-        if let Container::Tumbler { wall_material, .. } | Container::Box { wall_material, .. } =
-            scene.container
-        {
-            let wall_gamma = scene.materials[wall_material].surface_energy;
-            // A flat wall of particles: R* of the species against wall particles of the largest
-            // species' size, the wall immovable.
-            let bo = bond_number(
-                wall_gamma,
-                a.radius,
-                ma.density,
-                scene.max_radius(),
-                f64::INFINITY,
-                g,
-            );
-            if bo > 0.0 {
-                out.push((format!("{}-wall", a.name), bo));
-            }
-        }
-    }
-    out
+    let table = &scene.pairs;
+    let name = |b: usize| scene.species.get(b).map_or("wall", |s| s.name.as_str());
+    table
+        .contact_pairs()
+        .map(|(a, b)| {
+            (
+                format!("{}-{}", name(a), name(b)),
+                table_bond_number(table, a, b, g),
+            )
+        })
+        .filter(|(_, bo)| *bo > 0.0)
+        .collect()
 }
 
 /// The binary prediction of a scene with exactly two species, species 0 as "1".
@@ -102,35 +85,8 @@ pub fn scene_binary_bond(scene: &Scene) -> Option<BinaryBond> {
         return None;
     }
     let g = scene.gravity.length();
-    let (s1, s2) = (&scene.species[0], &scene.species[1]);
-    let (m1, m2) = (&scene.materials[s1.material], &scene.materials[s2.material]);
-    let bo = |ga: f64, gb: f64, ra: f64, rhoa: f64, rb: f64, rhob: f64| {
-        bond_number((ga * gb).sqrt(), ra, rhoa, rb, rhob, g)
-    };
-    let bo_11 = bo(
-        m1.surface_energy,
-        m1.surface_energy,
-        s1.radius,
-        m1.density,
-        s1.radius,
-        m1.density,
-    );
-    let bo_22 = bo(
-        m2.surface_energy,
-        m2.surface_energy,
-        s2.radius,
-        m2.density,
-        s2.radius,
-        m2.density,
-    );
-    let bo_12 = bo(
-        m1.surface_energy,
-        m2.surface_energy,
-        s1.radius,
-        m1.density,
-        s2.radius,
-        m2.density,
-    );
+    let bo = |a, b| table_bond_number(&scene.pairs, a, b, g);
+    let (bo_11, bo_22, bo_12) = (bo(0, 0), bo(1, 1), bo(0, 1));
     (bo_12 > 0.0).then(|| BinaryBond {
         bo_11,
         bo_22,

@@ -37,21 +37,7 @@ impl CpuSimulation {
         let history = state
             .contacts
             .iter()
-            .map(|c| {
-                let tangential = crate::laws::tangential::TangentialState {
-                    force: c.tangential_force,
-                    reversal: c.reversal,
-                    increasing: c.increasing,
-                };
-                (
-                    (c.i, c.j),
-                    ContactHistory {
-                        normal: c.normal_history(),
-                        peeled: c.peeled,
-                        tangential,
-                    },
-                )
-            })
+            .map(|c| ((c.i, c.j), c.history()))
             .collect();
         CpuSimulation {
             scene: scene.clone(),
@@ -246,7 +232,7 @@ impl CpuSimulation {
         st.contacts = self
             .history
             .iter()
-            .map(|(&(i, j), h)| PairHistory::new(i, j, &h.normal, &h.tangential, h.peeled))
+            .map(|(&(i, j), h)| PairHistory::new(i, j, h))
             .collect();
         st
     }

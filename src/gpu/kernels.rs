@@ -30,11 +30,12 @@ pub struct KernelSpec {
 
 const COMMON: &str = include_str!("../../shaders/common.wgsl");
 const GRID: &str = include_str!("../../shaders/grid.wgsl");
-const LAWS: [&str; 5] = [
+const LAWS: [&str; 6] = [
     include_str!("../../shaders/laws/normal.wgsl"),
     include_str!("../../shaders/laws/adhesion.wgsl"),
     include_str!("../../shaders/laws/tangential.wgsl"),
     include_str!("../../shaders/laws/tangential_adhesion.wgsl"),
+    include_str!("../../shaders/laws/history.wgsl"),
     include_str!("../../shaders/laws/contact.wgsl"),
 ];
 const CONTACT_FORCES: &str = include_str!("../../shaders/contact_forces.wgsl");
@@ -248,16 +249,16 @@ impl KernelConstants {
     /// The constants a pair table needs.
     pub fn for_pairs(
         max_neighbors: u32,
-        pairs: &[crate::laws::PairParams],
+        pairs: &crate::materials::PairTable,
         heat: bool,
         orientation: bool,
     ) -> Self {
         KernelConstants {
             max_neighbors,
-            plastic: pairs.iter().any(|p| p.plastic == 1),
-            damping: pairs.iter().any(|p| p.damping > 0.0),
+            plastic: pairs.pairs().iter().any(|p| p.yield_pressure.is_some()),
+            damping: pairs.pairs().iter().any(|p| p.damping > 0.0),
             heat,
-            adhesion: pairs.iter().any(|p| p.surface_energy > 0.0),
+            adhesion: pairs.pairs().iter().any(|p| p.surface_energy > 0.0),
             orientation,
         }
     }

@@ -3,6 +3,8 @@
 
 use bytemuck::{Pod, Zeroable};
 
+use crate::materials::Pair;
+
 /// Run-constant parameters of the step. Units in the WGSL comments.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
@@ -50,4 +52,42 @@ pub struct Reduced {
     pub heat_content: f32,
     pub max_thermal_ratio: f32,
     pub _pad: u32,
+}
+
+/// A pair's constants as the kernels read them (f32), converted once from the f64
+/// [`Pair`] of the pair table.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct PairParams {
+    /// E* [Pa].
+    pub e_star: f32,
+    /// G* [Pa].
+    pub g_star: f32,
+    /// μ [-].
+    pub mu: f32,
+    /// p_y [Pa]; read only when `plastic == 1`.
+    pub yield_pressure: f32,
+    /// 1 when the pair yields, 0 when it stays elastic (WGSL has no `Option`).
+    pub plastic: u32,
+    /// c_0 E*/(1-ν²) of eq. 2.32 [Pa s].
+    pub damping: f32,
+    /// Hc / a = 2 k_s of eq. 2.33, the wall rule applied [W/(m K)].
+    pub conductance: f32,
+    /// Γ [J/m²]; 0 = no adhesion.
+    pub surface_energy: f32,
+}
+
+impl From<&Pair> for PairParams {
+    fn from(p: &Pair) -> Self {
+        PairParams {
+            e_star: p.e_star as f32,
+            g_star: p.g_star as f32,
+            mu: p.mu as f32,
+            yield_pressure: p.yield_pressure.unwrap_or(0.0) as f32,
+            plastic: u32::from(p.yield_pressure.is_some()),
+            damping: p.damping as f32,
+            conductance: p.conductance as f32,
+            surface_energy: p.surface_energy as f32,
+        }
+    }
 }

@@ -14,18 +14,18 @@ use super::context::{GpuContext, GpuError};
 use super::kernels::{GpuKernels, KernelConstants, REDUCE_THREADS, WORKGROUP_SIZE};
 use super::params::{Reduced, StepClock, StepParams};
 use super::state::GpuState;
+use crate::laws::history::{history_is_open, unpack_history, PackedHistory};
+use crate::laws::timestep::THERMAL_RATIO_LIMIT;
 use crate::model::Model;
 use crate::scene::Scene;
-use crate::state::SimState;
+use crate::state::{PairHistory, SimState};
+use crate::stats::Stats;
 
 /// Longest batch of steps recorded into one submission.
 pub const MAX_BATCH: u64 = 256;
 /// Shortest batch worth running on old lists; below it the lists are rebuilt first.
 const MIN_BATCH: u64 = 8;
 const REDUCED_BYTES: u64 = std::mem::size_of::<Reduced>() as u64;
-/// Largest dt·ΣHc/C of any particle before a heated run is stopped (eq. 2.35 asks for ≪ 1;
-/// explicit conduction turns unstable at 1, and errs by about the ratio itself).
-pub const THERMAL_RATIO_LIMIT: f64 = 0.2;
 
 /// Largest overlap, as a fraction of the smallest particle radius, before a run is stopped as
 /// unstable. Contact laws of spheres lose meaning long before (Hertz assumes η ≪ R; soft beads
@@ -122,7 +122,7 @@ impl<'a> GpuSimulation<'a> {
             periodic_z: model.period_z.is_some() as u32,
             n_free: state.particles.n_free as u32,
             n_total: state.particles.len() as u32,
-            n_body_types: model.n_body_types as u32,
+            n_body_types: model.n_body_types() as u32,
             skin: model.skin as f32,
         };
         let device = &ctx.device;
@@ -215,6 +215,28 @@ impl<'a> GpuSimulation<'a> {
     /// Statistics reduced at the end of the last batch.
     pub fn reduced(&self) -> &Reduced {
         &self.last
+    }
+
+    /// The statistics row of the current step (reduced at the end of the last batch).
+    pub fn stats(&self) -> Stats {
+        let r = &self.last;
+        let mass = (r.mass as f64).max(f64::MIN_POSITIVE);
+        let heated = self.scene.heat.is_some();
+        let n_free = self.state.n_free.max(1) as f64;
+        Stats {
+            step: self.step,
+            time: self.step as f64 * self.scene.time.dt,
+            kinetic_translational: r.kinetic_translational as f64,
+            kinetic_rotational: r.kinetic_rotational as f64,
+            contacts: r.contacts as u64,
+            max_overlap: r.max_overlap as f64,
+            com_x: r.com_x as f64 / mass,
+            com_y: r.com_y as f64 / mass,
+            max_speed: r.max_speed as f64,
+            mean_temperature: heated.then(|| r.temperature_sum as f64 / n_free),
+            heat_content: heated.then_some(r.heat_content as f64),
+            max_thermal_ratio: heated.then_some(r.max_thermal_ratio as f64),
+        }
     }
 
     /// Neighbour-list counters.
@@ -410,20 +432,18 @@ impl<'a> GpuSimulation<'a> {
             bytemuck::cast_slice::<u8, [f32; 4]>(&read(name))
                 .get(slot as usize)
                 .copied()
-                .unwrap_or([f32::NAN; 4])
+                .unwrap_or([0.0; 4])
         };
-        let (a, b) = (vec4_at("hist_a"), vec4_at("hist_b"));
+        let packed = PackedHistory {
+            a: vec4_at("hist_a"),
+            b: vec4_at("hist_b"),
+            c: vec4_at("hist_c"),
+        };
         StepError::NonFiniteContact {
             i,
             j,
             step: self.step,
-            state: format!(
-                "tangential force {:?}, reversal {}, largest overlap {}, JKR radius {}",
-                &a[..3],
-                a[3],
-                b[0],
-                b[3]
-            ),
+            state: format!("{:?}", unpack_history(&packed)),
         }
     }
 
@@ -557,13 +577,15 @@ impl<'a> GpuSimulation<'a> {
             for s in 0..count[i] as usize {
                 let slot = s * particles.n_free + i; // slot-major, as slot_index() in common.wgsl
                 let j = nbr[slot];
-                if j as usize > i && (hist_b[slot].x > 0.0 || hist_b[slot].w > 0.0) {
-                    let c = hist_c.get(slot).copied().unwrap_or(Vec4::ZERO);
-                    contacts.push(super::state::unpack_history(
-                        i as u32,
-                        j,
-                        [hist_a[slot], hist_b[slot], c],
-                    ));
+                let b = hist_b[slot].to_array();
+                if j as usize > i && history_is_open(b) {
+                    let c = hist_c.get(slot).copied().unwrap_or(Vec4::ZERO).to_array();
+                    let packed = PackedHistory {
+                        a: hist_a[slot].to_array(),
+                        b,
+                        c,
+                    };
+                    contacts.push(PairHistory::new(i as u32, j, &unpack_history(&packed)));
                 }
             }
         }

@@ -6,9 +6,10 @@ use std::collections::HashMap;
 use glam::Vec4;
 use wgpu::util::DeviceExt;
 
-use super::params::{Reduced, StepParams};
+use super::params::{PairParams, Reduced, StepParams};
+use crate::laws::history::pack_history;
 use crate::model::Model;
-use crate::state::{PairHistory, Particles, SimState};
+use crate::state::{Particles, SimState};
 
 /// Bins of the wall-contact duration histogram: bin b counts contacts of 2^b to 2^(b+1) − 1 steps.
 pub const CONTACT_TIME_BINS: usize = 32;
@@ -20,43 +21,6 @@ pub struct GpuState {
     pub n_total: u32,
     pub max_neighbors: u32,
     pub n_cells: u32,
-}
-
-/// A contact's history in its GPU slots, as `contact_forces.wgsl` reads and writes them:
-/// `hist_a` = (tangential force, reversal T*), `hist_b` = (η_max, flags: 1 increasing, 2 peeled;
-/// age in steps, contact radius), `hist_c` (adhesive scenes) = (plastic force, plastic radius,
-/// yield radius, 0).
-pub fn pack_history(c: &PairHistory) -> [Vec4; 3] {
-    let flags = u32::from(c.increasing) + 2 * u32::from(c.peeled);
-    [
-        c.tangential_force.as_vec3().extend(c.reversal as f32),
-        Vec4::new(c.eta_max as f32, flags as f32, 0.0, c.contact_radius as f32),
-        Vec4::new(
-            c.plastic_force as f32,
-            c.plastic_radius as f32,
-            c.yield_radius as f32,
-            0.0,
-        ),
-    ]
-}
-
-/// The inverse of [`pack_history`] for the pair (i, j).
-pub fn unpack_history(i: u32, j: u32, [a, b, c]: [Vec4; 3]) -> PairHistory {
-    let flags = b.y as u32;
-    let f = |x: f32| x as f64;
-    PairHistory {
-        i,
-        j,
-        eta_max: f(b.x),
-        tangential_force: a.truncate().as_dvec3(),
-        reversal: f(a.w),
-        increasing: flags & 1 != 0,
-        contact_radius: f(b.w),
-        plastic_force: f(c.x),
-        plastic_radius: f(c.y),
-        yield_radius: f(c.z),
-        peeled: flags & 2 != 0,
-    }
 }
 
 fn vec4s(items: impl Iterator<Item = Vec4>) -> Vec<Vec4> {
@@ -77,7 +41,7 @@ impl GpuState {
     ) -> Self {
         let p: &Particles = &state.particles;
         let max_neighbors = model.max_neighbors;
-        let pairs = &model.pairs;
+        let pairs: Vec<PairParams> = model.pairs.pairs().iter().map(PairParams::from).collect();
         let inverse: Vec<(f32, f32)> = model
             .inverse
             .iter()
@@ -130,7 +94,7 @@ impl GpuState {
         init("quat", bytemuck::cast_slice(&quat));
         init("wall_ref", bytemuck::cast_slice(&wall_ref));
         init("body", bytemuck::cast_slice(&p.body));
-        init("pairs", bytemuck::cast_slice(pairs));
+        init("pairs", bytemuck::cast_slice(&pairs));
         // Temperatures and their per-slot heat flows exist only in heated scenes.
         let heated = !p.temperature.is_empty();
         // (T = x + y with y small, 1/C, 0), see integrate.wgsl.
@@ -171,10 +135,12 @@ impl GpuState {
             if s < k {
                 let slot = s * p.n_free + i; // slot-major, as slot_index() in common.wgsl
                 nbr[slot] = c.j;
-                let [a, b, h] = pack_history(c);
-                (hist_a[slot], hist_b[slot]) = (a, b);
+                // A state file keeps no ages: uploaded contacts count theirs from here.
+                let packed = pack_history(&c.history(), 0.0);
+                hist_a[slot] = Vec4::from_array(packed.a);
+                hist_b[slot] = Vec4::from_array(packed.b);
                 if adhesive {
-                    hist_c[slot] = h;
+                    hist_c[slot] = Vec4::from_array(packed.c);
                 }
                 nbr_count[i] += 1;
             }

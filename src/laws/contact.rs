@@ -4,22 +4,11 @@
 use glam::DVec3;
 
 use super::adhesion::thornton_ning_normal;
-use super::normal::{thornton_normal, NormalHistory};
-use super::pair::PairParams;
+use super::history::ContactHistory;
+use super::normal::thornton_normal;
 use super::tangential::{project_tangential, walton_braun_tangential, TangentialState};
 use super::tangential_adhesion::thornton_yin_tangential;
-
-/// Per-contact history carried from step to step (the GPU keeps the same fields in
-/// `ContactHistory` slots keyed by the particle pair).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct ContactHistory {
-    /// The normal law's history (largest overlap; adhesive radii and plastic state).
-    pub normal: NormalHistory,
-    /// Adhesive contacts: peeling has completed (eq. 2.25).
-    pub peeled: bool,
-    /// Tangential spring state.
-    pub tangential: TangentialState,
-}
+use crate::materials::Pair;
 
 /// Geometry and kinematics of a contact seen from its owner particle i.
 #[derive(Clone, Copy, Debug)]
@@ -48,8 +37,8 @@ pub struct ContactOutput {
 }
 
 /// Contact conductance Hc = 2 k_s a (eq. 2.33); `pair.conductance` holds 2 k_s [W/K].
-pub fn contact_conductance(pair: &PairParams, contact_radius: f64) -> f64 {
-    pair.conductance as f64 * contact_radius
+pub fn contact_conductance(pair: &Pair, contact_radius: f64) -> f64 {
+    pair.conductance * contact_radius
 }
 
 /// Whether a pair at this overlap is in contact and must keep (or start) a history.
@@ -60,15 +49,15 @@ pub fn in_contact(overlap: f64) -> bool {
 /// Evaluates one contact over a step of length `dt`, returning its effect and new history.
 pub fn contact_force(
     geo: &ContactGeometry,
-    pair: &PairParams,
+    pair: &Pair,
     history: &ContactHistory,
     dt: f64,
 ) -> (ContactOutput, ContactHistory) {
     let n = geo.normal;
-    let e_star = pair.e_star as f64;
-    let gamma = pair.surface_energy as f64;
+    let e_star = pair.e_star;
+    let gamma = pair.surface_energy;
     let adhesive = gamma > 0.0;
-    let yield_pressure = (pair.plastic == 1).then_some(pair.yield_pressure as f64);
+    let yield_pressure = pair.yield_pressure;
     // Normal: Thornton–Ning (eqs. 2.14–2.24) for adhesive pairs, else Thornton (eqs. 2.3–2.9).
     let mut next = *history;
     let mut pull_off = 0.0;
@@ -113,7 +102,7 @@ pub fn contact_force(
     };
     // Damping (eq. 2.32); only an adhesive contact may pull.
     let approach_speed = geo.relative_velocity.dot(n);
-    let damping = pair.damping as f64 * 2.0 * normal.contact_radius * approach_speed;
+    let damping = pair.damping * 2.0 * normal.contact_radius * approach_speed;
     let normal_force = if adhesive {
         normal.force + damping
     } else {
@@ -122,7 +111,7 @@ pub fn contact_force(
     // Tangential: Thornton–Yin peeling and sliding (eqs. 2.25–2.31) for adhesive pairs, else
     // Walton–Braun (eqs. 2.10–2.13) with the Coulomb limit of the contact law's force.
     let slip = (geo.relative_velocity - n * approach_speed) * dt;
-    let (mu, g_star) = (pair.mu as f64, pair.g_star as f64);
+    let (mu, g_star) = (pair.mu, pair.g_star);
     let carried = TangentialState {
         force: project_tangential(history.tangential.force, n),
         ..history.tangential

@@ -1,4 +1,7 @@
-//! Time-step estimates from the contact laws.
+//! Time-step estimates from the contact laws, and the limits a scene's time step is checked
+//! against (over its pair table).
+
+use crate::materials::{effective_mass, effective_radius, PairTable};
 
 /// Duration of an elastic Hertz impact of two spheres at relative speed `speed`:
 /// t_c = 2.868 (m*² / (R* E*² v))^{1/5} (Johnson, Contact Mechanics, §11.4) [s].
@@ -9,4 +12,70 @@ pub fn hertz_contact_time(m_star: f64, r_star: f64, e_star: f64, speed: f64) -> 
 /// Maximum overlap of the same impact: η_max = (15 m* v² / (16 E* √R*))^{2/5} [m].
 pub fn hertz_max_overlap(m_star: f64, r_star: f64, e_star: f64, speed: f64) -> f64 {
     (15.0 * m_star * speed * speed / (16.0 * e_star * r_star.sqrt())).powf(0.4)
+}
+
+/// Largest dt·ΣHc/C of any particle before a heated run is stopped (eq. 2.35 asks for ≪ 1;
+/// explicit conduction turns unstable at 1, and errs by about the ratio itself).
+pub const THERMAL_RATIO_LIMIT: f64 = 0.2;
+
+/// Steps that must resolve the adhesive neck, from touch to break, at the characteristic speed.
+pub const NECK_STEPS: f64 = 5.0;
+
+/// Contacts assumed around one particle for the thermal time-step estimate (dense packing).
+pub const THERMAL_COORDINATION: f64 = 12.0;
+
+/// Shortest Hertz contact time over every pair of body types that can touch, at speed `v` [s].
+pub fn shortest_contact_time(table: &PairTable, v: f64) -> f64 {
+    table
+        .contact_pairs()
+        .map(|(a, b)| {
+            let (ba, bb) = (table.body(a), table.body(b));
+            let m_star = effective_mass(ba.mass, bb.mass);
+            let r_star = effective_radius(ba.radius, bb.radius);
+            hertz_contact_time(m_star, r_star, table.pair(a, b).e_star, v)
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// The largest step resolving every adhesive pair's neck, from touch to break
+/// (|δ_f| = 3 (πΓ/4E*)^{2/3} R*^{1/3}), in `NECK_STEPS` steps at speed `v` [s]; `None`
+/// without adhesion.
+pub fn neck_dt_limit(table: &PairTable, v: f64) -> Option<f64> {
+    table
+        .contact_pairs()
+        .filter(|&(a, b)| table.pair(a, b).surface_energy > 0.0)
+        .map(|(a, b)| {
+            let pair = table.pair(a, b);
+            let r_star = effective_radius(table.body(a).radius, table.body(b).radius);
+            let neck = 3.0
+                * (std::f64::consts::PI * pair.surface_energy / (4.0 * pair.e_star))
+                    .powf(2.0 / 3.0)
+                * r_star.cbrt();
+            neck / (NECK_STEPS * v)
+        })
+        .reduce(f64::min)
+}
+
+/// Largest dt with dt·ΣHc/C ≤ `THERMAL_RATIO_LIMIT` (the run-time guard's ratio, eq. 2.35) when
+/// a particle has `THERMAL_COORDINATION` contacts as deep as a Hertz impact at speed `v` with
+/// its stiffest, best-conducting partner (walls by Hc_WP/Hc_PP) [s]; infinite when nothing
+/// conducts.
+pub fn thermal_dt_limit(table: &PairTable, v: f64) -> f64 {
+    let mut limit = f64::INFINITY;
+    for s in 0..table.wall() {
+        let body = table.body(s);
+        let capacity = body.heat_capacity.unwrap_or(f64::INFINITY);
+        for o in (0..table.len()).filter(|&o| o < table.wall() || table.has_walls()) {
+            let pair = table.pair(s, o);
+            let other = table.body(o);
+            let r_star = effective_radius(body.radius, other.radius);
+            let m_star = effective_mass(body.mass, other.mass);
+            let a = (r_star * hertz_max_overlap(m_star, r_star, pair.e_star, v)).sqrt();
+            let hc = super::contact::contact_conductance(pair, a);
+            if hc > 0.0 {
+                limit = limit.min(THERMAL_RATIO_LIMIT * capacity / (THERMAL_COORDINATION * hc));
+            }
+        }
+    }
+    limit
 }

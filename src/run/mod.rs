@@ -129,7 +129,7 @@ pub fn check_time_step(scene: &Scene, allow_unsafe: bool) -> Result<(), RunError
             return Err(RunError::NeckTimeStep {
                 dt: scene.time.dt,
                 limit,
-                steps: crate::scene::NECK_STEPS,
+                steps: crate::laws::timestep::NECK_STEPS,
             });
         }
     }
@@ -310,13 +310,7 @@ pub fn run_scene(
             recorder.record(&pos, &vel, t.dt);
         }
         if sim.step() % t.stats_every == 0 {
-            last = Stats::from_reduced(
-                sim.step(),
-                t.dt,
-                sim.reduced(),
-                particles,
-                scene.heat.is_some(),
-            );
+            last = sim.stats();
             last.write_csv_row(&mut csv).map_err(io_err(&stats_path))?;
             energies.push((
                 last.time,

@@ -11,31 +11,8 @@ use std::path::PathBuf;
 
 use glam::DVec3;
 
-pub use validate::{load_scene, parse_scene, SceneError, NECK_STEPS};
-
-/// Mechanical properties of one material, SI units.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Material {
-    pub name: String,
-    /// Young's modulus E [Pa].
-    pub young: f64,
-    /// Poisson ratio ν [-].
-    pub poisson: f64,
-    /// Density ρ [kg/m³].
-    pub density: f64,
-    /// Friction coefficient μ [-].
-    pub friction: f64,
-    /// Limiting contact pressure σ_y [Pa]; `None` = elastic.
-    pub yield_stress: Option<f64>,
-    /// Contact damping constant c_0 of eq. 2.32 [s].
-    pub damping: f64,
-    /// Surface energy Γ [J/m²]; 0 = no adhesion.
-    pub surface_energy: f64,
-    /// Thermal conductivity k_s [W/(m K)] and specific heat c [J/(kg K)]; both given, and
-    /// positive, for every material of a heated scene.
-    pub conductivity: Option<f64>,
-    pub heat_capacity: Option<f64>,
-}
+pub use crate::materials::Material;
+pub use validate::{load_scene, parse_scene, SceneError};
 
 /// One particle species.
 #[derive(Clone, Debug, PartialEq)]
@@ -156,6 +133,8 @@ pub struct Scene {
     pub name: String,
     pub materials: Vec<Material>,
     pub species: Vec<Species>,
+    /// The pair constants of the species and the wall, with every mixing and wall rule.
+    pub pairs: crate::materials::PairTable,
     pub container: Container,
     pub fill: Fill,
     pub gravity: DVec3,

@@ -8,7 +8,8 @@ use glam::DVec3;
 use super::file::{ContainerFile, DtFile, SceneFile};
 use super::output::{ImageSeries, RenderOptions, MAX_IMAGE_SIDE};
 use super::{Arrangement, Container, Fill, Heat, Material, Scene, Shape, Species, TimeControl};
-use crate::laws::timestep::hertz_contact_time;
+use crate::laws::timestep::{neck_dt_limit, shortest_contact_time, thermal_dt_limit};
+use crate::materials::{Conduction, PairTable};
 
 /// Why a scenario was refused.
 #[derive(Debug, thiserror::Error)]
@@ -251,7 +252,8 @@ impl Checker<'_> {
             None => None,
         };
         self.heated = heat.clone();
-        let time = self.time(&f, &materials, &species, &container, gravity)?;
+        let pairs = pair_table(&materials, &species, &container, heat.as_ref());
+        let time = self.time(&f, &pairs, &container, gravity)?;
         let output = match &f.output.folder {
             Some(folder) => PathBuf::from(folder),
             None => PathBuf::from("out").join(&f.name),
@@ -267,6 +269,7 @@ impl Checker<'_> {
             name: f.name,
             materials,
             species,
+            pairs,
             container,
             fill,
             gravity,
@@ -684,8 +687,7 @@ impl Checker<'_> {
     fn time(
         &self,
         f: &SceneFile,
-        materials: &[Material],
-        species: &[Species],
+        pairs: &PairTable,
         container: &Container,
         g: DVec3,
     ) -> Result<TimeControl, SceneError> {
@@ -701,13 +703,10 @@ impl Checker<'_> {
             Container::Box { height, .. } => (2.0 * g.length() * height).sqrt(),
         }
         .max(0.01);
-        let contact_time = contact_time(materials, species, container, v);
+        let contact_time = shortest_contact_time(pairs, v);
         let dt_limit = contact_time / 10.0;
-        let thermal_dt_limit = self
-            .heated
-            .as_ref()
-            .map(|h| thermal_dt_limit(materials, species, container, h, v));
-        let neck_dt_limit = neck_dt_limit(materials, species, container, v);
+        let thermal_dt_limit = self.heated.as_ref().map(|_| thermal_dt_limit(pairs, v));
+        let neck_dt_limit = neck_dt_limit(pairs, v);
         let dt = match &t.dt {
             DtFile::Seconds(s) => self.range(
                 "time.dt",
@@ -790,162 +789,30 @@ impl Checker<'_> {
     }
 }
 
-/// Steps that must resolve the adhesive neck, from touch to break, at the characteristic speed.
-pub const NECK_STEPS: f64 = 5.0;
-
-/// The largest step resolving every adhesive pair's neck in `NECK_STEPS` steps at speed `v`;
-/// `None` without adhesion.
-fn neck_dt_limit(
+/// The scene's pair table: its species against each other and against the container's wall
+/// material, with the heat settings' wall rule.
+fn pair_table(
     materials: &[Material],
     species: &[Species],
     container: &Container,
-    v: f64,
-) -> Option<f64> {
+    heat: Option<&Heat>,
+) -> PairTable {
     let wall = match container {
         Container::Tumbler { wall_material, .. } | Container::Box { wall_material, .. } => {
             Some(*wall_material)
         }
         Container::Collision { .. } => None,
     };
-    let r_wall = species.iter().map(|s| s.radius).fold(0.0, f64::max);
-    let mut limit: Option<f64> = None;
-    for (k, a) in species.iter().enumerate() {
-        let mut partners: Vec<(usize, f64, f64)> = species[k..]
-            .iter()
-            .map(|b| {
-                (
-                    b.material,
-                    b.radius,
-                    (materials[a.material].surface_energy * materials[b.material].surface_energy)
-                        .sqrt(),
-                )
-            })
-            .collect();
-        if let Some(w) = wall {
-            partners.push((w, r_wall, materials[w].surface_energy));
-        }
-        for (mb, rb, gamma) in partners {
-            if gamma <= 0.0 {
-                continue;
-            }
-            let (ma, mb) = (&materials[a.material], &materials[mb]);
-            let e_star = 1.0
-                / ((1.0 - ma.poisson.powi(2)) / ma.young + (1.0 - mb.poisson.powi(2)) / mb.young);
-            let r_star = a.radius * rb / (a.radius + rb);
-            let neck = 3.0
-                * (std::f64::consts::PI * gamma / (4.0 * e_star)).powf(2.0 / 3.0)
-                * r_star.cbrt();
-            let dt = neck / (NECK_STEPS * v);
-            limit = Some(limit.map_or(dt, |l: f64| l.min(dt)));
-        }
-    }
-    limit
-}
-
-/// Contacts assumed around one particle for the thermal time-step estimate (dense packing).
-const THERMAL_COORDINATION: f64 = 12.0;
-
-/// Largest dt with dt·ΣHc/C ≤ 0.2 (the run-time guard's ratio, eq. 2.35) when a particle has
-/// `THERMAL_COORDINATION` contacts as deep as a Hertz impact at speed `v` with its stiffest,
-/// best-conducting partner (walls by Hc_WP/Hc_PP).
-fn thermal_dt_limit(
-    materials: &[Material],
-    species: &[Species],
-    container: &Container,
-    heat: &Heat,
-    v: f64,
-) -> f64 {
-    use crate::laws::timestep::hertz_max_overlap;
-    let wall = match (container, heat.wall_temperature) {
-        (
-            Container::Tumbler { wall_material, .. } | Container::Box { wall_material, .. },
-            Some(_),
-        ) => Some(*wall_material),
-        _ => None,
+    let conduction = match heat {
+        None => Conduction::None,
+        Some(Heat {
+            wall_temperature: None,
+            ..
+        }) => Conduction::InsulatedWalls,
+        Some(h) => Conduction::Walls {
+            ratio: h.wall_conductance_ratio,
+        },
     };
-    let r_wall = species.iter().map(|s| s.radius).fold(0.0, f64::max);
-    let mut limit = f64::INFINITY;
-    for s in species {
-        let m = &materials[s.material];
-        let volume = 4.0 / 3.0 * std::f64::consts::PI * s.radius.powi(3);
-        let capacity = m.density * m.heat_capacity.unwrap_or(f64::INFINITY) * volume;
-        let mass = m.density * volume;
-        let mut partners: Vec<(usize, f64, f64, f64)> = species
-            .iter()
-            .map(|o| {
-                (
-                    o.material,
-                    o.radius,
-                    1.0,
-                    materials[o.material].density * 4.0 / 3.0
-                        * std::f64::consts::PI
-                        * o.radius.powi(3),
-                )
-            })
-            .collect();
-        if let Some(w) = wall {
-            partners.push((w, r_wall, heat.wall_conductance_ratio, f64::INFINITY));
-        }
-        for (pm, pr, ratio, pmass) in partners {
-            let o = &materials[pm];
-            let e_star =
-                1.0 / ((1.0 - m.poisson.powi(2)) / m.young + (1.0 - o.poisson.powi(2)) / o.young);
-            let r_star = s.radius * pr / (s.radius + pr);
-            let m_star = if pmass.is_finite() {
-                mass * pmass / (mass + pmass)
-            } else {
-                mass
-            };
-            let a = (r_star * hertz_max_overlap(m_star, r_star, e_star, v)).sqrt();
-            let (ka, kb) = (m.conductivity.unwrap_or(0.0), o.conductivity.unwrap_or(0.0));
-            let hc = ratio * 2.0 * 2.0 * ka * kb / (ka + kb).max(f64::MIN_POSITIVE) * a;
-            if hc > 0.0 {
-                limit = limit.min(
-                    crate::gpu::simulation::THERMAL_RATIO_LIMIT * capacity
-                        / (THERMAL_COORDINATION * hc),
-                );
-            }
-        }
-    }
-    limit
-}
-
-/// Shortest Hertz contact time over all species pairs and species–wall pairs at speed `v`.
-pub(crate) fn contact_time(
-    materials: &[Material],
-    species: &[Species],
-    container: &Container,
-    v: f64,
-) -> f64 {
-    let wall_material = match container {
-        Container::Tumbler { wall_material, .. } | Container::Box { wall_material, .. } => {
-            Some(*wall_material)
-        }
-        Container::Collision { .. } => None,
-    };
-    let wall_radius = species.iter().map(|s| s.radius).fold(0.0, f64::max);
-    let mut bodies: Vec<(usize, f64)> = species.iter().map(|s| (s.material, s.radius)).collect();
-    if let Some(w) = wall_material {
-        bodies.push((w, wall_radius));
-    }
-    let mut best = f64::INFINITY;
-    for (i, &(ma, ra)) in bodies.iter().enumerate() {
-        for &(mb, rb) in &bodies[..=i.min(species.len() - 1)] {
-            let (a, b) = (&materials[ma], &materials[mb]);
-            let e_star =
-                1.0 / ((1.0 - a.poisson.powi(2)) / a.young + (1.0 - b.poisson.powi(2)) / b.young);
-            let mass =
-                |m: &Material, r: f64| m.density * 4.0 / 3.0 * std::f64::consts::PI * r.powi(3);
-            let (m1, m2) = (mass(a, ra), mass(b, rb));
-            // A wall particle is immovable: the effective mass is the free particle's.
-            let m_star = if i >= species.len() {
-                m2
-            } else {
-                m1 * m2 / (m1 + m2)
-            };
-            let r_star = ra * rb / (ra + rb);
-            best = best.min(hertz_contact_time(m_star, r_star, e_star, v));
-        }
-    }
-    best
+    let bodies: Vec<(usize, f64)> = species.iter().map(|s| (s.material, s.radius)).collect();
+    PairTable::new(materials, &bodies, wall, conduction)
 }

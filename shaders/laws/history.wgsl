@@ -1,0 +1,57 @@
+// A contact's history and its packing into three vec4<f32> slots per listed pair.
+// Mirror of src/laws/history.rs: same names, same order; see its header for the layout.
+// `tests/history_packing.rs` checks that both pack and unpack alike.
+
+const FLAG_INCREASING: u32 = 1u;   // b.y bit: the tangential force was last increasing
+const FLAG_PEELED: u32 = 2u;       // b.y bit: peeling has completed (eq. 2.25)
+
+struct ContactHistory {
+    normal: NormalHistory,        // largest overlap; adhesive radii and plastic state
+    peeled: bool,                 // adhesive contacts: peeling has completed (eq. 2.25)
+    tangential: TangentialState,
+}
+
+// ContactHistory::default() in Rust.
+fn empty_history() -> ContactHistory {
+    return ContactHistory(NormalHistory(0.0, 0.0, 0.0, 0.0, 0.0), false, TangentialState(vec3<f32>(0.0), 0.0, false));
+}
+
+struct PackedHistory {
+    a: vec4<f32>,   // tangential force xyz, reversal T*
+    b: vec4<f32>,   // eta_max, flags, age [steps], contact radius
+    c: vec4<f32>,   // plastic force, plastic radius, yield radius, 0 (adhesive scenes)
+}
+
+fn pack_history(h: ContactHistory, age: f32) -> PackedHistory {
+    let t = h.tangential;
+    let n = h.normal;
+    let flags = select(0u, FLAG_INCREASING, t.increasing) + select(0u, FLAG_PEELED, h.peeled);
+    return PackedHistory(
+        vec4<f32>(t.force, t.reversal),
+        vec4<f32>(n.eta_max, f32(flags), age, n.contact_radius),
+        vec4<f32>(n.plastic_force, n.plastic_radius, n.yield_radius, 0.0),
+    );
+}
+
+fn unpack_history(p: PackedHistory) -> ContactHistory {
+    let flags = u32(p.b.y);
+    return ContactHistory(
+        NormalHistory(p.b.x, p.b.w, p.c.x, p.c.y, p.c.z),
+        (flags & FLAG_PEELED) != 0u,
+        TangentialState(p.a.xyz, p.a.w, (flags & FLAG_INCREASING) != 0u),
+    );
+}
+
+// Open: it touched (eta_max > 0) or holds an adhesive neck (contact radius > 0). Slots of
+// pairs that are not open hold zeros, and so do their force, torque and heat slots.
+fn history_is_open(b: vec4<f32>) -> bool {
+    return b.x != 0.0 || b.w != 0.0;
+}
+
+fn history_holds_neck(b: vec4<f32>) -> bool {
+    return b.w > 0.0;
+}
+
+fn history_age(b: vec4<f32>) -> f32 {
+    return b.z;
+}
