@@ -281,12 +281,34 @@ pub fn file_bindings(spec: &KernelSpec) -> Vec<(&'static str, Access)> {
     out
 }
 
+/// The generated prelude: workgroup size, list capacity and the `MODEL_*` switches.
+fn prelude(entry: &str, c: KernelConstants) -> String {
+    format!(
+        "// Generated prelude for `{entry}`.\n\
+         const WORKGROUP_SIZE: u32 = {WORKGROUP_SIZE}u;\n\
+         const MAX_NEIGHBORS: u32 = {}u;\n\
+         const MODEL_PLASTIC: bool = {};\n\
+         const MODEL_DAMPING: bool = {};\n\
+         const MODEL_HEAT: bool = {};\n\
+         const MODEL_ADHESION: bool = {};\n\
+         const MODEL_ORIENTATION: bool = {};\n",
+        c.max_neighbors, c.plastic, c.damping, c.heat, c.adhesion, c.orientation
+    )
+}
+
+/// A kernel outside the step that evaluates the contact laws (the tests' law probe): the
+/// prelude, the shared structs and every law file, then `source` with its own bindings.
+pub fn compose_with_laws(entry: &str, constants: KernelConstants, source: &str) -> String {
+    let mut s = prelude(entry, constants);
+    s.push_str(COMMON);
+    LAWS.iter().for_each(|l| s.push_str(l));
+    s.push_str(source);
+    s
+}
+
 /// The full WGSL source of one kernel: prelude, shared files, bindings, pass.
 pub fn compose(spec: &KernelSpec, constants: KernelConstants) -> String {
-    let mut s = format!(
-        "// Generated prelude for `{}`.\nconst WORKGROUP_SIZE: u32 = {}u;\nconst MAX_NEIGHBORS: u32 = {}u;\nconst MODEL_PLASTIC: bool = {};\nconst MODEL_DAMPING: bool = {};\nconst MODEL_HEAT: bool = {};\nconst MODEL_ADHESION: bool = {};\nconst MODEL_ORIENTATION: bool = {};\n",
-        spec.entry, WORKGROUP_SIZE, constants.max_neighbors, constants.plastic, constants.damping, constants.heat, constants.adhesion, constants.orientation
-    );
+    let mut s = prelude(spec.entry, constants);
     s.push_str(COMMON);
     if spec.uses_grid {
         s.push_str(GRID);

@@ -623,7 +623,7 @@ fn check_limits(ctx: &GpuContext, model: &Model, state: &SimState) -> Result<(),
 
 /// Copies `size` bytes of `buffer` from `offset` to the host (the buffer must be COPY_SRC, or
 /// MAP_READ itself).
-pub(crate) fn read_buffer(
+pub fn read_buffer(
     ctx: &GpuContext,
     buffer: &wgpu::Buffer,
     offset: u64,
