@@ -13,7 +13,7 @@ mod common;
 use glam::DVec3;
 use kiln::gpu::kernels::{compose_with_laws, KernelConstants, WORKGROUP_SIZE};
 use kiln::gpu::params::{PairParams, StepParams};
-use kiln::gpu::simulation::read_buffer;
+use kiln::gpu::readback::read_buffer;
 use kiln::laws::history::{pack_history, unpack_history, ContactHistory, PackedHistory};
 use kiln::laws::{contact_force, ContactGeometry, ContactOutput};
 use kiln::materials::{Material, Pair};

@@ -23,7 +23,7 @@ fn module(entry: &str) -> naga::Module {
 
 #[test]
 fn every_kernel_validates() {
-    for spec in KERNELS {
+    for spec in &KERNELS {
         let m = module(spec.entry);
         naga::valid::Validator::new(
             naga::valid::ValidationFlags::all(),

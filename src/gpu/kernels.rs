@@ -2,7 +2,9 @@
 //! declarations), compiled once into pipelines. Binding numbers exist only here, generated from
 //! each kernel's list of buffer names, so the WGSL and the Rust cannot disagree on them.
 
-use std::collections::HashMap;
+use std::ops::Index;
+
+use super::buffers::{Buffer, GpuBuffers};
 
 /// Threads per workgroup of the per-particle passes (`WORKGROUP_SIZE` in WGSL).
 pub const WORKGROUP_SIZE: u32 = 64;
@@ -17,15 +19,55 @@ pub enum Access {
     ReadWrite,
 }
 
+/// Every kernel of the step and the rebuild, in the order they run.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Kernel {
+    ContactForces,
+    Integrate,
+    BinCount,
+    BinScan,
+    BinScatter,
+    BuildNeighbors,
+    CarryHistory,
+    ReducePartial,
+    ReduceFinal,
+}
+
+impl Kernel {
+    /// All kernels, in [`KERNELS`] order.
+    pub const ALL: [Kernel; 9] = [
+        Kernel::ContactForces,
+        Kernel::Integrate,
+        Kernel::BinCount,
+        Kernel::BinScan,
+        Kernel::BinScatter,
+        Kernel::BuildNeighbors,
+        Kernel::CarryHistory,
+        Kernel::ReducePartial,
+        Kernel::ReduceFinal,
+    ];
+
+    /// Its specification.
+    pub fn spec(self) -> &'static KernelSpec {
+        &KERNELS[self as usize]
+    }
+
+    /// Its WGSL entry point (also its wgpu label).
+    pub fn entry(self) -> &'static str {
+        self.spec().entry
+    }
+}
+
 /// A kernel: its WGSL entry point (also its label and the name of its file's pass), the files
 /// it needs, and the buffers it binds, in binding order.
 pub struct KernelSpec {
+    pub kernel: Kernel,
     pub entry: &'static str,
     pub source: &'static str,
     pub uses_grid: bool,
     pub uses_laws: bool,
     pub uses_clock: bool,
-    pub bindings: &'static [(&'static str, Access)],
+    pub bindings: &'static [(Buffer, Access)],
 }
 
 const COMMON: &str = include_str!("../../shaders/common.wgsl");
@@ -45,185 +87,176 @@ const NEIGHBORS: &str = include_str!("../../shaders/neighbors.wgsl");
 const REDUCE: &str = include_str!("../../shaders/reduce.wgsl");
 
 use Access::{Read, ReadWrite, Uniform};
+use Buffer as B;
 
-/// Every kernel of the step, in the order a step and a rebuild run them.
-pub static KERNELS: &[KernelSpec] = &[
+/// Every kernel of the step, indexed by [`Kernel`].
+pub static KERNELS: [KernelSpec; 9] = [
     KernelSpec {
+        kernel: Kernel::ContactForces,
         entry: "contact_forces",
         source: CONTACT_FORCES,
         uses_grid: false,
         uses_laws: true,
         uses_clock: false,
         bindings: &[
-            ("params", Uniform),
-            ("pos", Read),
-            ("vel", Read),
-            ("omega", Read),
-            ("body", Read),
-            ("pairs", Read),
-            ("nbr", Read),
-            ("nbr_count", Read),
-            ("nbr_first_owned", Read),
-            ("partner", Read),
-            ("hist_a", ReadWrite),
-            ("hist_b", ReadWrite),
-            ("hist_c", ReadWrite),
-            ("slot_force", ReadWrite),
-            ("slot_torque", ReadWrite),
-            ("temp", Read),
-            ("slot_heat", ReadWrite),
-            ("contact_times", ReadWrite),
-            ("flags", ReadWrite),
+            (B::Params, Uniform),
+            (B::Pos, Read),
+            (B::Vel, Read),
+            (B::Omega, Read),
+            (B::Body, Read),
+            (B::Pairs, Read),
+            (B::Nbr, Read),
+            (B::NbrCount, Read),
+            (B::NbrFirstOwned, Read),
+            (B::Partner, Read),
+            (B::HistA, ReadWrite),
+            (B::HistB, ReadWrite),
+            (B::HistC, ReadWrite),
+            (B::SlotForce, ReadWrite),
+            (B::SlotTorque, ReadWrite),
+            (B::Temp, Read),
+            (B::SlotHeat, ReadWrite),
+            (B::ContactTimes, ReadWrite),
+            (B::Flags, ReadWrite),
         ],
     },
     KernelSpec {
+        kernel: Kernel::Integrate,
         entry: "integrate",
         source: INTEGRATE,
         uses_grid: false,
         uses_laws: false,
         uses_clock: true,
         bindings: &[
-            ("params", Uniform),
-            ("pos", ReadWrite),
-            ("vel", ReadWrite),
-            ("omega", ReadWrite),
-            ("quat", ReadWrite),
-            ("wall_ref", Read),
-            ("nbr_count", Read),
-            ("slot_force", Read),
-            ("slot_torque", Read),
-            ("contact_stats", ReadWrite),
-            ("temp", ReadWrite),
-            ("slot_heat", Read),
+            (B::Params, Uniform),
+            (B::Pos, ReadWrite),
+            (B::Vel, ReadWrite),
+            (B::Omega, ReadWrite),
+            (B::Quat, ReadWrite),
+            (B::WallRef, Read),
+            (B::NbrCount, Read),
+            (B::SlotForce, Read),
+            (B::SlotTorque, Read),
+            (B::ContactStats, ReadWrite),
+            (B::Temp, ReadWrite),
+            (B::SlotHeat, Read),
         ],
     },
     KernelSpec {
+        kernel: Kernel::BinCount,
         entry: "bin_count",
         source: BIN,
         uses_grid: true,
         uses_laws: false,
         uses_clock: false,
         bindings: &[
-            ("params", Uniform),
-            ("pos", Read),
-            ("cell_of", ReadWrite),
-            ("cell_rank", ReadWrite),
-            ("cell_count", ReadWrite),
+            (B::Params, Uniform),
+            (B::Pos, Read),
+            (B::CellOf, ReadWrite),
+            (B::CellRank, ReadWrite),
+            (B::CellCount, ReadWrite),
         ],
     },
     KernelSpec {
+        kernel: Kernel::BinScan,
         entry: "bin_scan",
         source: BIN,
         uses_grid: true,
         uses_laws: false,
         uses_clock: false,
         bindings: &[
-            ("params", Uniform),
-            ("cell_count", ReadWrite),
-            ("cell_start", ReadWrite),
+            (B::Params, Uniform),
+            (B::CellCount, ReadWrite),
+            (B::CellStart, ReadWrite),
         ],
     },
     KernelSpec {
+        kernel: Kernel::BinScatter,
         entry: "bin_scatter",
         source: BIN,
         uses_grid: true,
         uses_laws: false,
         uses_clock: false,
         bindings: &[
-            ("params", Uniform),
-            ("cell_of", Read),
-            ("cell_rank", Read),
-            ("cell_start", Read),
-            ("cell_sorted", ReadWrite),
+            (B::Params, Uniform),
+            (B::CellOf, Read),
+            (B::CellRank, Read),
+            (B::CellStart, Read),
+            (B::CellSorted, ReadWrite),
         ],
     },
     KernelSpec {
+        kernel: Kernel::BuildNeighbors,
         entry: "build_neighbors",
         source: NEIGHBORS,
         uses_grid: true,
         uses_laws: false,
         uses_clock: false,
         bindings: &[
-            ("params", Uniform),
-            ("pos", Read),
-            ("cell_start", Read),
-            ("cell_sorted", Read),
-            ("nbr_new", ReadWrite),
-            ("nbr_count_new", ReadWrite),
-            ("nbr_first_owned", ReadWrite),
-            ("flags", ReadWrite),
+            (B::Params, Uniform),
+            (B::Pos, Read),
+            (B::CellStart, Read),
+            (B::CellSorted, Read),
+            (B::NbrNew, ReadWrite),
+            (B::NbrCountNew, ReadWrite),
+            (B::NbrFirstOwned, ReadWrite),
+            (B::Flags, ReadWrite),
         ],
     },
     KernelSpec {
+        kernel: Kernel::CarryHistory,
         entry: "carry_history",
         source: NEIGHBORS,
         uses_grid: true,
         uses_laws: false,
         uses_clock: false,
         bindings: &[
-            ("params", Uniform),
-            ("nbr", Read),
-            ("nbr_count", Read),
-            ("nbr_new", Read),
-            ("nbr_count_new", Read),
-            ("hist_a", Read),
-            ("hist_b", Read),
-            ("hist_c", Read),
-            ("hist_a_new", ReadWrite),
-            ("hist_b_new", ReadWrite),
-            ("hist_c_new", ReadWrite),
-            ("partner", ReadWrite),
+            (B::Params, Uniform),
+            (B::Nbr, Read),
+            (B::NbrCount, Read),
+            (B::NbrNew, Read),
+            (B::NbrCountNew, Read),
+            (B::HistA, Read),
+            (B::HistB, Read),
+            (B::HistC, Read),
+            (B::HistANew, ReadWrite),
+            (B::HistBNew, ReadWrite),
+            (B::HistCNew, ReadWrite),
+            (B::Partner, ReadWrite),
         ],
     },
     KernelSpec {
+        kernel: Kernel::ReducePartial,
         entry: "reduce_partial",
         source: REDUCE,
         uses_grid: false,
         uses_laws: false,
         uses_clock: false,
         bindings: &[
-            ("params", Uniform),
-            ("pos", Read),
-            ("vel", Read),
-            ("omega", Read),
-            ("pos_build", Read),
-            ("contact_stats", Read),
-            ("temp", Read),
-            ("partials", ReadWrite),
+            (B::Params, Uniform),
+            (B::Pos, Read),
+            (B::Vel, Read),
+            (B::Omega, Read),
+            (B::PosBuild, Read),
+            (B::ContactStats, Read),
+            (B::Temp, Read),
+            (B::Partials, ReadWrite),
         ],
     },
     KernelSpec {
+        kernel: Kernel::ReduceFinal,
         entry: "reduce_final",
         source: REDUCE,
         uses_grid: false,
         uses_laws: false,
         uses_clock: false,
         bindings: &[
-            ("params", Uniform),
-            ("partials", Read),
-            ("reduced", ReadWrite),
+            (B::Params, Uniform),
+            (B::Partials, Read),
+            (B::Reduced, ReadWrite),
         ],
     },
 ];
-
-/// The WGSL type of a named buffer (one place for all kernels).
-pub fn wgsl_type(name: &str) -> &'static str {
-    match name {
-        "params" => "StepParams",
-        "pairs" => "array<PairParams>",
-        "pos" | "vel" | "omega" | "quat" | "wall_ref" | "pos_build" | "hist_a" | "hist_b"
-        | "hist_c" | "hist_a_new" | "hist_b_new" | "hist_c_new" | "slot_force" | "slot_torque" => {
-            "array<vec4<f32>>"
-        }
-        "contact_stats" => "array<vec4<f32>>",
-        "temp" => "array<vec4<f32>>",
-        "slot_heat" => "array<vec2<f32>>",
-        "cell_count" | "flags" | "contact_times" => "array<atomic<u32>>",
-        "partials" => "array<Reduced>",
-        "reduced" => "Reduced",
-        _ => "array<u32>",
-    }
-}
 
 /// Compile-time constants of a simulation's kernels: the list capacity, and which optional
 /// sub-models any pair of the scene uses. A scene that does not use a sub-model gets kernels
@@ -267,8 +300,8 @@ impl KernelConstants {
 /// The bindings of a kernel's source file: every buffer any kernel of that file names, in first
 /// use order, with the strongest access any of them needs. A module declares them all (its
 /// other entry points refer to them); each kernel's layout holds the ones it names.
-pub fn file_bindings(spec: &KernelSpec) -> Vec<(&'static str, Access)> {
-    let mut out: Vec<(&'static str, Access)> = Vec::new();
+pub fn file_bindings(spec: &KernelSpec) -> Vec<(Buffer, Access)> {
+    let mut out: Vec<(Buffer, Access)> = Vec::new();
     for k in KERNELS.iter().filter(|k| k.source == spec.source) {
         for &(name, access) in k.bindings {
             match out.iter_mut().find(|(n, _)| *n == name) {
@@ -323,8 +356,9 @@ pub fn compose(spec: &KernelSpec, constants: KernelConstants) -> String {
             ReadWrite => "storage, read_write",
         };
         s.push_str(&format!(
-            "@group(0) @binding({b}) var<{space}> {name}: {};\n",
-            wgsl_type(name)
+            "@group(0) @binding({b}) var<{space}> {}: {};\n",
+            name.name(),
+            name.wgsl_type()
         ));
     }
     if spec.uses_clock {
@@ -335,15 +369,26 @@ pub fn compose(spec: &KernelSpec, constants: KernelConstants) -> String {
 }
 
 /// A compiled kernel and its bind-group layout.
-pub struct Kernel {
+pub struct CompiledKernel {
     pub pipeline: wgpu::ComputePipeline,
     pub layout: wgpu::BindGroupLayout,
 }
 
-/// All compiled kernels of a simulation, by entry name.
+/// All compiled kernels of a simulation (code only: the buffers are `GpuState`'s), indexed by
+/// [`Kernel`].
 pub struct GpuKernels {
-    pub kernels: HashMap<&'static str, Kernel>,
+    kernels: Vec<CompiledKernel>,
     pub clock_layout: wgpu::BindGroupLayout,
+}
+
+/// The bind group of each kernel over one simulation's buffers, indexed by [`Kernel`].
+pub struct KernelBindGroups(Vec<wgpu::BindGroup>);
+
+impl Index<Kernel> for KernelBindGroups {
+    type Output = wgpu::BindGroup;
+    fn index(&self, k: Kernel) -> &wgpu::BindGroup {
+        &self.0[k as usize]
+    }
 }
 
 impl GpuKernels {
@@ -414,7 +459,7 @@ impl GpuKernels {
                     compilation_options: Default::default(),
                     cache: None,
                 });
-                (spec.entry, Kernel { pipeline, layout })
+                CompiledKernel { pipeline, layout }
             })
             .collect();
         GpuKernels {
@@ -423,8 +468,32 @@ impl GpuKernels {
         }
     }
 
-    /// The kernel with this entry name.
-    pub fn get(&self, entry: &str) -> &Kernel {
-        &self.kernels[entry]
+    /// A compiled kernel.
+    pub fn get(&self, k: Kernel) -> &CompiledKernel {
+        &self.kernels[k as usize]
+    }
+
+    /// Binds every kernel to the buffers it names.
+    pub fn bind(&self, device: &wgpu::Device, buffers: &GpuBuffers) -> KernelBindGroups {
+        let groups = KERNELS
+            .iter()
+            .map(|spec| {
+                let entries: Vec<_> = file_bindings(spec)
+                    .into_iter()
+                    .enumerate()
+                    .filter(|(_, (b, _))| spec.bindings.iter().any(|(n, _)| n == b))
+                    .map(|(binding, (b, _))| wgpu::BindGroupEntry {
+                        binding: binding as u32,
+                        resource: buffers[b].as_entire_binding(),
+                    })
+                    .collect();
+                device.create_bind_group(&wgpu::BindGroupDescriptor {
+                    label: Some(spec.entry),
+                    layout: &self.get(spec.kernel).layout,
+                    entries: &entries,
+                })
+            })
+            .collect();
+        KernelBindGroups(groups)
     }
 }

@@ -1,37 +1,42 @@
-//! GPU state: one storage buffer per field (structure of arrays), created from the host state
-//! and read back into it. Buffers only; the kernels live in `kernels.rs`.
+//! The GPU state of a simulation: its buffers and sizes, uploaded from a host [`SimState`] and
+//! downloaded back into one. Contact histories go through `laws::history`'s packing.
 
-use std::collections::HashMap;
+use glam::{DQuat, Vec4};
 
-use glam::Vec4;
-use wgpu::util::DeviceExt;
-
+use super::buffers::{Buffer, GpuBuffers, CONTACT_TIME_BINS};
+use super::context::{GpuContext, GpuError};
+use super::kernels::REDUCE_THREADS;
 use super::params::{PairParams, Reduced, StepParams};
-use crate::laws::history::pack_history;
+use super::readback::read_buffer;
+use crate::laws::history::{history_is_open, pack_history, unpack_history, PackedHistory};
 use crate::model::Model;
-use crate::state::{Particles, SimState};
+use crate::state::{PairHistory, Particles, SimState};
 
-/// Bins of the wall-contact duration histogram: bin b counts contacts of 2^b to 2^(b+1) − 1 steps.
-pub const CONTACT_TIME_BINS: usize = 32;
-
-/// Every buffer of a simulation, by the name the kernels bind it with.
+/// A simulation's buffers and the sizes the kernels were built for.
 pub struct GpuState {
-    pub buffers: HashMap<&'static str, wgpu::Buffer>,
+    pub buffers: GpuBuffers,
     pub n_free: u32,
     pub n_total: u32,
     pub max_neighbors: u32,
     pub n_cells: u32,
+    /// Whether temperatures are kept (heated scenes).
+    pub heated: bool,
 }
 
-fn vec4s(items: impl Iterator<Item = Vec4>) -> Vec<Vec4> {
-    items.collect()
+/// Slot s of free particle i, slot-major as `slot_index()` in `common.wgsl`.
+pub fn slot_index(n_free: usize, i: usize, s: usize) -> usize {
+    s * n_free + i
+}
+
+fn bytes<T: bytemuck::Pod>(items: &[T]) -> Vec<u8> {
+    bytemuck::cast_slice(items).to_vec()
 }
 
 impl GpuState {
     /// Uploads a state. The contacts' histories are laid out as "old" neighbour lists holding
     /// only the open contacts, so that the first neighbour build carries them by pair.
-    /// `adhesive`: the kernels adhere (`KernelConstants::adhesion`), so the plastic history
-    /// buffer gets a slot per contact.
+    /// `adhesive`: the kernels adhere (`KernelConstants::adhesion`), so the third history
+    /// buffer gets a slot per contact (one dummy element otherwise).
     pub fn new(
         device: &wgpu::Device,
         params: &StepParams,
@@ -40,161 +45,209 @@ impl GpuState {
         adhesive: bool,
     ) -> Self {
         let p: &Particles = &state.particles;
-        let max_neighbors = model.max_neighbors;
-        let pairs: Vec<PairParams> = model.pairs.pairs().iter().map(PairParams::from).collect();
-        let inverse: Vec<(f32, f32)> = model
-            .inverse
-            .iter()
-            .map(|&(a, b)| (a as f32, b as f32))
-            .collect();
-        let n_total = p.len() as u32;
-        let n_free = p.n_free as u32;
-        let k = max_neighbors as usize;
-        let slots = p.n_free * k + 1; // + the always-zero spare slot
-        let mut buffers = HashMap::new();
-        let usage = wgpu::BufferUsages::STORAGE
-            | wgpu::BufferUsages::UNIFORM
-            | wgpu::BufferUsages::COPY_SRC
-            | wgpu::BufferUsages::COPY_DST;
-        let mut init = |name: &'static str, bytes: &[u8]| {
-            let bytes = if bytes.is_empty() {
-                &[0u8; 16][..]
-            } else {
-                bytes
-            };
-            let buf = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                label: Some(name),
-                contents: bytes,
-                usage,
-            });
-            buffers.insert(name, buf);
-        };
-        let f = |x: f64| x as f32;
-        let pos = vec4s((0..p.len()).map(|i| {
-            Vec4::new(
-                f(p.position[i].x),
-                f(p.position[i].y),
-                f(p.position[i].z),
-                f(p.radius[i]),
-            )
-        }));
-        let vel = vec4s((0..p.len()).map(|i| p.velocity[i].as_vec3().extend(inverse[i].0)));
-        let omega = vec4s((0..p.len()).map(|i| p.omega[i].as_vec3().extend(inverse[i].1)));
-        let quat = vec4s(
-            p.orientation
-                .iter()
-                .map(|q| Vec4::new(f(q.x), f(q.y), f(q.z), f(q.w))),
-        );
-        let wall_ref = vec4s(p.wall_reference.iter().map(|r| r.as_vec3().extend(0.0)));
-        init("params", bytemuck::bytes_of(params));
-        init("pos", bytemuck::cast_slice(&pos));
-        init("pos_build", bytemuck::cast_slice(&pos));
-        init("vel", bytemuck::cast_slice(&vel));
-        init("omega", bytemuck::cast_slice(&omega));
-        init("quat", bytemuck::cast_slice(&quat));
-        init("wall_ref", bytemuck::cast_slice(&wall_ref));
-        init("body", bytemuck::cast_slice(&p.body));
-        init("pairs", bytemuck::cast_slice(&pairs));
-        // Temperatures and their per-slot heat flows exist only in heated scenes.
+        let k = model.max_neighbors as usize;
+        // Every slot of every free particle, and the spare slot after them: the sink for the
+        // partner writes of wall contacts (walls have no lists); nothing reads it.
+        let slots = p.n_free * k + 1;
         let heated = !p.temperature.is_empty();
-        // (T = x + y with y small, 1/C, 0), see integrate.wgsl.
-        let temp: Vec<[f32; 4]> = if heated {
-            (0..p.len())
-                .map(|i| {
-                    let hi = p.temperature[i] as f32;
-                    [
-                        hi,
-                        (p.temperature[i] - hi as f64) as f32,
-                        model.inverse_heat_capacity[i] as f32,
-                        0.0,
-                    ]
-                })
-                .collect()
-        } else {
-            Vec::new()
-        };
-        init("temp", bytemuck::cast_slice(&temp));
-        let slot_heat = if heated {
-            vec![[0.0f32; 2]; slots]
-        } else {
-            Vec::new()
-        };
-        init("slot_heat", bytemuck::cast_slice(&slot_heat));
+        let f = |x: f64| x as f32;
+        let inverse = |i: usize| (f(model.inverse[i].0), f(model.inverse[i].1));
 
         // Open contacts as the old lists (sorted by j within each i).
         let mut nbr = vec![0u32; slots];
         let mut nbr_count = vec![0u32; p.n_free.max(1)];
-        let mut hist_a = vec![Vec4::ZERO; slots];
-        let mut hist_b = vec![Vec4::ZERO; slots];
-        // The adhesive law's plastic history exists only in adhesive scenes (one dummy slot
-        // keeps the binding valid otherwise).
+        let mut hist = [vec![Vec4::ZERO; slots], vec![Vec4::ZERO; slots]];
         let mut hist_c = vec![Vec4::ZERO; if adhesive { slots } else { 1 }];
         for c in &state.contacts {
             let i = c.i as usize;
             let s = nbr_count[i] as usize;
             if s < k {
-                let slot = s * p.n_free + i; // slot-major, as slot_index() in common.wgsl
+                let slot = slot_index(p.n_free, i, s);
                 nbr[slot] = c.j;
                 // A state file keeps no ages: uploaded contacts count theirs from here.
                 let packed = pack_history(&c.history(), 0.0);
-                hist_a[slot] = Vec4::from_array(packed.a);
-                hist_b[slot] = Vec4::from_array(packed.b);
+                hist[0][slot] = Vec4::from_array(packed.a);
+                hist[1][slot] = Vec4::from_array(packed.b);
                 if adhesive {
                     hist_c[slot] = Vec4::from_array(packed.c);
                 }
                 nbr_count[i] += 1;
             }
         }
-        init("nbr", bytemuck::cast_slice(&nbr));
-        init("nbr_new", bytemuck::cast_slice(&nbr));
-        init("nbr_count", bytemuck::cast_slice(&nbr_count));
-        init("nbr_count_new", bytemuck::cast_slice(&nbr_count));
-        init(
-            "nbr_first_owned",
-            bytemuck::cast_slice(&vec![0u32; p.n_free.max(1)]),
-        );
-        init("hist_a", bytemuck::cast_slice(&hist_a));
-        init("hist_b", bytemuck::cast_slice(&hist_b));
-        init("hist_c", bytemuck::cast_slice(&hist_c));
-        init("hist_c_new", bytemuck::cast_slice(&hist_c));
+        let positions: Vec<Vec4> = (0..p.len())
+            .map(|i| p.position[i].as_vec3().extend(f(p.radius[i])))
+            .collect();
         let zeros4 = vec![Vec4::ZERO; slots];
-        for name in ["hist_a_new", "hist_b_new", "slot_force", "slot_torque"] {
-            init(name, bytemuck::cast_slice(&zeros4));
-        }
-        init("partner", bytemuck::cast_slice(&vec![0u32; slots]));
-        init(
-            "contact_stats",
-            bytemuck::cast_slice(&vec![[0.0f32; 4]; p.n_free.max(1)]),
-        );
+        let per_free = vec![0u32; p.n_free.max(1)];
+        let per_particle = vec![0u32; p.len().max(1)];
         let n_cells = params.n_cells as usize;
-        init("cell_count", bytemuck::cast_slice(&vec![0u32; n_cells]));
-        init("cell_start", bytemuck::cast_slice(&vec![0u32; n_cells + 1]));
-        for name in ["cell_of", "cell_rank", "cell_sorted"] {
-            init(name, bytemuck::cast_slice(&vec![0u32; p.len().max(1)]));
-        }
-        init("flags", bytemuck::cast_slice(&[0u32; 4]));
-        init(
-            "contact_times",
-            bytemuck::cast_slice(&[0u32; CONTACT_TIME_BINS]),
-        );
-        let n_partials = (p.len() as u32)
-            .div_ceil(super::kernels::REDUCE_THREADS)
-            .max(1) as usize;
-        init(
-            "partials",
-            bytemuck::cast_slice(&vec![Reduced::default(); n_partials]),
-        );
-        init("reduced", bytemuck::bytes_of(&Reduced::default()));
+        let n_partials = (p.len() as u32).div_ceil(REDUCE_THREADS).max(1) as usize;
+        let contents = |b: Buffer| -> Vec<u8> {
+            match b {
+                Buffer::Params => bytes(std::slice::from_ref(params)),
+                Buffer::Body => bytes(&p.body),
+                Buffer::Pairs => bytes(
+                    &model
+                        .pairs
+                        .pairs()
+                        .iter()
+                        .map(PairParams::from)
+                        .collect::<Vec<_>>(),
+                ),
+                Buffer::WallRef => bytes(
+                    &p.wall_reference
+                        .iter()
+                        .map(|r| r.as_vec3().extend(0.0))
+                        .collect::<Vec<_>>(),
+                ),
+                Buffer::Pos | Buffer::PosBuild => bytes(&positions),
+                Buffer::Vel => bytes(
+                    &(0..p.len())
+                        .map(|i| p.velocity[i].as_vec3().extend(inverse(i).0))
+                        .collect::<Vec<_>>(),
+                ),
+                Buffer::Omega => bytes(
+                    &(0..p.len())
+                        .map(|i| p.omega[i].as_vec3().extend(inverse(i).1))
+                        .collect::<Vec<_>>(),
+                ),
+                Buffer::Quat => bytes(
+                    &p.orientation
+                        .iter()
+                        .map(|q| Vec4::new(f(q.x), f(q.y), f(q.z), f(q.w)))
+                        .collect::<Vec<_>>(),
+                ),
+                // (T = x + y with y small, 1/C, 0), see integrate.wgsl; heated scenes only.
+                Buffer::Temp if heated => bytes(
+                    &(0..p.len())
+                        .map(|i| {
+                            let hi = p.temperature[i] as f32;
+                            let lo = (p.temperature[i] - hi as f64) as f32;
+                            [hi, lo, f(model.inverse_heat_capacity[i]), 0.0]
+                        })
+                        .collect::<Vec<_>>(),
+                ),
+                Buffer::SlotHeat if heated => bytes(&vec![[0.0f32; 2]; slots]),
+                Buffer::Temp | Buffer::SlotHeat => Vec::new(),
+                Buffer::Nbr | Buffer::NbrNew => bytes(&nbr),
+                Buffer::NbrCount | Buffer::NbrCountNew => bytes(&nbr_count),
+                Buffer::NbrFirstOwned => bytes(&per_free),
+                Buffer::Partner => bytes(&vec![0u32; slots]),
+                Buffer::HistA => bytes(&hist[0]),
+                Buffer::HistB => bytes(&hist[1]),
+                Buffer::HistC | Buffer::HistCNew => bytes(&hist_c),
+                Buffer::HistANew | Buffer::HistBNew | Buffer::SlotForce | Buffer::SlotTorque => {
+                    bytes(&zeros4)
+                }
+                Buffer::ContactStats => bytes(&vec![[0.0f32; 4]; p.n_free.max(1)]),
+                Buffer::CellCount => bytes(&vec![0u32; n_cells]),
+                Buffer::CellStart => bytes(&vec![0u32; n_cells + 1]),
+                Buffer::CellOf | Buffer::CellRank | Buffer::CellSorted => bytes(&per_particle),
+                Buffer::Partials => bytes(&vec![Reduced::default(); n_partials]),
+                Buffer::Reduced => bytes(&[Reduced::default()]),
+                Buffer::Flags => bytes(&[0u32; 4]),
+                Buffer::ContactTimes => bytes(&[0u32; CONTACT_TIME_BINS]),
+            }
+        };
         GpuState {
-            buffers,
-            n_free,
-            n_total,
-            max_neighbors,
+            buffers: GpuBuffers::new(device, contents),
+            n_free: p.n_free as u32,
+            n_total: p.len() as u32,
+            max_neighbors: model.max_neighbors,
             n_cells: params.n_cells,
+            heated,
         }
     }
 
-    pub fn buffer(&self, name: &str) -> &wgpu::Buffer {
-        &self.buffers[name]
+    /// One buffer.
+    pub fn buffer(&self, b: Buffer) -> &wgpu::Buffer {
+        &self.buffers[b]
+    }
+
+    /// Downloads a whole buffer as raw bytes.
+    pub fn download(&self, ctx: &GpuContext, b: Buffer) -> Result<Vec<u8>, GpuError> {
+        let buffer = self.buffer(b);
+        read_buffer(ctx, buffer, 0, buffer.size())
+    }
+
+    /// Downloads a whole buffer as elements of `T`.
+    pub fn download_as<T: bytemuck::Pod>(
+        &self,
+        ctx: &GpuContext,
+        b: Buffer,
+    ) -> Result<Vec<T>, GpuError> {
+        Ok(bytemuck::cast_slice(&self.download(ctx, b)?).to_vec())
+    }
+
+    /// The packed history of one slot, from downloaded history buffers (`c` may be the
+    /// one-element placeholder of a scene without adhesion).
+    pub fn packed_history(hist: [&[Vec4]; 3], slot: usize) -> PackedHistory {
+        let at = |h: &[Vec4]| h.get(slot).copied().unwrap_or(Vec4::ZERO).to_array();
+        PackedHistory {
+            a: at(hist[0]),
+            b: at(hist[1]),
+            c: at(hist[2]),
+        }
+    }
+
+    /// Downloads the full state (particles and open contacts) at step `step`.
+    pub fn read_state(&self, ctx: &GpuContext, step: u64) -> Result<SimState, GpuError> {
+        let read4 = |b: Buffer| self.download_as::<Vec4>(ctx, b);
+        let read_u32 = |b: Buffer| self.download_as::<u32>(ctx, b);
+        let n = self.n_total as usize;
+        let n_free = self.n_free as usize;
+        let (pos, vel, omega, quat) = (
+            read4(Buffer::Pos)?,
+            read4(Buffer::Vel)?,
+            read4(Buffer::Omega)?,
+            read4(Buffer::Quat)?,
+        );
+        let v3 = |v: Vec4| v.truncate().as_dvec3();
+        let mut particles = Particles {
+            n_free,
+            position: pos[..n].iter().map(|&v| v3(v)).collect(),
+            velocity: vel[..n].iter().map(|&v| v3(v)).collect(),
+            omega: omega[..n].iter().map(|&v| v3(v)).collect(),
+            orientation: quat[..n]
+                .iter()
+                .map(|q| DQuat::from_xyzw(q.x as f64, q.y as f64, q.z as f64, q.w as f64))
+                .collect(),
+            radius: pos[..n].iter().map(|v| v.w as f64).collect(),
+            body: read_u32(Buffer::Body)?[..n].to_vec(),
+            wall_reference: read4(Buffer::WallRef)?[..n - n_free]
+                .iter()
+                .map(|&v| v3(v))
+                .collect(),
+            temperature: Vec::new(),
+        };
+        if self.heated {
+            let temp = self.download_as::<[f32; 4]>(ctx, Buffer::Temp)?;
+            particles.temperature = temp[..n]
+                .iter()
+                .map(|t| t[0] as f64 + t[1] as f64)
+                .collect();
+        }
+        let (nbr, count) = (read_u32(Buffer::Nbr)?, read_u32(Buffer::NbrCount)?);
+        let hist = [
+            read4(Buffer::HistA)?,
+            read4(Buffer::HistB)?,
+            read4(Buffer::HistC)?,
+        ];
+        let mut contacts = Vec::new();
+        for i in 0..n_free {
+            for s in 0..count[i] as usize {
+                let slot = slot_index(n_free, i, s);
+                let j = nbr[slot];
+                let packed = Self::packed_history([&hist[0], &hist[1], &hist[2]], slot);
+                if j as usize > i && history_is_open(packed.b) {
+                    contacts.push(PairHistory::new(i as u32, j, &unpack_history(&packed)));
+                }
+            }
+        }
+        Ok(SimState {
+            step,
+            particles,
+            contacts,
+        })
     }
 }

@@ -285,8 +285,7 @@ impl Renderer {
             extent,
         );
         ctx.queue.submit([encoder.finish()]);
-        let bytes =
-            crate::gpu::simulation::read_buffer(ctx, &readback, 0, (padded * height) as u64)?;
+        let bytes = crate::gpu::readback::read_buffer(ctx, &readback, 0, (padded * height) as u64)?;
         let mut pixels = Vec::with_capacity((row * height) as usize);
         for r in 0..height as usize {
             pixels

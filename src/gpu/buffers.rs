@@ -1,0 +1,133 @@
+//! The GPU buffers of a simulation: one storage buffer per field (structure of arrays), named
+//! by [`Buffer`], each with a [`Role`]. The kernels bind them by these names (`kernels.rs`
+//! generates the WGSL declarations from the same enum); their contents are uploaded by
+//! `upload.rs` and read back by `readback.rs`.
+
+use std::ops::Index;
+
+/// What a buffer holds, for the reader and for what survives a batch.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Role {
+    /// Fixed for the run: parameters, body types, pair constants, wall shape.
+    Constant,
+    /// The simulation's state: particles, neighbour lists and the contacts' histories. A state
+    /// file is read from these.
+    State,
+    /// Rewritten within a step or a rebuild before anything reads it (contact slots, cell
+    /// sort, new lists, reduction partials).
+    Scratch,
+    /// Read back by the host: reduced statistics, guard flags, the contact duration histogram.
+    Diagnostic,
+}
+
+macro_rules! buffers {
+    ($($variant:ident $name:literal $role:ident $ty:literal: $doc:literal,)*) => {
+        /// Every buffer of a simulation.
+        #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+        pub enum Buffer {
+            $(#[doc = $doc] $variant,)*
+        }
+
+        impl Buffer {
+            /// All buffers, in declaration order.
+            pub const ALL: &'static [Buffer] = &[$(Buffer::$variant,)*];
+
+            /// The WGSL variable name (also the wgpu label).
+            pub fn name(self) -> &'static str {
+                match self { $(Buffer::$variant => $name,)* }
+            }
+
+            /// What the buffer holds.
+            pub fn role(self) -> Role {
+                match self { $(Buffer::$variant => Role::$role,)* }
+            }
+
+            /// The WGSL type of its declaration.
+            pub fn wgsl_type(self) -> &'static str {
+                match self { $(Buffer::$variant => $ty,)* }
+            }
+        }
+    };
+}
+
+buffers! {
+    Params "params" Constant "StepParams": "Run constants of the step (`StepParams`).",
+    Body "body" Constant "array<u32>": "Body type per particle: species, or the wall.",
+    Pairs "pairs" Constant "array<PairParams>": "Pair constants, body types × body types.",
+    WallRef "wall_ref" Constant "array<vec4<f32>>": "Wall particles at container angle 0.",
+    Pos "pos" State "array<vec4<f32>>": "Position xyz [m], radius [m].",
+    Vel "vel" State "array<vec4<f32>>": "Velocity xyz [m/s] (half step), 1/m [1/kg].",
+    Omega "omega" State "array<vec4<f32>>": "Spin xyz [rad/s] (half step), 1/I [1/(kg m²)].",
+    Quat "quat" State "array<vec4<f32>>": "Orientation quaternion (x, y, z, w).",
+    Temp "temp" State "array<vec4<f32>>": "Temperature as a large and a small part [K], 1/C [K/J].",
+    PosBuild "pos_build" State "array<vec4<f32>>": "Positions at the last list build (skin check).",
+    Nbr "nbr" State "array<u32>": "Neighbour lists, slot-major, sorted by id.",
+    NbrCount "nbr_count" State "array<u32>": "Listed neighbours per free particle.",
+    NbrFirstOwned "nbr_first_owned" State "array<u32>": "First slot listing a higher id.",
+    Partner "partner" State "array<u32>": "Per owned slot, the partner's slot listing the owner.",
+    HistA "hist_a" State "array<vec4<f32>>": "Packed history `a` (laws/history.rs).",
+    HistB "hist_b" State "array<vec4<f32>>": "Packed history `b`.",
+    HistC "hist_c" State "array<vec4<f32>>": "Packed history `c` (adhesive scenes; else one dummy).",
+    SlotForce "slot_force" Scratch "array<vec4<f32>>": "Per slot: a contact's force on the slot's particle, overlap.",
+    SlotTorque "slot_torque" Scratch "array<vec4<f32>>": "Per slot: torque, 1 in the owner's slot of an open contact.",
+    SlotHeat "slot_heat" Scratch "array<vec2<f32>>": "Per slot: heat flow Q [W], conductance Hc [W/K].",
+    ContactStats "contact_stats" Scratch "array<vec4<f32>>": "Per free particle: open contacts, deepest overlap.",
+    NbrNew "nbr_new" Scratch "array<u32>": "Lists being built.",
+    NbrCountNew "nbr_count_new" Scratch "array<u32>": "Counts being built.",
+    HistANew "hist_a_new" Scratch "array<vec4<f32>>": "Histories carried to the new lists.",
+    HistBNew "hist_b_new" Scratch "array<vec4<f32>>": "Histories carried to the new lists.",
+    HistCNew "hist_c_new" Scratch "array<vec4<f32>>": "Histories carried to the new lists.",
+    CellCount "cell_count" Scratch "array<atomic<u32>>": "Particles per cell.",
+    CellStart "cell_start" Scratch "array<u32>": "Prefix sum of the cell counts.",
+    CellOf "cell_of" Scratch "array<u32>": "Cell of each particle.",
+    CellRank "cell_rank" Scratch "array<u32>": "Rank of each particle within its cell.",
+    CellSorted "cell_sorted" Scratch "array<u32>": "Particle ids sorted by cell.",
+    Partials "partials" Scratch "array<Reduced>": "Per-workgroup partial reductions.",
+    Reduced "reduced" Diagnostic "Reduced": "The batch's reduced statistics.",
+    Flags "flags" Diagnostic "array<atomic<u32>>": "Guards: list overflow, first non-finite contact.",
+    ContactTimes "contact_times" Diagnostic "array<atomic<u32>>": "Wall-contact durations, power-of-two bins.",
+}
+
+/// Bins of the wall-contact duration histogram: bin b counts contacts of 2^b to 2^(b+1) − 1 steps.
+pub const CONTACT_TIME_BINS: usize = 32;
+
+/// The buffers of one simulation, indexed by [`Buffer`].
+pub struct GpuBuffers {
+    buffers: Vec<wgpu::Buffer>,
+}
+
+impl GpuBuffers {
+    /// Creates every buffer from its initial contents (`contents(b)`; empty contents get a
+    /// 16-byte placeholder so that the binding stays valid).
+    pub fn new(device: &wgpu::Device, mut contents: impl FnMut(Buffer) -> Vec<u8>) -> Self {
+        use wgpu::util::DeviceExt;
+        let usage = wgpu::BufferUsages::STORAGE
+            | wgpu::BufferUsages::UNIFORM
+            | wgpu::BufferUsages::COPY_SRC
+            | wgpu::BufferUsages::COPY_DST;
+        let buffers = Buffer::ALL
+            .iter()
+            .map(|&b| {
+                let bytes = contents(b);
+                let bytes = if bytes.is_empty() {
+                    vec![0u8; 16]
+                } else {
+                    bytes
+                };
+                device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                    label: Some(b.name()),
+                    contents: &bytes,
+                    usage,
+                })
+            })
+            .collect();
+        GpuBuffers { buffers }
+    }
+}
+
+impl Index<Buffer> for GpuBuffers {
+    type Output = wgpu::Buffer;
+    fn index(&self, b: Buffer) -> &wgpu::Buffer {
+        &self.buffers[b as usize]
+    }
+}

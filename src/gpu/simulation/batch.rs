@@ -1,0 +1,198 @@
+//! One batch: up to `MAX_BATCH` steps recorded into one submission, read back once.
+//!
+//! The stages, in recording order (each a debug group on the encoder):
+//! 1. `rebuild` (when due): bin the particles into cells (`bin_count`, `bin_scan`,
+//!    `bin_scatter`), build the Verlet lists (`build_neighbors`), carry each contact's history
+//!    to its new slot (`carry_history`), and make the new lists current;
+//! 2. `steps`: per step `contact_forces` then `integrate`;
+//! 3. `reduce`: `reduce_partial` and `reduce_final` into 64 bytes of statistics;
+//! 4. `readback`: the statistics and the guard flags to the host.
+//!
+//! Then the guards (`guards.rs`) and the list policy: the next batch is as long as keeps every
+//! particle within half the skin of where it was at the last build.
+
+use super::guards::{BatchFlags, StepError};
+use super::{GpuSimulation, MAX_BATCH, MIN_BATCH, REDUCED_BYTES};
+use crate::gpu::buffers::Buffer;
+use crate::gpu::kernels::{Kernel, REDUCE_THREADS, WORKGROUP_SIZE};
+use crate::gpu::params::{Reduced, StepClock};
+use crate::gpu::readback::read_buffer;
+
+impl GpuSimulation<'_> {
+    pub(super) fn dispatch(&self, pass: &mut wgpu::ComputePass<'_>, k: Kernel, threads: u32) {
+        let per_group = match k {
+            Kernel::BinScan | Kernel::ReduceFinal => 1,
+            Kernel::ReducePartial => REDUCE_THREADS,
+            _ => WORKGROUP_SIZE,
+        };
+        pass.set_pipeline(&self.kernels.get(k).pipeline);
+        pass.set_bind_group(0, &self.bind_groups[k], &[]);
+        pass.dispatch_workgroups(threads.div_ceil(per_group).max(1), 1, 1);
+    }
+
+    /// Stage `rebuild`: new lists, histories carried by pair, contact slots zeroed.
+    pub(super) fn queue_rebuild(&self, encoder: &mut wgpu::CommandEncoder) {
+        encoder.push_debug_group("rebuild");
+        encoder.clear_buffer(self.state.buffer(Buffer::CellCount), 0, None);
+        // New lists give slots new pairs: start them all from zero (contact_forces writes only
+        // the slots of open contacts, and zeros once when a contact ends).
+        for b in [Buffer::SlotForce, Buffer::SlotTorque, Buffer::SlotHeat] {
+            encoder.clear_buffer(self.state.buffer(b), 0, None);
+        }
+        {
+            let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+                label: Some("rebuild"),
+                timestamp_writes: None,
+            });
+            let (n_free, n_total) = (self.state.n_free, self.state.n_total);
+            self.dispatch(&mut pass, Kernel::BinCount, n_total);
+            self.dispatch(&mut pass, Kernel::BinScan, 1);
+            self.dispatch(&mut pass, Kernel::BinScatter, n_total);
+            self.dispatch(&mut pass, Kernel::BuildNeighbors, n_free);
+            self.dispatch(&mut pass, Kernel::CarryHistory, n_free);
+        }
+        for (from, to) in [
+            (Buffer::NbrNew, Buffer::Nbr),
+            (Buffer::NbrCountNew, Buffer::NbrCount),
+            (Buffer::HistANew, Buffer::HistA),
+            (Buffer::HistBNew, Buffer::HistB),
+            (Buffer::HistCNew, Buffer::HistC),
+            (Buffer::Pos, Buffer::PosBuild),
+        ] {
+            let (a, b) = (self.state.buffer(from), self.state.buffer(to));
+            encoder.copy_buffer_to_buffer(a, 0, b, 0, a.size().min(b.size()));
+        }
+        encoder.pop_debug_group();
+    }
+
+    /// Stage `steps`: `count` steps of `contact_forces` then `integrate`, the latter reading
+    /// its step's clock entry.
+    fn queue_steps(&self, encoder: &mut wgpu::CommandEncoder, count: u64) {
+        encoder.push_debug_group("steps");
+        let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+            label: Some("steps"),
+            timestamp_writes: None,
+        });
+        let (n_free, n_total) = (self.state.n_free, self.state.n_total);
+        let contact = &self.kernels.get(Kernel::ContactForces).pipeline;
+        let integrate = &self.kernels.get(Kernel::Integrate).pipeline;
+        let groups_free = n_free.div_ceil(WORKGROUP_SIZE).max(1);
+        let groups_total = n_total.div_ceil(WORKGROUP_SIZE).max(1);
+        for k in 0..count {
+            pass.set_pipeline(contact);
+            pass.set_bind_group(0, &self.bind_groups[Kernel::ContactForces], &[]);
+            pass.dispatch_workgroups(groups_free, 1, 1);
+            pass.set_pipeline(integrate);
+            pass.set_bind_group(0, &self.bind_groups[Kernel::Integrate], &[]);
+            pass.set_bind_group(1, &self.clock_group, &[(k * self.clock_stride) as u32]);
+            pass.dispatch_workgroups(groups_total, 1, 1);
+        }
+        drop(pass);
+        encoder.pop_debug_group();
+    }
+
+    /// Stages `reduce` and `readback`: the batch's statistics and the guard flags, copied
+    /// into the mappable readback buffer.
+    fn queue_reduction(&self, encoder: &mut wgpu::CommandEncoder) {
+        encoder.push_debug_group("reduce");
+        {
+            let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+                label: Some("reduce"),
+                timestamp_writes: None,
+            });
+            self.dispatch(&mut pass, Kernel::ReducePartial, self.state.n_total);
+            self.dispatch(&mut pass, Kernel::ReduceFinal, 1);
+        }
+        encoder.pop_debug_group();
+        encoder.push_debug_group("readback");
+        let reduced = self.state.buffer(Buffer::Reduced);
+        encoder.copy_buffer_to_buffer(reduced, 0, &self.readback, 0, REDUCED_BYTES);
+        let flags = self.state.buffer(Buffer::Flags);
+        encoder.copy_buffer_to_buffer(flags, 0, &self.readback, REDUCED_BYTES, 16);
+        encoder.pop_debug_group();
+    }
+
+    /// Clock entries for steps `self.step+1 ..= self.step+count`.
+    pub(super) fn write_clock(&self, count: u64) {
+        let stride = self.clock_stride as usize;
+        let mut bytes = vec![0u8; stride * count as usize];
+        for k in 0..count {
+            let after = self.step + k + 1;
+            let angle = self.scene.container_angle(after);
+            let c = StepClock {
+                wall_cos: angle.cos() as f32,
+                wall_sin: angle.sin() as f32,
+                wall_omega: self.scene.container_omega(after) as f32,
+                _pad: 0.0,
+            };
+            let at = k as usize * stride;
+            bytes[at..at + std::mem::size_of::<StepClock>()]
+                .copy_from_slice(bytemuck::bytes_of(&c));
+        }
+        self.ctx.queue.write_buffer(&self.clock, 0, &bytes);
+    }
+
+    /// Runs one batch of `count` steps, reads back its statistics and applies the guards.
+    pub(super) fn run_batch(&mut self, count: u64) -> Result<(), StepError> {
+        debug_assert!((1..=MAX_BATCH).contains(&count));
+        self.write_clock(count);
+        let device = &self.ctx.device;
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("batch"),
+        });
+        let rebuilt = self.rebuild_due;
+        if rebuilt {
+            encoder.clear_buffer(self.state.buffer(Buffer::Flags), 0, None);
+            self.queue_rebuild(&mut encoder);
+            self.counters.rebuilds += 1;
+        }
+        self.queue_steps(&mut encoder, count);
+        self.queue_reduction(&mut encoder);
+        self.ctx.queue.submit([encoder.finish()]);
+        let bytes = read_buffer(self.ctx, &self.readback, 0, REDUCED_BYTES + 16)?;
+        let r = REDUCED_BYTES as usize;
+        self.last = *bytemuck::from_bytes::<Reduced>(&bytes[..r]);
+        let flags = BatchFlags {
+            overflow: *bytemuck::from_bytes(&bytes[r..r + 4]),
+            bad_contact: *bytemuck::from_bytes(&bytes[r + 4..r + 8]),
+        };
+        self.step += count;
+        self.check_batch(rebuilt, flags)?;
+        let half_skin = 0.5 * self.model.skin;
+        let moved = self.last.max_displacement as f64;
+        if moved > half_skin {
+            self.counters.skin_violations += 1;
+        }
+        // Keep the lists while a worthwhile batch still fits within half the skin.
+        self.rebuild_due = self.safe_steps(moved) < MIN_BATCH;
+        Ok(())
+    }
+
+    /// Largest distance a particle can plausibly move in `steps` steps from now [m].
+    fn predicted_span(&self, steps: u64) -> f64 {
+        let t = steps as f64 * self.scene.time.dt;
+        (2.0 * self.last.max_speed as f64 + self.scene.gravity.length() * t) * t
+    }
+
+    /// Longest batch (≤ MAX_BATCH) after which no particle has plausibly moved more than half the
+    /// skin since the lists were built, given `moved` so far: speeds may double within a batch,
+    /// and gravity adds its share.
+    fn safe_steps(&self, moved: f64) -> u64 {
+        let half_skin = 0.5 * self.model.skin;
+        let mut steps = MAX_BATCH;
+        while steps > 1 && moved + self.predicted_span(steps) > half_skin {
+            steps = steps * 3 / 4;
+        }
+        steps
+    }
+
+    /// Length of the next batch.
+    pub(super) fn safe_batch(&self) -> u64 {
+        let moved = if self.rebuild_due {
+            0.0
+        } else {
+            self.last.max_displacement as f64
+        };
+        self.safe_steps(moved)
+    }
+}

@@ -1,0 +1,168 @@
+//! The guards of a run: adapter limits before anything is allocated, and after each batch the
+//! checks that stop a run whose integration failed (list overflow, a non-finite contact or
+//! particle, an overlap runaway, a heat step too coarse), naming what failed.
+
+use super::GpuSimulation;
+use crate::gpu::buffers::Buffer;
+use crate::gpu::context::{GpuContext, GpuError};
+use crate::gpu::kernels::WORKGROUP_SIZE;
+use crate::gpu::state::GpuState;
+use crate::laws::history::unpack_history;
+use crate::laws::timestep::THERMAL_RATIO_LIMIT;
+use crate::model::Model;
+use crate::state::SimState;
+
+/// Largest overlap, as a fraction of the smallest particle radius, before a run is stopped as
+/// unstable. Contact laws of spheres lose meaning long before (Hertz assumes η ≪ R; soft beads
+/// at 1 m/s reach ~0.05 R); an unstable integration passes it within a few steps of blowing up.
+pub const OVERLAP_RUNAWAY_FRACTION: f64 = 0.25;
+
+/// Why a GPU run stopped.
+#[derive(Debug, thiserror::Error)]
+pub enum StepError {
+    #[error(transparent)]
+    Gpu(#[from] GpuError),
+    #[error("a particle has {found} neighbours within the skin but lists hold {capacity}; the packing is denser than kiln sizes lists for (overlaps far too large?)")]
+    NeighborOverflow { found: u32, capacity: u32 },
+    #[error("at step {step} a particle exchanges heat too fast for the time step: dt·ΣHc/C = {ratio:.3} > {limit} (eq. 2.35); the largest safe time step is {safe_dt:.3e} s")]
+    ThermalStep {
+        step: u64,
+        ratio: f64,
+        limit: f64,
+        safe_dt: f64,
+    },
+    #[error("{what} needs {needed} but this adapter allows {limit}; run a smaller scene or use a GPU with larger limits")]
+    TooLarge {
+        what: String,
+        needed: u64,
+        limit: u64,
+    },
+    #[error("the contact between particles {i} and {j} went non-finite by step {step} ({state}); the time step is probably too coarse for this contact law")]
+    NonFiniteContact {
+        i: u32,
+        j: u32,
+        step: u64,
+        state: String,
+    },
+    #[error("particle {particle} has a non-finite position or velocity at step {step} ({count} particles affected); the time step is probably too large for the contact stiffness")]
+    NonFinite {
+        particle: u32,
+        count: u32,
+        step: u64,
+    },
+    #[error("the integration went unstable by step {step}: an overlap of {overlap:.3e} m is {fraction:.2} of the smallest radius (the run stops above {limit}); dt = {dt:.3e} s against the scene's stability limit {dt_limit:.3e} s (a tenth of the shortest Hertz contact time): lower time.dt")]
+    OverlapRunaway {
+        step: u64,
+        overlap: f64,
+        fraction: f64,
+        limit: f64,
+        dt: f64,
+        dt_limit: f64,
+    },
+}
+
+/// What the guards read back after a batch besides the reduced statistics.
+#[derive(Clone, Copy, Debug, Default)]
+pub(super) struct BatchFlags {
+    /// Largest neighbour count found by a rebuild in this batch (0 = none over capacity).
+    pub overflow: u32,
+    /// `u32::MAX − slot` of the smallest slot whose contact went non-finite (0 = none).
+    pub bad_contact: u32,
+}
+
+impl GpuSimulation<'_> {
+    /// Stops the run if the batch just taken failed one of the guards.
+    pub(super) fn check_batch(&self, rebuilt: bool, flags: BatchFlags) -> Result<(), StepError> {
+        let last = &self.last;
+        if rebuilt && flags.overflow > 0 {
+            return Err(StepError::NeighborOverflow {
+                found: flags.overflow,
+                capacity: self.state.max_neighbors,
+            });
+        }
+        if flags.bad_contact != 0 {
+            return Err(self.non_finite_contact(u32::MAX - flags.bad_contact));
+        }
+        let ratio = last.max_thermal_ratio as f64;
+        if ratio > THERMAL_RATIO_LIMIT {
+            let dt = self.scene.time.dt;
+            return Err(StepError::ThermalStep {
+                step: self.step,
+                ratio,
+                limit: THERMAL_RATIO_LIMIT,
+                safe_dt: dt * THERMAL_RATIO_LIMIT / ratio,
+            });
+        }
+        if last.non_finite > 0 {
+            return Err(StepError::NonFinite {
+                particle: last.first_non_finite,
+                count: last.non_finite,
+                step: self.step,
+            });
+        }
+        let fraction = last.max_overlap as f64 / self.model.min_radius;
+        if fraction > OVERLAP_RUNAWAY_FRACTION {
+            let t = &self.scene.time;
+            return Err(StepError::OverlapRunaway {
+                step: self.step,
+                overlap: last.max_overlap as f64,
+                fraction,
+                limit: OVERLAP_RUNAWAY_FRACTION,
+                dt: t.dt,
+                dt_limit: t.dt_limit,
+            });
+        }
+        Ok(())
+    }
+
+    /// The error naming a contact whose force or history went non-finite, with its history.
+    fn non_finite_contact(&self, slot: u32) -> StepError {
+        let (ctx, state) = (self.ctx, &self.state);
+        let n_free = state.n_free.max(1);
+        let nbr = state
+            .download_as::<u32>(ctx, Buffer::Nbr)
+            .unwrap_or_default();
+        let j = nbr.get(slot as usize).copied().unwrap_or(u32::MAX);
+        let read = |b: Buffer| state.download_as::<glam::Vec4>(ctx, b).unwrap_or_default();
+        let (a, b, c) = (
+            read(Buffer::HistA),
+            read(Buffer::HistB),
+            read(Buffer::HistC),
+        );
+        let packed = GpuState::packed_history([&a, &b, &c], slot as usize);
+        StepError::NonFiniteContact {
+            i: slot % n_free,
+            j,
+            step: self.step,
+            state: format!("{:?}", unpack_history(&packed)),
+        }
+    }
+}
+
+/// Refuses scenes whose largest buffer or dispatch exceeds what the adapter allows.
+pub(super) fn check_limits(
+    ctx: &GpuContext,
+    model: &Model,
+    state: &SimState,
+) -> Result<(), StepError> {
+    let l = &ctx.limits;
+    let n = state.particles.len() as u64;
+    let slots = state.particles.n_free as u64 * model.max_neighbors as u64 + 1;
+    let largest = (slots * 16).max(n * 16);
+    if largest > l.max_storage_buffer_binding_size as u64 {
+        return Err(StepError::TooLarge {
+            what: format!("the contact slot buffer ({slots} slots of 16 bytes)"),
+            needed: largest,
+            limit: l.max_storage_buffer_binding_size as u64,
+        });
+    }
+    let groups = n.div_ceil(WORKGROUP_SIZE as u64);
+    if groups > l.max_compute_workgroups_per_dimension as u64 {
+        return Err(StepError::TooLarge {
+            what: format!("a dispatch over {n} particles"),
+            needed: groups,
+            limit: l.max_compute_workgroups_per_dimension as u64,
+        });
+    }
+    Ok(())
+}

@@ -1,0 +1,240 @@
+//! The GPU simulation: records batches of steps into one submission (`batch.rs`), rebuilds
+//! neighbour lists only when particles may have crossed half the skin, reads back reduced
+//! statistics, and stops a run whose integration failed (`guards.rs`).
+//!
+//! One step is two passes, `contact_forces` then `integrate`. Forces do not depend on when
+//! lists were rebuilt (pairs out of contact contribute exact zeros), so a run's results are the
+//! same however its batches fall.
+
+mod batch;
+mod guards;
+mod profile;
+
+use glam::Vec4;
+
+pub use guards::{StepError, OVERLAP_RUNAWAY_FRACTION};
+
+use super::buffers::{Buffer, CONTACT_TIME_BINS};
+use super::context::GpuContext;
+use super::kernels::{GpuKernels, KernelBindGroups, KernelConstants};
+use super::params::{Reduced, StepClock, StepParams};
+use super::readback::read_buffer;
+use super::state::GpuState;
+use crate::model::Model;
+use crate::scene::Scene;
+use crate::state::SimState;
+use crate::stats::Stats;
+
+/// Longest batch of steps recorded into one submission.
+pub const MAX_BATCH: u64 = 256;
+/// Shortest batch worth running on old lists; below it the lists are rebuilt first.
+const MIN_BATCH: u64 = 8;
+const REDUCED_BYTES: u64 = std::mem::size_of::<Reduced>() as u64;
+
+/// Counters of the neighbour-list machinery.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct ListCounters {
+    /// Neighbour-list rebuilds so far.
+    pub rebuilds: u64,
+    /// Batch ends at which some particle had moved more than half the skin since the last
+    /// rebuild, so a contact could have been missed (should stay 0).
+    pub skin_violations: u64,
+}
+
+/// A scene running on the GPU.
+pub struct GpuSimulation<'a> {
+    ctx: &'a GpuContext,
+    kernels: GpuKernels,
+    state: GpuState,
+    scene: Scene,
+    model: Model,
+    bind_groups: KernelBindGroups,
+    clock: wgpu::Buffer,
+    clock_group: wgpu::BindGroup,
+    clock_stride: u64,
+    readback: wgpu::Buffer,
+    step: u64,
+    rebuild_due: bool,
+    last: Reduced,
+    counters: ListCounters,
+}
+
+impl<'a> GpuSimulation<'a> {
+    /// Uploads `state` and compiles the kernels for `scene`. Refuses a scene whose buffers or
+    /// dispatches exceed the adapter's limits.
+    pub fn new(ctx: &'a GpuContext, scene: &Scene, state: &SimState) -> Result<Self, StepError> {
+        let model = Model::new(scene, &state.particles);
+        guards::check_limits(ctx, &model, state)?;
+        let g = &model.grid;
+        let params = StepParams {
+            gravity: scene.gravity.as_vec3().to_array(),
+            dt: scene.time.dt as f32,
+            grid_origin: g.origin.as_vec3().to_array(),
+            n_cells: g.dims.iter().product(),
+            cell_size: g.cell_size.as_vec3().to_array(),
+            period_z: model.period_z.unwrap_or(0.0) as f32,
+            grid_dims: g.dims,
+            periodic_z: model.period_z.is_some() as u32,
+            n_free: state.particles.n_free as u32,
+            n_total: state.particles.len() as u32,
+            n_body_types: model.n_body_types() as u32,
+            skin: model.skin as f32,
+        };
+        let device = &ctx.device;
+        let constants = KernelConstants::for_pairs(
+            model.max_neighbors,
+            &model.pairs,
+            scene.heat.is_some(),
+            scene.tracks_orientation(),
+        );
+        let gpu_state = GpuState::new(device, &params, &model, state, constants.adhesion);
+        let kernels = GpuKernels::new(device, constants);
+        let bind_groups = kernels.bind(device, &gpu_state.buffers);
+        let clock_stride = (std::mem::size_of::<StepClock>() as u64)
+            .next_multiple_of(ctx.limits.min_uniform_buffer_offset_alignment as u64);
+        let clock = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("clock"),
+            size: clock_stride * MAX_BATCH,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let clock_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("clock"),
+            layout: &kernels.clock_layout,
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
+                    buffer: &clock,
+                    offset: 0,
+                    size: wgpu::BufferSize::new(std::mem::size_of::<StepClock>() as u64),
+                }),
+            }],
+        });
+        let readback = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("readback"),
+            size: REDUCED_BYTES + 16,
+            usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        Ok(GpuSimulation {
+            ctx,
+            kernels,
+            state: gpu_state,
+            scene: scene.clone(),
+            model,
+            bind_groups,
+            clock,
+            clock_group,
+            clock_stride,
+            readback,
+            step: state.step,
+            rebuild_due: true,
+            // The first batch is sized from the uploaded speeds (a resumed bed is moving).
+            last: Reduced {
+                max_speed: state
+                    .particles
+                    .velocity
+                    .iter()
+                    .map(|v| v.length())
+                    .fold(0.0, f64::max) as f32,
+                ..Default::default()
+            },
+            counters: ListCounters::default(),
+        })
+    }
+
+    /// Steps taken since the start of the run.
+    pub fn step(&self) -> u64 {
+        self.step
+    }
+
+    /// Statistics reduced at the end of the last batch.
+    pub fn reduced(&self) -> &Reduced {
+        &self.last
+    }
+
+    /// The statistics row of the current step (reduced at the end of the last batch).
+    pub fn stats(&self) -> Stats {
+        let r = &self.last;
+        let mass = (r.mass as f64).max(f64::MIN_POSITIVE);
+        let heated = self.scene.heat.is_some();
+        let n_free = self.state.n_free.max(1) as f64;
+        Stats {
+            step: self.step,
+            time: self.step as f64 * self.scene.time.dt,
+            kinetic_translational: r.kinetic_translational as f64,
+            kinetic_rotational: r.kinetic_rotational as f64,
+            contacts: r.contacts as u64,
+            max_overlap: r.max_overlap as f64,
+            com_x: r.com_x as f64 / mass,
+            com_y: r.com_y as f64 / mass,
+            max_speed: r.max_speed as f64,
+            mean_temperature: heated.then(|| r.temperature_sum as f64 / n_free),
+            heat_content: heated.then_some(r.heat_content as f64),
+            max_thermal_ratio: heated.then_some(r.max_thermal_ratio as f64),
+        }
+    }
+
+    /// Neighbour-list counters.
+    pub fn counters(&self) -> ListCounters {
+        self.counters
+    }
+
+    /// The derived run constants.
+    pub fn model(&self) -> &Model {
+        &self.model
+    }
+
+    /// Advances until `target` steps have been taken (statistics are those at `target`).
+    pub fn advance_to(&mut self, target: u64) -> Result<(), StepError> {
+        while self.step < target {
+            let count = self.safe_batch().min(target - self.step);
+            self.run_batch(count)?;
+        }
+        Ok(())
+    }
+
+    /// Heated scenes: how many wall–particle contacts ended after 2^b to 2^(b+1) − 1 steps, per b.
+    pub fn wall_contact_durations(&self) -> Result<Vec<u32>, StepError> {
+        let bins = self
+            .state
+            .download_as::<u32>(self.ctx, Buffer::ContactTimes)?;
+        debug_assert_eq!(bins.len(), CONTACT_TIME_BINS);
+        Ok(bins)
+    }
+
+    /// Positions (xyz, radius) and velocities (xyz, 1/m) of the first `n` particles, in one
+    /// download (what a collision rig records every step).
+    pub fn read_leading_particles(&self, n: usize) -> Result<(Vec<Vec4>, Vec<Vec4>), StepError> {
+        let bytes = (n.min(self.state.n_total as usize) * 16) as u64;
+        let staging = self.ctx.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("leading particles"),
+            size: 2 * bytes,
+            usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let mut encoder = self
+            .ctx
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("leading particles"),
+            });
+        encoder.copy_buffer_to_buffer(self.state.buffer(Buffer::Pos), 0, &staging, 0, bytes);
+        encoder.copy_buffer_to_buffer(self.state.buffer(Buffer::Vel), 0, &staging, bytes, bytes);
+        self.ctx.queue.submit([encoder.finish()]);
+        let raw = read_buffer(self.ctx, &staging, 0, 2 * bytes)?;
+        let all: &[Vec4] = bytemuck::cast_slice(&raw);
+        let half = all.len() / 2;
+        Ok((all[..half].to_vec(), all[half..].to_vec()))
+    }
+
+    /// Downloads one GPU buffer as raw bytes (diagnostics and tests).
+    pub fn download(&self, b: Buffer) -> Result<Vec<u8>, StepError> {
+        Ok(self.state.download(self.ctx, b)?)
+    }
+
+    /// Downloads the full state (particles and open contacts).
+    pub fn read_state(&self) -> Result<SimState, StepError> {
+        Ok(self.state.read_state(self.ctx, self.step)?)
+    }
+}

@@ -1,0 +1,193 @@
+//! `[container]` and `[fill]`.
+
+use super::*;
+
+impl Checker<'_> {
+    pub(super) fn container(
+        &self,
+        c: &ContainerFile,
+        d: f64,
+        materials: &[Material],
+    ) -> Result<Container, SceneError> {
+        let wall = |key: &str, name: &Option<String>| match name {
+            Some(n) => self.material_index(key, n, materials),
+            None => Ok(0),
+        };
+        Ok(match c {
+            ContainerFile::Tumbler {
+                shape,
+                diameter_d,
+                aspect,
+                length_d,
+                rpm,
+                wall_material,
+            } => {
+                let shape = match (shape.as_str(), aspect) {
+                    ("circle", None) => Shape::Circle,
+                    ("square", None) => Shape::Square,
+                    ("ellipse", Some(a)) => Shape::Ellipse {
+                        aspect: self.range(
+                            "container.aspect",
+                            *a,
+                            0.0,
+                            1.0 + 1e-12,
+                            "in (0, 1]",
+                        )?,
+                    },
+                    ("ellipse", None) => {
+                        return Err(self.bad(
+                            "container.aspect",
+                            "(missing)",
+                            "an ellipse needs aspect = minor/major axis ratio in (0, 1]",
+                        ))
+                    }
+                    ("circle" | "square", Some(a)) => {
+                        return Err(self.bad(
+                            "container.aspect",
+                            a,
+                            "only an ellipse takes an aspect ratio",
+                        ))
+                    }
+                    (other, _) => {
+                        return Err(self.bad(
+                            "container.shape",
+                            format!("\"{other}\""),
+                            "must be one of circle, square, ellipse",
+                        ))
+                    }
+                };
+                Container::Tumbler {
+                    shape,
+                    diameter: d * self.range(
+                        "container.diameter_d",
+                        *diameter_d,
+                        4.0,
+                        1e5,
+                        "in particle diameters, > 4",
+                    )?,
+                    length: d * self.range(
+                        "container.length_d",
+                        *length_d,
+                        2.999,
+                        1e5,
+                        "in particle diameters, >= 3 (the periodic axis needs 3 cells)",
+                    )?,
+                    omega: self.range("container.rpm", *rpm, -1e-300, 1e4, "in rpm, >= 0")?
+                        * std::f64::consts::TAU
+                        / 60.0,
+                    wall_material: wall("container.wall_material", wall_material)?,
+                }
+            }
+            ContainerFile::Box {
+                width_d,
+                height_d,
+                length_d,
+                wall_material,
+            } => Container::Box {
+                width: d * self.range(
+                    "container.width_d",
+                    *width_d,
+                    1.0,
+                    1e5,
+                    "in particle diameters, > 1",
+                )?,
+                height: d * self.range(
+                    "container.height_d",
+                    *height_d,
+                    1.0,
+                    1e5,
+                    "in particle diameters, > 1",
+                )?,
+                length: d * self.range(
+                    "container.length_d",
+                    *length_d,
+                    2.999,
+                    1e5,
+                    "in particle diameters, >= 3",
+                )?,
+                wall_material: wall("container.wall_material", wall_material)?,
+            },
+            ContainerFile::Collision {
+                speed,
+                angle_deg,
+                gap,
+            } => Container::Collision {
+                speed: self.range(
+                    "container.speed",
+                    *speed,
+                    0.0,
+                    1e4,
+                    "a positive speed in m/s",
+                )?,
+                angle: self
+                    .range(
+                        "container.angle_deg",
+                        angle_deg.unwrap_or(0.0),
+                        -1e-9,
+                        90.0,
+                        "in [0, 90) degrees",
+                    )?
+                    .to_radians(),
+                gap: self.range(
+                    "container.gap",
+                    gap.unwrap_or(0.01),
+                    0.0,
+                    10.0,
+                    "in (0, 10) radii",
+                )? * d
+                    / 2.0,
+            },
+        })
+    }
+
+    pub(super) fn fill(
+        &self,
+        f: &crate::scene::file::FillFile,
+        container: &Container,
+    ) -> Result<Fill, SceneError> {
+        let needs_level = !matches!(container, Container::Collision { .. });
+        let level = match (f.level, needs_level) {
+            (Some(l), true) => self.range("fill.level", l, 0.0, 1.0, "in (0, 1)")?,
+            (None, true) => {
+                return Err(self.bad(
+                    "fill.level",
+                    "(missing)",
+                    "a fill level in (0, 1) is needed for this container",
+                ))
+            }
+            (_, false) => 0.0,
+        };
+        let arrangement = match f.arrangement.as_deref().unwrap_or("mixed") {
+            "mixed" => Arrangement::Mixed,
+            "left_right" => Arrangement::LeftRight,
+            "core_periphery" => Arrangement::CorePeriphery,
+            "bottom_top" => Arrangement::BottomTop,
+            other => {
+                return Err(self.bad(
+                    "fill.arrangement",
+                    format!("\"{other}\""),
+                    "must be one of mixed, left_right, core_periphery, bottom_top",
+                ))
+            }
+        };
+        Ok(Fill {
+            level,
+            arrangement,
+            packing: self.range(
+                "fill.packing",
+                f.packing.unwrap_or(0.6),
+                0.0,
+                0.74,
+                "a solid fraction in (0, 0.74)",
+            )?,
+            jitter: self.range(
+                "fill.jitter",
+                f.jitter.unwrap_or(0.01),
+                -1e-300,
+                0.05,
+                "in [0, 0.05) diameters (larger jitter makes initial overlaps)",
+            )?,
+            seed: f.seed.unwrap_or(1),
+        })
+    }
+}

@@ -1,0 +1,91 @@
+//! The `[heat]` table.
+
+use super::*;
+
+impl Checker<'_> {
+    pub(super) fn heat(
+        &self,
+        h: &crate::scene::file::HeatFile,
+        materials: &[Material],
+        species: &[Species],
+        container: &Container,
+    ) -> Result<Heat, SceneError> {
+        let initial_temperature = self.range(
+            "heat.initial_temperature",
+            h.initial_temperature,
+            0.0,
+            f64::INFINITY,
+            "a positive absolute temperature in K",
+        )?;
+        let wall_temperature = match (h.wall_temperature, container) {
+            (Some(t), Container::Collision { .. }) => {
+                return Err(self.bad(
+                    "heat.wall_temperature",
+                    t,
+                    "a collision rig has no walls to heat",
+                ))
+            }
+            (Some(t), _) => Some(self.range(
+                "heat.wall_temperature",
+                t,
+                0.0,
+                f64::INFINITY,
+                "a positive absolute temperature in K",
+            )?),
+            (None, _) => None,
+        };
+        let wall_conductance_ratio = self.range(
+            "heat.wall_conductance_ratio",
+            h.wall_conductance_ratio.unwrap_or(1.0),
+            0.0,
+            f64::INFINITY,
+            "a positive ratio Hc_WP / Hc_PP",
+        )?;
+        // Every material in thermal contact needs both properties.
+        let mut used: Vec<usize> = species.iter().map(|s| s.material).collect();
+        if let (
+            Container::Tumbler { wall_material, .. } | Container::Box { wall_material, .. },
+            Some(_),
+        ) = (container, wall_temperature)
+        {
+            used.push(*wall_material);
+        }
+        for &m in &used {
+            let mat = &materials[m];
+            for (field, value) in [
+                ("conductivity", mat.conductivity),
+                ("heat_capacity", mat.heat_capacity),
+            ] {
+                if value.is_none() {
+                    return Err(self.bad(
+                        format!("material[{m}].{field}"),
+                        "(missing)",
+                        format!(
+                            "material \"{}\" is used in a heated scene and needs {field}",
+                            mat.name
+                        ),
+                    ));
+                }
+            }
+        }
+        let profile_angles = h
+            .profile_angles
+            .clone()
+            .unwrap_or_else(|| vec![30.0, 60.0, 90.0, 120.0, 150.0]);
+        for &a in &profile_angles {
+            self.range(
+                "heat.profile_angles",
+                a,
+                0.0,
+                180.0,
+                "angles in (0, 180) degrees from the free surface into the bed",
+            )?;
+        }
+        Ok(Heat {
+            wall_temperature,
+            wall_conductance_ratio,
+            initial_temperature,
+            profile_angles,
+        })
+    }
+}

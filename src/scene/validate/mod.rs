@@ -1,0 +1,181 @@
+//! Validation of a scenario file into a [`Scene`]: units converted once, every range checked,
+//! errors naming the file, the key and the allowed range. One file per part of the scene:
+//! `materials.rs` (materials and species), `container.rs` (container and fill), `heat.rs`,
+//! `images.rs` (image series), `time.rs` (the time step against its limits, the pair table).
+
+mod container;
+mod heat;
+mod images;
+mod materials;
+mod time;
+
+use time::pair_table;
+
+use std::path::{Path, PathBuf};
+
+use glam::DVec3;
+
+use super::file::{ContainerFile, DtFile, SceneFile};
+use super::output::{ImageSeries, RenderOptions, MAX_IMAGE_SIDE};
+use super::{Arrangement, Container, Fill, Heat, Material, Scene, Shape, Species, TimeControl};
+use crate::laws::timestep::{neck_dt_limit, shortest_contact_time, thermal_dt_limit};
+use crate::materials::{Conduction, PairTable};
+
+/// Why a scenario was refused.
+#[derive(Debug, thiserror::Error)]
+pub enum SceneError {
+    #[error("cannot read scenario {path}: {source}")]
+    Io {
+        path: PathBuf,
+        source: std::io::Error,
+    },
+    #[error("{path}: {message}")]
+    Parse { path: PathBuf, message: String },
+    #[error("{path}: `{key}` = {value}: {reason}")]
+    Invalid {
+        path: PathBuf,
+        key: String,
+        value: String,
+        reason: String,
+    },
+}
+
+/// Reads and validates a scenario file.
+pub fn load_scene(path: &Path) -> Result<Scene, SceneError> {
+    let text = std::fs::read_to_string(path).map_err(|source| SceneError::Io {
+        path: path.to_owned(),
+        source,
+    })?;
+    parse_scene(&text, path)
+}
+
+/// Parses and validates scenario text; `path` is used in messages and to resolve the output folder.
+pub fn parse_scene(text: &str, path: &Path) -> Result<Scene, SceneError> {
+    let file: SceneFile = toml::from_str(text).map_err(|e| SceneError::Parse {
+        path: path.to_owned(),
+        message: e.to_string(),
+    })?;
+    let mut scene = Checker {
+        path,
+        heated: None,
+        diameter: 0.0,
+    }
+    .scene(file)?;
+    scene.source = text.to_owned();
+    Ok(scene)
+}
+
+struct Checker<'a> {
+    path: &'a Path,
+    /// The scene's heat settings, once checked (image colourings depend on them).
+    heated: Option<Heat>,
+    /// Largest particle diameter [m], once known.
+    diameter: f64,
+}
+
+impl Checker<'_> {
+    fn bad(
+        &self,
+        key: impl Into<String>,
+        value: impl std::fmt::Display,
+        reason: impl Into<String>,
+    ) -> SceneError {
+        SceneError::Invalid {
+            path: self.path.to_owned(),
+            key: key.into(),
+            value: value.to_string(),
+            reason: reason.into(),
+        }
+    }
+
+    /// Checks `lo < value < hi` (open bounds where `open`), naming the key on failure.
+    fn range(
+        &self,
+        key: &str,
+        value: f64,
+        lo: f64,
+        hi: f64,
+        what: &str,
+    ) -> Result<f64, SceneError> {
+        if value.is_finite() && value > lo && value < hi {
+            Ok(value)
+        } else {
+            Err(self.bad(key, value, format!("must be {what}")))
+        }
+    }
+
+    fn material_index(
+        &self,
+        key: &str,
+        name: &str,
+        materials: &[Material],
+    ) -> Result<usize, SceneError> {
+        materials
+            .iter()
+            .position(|m| m.name == name)
+            .ok_or_else(|| {
+                let known: Vec<_> = materials.iter().map(|m| m.name.as_str()).collect();
+                self.bad(
+                    key,
+                    format!("\"{name}\""),
+                    format!("no such material; defined: {}", known.join(", ")),
+                )
+            })
+    }
+
+    fn scene(&mut self, f: SceneFile) -> Result<Scene, SceneError> {
+        let materials = self.materials(&f)?;
+        let mut species = self.species(&f, &materials)?;
+        let total: f64 = species.iter().map(|s| s.share).sum();
+        species.iter_mut().for_each(|s| s.share /= total);
+        let d = 2.0 * species.iter().map(|s| s.radius).fold(0.0, f64::max);
+        self.diameter = d;
+
+        let container = self.container(&f.container, d, &materials)?;
+        let fill = self.fill(&f.fill, &container)?;
+        let gravity = match f.gravity {
+            Some(g) if g.iter().all(|c| c.is_finite()) => DVec3::from(g),
+            Some(g) => {
+                return Err(self.bad(
+                    "gravity",
+                    format!("{g:?}"),
+                    "must be three finite numbers in m/s2",
+                ))
+            }
+            None if matches!(container, Container::Collision { .. }) => DVec3::ZERO,
+            None => DVec3::new(0.0, -9.81, 0.0),
+        };
+        let heat = match &f.heat {
+            Some(h) => Some(self.heat(h, &materials, &species, &container)?),
+            None => None,
+        };
+        self.heated = heat.clone();
+        let pairs = pair_table(&materials, &species, &container, heat.as_ref());
+        let time = self.time(&f, &pairs, &container, gravity)?;
+        let output = match &f.output.folder {
+            Some(folder) => PathBuf::from(folder),
+            None => PathBuf::from("out").join(&f.name),
+        };
+        let images = f
+            .output
+            .image
+            .iter()
+            .enumerate()
+            .map(|(k, im)| self.image_series(k, im, &time, &container))
+            .collect::<Result<_, _>>()?;
+        Ok(Scene {
+            name: f.name,
+            materials,
+            species,
+            pairs,
+            container,
+            fill,
+            gravity,
+            heat,
+            time,
+            output,
+            images,
+            source: String::new(),
+        })
+    }
+}
