@@ -1,0 +1,8 @@
+//! The commands of the `kiln` binary, one file each; each parses nothing itself (clap does, in
+//! `main.rs`) and calls the library's stages. `bench` and `accuracy` are library modules
+//! (`kiln::bench`, `kiln::accuracy`) called directly.
+
+pub mod check;
+pub mod info;
+pub mod render;
+pub mod run;
