@@ -22,7 +22,6 @@ struct StepClock {
     wall_cos: f32,             // cos of the container angle after this step
     wall_sin: f32,             // sin of the same (the angle is clockwise positive)
     wall_omega: f32,           // container angular velocity after this step [rad/s]
-    _pad: f32,
 }
 
 // Constants of a contact between two body types (species or wall).
@@ -53,7 +52,6 @@ struct Reduced {
     temperature_sum: f32,       // sum of free particles' temperatures [K]
     heat_content: f32,          // sum of C_i T_i over free particles [J]
     max_thermal_ratio: f32,     // max over particles of dt * sum(Hc) / C_i (eq. 2.35)
-    _pad: u32,
 }
 
 // Whether no component is infinite or NaN (exponent bits not all set).

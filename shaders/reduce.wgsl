@@ -20,12 +20,11 @@ fn combine(a: Reduced, b: Reduced) -> Reduced {
     r.temperature_sum = a.temperature_sum + b.temperature_sum;
     r.heat_content = a.heat_content + b.heat_content;
     r.max_thermal_ratio = max(a.max_thermal_ratio, b.max_thermal_ratio);
-    r._pad = 0u;
     return r;
 }
 
 fn empty_reduced() -> Reduced {
-    return Reduced(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0u, 0u, 0xffffffffu, 0.0, 0.0, 0.0, 0u);
+    return Reduced(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0u, 0u, 0xffffffffu, 0.0, 0.0, 0.0);
 }
 
 fn tree_reduce(t: u32) {

@@ -3,7 +3,7 @@
 // two-faced (Janus) particle shows colour_a on the hemisphere around its axis, colour_b on the
 // other.
 
-struct Camera {
+struct CameraUniform {
     view: mat4x4<f32>,         // world -> view (camera looks along -z)
     view_inverse: mat4x4<f32>, // view -> world (rotation only)
     half_extent: vec2<f32>,    // half width and height of the view [m]
@@ -20,7 +20,7 @@ struct Sphere {
     colour_b: vec4<f32>,
 }
 
-@group(0) @binding(0) var<uniform> camera: Camera;
+@group(0) @binding(0) var<uniform> camera: CameraUniform;
 @group(0) @binding(1) var<storage, read> spheres: array<Sphere>;
 
 struct VertexOut {

@@ -10,36 +10,37 @@
 
 mod common;
 
-use glam::DVec3;
+use encase::ShaderType;
+use glam::{DVec3, Vec4};
 use kiln::gpu::kernels::{compose_with_laws, KernelConstants, WORKGROUP_SIZE};
-use kiln::gpu::params::{PairParams, StepParams};
+use kiln::gpu::params::{from_storage_bytes, storage_bytes, PairParams, StepParams};
 use kiln::gpu::readback::read_buffer;
 use kiln::laws::history::{pack_history, unpack_history, ContactHistory, PackedHistory};
 use kiln::laws::{contact_force, ContactGeometry, ContactOutput};
 use kiln::materials::{Material, Pair};
 use wgpu::util::DeviceExt;
 
-#[repr(C)]
-#[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
+/// `ProbeCase` of `tests/shaders/law_probe.wgsl`.
+#[derive(Clone, Copy, Debug, ShaderType)]
 struct ProbeCase {
-    normal_overlap: [f32; 4],
-    velocity_r_star: [f32; 4],
-    hist_a: [f32; 4],
-    hist_b: [f32; 4],
-    hist_c: [f32; 4],
-    dt: [f32; 4],
+    normal_overlap: Vec4,
+    velocity_r_star: Vec4,
+    hist_a: Vec4,
+    hist_b: Vec4,
+    hist_c: Vec4,
+    dt: Vec4,
     pair: PairParams,
 }
 
-#[repr(C)]
-#[derive(Clone, Copy, Debug, Default, bytemuck::Pod, bytemuck::Zeroable)]
+/// `ProbeResult` of the same.
+#[derive(Clone, Copy, Debug, Default, ShaderType)]
 struct ProbeResult {
-    force_radius: [f32; 4],
-    torque_open: [f32; 4],
-    hist_a: [f32; 4],
-    hist_b: [f32; 4],
-    hist_c: [f32; 4],
-    heat: [f32; 4],
+    force_radius: Vec4,
+    torque_open: Vec4,
+    hist_a: Vec4,
+    hist_b: Vec4,
+    hist_c: Vec4,
+    heat: Vec4,
 }
 
 const PROBE: &str = include_str!("shaders/law_probe.wgsl");
@@ -169,12 +170,12 @@ fn states() -> Vec<State> {
             let v32 = velocity.as_vec3();
             let n32 = n.as_vec3();
             let case = ProbeCase {
-                normal_overlap: [n32.x, n32.y, n32.z, eta as f32],
-                velocity_r_star: [v32.x, v32.y, v32.z, R_STAR as f32],
-                hist_a: packed.a,
-                hist_b: packed.b,
-                hist_c: packed.c,
-                dt: [DT as f32, 0.0, 0.0, 0.0],
+                normal_overlap: n32.extend(eta as f32),
+                velocity_r_star: v32.extend(R_STAR as f32),
+                hist_a: Vec4::from_array(packed.a),
+                hist_b: Vec4::from_array(packed.b),
+                hist_c: Vec4::from_array(packed.c),
+                dt: Vec4::new(DT as f32, 0.0, 0.0, 0.0),
                 pair: f.pair,
             };
             let geo = ContactGeometry {
@@ -242,10 +243,10 @@ fn run_probe(
     });
     let input = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
         label: Some("cases"),
-        contents: bytemuck::cast_slice(cases),
+        contents: &storage_bytes(cases),
         usage: wgpu::BufferUsages::STORAGE,
     });
-    let size = (cases.len() * std::mem::size_of::<ProbeResult>()) as u64;
+    let size = cases.len() as u64 * ProbeResult::min_size().get();
     let output = device.create_buffer(&wgpu::BufferDescriptor {
         label: Some("results"),
         size,
@@ -275,7 +276,7 @@ fn run_probe(
     }
     ctx.queue.submit([encoder.finish()]);
     let bytes = read_buffer(ctx, &output, 0, size).expect("probe readback");
-    bytemuck::cast_slice(&bytes).to_vec()
+    from_storage_bytes::<Vec<ProbeResult>>(&bytes).expect("probe results")
 }
 
 /// Which branches of the laws a state takes, judged from the f64 law's result.
@@ -448,9 +449,9 @@ fn wgsl_contact_law_matches_rust_on_every_branch() {
         // lengths on the radius and overlap scales.
         let want = pack_history(next, s.case.hist_b[2] + 1.0);
         let got = PackedHistory {
-            a: g.hist_a,
-            b: g.hist_b,
-            c: g.hist_c,
+            a: g.hist_a.to_array(),
+            b: g.hist_b.to_array(),
+            c: g.hist_c.to_array(),
         };
         let c = if pair.surface_energy > 0.0 {
             want.c

@@ -1,132 +1,199 @@
-//! Every composed kernel parses and validates with naga (no adapter needed), and the Rust
-//! mirrors of the WGSL structs have the WGSL's sizes and field offsets.
+//! Every composed kernel parses and validates with naga (no adapter needed) for every
+//! combination of the optional models, and so does the render shader; the host mirrors of the
+//! WGSL structs (encase `ShaderType`s) lay out every field at the WGSL's offset.
 
-use kiln::gpu::kernels::{compose, KernelConstants, KERNELS};
-use kiln::gpu::params::{PairParams, Reduced, StepClock, StepParams};
+use encase::ShaderType;
+use glam::{Mat4, UVec3, Vec2, Vec3, Vec4};
+use kiln::gpu::kernels::{compose, Kernel, KernelConstants, KERNELS};
+use kiln::gpu::params::{storage_bytes, uniform_bytes, PairParams, Reduced, StepClock, StepParams};
 
-fn module(entry: &str) -> naga::Module {
-    let spec = KERNELS.iter().find(|k| k.entry == entry).expect("kernel");
-    let source = compose(
-        spec,
-        KernelConstants {
-            max_neighbors: 24,
-            plastic: true,
-            damping: true,
-            heat: true,
-            adhesion: true,
-            orientation: true,
-        },
-    );
-    naga::front::wgsl::parse_str(&source)
-        .unwrap_or_else(|e| panic!("{entry}: {}", e.emit_to_string(&source)))
+/// All 2^5 combinations of the `MODEL_*` switches.
+fn every_model() -> impl Iterator<Item = KernelConstants> {
+    (0..32u32).map(|bits| KernelConstants {
+        max_neighbors: 24,
+        plastic: bits & 1 != 0,
+        damping: bits & 2 != 0,
+        heat: bits & 4 != 0,
+        adhesion: bits & 8 != 0,
+        orientation: bits & 16 != 0,
+    })
+}
+
+fn parse(label: &str, source: &str) -> naga::Module {
+    naga::front::wgsl::parse_str(source)
+        .unwrap_or_else(|e| panic!("{label}: {}", e.emit_to_string(source)))
+}
+
+fn validate(label: &str, m: &naga::Module) {
+    naga::valid::Validator::new(
+        naga::valid::ValidationFlags::all(),
+        naga::valid::Capabilities::empty(),
+    )
+    .validate(m)
+    .unwrap_or_else(|e| panic!("{label}: {e:?}"));
 }
 
 #[test]
-fn every_kernel_validates() {
-    for spec in &KERNELS {
-        let m = module(spec.entry);
-        naga::valid::Validator::new(
-            naga::valid::ValidationFlags::all(),
-            naga::valid::Capabilities::empty(),
-        )
-        .validate(&m)
-        .unwrap_or_else(|e| panic!("{}: {e:?}", spec.entry));
-        assert!(
-            m.entry_points.iter().any(|e| e.name == spec.entry),
-            "{} has no entry point of its name",
-            spec.entry
-        );
+fn every_kernel_validates_with_every_model() {
+    for constants in every_model() {
+        for spec in &KERNELS {
+            let label = format!("{} with {constants:?}", spec.entry);
+            let m = parse(&label, &compose(spec, constants));
+            validate(&label, &m);
+            assert!(
+                m.entry_points.iter().any(|e| e.name == spec.entry),
+                "{label} has no entry point of its name"
+            );
+        }
+    }
+    // The table is indexed by the enum.
+    for k in Kernel::ALL {
+        assert_eq!(k.spec().kernel, k);
     }
 }
 
 /// (size, [(field, offset)]) of a named struct in a module.
 fn layout(m: &naga::Module, name: &str) -> (u32, Vec<(String, u32)>) {
-    let mut layouter = naga::proc::Layouter::default();
-    layouter.update(m.to_ctx()).unwrap();
-    let (handle, ty) = m
+    let (_, ty) = m
         .types
         .iter()
         .find(|(_, t)| t.name.as_deref() == Some(name))
         .unwrap_or_else(|| panic!("no struct {name}"));
     match &ty.inner {
-        naga::TypeInner::Struct { members, span } => {
-            let _ = layouter[handle];
-            (
-                *span,
-                members
-                    .iter()
-                    .map(|mm| (mm.name.clone().unwrap_or_default(), mm.offset))
-                    .collect(),
-            )
-        }
+        naga::TypeInner::Struct { members, span } => (
+            *span,
+            members
+                .iter()
+                .map(|mm| (mm.name.clone().unwrap_or_default(), mm.offset))
+                .collect(),
+        ),
         _ => panic!("{name} is not a struct"),
     }
 }
 
+/// Builds the struct with a distinct value in every field, lays it out with encase, and checks
+/// that the WGSL declares the same fields in the same order, each at the offset where encase
+/// wrote its value, and the same size.
 macro_rules! check_struct {
-    ($m:expr, $ty:ty, [$($field:ident),* $(,)?]) => {{
-        let (size, fields) = layout(&$m, stringify!($ty));
-        assert_eq!(size as usize, std::mem::size_of::<$ty>(), "size of {}", stringify!($ty));
-        let rust: Vec<(String, u32)> = vec![$((stringify!($field).to_string(), std::mem::offset_of!($ty, $field) as u32)),*];
-        assert_eq!(fields, rust, "fields and offsets of {}", stringify!($ty));
+    ($m:expr, $bytes:ident, $ty:ident { $($field:ident: $value:expr),* $(,)? }) => {{
+        let value = $ty { $($field: $value),* };
+        let bytes = $bytes(&value);
+        let (size, members) = layout(&$m, stringify!($ty));
+        assert_eq!(size as u64, <$ty as ShaderType>::min_size().get(), "size of {}", stringify!($ty));
+        let names: Vec<&str> = members.iter().map(|(n, _)| n.as_str()).collect();
+        assert_eq!(names, vec![$(stringify!($field)),*], "fields of {}", stringify!($ty));
+        $(
+            let offset = members.iter().find(|(n, _)| n == stringify!($field)).unwrap().1 as usize;
+            let want = bytemuck::bytes_of(&value.$field);
+            assert_eq!(
+                &bytes[offset..offset + want.len()],
+                want,
+                "{}.{} at offset {offset}",
+                stringify!($ty),
+                stringify!($field)
+            );
+        )*
     }};
 }
 
 #[test]
 fn rust_structs_mirror_wgsl_layouts() {
-    let m = module("contact_forces");
-    check_struct!(
-        m,
-        StepParams,
-        [
-            gravity,
-            dt,
-            grid_origin,
-            n_cells,
-            cell_size,
-            period_z,
-            grid_dims,
-            periodic_z,
-            n_free,
-            n_total,
-            n_body_types,
-            skin
-        ]
-    );
-    check_struct!(m, StepClock, [wall_cos, wall_sin, wall_omega, _pad]);
-    check_struct!(
-        m,
-        PairParams,
-        [
-            e_star,
-            g_star,
-            mu,
-            yield_pressure,
-            plastic,
-            damping,
-            conductance,
-            surface_energy
-        ]
+    let all = every_model().last().unwrap();
+    let m = parse(
+        "contact_forces",
+        &compose(Kernel::ContactForces.spec(), all),
     );
     check_struct!(
         m,
-        Reduced,
-        [
-            kinetic_translational,
-            kinetic_rotational,
-            mass,
-            com_x,
-            com_y,
-            max_overlap,
-            max_displacement,
-            max_speed,
-            contacts,
-            non_finite,
-            first_non_finite,
-            temperature_sum,
-            heat_content,
-            max_thermal_ratio,
-            _pad,
-        ]
+        uniform_bytes,
+        StepParams {
+            gravity: Vec3::new(1.0, 2.0, 3.0),
+            dt: 4.0,
+            grid_origin: Vec3::new(5.0, 6.0, 7.0),
+            n_cells: 8,
+            cell_size: Vec3::new(9.0, 10.0, 11.0),
+            period_z: 12.0,
+            grid_dims: UVec3::new(13, 14, 15),
+            periodic_z: 16,
+            n_free: 17,
+            n_total: 18,
+            n_body_types: 19,
+            skin: 20.0,
+        }
+    );
+    check_struct!(
+        m,
+        uniform_bytes,
+        StepClock {
+            wall_cos: 1.0,
+            wall_sin: 2.0,
+            wall_omega: 3.0
+        }
+    );
+    check_struct!(
+        m,
+        storage_bytes,
+        PairParams {
+            e_star: 1.0,
+            g_star: 2.0,
+            mu: 3.0,
+            yield_pressure: 4.0,
+            plastic: 5,
+            damping: 6.0,
+            conductance: 7.0,
+            surface_energy: 8.0,
+        }
+    );
+    check_struct!(
+        m,
+        storage_bytes,
+        Reduced {
+            kinetic_translational: 1.0,
+            kinetic_rotational: 2.0,
+            mass: 3.0,
+            com_x: 4.0,
+            com_y: 5.0,
+            max_overlap: 6.0,
+            max_displacement: 7.0,
+            max_speed: 8.0,
+            contacts: 9,
+            non_finite: 10,
+            first_non_finite: 11,
+            temperature_sum: 12.0,
+            heat_content: 13.0,
+            max_thermal_ratio: 14.0,
+        }
+    );
+}
+
+#[test]
+fn render_shader_validates_and_mirrors() {
+    use kiln::render::{CameraUniform, Sphere};
+    let source = include_str!("../shaders/render.wgsl");
+    let m = parse("render.wgsl", source);
+    validate("render.wgsl", &m);
+    let cols = |k: f32| Mat4::from_cols_array(&std::array::from_fn(|i| k + i as f32));
+    check_struct!(
+        m,
+        uniform_bytes,
+        CameraUniform {
+            view: cols(1.0),
+            view_inverse: cols(20.0),
+            half_extent: Vec2::new(40.0, 41.0),
+            near: 42.0,
+            far: 43.0,
+            light: Vec4::new(44.0, 45.0, 46.0, 47.0),
+        }
+    );
+    check_struct!(
+        m,
+        storage_bytes,
+        Sphere {
+            center: Vec3::new(1.0, 2.0, 3.0),
+            radius: 4.0,
+            axis: Vec4::new(5.0, 6.0, 7.0, 8.0),
+            colour_a: Vec4::new(9.0, 10.0, 11.0, 12.0),
+            colour_b: Vec4::new(13.0, 14.0, 15.0, 16.0),
+        }
     );
 }

@@ -401,9 +401,9 @@ impl GpuKernels {
                 ty: wgpu::BindingType::Buffer {
                     ty: wgpu::BufferBindingType::Uniform,
                     has_dynamic_offset: true,
-                    min_binding_size: wgpu::BufferSize::new(std::mem::size_of::<
-                        super::params::StepClock,
-                    >() as u64),
+                    min_binding_size: Some(
+                        <super::params::StepClock as encase::ShaderType>::min_size(),
+                    ),
                 },
                 count: None,
             }],

@@ -1,21 +1,23 @@
-//! Host mirrors of the structs in `shaders/common.wgsl` (same names, same field order).
-//! `tests/shader_layout.rs` checks sizes and offsets against naga's reflection of the WGSL.
+//! Host mirrors of the structs in `shaders/common.wgsl` (same names, same field order), laid
+//! out by encase's `ShaderType` (WGSL's alignment and padding rules, no hand padding).
+//! `tests/shader_layout.rs` checks each against naga's reflection of the WGSL.
 
-use bytemuck::{Pod, Zeroable};
+use encase::internal::{CreateFrom, WriteInto};
+use encase::{ShaderType, StorageBuffer, UniformBuffer};
+use glam::{UVec3, Vec3};
 
 use crate::materials::Pair;
 
 /// Run-constant parameters of the step. Units in the WGSL comments.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, ShaderType)]
 pub struct StepParams {
-    pub gravity: [f32; 3],
+    pub gravity: Vec3,
     pub dt: f32,
-    pub grid_origin: [f32; 3],
+    pub grid_origin: Vec3,
     pub n_cells: u32,
-    pub cell_size: [f32; 3],
+    pub cell_size: Vec3,
     pub period_z: f32,
-    pub grid_dims: [u32; 3],
+    pub grid_dims: UVec3,
     pub periodic_z: u32,
     pub n_free: u32,
     pub n_total: u32,
@@ -24,18 +26,15 @@ pub struct StepParams {
 }
 
 /// Per-step values: the container's pose after the step.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, ShaderType)]
 pub struct StepClock {
     pub wall_cos: f32,
     pub wall_sin: f32,
     pub wall_omega: f32,
-    pub _pad: f32,
 }
 
 /// Reduced statistics read back after each batch.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, ShaderType)]
 pub struct Reduced {
     pub kinetic_translational: f32,
     pub kinetic_rotational: f32,
@@ -51,13 +50,11 @@ pub struct Reduced {
     pub temperature_sum: f32,
     pub heat_content: f32,
     pub max_thermal_ratio: f32,
-    pub _pad: u32,
 }
 
 /// A pair's constants as the kernels read them (f32), converted once from the f64
 /// [`Pair`] of the pair table.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, ShaderType)]
 pub struct PairParams {
     /// E* [Pa].
     pub e_star: f32,
@@ -90,4 +87,31 @@ impl From<&Pair> for PairParams {
             surface_energy: p.surface_energy as f32,
         }
     }
+}
+
+/// The bytes of a value as a uniform buffer holds it.
+pub fn uniform_bytes<T: ShaderType + WriteInto>(value: &T) -> Vec<u8> {
+    let mut buffer = UniformBuffer::new(Vec::new());
+    // Writing into a Vec grows it; encase fails only on a fixed buffer that is too small.
+    buffer
+        .write(value)
+        .expect("encase writes into a growing Vec");
+    buffer.into_inner()
+}
+
+/// The bytes of a value (a struct, or a `Vec` of structs as a runtime-sized array) as a
+/// storage buffer holds it.
+pub fn storage_bytes<T: ShaderType + WriteInto + ?Sized>(value: &T) -> Vec<u8> {
+    let mut buffer = StorageBuffer::new(Vec::new());
+    buffer
+        .write(value)
+        .expect("encase writes into a growing Vec");
+    buffer.into_inner()
+}
+
+/// A value read from the bytes of a storage buffer (at least `T::min_size()` of them).
+pub fn from_storage_bytes<T: ShaderType + CreateFrom>(
+    bytes: &[u8],
+) -> Result<T, encase::internal::Error> {
+    StorageBuffer::new(bytes).create()
 }

@@ -6,7 +6,7 @@ use glam::{DQuat, Vec4};
 use super::buffers::{Buffer, GpuBuffers, CONTACT_TIME_BINS};
 use super::context::{GpuContext, GpuError};
 use super::kernels::REDUCE_THREADS;
-use super::params::{PairParams, Reduced, StepParams};
+use super::params::{storage_bytes, uniform_bytes, PairParams, Reduced, StepParams};
 use super::readback::read_buffer;
 use crate::laws::history::{history_is_open, pack_history, unpack_history, PackedHistory};
 use crate::model::Model;
@@ -84,9 +84,9 @@ impl GpuState {
         let n_partials = (p.len() as u32).div_ceil(REDUCE_THREADS).max(1) as usize;
         let contents = |b: Buffer| -> Vec<u8> {
             match b {
-                Buffer::Params => bytes(std::slice::from_ref(params)),
+                Buffer::Params => uniform_bytes(params),
                 Buffer::Body => bytes(&p.body),
-                Buffer::Pairs => bytes(
+                Buffer::Pairs => storage_bytes(
                     &model
                         .pairs
                         .pairs()
@@ -143,8 +143,8 @@ impl GpuState {
                 Buffer::CellCount => bytes(&vec![0u32; n_cells]),
                 Buffer::CellStart => bytes(&vec![0u32; n_cells + 1]),
                 Buffer::CellOf | Buffer::CellRank | Buffer::CellSorted => bytes(&per_particle),
-                Buffer::Partials => bytes(&vec![Reduced::default(); n_partials]),
-                Buffer::Reduced => bytes(&[Reduced::default()]),
+                Buffer::Partials => storage_bytes(&vec![Reduced::default(); n_partials]),
+                Buffer::Reduced => storage_bytes(&Reduced::default()),
                 Buffer::Flags => bytes(&[0u32; 4]),
                 Buffer::ContactTimes => bytes(&[0u32; CONTACT_TIME_BINS]),
             }

@@ -1,20 +1,19 @@
 //! Orthographic cameras framing a set of spheres.
 
-use bytemuck::{Pod, Zeroable};
-use glam::{DMat3, DVec3, Mat4};
+use encase::ShaderType;
+use glam::{DMat3, DVec3, Mat4, Vec2, Vec4};
 
 use super::{Sphere, View};
 
-/// The `Camera` uniform of `shaders/render.wgsl`.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+/// The `CameraUniform` of `shaders/render.wgsl`.
+#[derive(Clone, Copy, Debug, PartialEq, ShaderType)]
 pub struct CameraUniform {
-    pub view: [f32; 16],
-    pub view_inverse: [f32; 16],
-    pub half_extent: [f32; 2],
+    pub view: Mat4,
+    pub view_inverse: Mat4,
+    pub half_extent: Vec2,
     pub near: f32,
     pub far: f32,
-    pub light: [f32; 4],
+    pub light: Vec4,
 }
 
 /// An orthographic camera: a rotation, the framed centre and extents in view space.
@@ -39,8 +38,7 @@ impl Camera {
         let mut lo = DVec3::splat(f64::INFINITY);
         let mut hi = DVec3::splat(f64::NEG_INFINITY);
         for s in spheres {
-            let c =
-                rotation * DVec3::new(s.center[0] as f64, s.center[1] as f64, s.center[2] as f64);
+            let c = rotation * s.center.as_dvec3();
             let r = DVec3::splat(s.radius as f64);
             lo = lo.min(c - r);
             hi = hi.max(c + r);
@@ -74,12 +72,12 @@ impl Camera {
         let view = Mat4::from_mat3(r) * Mat4::from_translation(t.as_vec3());
         let view_inverse = Mat4::from_mat3(r.transpose());
         CameraUniform {
-            view: view.to_cols_array(),
-            view_inverse: view_inverse.to_cols_array(),
-            half_extent: [self.half_extent.0 as f32, self.half_extent.1 as f32],
+            view,
+            view_inverse,
+            half_extent: Vec2::new(self.half_extent.0 as f32, self.half_extent.1 as f32),
             near: self.near as f32,
             far: self.far as f32,
-            light: [-0.35, 0.55, 0.75, 0.0],
+            light: Vec4::new(-0.35, 0.55, 0.75, 0.0),
         }
     }
 }

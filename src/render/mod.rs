@@ -7,27 +7,28 @@ pub mod field;
 pub mod plot;
 pub mod text;
 
-use bytemuck::{Pod, Zeroable};
-use glam::{DQuat, DVec3};
+use encase::ShaderType;
+use glam::{DQuat, DVec3, Vec3, Vec4};
 use image::RgbaImage;
 
+use crate::gpu::params::{storage_bytes, uniform_bytes};
 use crate::gpu::{GpuContext, GpuError};
 use crate::scene::{Container, Scene};
 use crate::state::SimState;
-use camera::{Camera, CameraUniform};
+use camera::Camera;
+pub use camera::CameraUniform;
 use colors::{to_linear, viridis, JANUS_COLOURS, SPECIES_PALETTE, WALL_COLOUR};
 
 pub use crate::scene::output::{Coloring, RenderOptions, View, MAX_IMAGE_SIDE};
 
 /// One sphere as the render shader reads it (`Sphere` in `shaders/render.wgsl`).
-#[repr(C)]
-#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, ShaderType)]
 pub struct Sphere {
-    pub center: [f32; 3],
+    pub center: Vec3,
     pub radius: f32,
-    pub axis: [f32; 4],
-    pub colour_a: [f32; 4],
-    pub colour_b: [f32; 4],
+    pub axis: Vec4,
+    pub colour_a: Vec4,
+    pub colour_b: Vec4,
 }
 
 const TARGET_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
@@ -197,18 +198,18 @@ impl Renderer {
         );
         let camera_buf = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("camera"),
-            contents: bytemuck::bytes_of(camera),
+            contents: &uniform_bytes(camera),
             usage: wgpu::BufferUsages::UNIFORM,
         });
-        let dummy = [Sphere::default()];
-        let sphere_bytes: &[u8] = if spheres.is_empty() {
-            bytemuck::cast_slice(&dummy)
+        // An empty scene still binds one (invisible) sphere.
+        let sphere_bytes = if spheres.is_empty() {
+            storage_bytes(&[Sphere::default()][..])
         } else {
-            bytemuck::cast_slice(spheres)
+            storage_bytes(spheres)
         };
         let sphere_buf = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("spheres"),
-            contents: sphere_bytes,
+            contents: &sphere_bytes,
             usage: wgpu::BufferUsages::STORAGE,
         });
         let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
@@ -399,16 +400,11 @@ fn spheres(scene: &Scene, state: &SimState, opts: &RenderOptions) -> (Vec<Sphere
         };
         let axis = face_axis(p.orientation[i]);
         out.push(Sphere {
-            center: p.position[i].as_vec3().to_array(),
+            center: p.position[i].as_vec3(),
             radius: p.radius[i] as f32,
-            axis: [
-                axis.x as f32,
-                axis.y as f32,
-                axis.z as f32,
-                if janus { 1.0 } else { 0.0 },
-            ],
-            colour_a: to_linear(a),
-            colour_b: to_linear(b),
+            axis: axis.as_vec3().extend(if janus { 1.0 } else { 0.0 }),
+            colour_a: Vec4::from_array(to_linear(a)),
+            colour_b: Vec4::from_array(to_linear(b)),
         });
     }
     (out, speed_max)

@@ -12,10 +12,11 @@
 //! particle within half the skin of where it was at the last build.
 
 use super::guards::{BatchFlags, StepError};
-use super::{GpuSimulation, MAX_BATCH, MIN_BATCH, REDUCED_BYTES};
+use super::{reduced_bytes, GpuSimulation, MAX_BATCH, MIN_BATCH};
 use crate::gpu::buffers::Buffer;
+use crate::gpu::context::GpuError;
 use crate::gpu::kernels::{Kernel, REDUCE_THREADS, WORKGROUP_SIZE};
-use crate::gpu::params::{Reduced, StepClock};
+use crate::gpu::params::{from_storage_bytes, uniform_bytes, StepClock};
 use crate::gpu::readback::read_buffer;
 
 impl GpuSimulation<'_> {
@@ -106,9 +107,9 @@ impl GpuSimulation<'_> {
         encoder.pop_debug_group();
         encoder.push_debug_group("readback");
         let reduced = self.state.buffer(Buffer::Reduced);
-        encoder.copy_buffer_to_buffer(reduced, 0, &self.readback, 0, REDUCED_BYTES);
+        encoder.copy_buffer_to_buffer(reduced, 0, &self.readback, 0, reduced_bytes());
         let flags = self.state.buffer(Buffer::Flags);
-        encoder.copy_buffer_to_buffer(flags, 0, &self.readback, REDUCED_BYTES, 16);
+        encoder.copy_buffer_to_buffer(flags, 0, &self.readback, reduced_bytes(), 16);
         encoder.pop_debug_group();
     }
 
@@ -123,11 +124,10 @@ impl GpuSimulation<'_> {
                 wall_cos: angle.cos() as f32,
                 wall_sin: angle.sin() as f32,
                 wall_omega: self.scene.container_omega(after) as f32,
-                _pad: 0.0,
             };
+            let entry = uniform_bytes(&c);
             let at = k as usize * stride;
-            bytes[at..at + std::mem::size_of::<StepClock>()]
-                .copy_from_slice(bytemuck::bytes_of(&c));
+            bytes[at..at + entry.len()].copy_from_slice(&entry);
         }
         self.ctx.queue.write_buffer(&self.clock, 0, &bytes);
     }
@@ -149,9 +149,10 @@ impl GpuSimulation<'_> {
         self.queue_steps(&mut encoder, count);
         self.queue_reduction(&mut encoder);
         self.ctx.queue.submit([encoder.finish()]);
-        let bytes = read_buffer(self.ctx, &self.readback, 0, REDUCED_BYTES + 16)?;
-        let r = REDUCED_BYTES as usize;
-        self.last = *bytemuck::from_bytes::<Reduced>(&bytes[..r]);
+        let bytes = read_buffer(self.ctx, &self.readback, 0, reduced_bytes() + 16)?;
+        let r = reduced_bytes() as usize;
+        self.last =
+            from_storage_bytes(&bytes[..r]).map_err(|e| GpuError::Readback(e.to_string()))?;
         let flags = BatchFlags {
             overflow: *bytemuck::from_bytes(&bytes[r..r + 4]),
             bad_contact: *bytemuck::from_bytes(&bytes[r + 4..r + 8]),

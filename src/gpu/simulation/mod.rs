@@ -24,12 +24,16 @@ use crate::model::Model;
 use crate::scene::Scene;
 use crate::state::SimState;
 use crate::stats::Stats;
+use encase::ShaderType;
 
 /// Longest batch of steps recorded into one submission.
 pub const MAX_BATCH: u64 = 256;
 /// Shortest batch worth running on old lists; below it the lists are rebuilt first.
 const MIN_BATCH: u64 = 8;
-const REDUCED_BYTES: u64 = std::mem::size_of::<Reduced>() as u64;
+/// Bytes of the reduced statistics in their buffer.
+fn reduced_bytes() -> u64 {
+    Reduced::min_size().get()
+}
 
 /// Counters of the neighbour-list machinery.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -67,13 +71,13 @@ impl<'a> GpuSimulation<'a> {
         guards::check_limits(ctx, &model, state)?;
         let g = &model.grid;
         let params = StepParams {
-            gravity: scene.gravity.as_vec3().to_array(),
+            gravity: scene.gravity.as_vec3(),
             dt: scene.time.dt as f32,
-            grid_origin: g.origin.as_vec3().to_array(),
+            grid_origin: g.origin.as_vec3(),
             n_cells: g.dims.iter().product(),
-            cell_size: g.cell_size.as_vec3().to_array(),
+            cell_size: g.cell_size.as_vec3(),
             period_z: model.period_z.unwrap_or(0.0) as f32,
-            grid_dims: g.dims,
+            grid_dims: glam::UVec3::from_array(g.dims),
             periodic_z: model.period_z.is_some() as u32,
             n_free: state.particles.n_free as u32,
             n_total: state.particles.len() as u32,
@@ -90,7 +94,8 @@ impl<'a> GpuSimulation<'a> {
         let gpu_state = GpuState::new(device, &params, &model, state, constants.adhesion);
         let kernels = GpuKernels::new(device, constants);
         let bind_groups = kernels.bind(device, &gpu_state.buffers);
-        let clock_stride = (std::mem::size_of::<StepClock>() as u64)
+        let clock_stride = StepClock::min_size()
+            .get()
             .next_multiple_of(ctx.limits.min_uniform_buffer_offset_alignment as u64);
         let clock = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("clock"),
@@ -106,13 +111,13 @@ impl<'a> GpuSimulation<'a> {
                 resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
                     buffer: &clock,
                     offset: 0,
-                    size: wgpu::BufferSize::new(std::mem::size_of::<StepClock>() as u64),
+                    size: Some(StepClock::min_size()),
                 }),
             }],
         });
         let readback = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("readback"),
-            size: REDUCED_BYTES + 16,
+            size: reduced_bytes() + 16,
             usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
