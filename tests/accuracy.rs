@@ -141,9 +141,26 @@ fn f32_difference_from_the_cpu_reference_stays_small_and_stiffness_reduction_is_
         soft.cost.wall_per_simulated < stiff.cost.wall_per_simulated,
         "a softer drum must cost less per simulated second: {stiffness:?}"
     );
+    // Softening E tenfold barely moves the angle of repose (measured: 0.8°, both near 12°) but
+    // shows in the heat: contacts are larger (a ∝ E^(-1/3), so Hc = 2k_s a grows by 10^(1/3)),
+    // and the heating curve departs from the stiff one by a sizeable part of its rise
+    // (measured: 0.93 of it).
+    for p in [stiff, soft] {
+        let angle = p.error("angle_deg").unwrap();
+        assert!(
+            (3.0..45.0).contains(&angle),
+            "angle of repose {angle}° is not a rolling bed's"
+        );
+    }
+    let angle_change = soft.error("angle_of_repose_deg").unwrap();
     assert!(
-        soft.error("angle_deg").unwrap().is_finite()
-            && soft.error("heating_curve").unwrap().is_finite()
+        angle_change < 3.0,
+        "softening moved the angle by {angle_change}°"
+    );
+    let heating = soft.error("heating_curve").unwrap();
+    assert!(
+        (0.2..5.0).contains(&heating),
+        "softening must change the heating curve by a part of its rise comparable to 10^(1/3) - 1: {heating}"
     );
 }
 

@@ -7,9 +7,11 @@ mod common;
 use kiln::cpu::CpuSimulation;
 use kiln::laws::adhesion::{plastic_stiffness, thornton_ning_normal, yield_radius};
 use kiln::laws::normal::thornton_normal;
+use kiln::laws::normal::NormalContact;
 use kiln::laws::normal::NormalHistory;
 use kiln::laws::tangential::TangentialState;
 use kiln::laws::tangential_adhesion::thornton_yin_tangential;
+use kiln::materials::Pair;
 use std::f64::consts::PI;
 
 use common::quartz::{e_star, g_star, jkr_break_radius, m_star, pull_off, r_star, GAMMA, MU, R};
@@ -427,7 +429,17 @@ fn tangential_loading_peels_at_savkoor_briggs_and_slides_at_the_thornton_yin_lim
         let slip = glam::DVec3::new(peel / (8.0 * g * a) * 1e-3, 0.0, 0.0);
         let (mut force_at_peel, mut last) = (None, 0.0);
         for _ in 0..20_000 {
-            let t = thornton_yin_tangential(state, peeled, slip, a, f_n, fc, MU, e, g);
+            let normal = NormalContact {
+                force: f_n,
+                contact_radius: a,
+            };
+            let pair = Pair {
+                mu: MU,
+                e_star: e,
+                g_star: g,
+                ..Pair::default()
+            };
+            let t = thornton_yin_tangential(state, peeled, slip, &normal, fc, &pair);
             if t.peeled && !peeled {
                 force_at_peel = Some(t.state.force.length());
             }

@@ -77,7 +77,10 @@ fn elastic_impact_conserves_energy() {
     let ratio = v_out.length_squared() / v_in.length_squared();
     // Leapfrog is symplectic: the energy error after the impact is O((dt/t_c)²) ≈ 1e-7.
     assert!((ratio - 1.0).abs() < 1e-5, "kinetic energy ratio {ratio}");
-    assert!(v_out.x > 0.0 || v_out.x < 0.0);
+    // Head-on and frictionless in effect: the relative velocity is reversed, not deflected
+    // (the energy bound above fixes its magnitude).
+    let reversal = (v_out + v_in).length() / v_in.length();
+    assert!(reversal < 1e-5, "rebound {v_out:?} from {v_in:?}");
 }
 
 #[test]

@@ -66,8 +66,8 @@ stats_interval = 0.005
         let n_free = state.particles.n_free;
         let slots = force.len();
         let mut live = vec![false; slots];
-        for i in 0..n_free {
-            for s in 0..count[i] as usize {
+        for (i, &listed) in count.iter().enumerate().take(n_free) {
+            for s in 0..listed as usize {
                 let slot = s * n_free + i;
                 let j = nbr[slot] as usize;
                 if j < i {

@@ -178,9 +178,11 @@ fn small_drum_settling_and_tumbling_matches_cpu_reference() {
         gs.com_x,
         cs.com_x
     );
-    // Kinetic energy of a bed lifted by the wall: within 30 % (avalanches are chaotic).
+    // Kinetic energy of the bed: by now the two runs have diverged chaotically (f32 against f64
+    // rounding, amplified in every avalanche), so it is compared as a bed statistic, within
+    // 10 % (measured 2.5 %; a bed of ~150 moving particles fluctuates by several %).
     assert!(
-        rel(gs.kinetic_translational, cs.kinetic_translational) < 0.3,
+        rel(gs.kinetic_translational, cs.kinetic_translational) < 0.1,
         "KE {} vs {}",
         gs.kinetic_translational,
         cs.kinetic_translational

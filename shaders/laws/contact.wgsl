@@ -77,7 +77,7 @@ fn contact_force(geo: ContactGeometry, pair: PairParams, history: ContactHistory
     carried.force = project_tangential(history.tangential.force, n);
     var contact_radius = normal.contact_radius;
     if (adhesive) {
-        let t = thornton_yin_tangential(carried, history.peeled, slip, normal.contact_radius, normal.force, pull_off, pair.mu, pair.e_star, pair.g_star);
+        let t = thornton_yin_tangential(carried, history.peeled, slip, normal, pull_off, pair);
         next.tangential = t.state;
         next.peeled = t.peeled;
         contact_radius = t.contact_radius;

@@ -32,7 +32,12 @@ struct AdhesiveTangential {
     contact_radius: f32,   // with the tangential force's effect [m]
 }
 
-fn thornton_yin_tangential(state: TangentialState, peeled: bool, slip: vec3<f32>, a: f32, normal_force: f32, pull_off: f32, mu: f32, e_star: f32, g_star: f32) -> AdhesiveTangential {
+fn thornton_yin_tangential(state: TangentialState, peeled: bool, slip: vec3<f32>, normal: NormalContact, pull_off: f32, pair: PairParams) -> AdhesiveTangential {
+    let a = normal.contact_radius;
+    let normal_force = normal.force;
+    let mu = pair.mu;
+    let e_star = pair.e_star;
+    let g_star = pair.g_star;
     let f_t = length(state.force);
     let peel = peeling_force(normal_force, pull_off, e_star, g_star);
     let f_1_normal = effective_hertz_force_with_tangential(normal_force, pull_off, 0.0, e_star, g_star);

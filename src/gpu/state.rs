@@ -234,8 +234,8 @@ impl GpuState {
             read4(Buffer::HistC)?,
         ];
         let mut contacts = Vec::new();
-        for i in 0..n_free {
-            for s in 0..count[i] as usize {
+        for (i, &listed) in count.iter().enumerate().take(n_free) {
+            for s in 0..listed as usize {
                 let slot = slot_index(n_free, i, s);
                 let j = nbr[slot];
                 let packed = Self::packed_history([&hist[0], &hist[1], &hist[2]], slot);

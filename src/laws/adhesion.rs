@@ -18,6 +18,7 @@
 //!   (Johnson, Contact Mechanics §5.5). Only this form makes the plastic stiffness of eq. 2.19
 //!   equal the elastic stiffness of eq. 2.15 at yield (point b of Fig. 3 has no kink).
 //! * F_1 in eq. 2.19 is the effective Hertz force of the current contact radius, eq. 2.16.
+//!
 //! As Γ → 0 the law becomes `thornton_normal` exactly: k_p → πR*p_y, and eq. 2.21 becomes
 //! R*p = R* F_e/F_max with F_e the Hertz force at η_max, which is eq. 2.9.
 //! The normal force–overlap relation is that of F_t = 0; the tangential force shrinks the

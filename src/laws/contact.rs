@@ -118,17 +118,7 @@ pub fn contact_force(
     };
     let mut contact_radius = normal.contact_radius;
     if adhesive {
-        let t = thornton_yin_tangential(
-            carried,
-            history.peeled,
-            slip,
-            normal.contact_radius,
-            normal.force,
-            pull_off,
-            mu,
-            e_star,
-            g_star,
-        );
+        let t = thornton_yin_tangential(carried, history.peeled, slip, &normal, pull_off, pair);
         (next.tangential, next.peeled, contact_radius) = (t.state, t.peeled, t.contact_radius);
     } else {
         let limit = (mu * normal.force).max(0.0);

@@ -25,7 +25,9 @@
 
 use glam::DVec3;
 
+use super::normal::NormalContact;
 use super::tangential::{walton_braun_tangential, TangentialState};
+use crate::materials::Pair;
 
 /// Tangential force at which peeling completes, eq. 2.25 [N].
 pub fn peeling_force(normal_force: f64, pull_off: f64, e_star: f64, g_star: f64) -> f64 {
@@ -76,19 +78,18 @@ pub struct AdhesiveTangential {
 }
 
 /// Advances the tangential force of an adhesive contact by the tangential displacement `slip`
-/// of this step. `a` and `normal_force` come from the normal law, `pull_off` is its F_c (F_cU
-/// after yield); `state.force` must lie in the tangent plane.
+/// of this step. `normal` (force and contact radius) comes from the normal law, `pull_off` is
+/// its F_c (F_cU after yield); `state.force` must lie in the tangent plane.
 pub fn thornton_yin_tangential(
     state: TangentialState,
     peeled: bool,
     slip: DVec3,
-    a: f64,
-    normal_force: f64,
+    normal: &NormalContact,
     pull_off: f64,
-    mu: f64,
-    e_star: f64,
-    g_star: f64,
+    pair: &Pair,
 ) -> AdhesiveTangential {
+    let (a, normal_force) = (normal.contact_radius, normal.force);
+    let (mu, e_star, g_star) = (pair.mu, pair.e_star, pair.g_star);
     let f_t = state.force.length();
     let peel = peeling_force(normal_force, pull_off, e_star, g_star);
     let f_1_normal =

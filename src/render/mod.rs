@@ -440,7 +440,7 @@ fn annotate(
             let h = (img.height() as i64 - y - 90).clamp(40, 360) as u32;
             text::draw_text(img, x, y, 2, [0, 0, 0], "fraction");
             text::draw_text(img, x, y + 18, 2, [0, 0, 0], &scene.species[0].name);
-            text::colour_bar(img, x, y + 48, 24, h, viridis, ["0", "0.5", "1"], 2);
+            text::colour_bar(img, (x, y + 48, 24, h), viridis, ["0", "0.5", "1"], 2);
             y += 48 + h as i64 + 24;
         }
         Coloring::Species => {
@@ -462,7 +462,7 @@ fn annotate(
             let top = format!("{speed_max:.3}");
             let mid = format!("{:.3}", speed_max / 2.0);
             text::draw_text(img, x, y, 2, [0, 0, 0], "|v| m/s");
-            text::colour_bar(img, x, y + 30, 24, h, viridis, ["0", &mid, &top], 2);
+            text::colour_bar(img, (x, y + 30, 24, h), viridis, ["0", &mid, &top], 2);
             y += 30 + h as i64 + 24;
         }
         Coloring::Temperature => {
@@ -483,10 +483,7 @@ fn annotate(
             text::draw_text(img, x, y, 2, [0, 0, 0], "T [K]");
             text::colour_bar(
                 img,
-                x,
-                y + 30,
-                24,
-                h,
+                (x, y + 30, 24, h),
                 viridis,
                 [&labels[0], &labels[1], &labels[2]],
                 2,

@@ -145,7 +145,7 @@ pub fn scaled_plot(
         .axis_desc_style(("sans-serif", 17))
         .x_label_formatter(&|v| match scales.0 {
             Scale::Log => format!("{:.1e}", 10f64.powf(*v)),
-            Scale::Linear if x_span < 0.01 || x_span > 1e4 => format!("{v:.2e}"),
+            Scale::Linear if !(0.01..=1e4).contains(&x_span) => format!("{v:.2e}"),
             Scale::Linear => format!("{v:.3}"),
         })
         .y_label_formatter(&|v| match scales.1 {

@@ -52,10 +52,7 @@ pub fn fill(img: &mut RgbaImage, x: i64, y: i64, w: u32, h: u32, colour: [u8; 3]
 /// labelled with `labels` (bottom, middle, top) to its right.
 pub fn colour_bar(
     img: &mut RgbaImage,
-    x: i64,
-    y: i64,
-    w: u32,
-    h: u32,
+    (x, y, w, h): (i64, i64, u32, u32),
     map: impl Fn(f64) -> [u8; 3],
     labels: [&str; 3],
     scale: u32,

@@ -317,7 +317,7 @@ pub fn run_scene(
                 last.kinetic_translational,
                 last.kinetic_rotational,
             ));
-            if track_mixing && (sim.step() / t.stats_every) % mixing_every == 0 {
+            if track_mixing && (sim.step() / t.stats_every).is_multiple_of(mixing_every) {
                 let state = sim.read_state()?;
                 if let Some(m) = crate::analysis::mixing::mixing(
                     &state.particles,

@@ -149,11 +149,11 @@ pub(super) fn check_limits(
     let n = state.particles.len() as u64;
     let slots = state.particles.n_free as u64 * model.max_neighbors as u64 + 1;
     let largest = (slots * 16).max(n * 16);
-    if largest > l.max_storage_buffer_binding_size as u64 {
+    if largest > l.max_storage_buffer_binding_size {
         return Err(StepError::TooLarge {
             what: format!("the contact slot buffer ({slots} slots of 16 bytes)"),
             needed: largest,
-            limit: l.max_storage_buffer_binding_size as u64,
+            limit: l.max_storage_buffer_binding_size,
         });
     }
     let groups = n.div_ceil(WORKGROUP_SIZE as u64);

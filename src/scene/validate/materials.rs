@@ -92,7 +92,7 @@ impl Checker<'_> {
             let k = |field: &str| format!("species[{i}].{field}");
             species.push(Species {
                 name: s.name.clone(),
-                material: self.material_index(&k("material"), &s.material, &materials)?,
+                material: self.material_index(&k("material"), &s.material, materials)?,
                 radius: self.range(
                     &k("radius"),
                     s.radius,
