@@ -1,6 +1,8 @@
 //! `[container]` and `[fill]`.
 
-use super::*;
+use super::{Checker, SceneError};
+use crate::scene::file::ContainerFile;
+use crate::scene::{Arrangement, Container, Fill, Material, Shape};
 
 impl Checker<'_> {
     pub(super) fn container(

@@ -1,6 +1,7 @@
 //! The `[heat]` table.
 
-use super::*;
+use super::{Checker, SceneError};
+use crate::scene::{Container, Heat, Material, Species};
 
 impl Checker<'_> {
     pub(super) fn heat(

@@ -1,6 +1,8 @@
 //! `[[output.image]]` series.
 
-use super::*;
+use super::{Checker, SceneError};
+use crate::scene::output::{ImageSeries, RenderOptions, MAX_IMAGE_SIDE};
+use crate::scene::{Container, TimeControl};
 
 impl Checker<'_> {
     pub(super) fn image_series(

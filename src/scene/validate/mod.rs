@@ -15,11 +15,8 @@ use std::path::{Path, PathBuf};
 
 use glam::DVec3;
 
-use super::file::{ContainerFile, DtFile, SceneFile};
-use super::output::{ImageSeries, RenderOptions, MAX_IMAGE_SIDE};
-use super::{Arrangement, Container, Fill, Heat, Material, Scene, Shape, Species, TimeControl};
-use crate::laws::timestep::{neck_dt_limit, shortest_contact_time, thermal_dt_limit};
-use crate::materials::{Conduction, PairTable};
+use super::file::SceneFile;
+use super::{Container, Heat, Material, Scene};
 
 /// Why a scenario was refused.
 #[derive(Debug, thiserror::Error)]

@@ -1,6 +1,12 @@
 //! `[time]`: the time step against the stability, heat and neck limits of the pair table.
 
-use super::*;
+use glam::DVec3;
+
+use super::{Checker, SceneError};
+use crate::laws::timestep::{neck_dt_limit, shortest_contact_time, thermal_dt_limit};
+use crate::materials::{Conduction, PairTable};
+use crate::scene::file::{DtFile, SceneFile};
+use crate::scene::{Container, Heat, Material, Species, TimeControl};
 
 impl Checker<'_> {
     pub(super) fn time(
