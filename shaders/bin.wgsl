@@ -8,7 +8,7 @@ fn bin_count(@builtin(global_invocation_id) gid: vec3<u32>) {
     if (i >= params.n_total) {
         return;
     }
-    let cell = cell_index(cell_coords(pos[i].xyz));
+    let cell = cell_index(cell_coords(pos_cell[i].xyz));
     cell_of[i] = cell;
     cell_rank[i] = atomicAdd(&cell_count[cell], 1u);
 }

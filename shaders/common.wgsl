@@ -69,6 +69,65 @@ fn minimum_image(d: vec3<f32>) -> vec3<f32> {
     return r;
 }
 
+// Positions are a voxel and an offset within it: x = grid_origin + voxel * voxel_size() +
+// offset, offset in [0, voxel_size()), the voxels POSITION_SUBCELLS to a grid cell's edge. A
+// step adds v dt to the offset, so it is resolved to the f32 spacing of the voxel (a 256th of
+// the cell), not of the absolute coordinate; a carry moves whole voxels (exact: Sterbenz).
+// Along a periodic axis the voxel index wraps and the period is grid_dims.z * cell_size.z.
+const POSITION_SUBCELLS: i32 = 256;
+const POSITION_SUBCELL_BITS: u32 = 8u;
+
+// Voxel edges [m] (a power-of-two fraction of the cell size: exact).
+fn voxel_size() -> vec3<f32> {
+    return params.cell_size / f32(POSITION_SUBCELLS);
+}
+
+// Voxels along the periodic axis.
+fn periodic_voxels() -> i32 {
+    return i32(params.grid_dims.z) * POSITION_SUBCELLS;
+}
+
+// The separation x_j - x_i, minimum image along the periodic axis, accurate to the f32 spacing
+// of the separation itself.
+fn separation(ci: vec3<i32>, oi: vec3<f32>, cj: vec3<i32>, oj: vec3<f32>) -> vec3<f32> {
+    var dc = cj - ci;
+    if (params.periodic_z == 1u) {
+        let n = periodic_voxels();
+        dc.z = dc.z - n * i32(round(f32(dc.z) / f32(n)));
+    }
+    return minimum_image(vec3<f32>(dc) * voxel_size() + (oj - oi));
+}
+
+// The absolute position (statistics only: it has the absolute coordinate's spacing).
+fn absolute_position(c: vec3<i32>, o: vec3<f32>) -> vec3<f32> {
+    return params.grid_origin + vec3<f32>(c) * voxel_size() + o;
+}
+
+struct PositionParts {
+    voxel: vec3<i32>,
+    offset: vec3<f32>,
+}
+
+// Splits a position given relative to the grid origin into its voxel and the offset in it.
+fn split_position(relative: vec3<f32>) -> PositionParts {
+    let c = floor(relative / voxel_size());
+    return PositionParts(vec3<i32>(c), relative - c * voxel_size());
+}
+
+// Adds a displacement to a position: into the offset, then whole voxels carried into the
+// index (the subtraction of one voxel is exact), wrapped along the periodic axis.
+fn displace(voxel: vec3<i32>, offset: vec3<f32>, step: vec3<f32>) -> PositionParts {
+    var o = offset + step;
+    let k = floor(o / voxel_size());
+    o = o - k * voxel_size();
+    var c = voxel + vec3<i32>(k);
+    if (params.periodic_z == 1u) {
+        let n = periodic_voxels();
+        c.z = ((c.z % n) + n) % n;
+    }
+    return PositionParts(c, o);
+}
+
 fn pair_index(a: u32, b: u32) -> u32 {
     return a * params.n_body_types + b;
 }

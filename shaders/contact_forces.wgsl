@@ -53,6 +53,7 @@ fn contact_forces(@builtin(global_invocation_id) gid: vec3<u32>) {
         return;
     }
     let pi = pos[i];
+    let ci = pos_cell[i].xyz;
     let vi = vel[i].xyz;
     let wi = omega[i].xyz;
     let bi = body[i];
@@ -64,8 +65,9 @@ fn contact_forces(@builtin(global_invocation_id) gid: vec3<u32>) {
     var n_touching = 0u;
     for (var s = nbr_first_owned[i]; s < count; s = s + 1u) {
         let slot = slot_index(i, s);
-        let pj = pos[nbr[slot]];
-        let d = minimum_image(pj.xyz - pi.xyz);
+        let j = nbr[slot];
+        let pj = pos[j];
+        let d = separation(ci, pi.xyz, pos_cell[j].xyz, pj.xyz);
         // Touching, or an adhesive contact whose neck may still hold at negative overlap.
         var queue = in_contact(pi.w + pj.w - length(d));
         if (!queue) {
@@ -85,7 +87,7 @@ fn contact_forces(@builtin(global_invocation_id) gid: vec3<u32>) {
         let j = nbr[slot];
         let other = partner[slot];
         let pj = pos[j];
-        let d = minimum_image(pj.xyz - pi.xyz);
+        let d = separation(ci, pi.xyz, pos_cell[j].xyz, pj.xyz);
         let dist = length(d);
         let overlap = pi.w + pj.w - dist;
         let n = d / dist;

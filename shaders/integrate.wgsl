@@ -26,7 +26,11 @@ fn integrate(@builtin(global_invocation_id) gid: vec3<u32>) {
         let c = clock.wall_cos;
         let s = clock.wall_sin;
         let x = vec3<f32>(c * r.x + s * r.y, -s * r.x + c * r.y, r.z);
-        pos[i] = vec4<f32>(x, pos[i].w);
+        // Walls are placed from their angle each step: they keep the absolute coordinate's
+        // spacing (there is no slow motion of theirs to accumulate).
+        let parts = split_position(x - params.grid_origin);
+        pos[i] = vec4<f32>(parts.offset, pos[i].w);
+        pos_cell[i] = vec4<i32>(parts.voxel, 0);
         vel[i] = vec4<f32>(clock.wall_omega * x.y, -clock.wall_omega * x.x, 0.0, 0.0);
         omega[i] = vec4<f32>(0.0, 0.0, -clock.wall_omega, 0.0);
         return;
@@ -71,11 +75,9 @@ fn integrate(@builtin(global_invocation_id) gid: vec3<u32>) {
     let dt = params.dt;
     let v_new = v.xyz + (force * v.w + params.gravity) * dt;   // eq. 2.1
     let w_new = w.xyz + torque * w.w * dt;                     // eq. 2.2 (isotropic sphere)
-    var x_new = pos[i].xyz + v_new * dt;
-    if (params.periodic_z == 1u) {
-        x_new.z = x_new.z - params.period_z * floor(x_new.z / params.period_z);
-    }
-    pos[i] = vec4<f32>(x_new, pos[i].w);
+    let moved = displace(pos_cell[i].xyz, pos[i].xyz, v_new * dt);
+    pos[i] = vec4<f32>(moved.offset, pos[i].w);
+    pos_cell[i] = vec4<i32>(moved.voxel, 0);
     vel[i] = vec4<f32>(v_new, v.w);
     omega[i] = vec4<f32>(w_new, w.w);
     // Orientation: exact rotation by |w| dt about w (space frame), q' = dq * q, then renormalised

@@ -8,7 +8,8 @@ fn build_neighbors(@builtin(global_invocation_id) gid: vec3<u32>) {
         return;
     }
     let pi = pos[i];
-    let home = cell_coords(pi.xyz);
+    let ci = pos_cell[i].xyz;
+    let home = cell_coords(ci);
     let dims = vec3<i32>(params.grid_dims);
     var list: array<u32, MAX_NEIGHBORS>;
     var count = 0u;
@@ -44,7 +45,7 @@ fn build_neighbors(@builtin(global_invocation_id) gid: vec3<u32>) {
                         continue;
                     }
                     let pj = pos[j];
-                    let d = minimum_image(pj.xyz - pi.xyz);
+                    let d = separation(ci, pi.xyz, pos_cell[j].xyz, pj.xyz);
                     let reach = pi.w + pj.w + params.skin;
                     if (dot(d, d) >= reach * reach) {
                         continue;

@@ -45,7 +45,8 @@ fn reduce_partial(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(local_
         let p = pos[i];
         let v = vel[i];
         let w = omega[i];
-        r.max_displacement = length(minimum_image(p.xyz - pos_build[i].xyz));
+        let c = pos_cell[i].xyz;
+        r.max_displacement = length(separation(pos_cell_build[i].xyz, pos_build[i].xyz, c, p.xyz));
         r.max_speed = length(v.xyz);
         if (!is_finite_vec(p.xyz) || !is_finite_vec(v.xyz) || !is_finite_vec(w.xyz)) {
             r.non_finite = 1u;
@@ -56,8 +57,9 @@ fn reduce_partial(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(local_
             r.kinetic_translational = 0.5 * m * dot(v.xyz, v.xyz);
             r.kinetic_rotational = 0.5 / w.w * dot(w.xyz, w.xyz);
             r.mass = m;
-            r.com_x = m * p.x;
-            r.com_y = m * p.y;
+            let x = absolute_position(c, p.xyz);
+            r.com_x = m * x.x;
+            r.com_y = m * x.y;
             let cs = contact_stats[i];
             r.contacts = u32(cs.x);
             r.max_overlap = cs.y;

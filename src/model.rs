@@ -76,6 +76,9 @@ impl Model {
             Container::Collision { .. } => None,
         };
         let grid = grid_for(scene, particles, reach, period_z);
+        // The period is a whole number of cells of f32 size (within 6e-8 of the container's
+        // length): the GPU wraps cell indices, the CPU reference wraps by this period.
+        let period_z = period_z.map(|_| grid.dims[2] as f64 * grid.cell_size.z);
         // Within 1.25 d a dense random packing has about 10 neighbours, the initial lattice 12,
         // plus wall particles; a large particle among small ones has up to (r_max/r_min)² more.
         let ratio = (r_max / r_min).max(1.0);
@@ -127,15 +130,19 @@ fn grid_for(scene: &Scene, particles: &Particles, reach: f64, period_z: Option<f
         (hi.z - lo.z) / dims[2] as f64,
     );
     if let Some(period) = period_z {
-        // Cells tile the period exactly; with fewer than 3 of them the neighbour scan visits
-        // only the distinct ones (see neighbors.wgsl).
+        // Cells tile the period; with fewer than 3 of them the neighbour scan visits only the
+        // distinct ones (see neighbors.wgsl).
         dims[2] = ((period / reach).floor() as u32).max(1);
         cell_size.z = period / dims[2] as f64;
         lo.z = 0.0;
     }
+    // The GPU keeps positions as a cell and an offset within it (common.wgsl): origin and cell
+    // size are f32 values, so that the host's f64 position origin + cell·size + offset is exact
+    // and a state survives download and upload unchanged.
+    let f32_exact = |v: DVec3| v.as_vec3().as_dvec3();
     Grid {
-        origin: lo,
-        cell_size,
+        origin: f32_exact(lo),
+        cell_size: f32_exact(cell_size),
         dims,
     }
 }

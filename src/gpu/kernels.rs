@@ -101,6 +101,7 @@ pub static KERNELS: [KernelSpec; 9] = [
         bindings: &[
             (B::Params, Uniform),
             (B::Pos, Read),
+            (B::PosCell, Read),
             (B::Vel, Read),
             (B::Omega, Read),
             (B::Body, Read),
@@ -130,6 +131,7 @@ pub static KERNELS: [KernelSpec; 9] = [
         bindings: &[
             (B::Params, Uniform),
             (B::Pos, ReadWrite),
+            (B::PosCell, ReadWrite),
             (B::Vel, ReadWrite),
             (B::Omega, ReadWrite),
             (B::Quat, ReadWrite),
@@ -151,7 +153,7 @@ pub static KERNELS: [KernelSpec; 9] = [
         uses_clock: false,
         bindings: &[
             (B::Params, Uniform),
-            (B::Pos, Read),
+            (B::PosCell, Read),
             (B::CellOf, ReadWrite),
             (B::CellRank, ReadWrite),
             (B::CellCount, ReadWrite),
@@ -195,6 +197,7 @@ pub static KERNELS: [KernelSpec; 9] = [
         bindings: &[
             (B::Params, Uniform),
             (B::Pos, Read),
+            (B::PosCell, Read),
             (B::CellStart, Read),
             (B::CellSorted, Read),
             (B::NbrNew, ReadWrite),
@@ -235,9 +238,11 @@ pub static KERNELS: [KernelSpec; 9] = [
         bindings: &[
             (B::Params, Uniform),
             (B::Pos, Read),
+            (B::PosCell, Read),
             (B::Vel, Read),
             (B::Omega, Read),
             (B::PosBuild, Read),
+            (B::PosCellBuild, Read),
             (B::ContactStats, Read),
             (B::Temp, Read),
             (B::Partials, ReadWrite),

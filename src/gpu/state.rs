@@ -1,7 +1,7 @@
 //! The GPU state of a simulation: its buffers and sizes, uploaded from a host [`SimState`] and
 //! downloaded back into one. Contact histories go through `laws::history`'s packing.
 
-use glam::{DQuat, Vec4};
+use glam::{DQuat, DVec3, IVec3, IVec4, Vec4};
 
 use super::buffers::{Buffer, GpuBuffers, CONTACT_TIME_BINS};
 use super::context::{GpuContext, GpuError};
@@ -21,6 +21,41 @@ pub struct GpuState {
     pub n_cells: u32,
     /// Whether temperatures are kept (heated scenes).
     pub heated: bool,
+    /// How positions are split into cells and offsets.
+    pub frame: PositionFrame,
+}
+
+/// Position voxels per grid cell edge (`POSITION_SUBCELLS` in `common.wgsl`).
+pub const POSITION_SUBCELLS: f64 = 256.0;
+
+/// The frame of the GPU's positions: x = origin + voxel ⊙ voxel_size + offset (`common.wgsl`),
+/// origin and voxel size f32 values, so that composing a position in f64 is exact.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PositionFrame {
+    pub origin: DVec3,
+    pub voxel_size: DVec3,
+}
+
+impl PositionFrame {
+    /// The frame of a grid: its origin, and voxels of a 256th of its cells.
+    pub fn of_grid(grid: &crate::model::Grid) -> Self {
+        PositionFrame {
+            origin: grid.origin,
+            voxel_size: grid.cell_size / POSITION_SUBCELLS,
+        }
+    }
+
+    /// The voxel of x and its offset within it (in [0, voxel size), f64 to round once).
+    pub fn split(&self, x: DVec3) -> (IVec3, DVec3) {
+        let relative = x - self.origin;
+        let voxel = (relative / self.voxel_size).floor();
+        (voxel.as_ivec3(), relative - voxel * self.voxel_size)
+    }
+
+    /// The position of a voxel and an offset.
+    pub fn compose(&self, voxel: IVec3, offset: glam::Vec3) -> DVec3 {
+        self.origin + voxel.as_dvec3() * self.voxel_size + offset.as_dvec3()
+    }
 }
 
 /// Slot s of free particle i, slot-major as `slot_index()` in `common.wgsl`.
@@ -74,9 +109,12 @@ impl GpuState {
                 nbr_count[i] += 1;
             }
         }
-        let positions: Vec<Vec4> = (0..p.len())
-            .map(|i| p.position[i].as_vec3().extend(f(p.radius[i])))
+        let frame = PositionFrame::of_grid(&model.grid);
+        let split: Vec<(IVec3, DVec3)> = p.position.iter().map(|&x| frame.split(x)).collect();
+        let offsets: Vec<Vec4> = (0..p.len())
+            .map(|i| split[i].1.as_vec3().extend(f(p.radius[i])))
             .collect();
+        let cells: Vec<IVec4> = split.iter().map(|(c, _)| c.extend(0)).collect();
         let zeros4 = vec![Vec4::ZERO; slots];
         let per_free = vec![0u32; p.n_free.max(1)];
         let per_particle = vec![0u32; p.len().max(1)];
@@ -100,7 +138,8 @@ impl GpuState {
                         .map(|r| r.as_vec3().extend(0.0))
                         .collect::<Vec<_>>(),
                 ),
-                Buffer::Pos | Buffer::PosBuild => bytes(&positions),
+                Buffer::Pos | Buffer::PosBuild => bytes(&offsets),
+                Buffer::PosCell | Buffer::PosCellBuild => bytes(&cells),
                 Buffer::Vel => bytes(
                     &(0..p.len())
                         .map(|i| p.velocity[i].as_vec3().extend(inverse(i).0))
@@ -156,6 +195,7 @@ impl GpuState {
             max_neighbors: model.max_neighbors,
             n_cells: params.n_cells,
             heated,
+            frame,
         }
     }
 
@@ -203,9 +243,12 @@ impl GpuState {
             read4(Buffer::Quat)?,
         );
         let v3 = |v: Vec4| v.truncate().as_dvec3();
+        let cells = self.download_as::<IVec4>(ctx, Buffer::PosCell)?;
         let mut particles = Particles {
             n_free,
-            position: pos[..n].iter().map(|&v| v3(v)).collect(),
+            position: (0..n)
+                .map(|i| self.frame.compose(cells[i].truncate(), pos[i].truncate()))
+                .collect(),
             velocity: vel[..n].iter().map(|&v| v3(v)).collect(),
             omega: omega[..n].iter().map(|&v| v3(v)).collect(),
             orientation: quat[..n]

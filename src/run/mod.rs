@@ -306,8 +306,7 @@ pub fn run_scene(
             break;
         }
         if let Some(recorder) = collision.as_mut() {
-            let (pos, vel) = sim.read_leading_particles(2)?;
-            recorder.record(&pos, &vel, t.dt);
+            recorder.record(&sim.read_leading_particles(2)?, t.dt);
         }
         if sim.step() % t.stats_every == 0 {
             last = sim.stats();

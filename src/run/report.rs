@@ -4,6 +4,7 @@
 use std::path::{Path, PathBuf};
 
 use super::{io_err, RunError};
+use crate::gpu::simulation::LeadingParticles;
 use crate::render::plot::{line_plot, Series};
 use crate::scene::Scene;
 use crate::state::SimState;
@@ -329,11 +330,17 @@ pub(super) fn write_profiles(scene: &Scene, state: &SimState) -> Result<(), RunE
 }
 
 /// The contact force history of a two-particle collision rig, exact per step: the force on
-/// particle 0 is m (v_{n+1/2} − v_{n−1/2}) / dt in the leapfrog scheme.
+/// particle 0 in the step from x_n is m (v_{n+1/2} − v_{n−1/2}) / dt in the leapfrog scheme,
+/// evaluated at the positions x_n before the step, so each row pairs that force with the
+/// overlap of x_n. Rows start at first contact.
 pub(super) struct CollisionRecorder {
     mass: f64,
     previous_velocity: glam::DVec3,
+    /// Positions and radii before the step being recorded.
+    previous_position: [glam::DVec3; 2],
+    radius: [f64; 2],
     step: u64,
+    touched: bool,
     /// (time [s], overlap [m], normal force [N] (repulsive > 0), tangential force [N]).
     rows: Vec<(f64, f64, f64, f64)>,
 }
@@ -341,29 +348,36 @@ pub(super) struct CollisionRecorder {
 impl CollisionRecorder {
     pub(super) fn new(scene: &Scene, initial: &SimState) -> Self {
         let model = crate::model::Model::new(scene, &initial.particles);
+        let p = &initial.particles;
         CollisionRecorder {
             mass: 1.0 / model.inverse[0].0,
-            previous_velocity: initial.particles.velocity[0],
+            previous_velocity: p.velocity[0],
+            previous_position: [p.position[0], p.position[1]],
+            radius: [p.radius[0], p.radius[1]],
             step: initial.step,
+            touched: false,
             rows: Vec::new(),
         }
     }
 
-    /// Records the step that produced positions (xyz, radius) and velocities `pos`, `vel` of
-    /// the pair (one step after the last record).
-    pub(super) fn record(&mut self, pos: &[glam::Vec4], vel: &[glam::Vec4], dt: f64) {
-        self.step += 1;
-        let v3 = |v: glam::Vec4| glam::DVec3::new(v.x as f64, v.y as f64, v.z as f64);
-        let d = v3(pos[1]) - v3(pos[0]);
+    /// Records the step that led to `now` (one step after the last record).
+    pub(super) fn record(&mut self, now: &LeadingParticles, dt: f64) {
+        let [x0, x1] = self.previous_position;
+        let d = x1 - x0;
         let n = d / d.length();
-        let overlap = pos[0].w as f64 + pos[1].w as f64 - d.length();
-        let velocity = v3(vel[0]);
+        let overlap = self.radius[0] + self.radius[1] - d.length();
+        let velocity = now.velocity[0];
         let force = (velocity - self.previous_velocity) * self.mass / dt;
-        self.previous_velocity = velocity;
         let normal = -force.dot(n);
         let tangential = (force + n * normal).length();
-        self.rows
-            .push((self.step as f64 * dt, overlap, normal, tangential));
+        self.touched |= overlap > 0.0;
+        if self.touched {
+            self.rows
+                .push((self.step as f64 * dt, overlap, normal, tangential));
+        }
+        self.previous_velocity = velocity;
+        self.previous_position = [now.position[0], now.position[1]];
+        self.step += 1;
     }
 
     /// collision.csv and collision.png (normal force against overlap; forces against time).

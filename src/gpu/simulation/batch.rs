@@ -59,6 +59,7 @@ impl GpuSimulation<'_> {
             (Buffer::HistBNew, Buffer::HistB),
             (Buffer::HistCNew, Buffer::HistC),
             (Buffer::Pos, Buffer::PosBuild),
+            (Buffer::PosCell, Buffer::PosCellBuild),
         ] {
             let (a, b) = (self.state.buffer(from), self.state.buffer(to));
             encoder.copy_buffer_to_buffer(a, 0, b, 0, a.size().min(b.size()));

@@ -26,6 +26,14 @@ use crate::state::SimState;
 use crate::stats::Stats;
 use encase::ShaderType;
 
+/// Positions [m], radii [m] and velocities [m/s] of the first particles of a simulation.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct LeadingParticles {
+    pub position: Vec<glam::DVec3>,
+    pub radius: Vec<f64>,
+    pub velocity: Vec<glam::DVec3>,
+}
+
 /// Longest batch of steps recorded into one submission.
 pub const MAX_BATCH: u64 = 256;
 /// Shortest batch worth running on old lists; below it the lists are rebuilt first.
@@ -208,13 +216,14 @@ impl<'a> GpuSimulation<'a> {
         Ok(bins)
     }
 
-    /// Positions (xyz, radius) and velocities (xyz, 1/m) of the first `n` particles, in one
-    /// download (what a collision rig records every step).
-    pub fn read_leading_particles(&self, n: usize) -> Result<(Vec<Vec4>, Vec<Vec4>), StepError> {
-        let bytes = (n.min(self.state.n_total as usize) * 16) as u64;
+    /// Positions, radii and velocities of the first `n` particles, in one download (what a
+    /// collision rig records every step).
+    pub fn read_leading_particles(&self, n: usize) -> Result<LeadingParticles, StepError> {
+        let n = n.min(self.state.n_total as usize);
+        let bytes = (n * 16) as u64;
         let staging = self.ctx.device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("leading particles"),
-            size: 2 * bytes,
+            size: 3 * bytes,
             usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
@@ -224,13 +233,26 @@ impl<'a> GpuSimulation<'a> {
             .create_command_encoder(&wgpu::CommandEncoderDescriptor {
                 label: Some("leading particles"),
             });
-        encoder.copy_buffer_to_buffer(self.state.buffer(Buffer::Pos), 0, &staging, 0, bytes);
-        encoder.copy_buffer_to_buffer(self.state.buffer(Buffer::Vel), 0, &staging, bytes, bytes);
+        for (k, b) in [Buffer::Pos, Buffer::PosCell, Buffer::Vel]
+            .into_iter()
+            .enumerate()
+        {
+            let at = k as u64 * bytes;
+            encoder.copy_buffer_to_buffer(self.state.buffer(b), 0, &staging, at, bytes);
+        }
         self.ctx.queue.submit([encoder.finish()]);
-        let raw = read_buffer(self.ctx, &staging, 0, 2 * bytes)?;
-        let all: &[Vec4] = bytemuck::cast_slice(&raw);
-        let half = all.len() / 2;
-        Ok((all[..half].to_vec(), all[half..].to_vec()))
+        let raw = read_buffer(self.ctx, &staging, 0, 3 * bytes)?;
+        let pos: &[Vec4] = bytemuck::cast_slice(&raw[..n * 16]);
+        let cell: &[glam::IVec4] = bytemuck::cast_slice(&raw[n * 16..2 * n * 16]);
+        let vel: &[Vec4] = bytemuck::cast_slice(&raw[2 * n * 16..]);
+        let frame = &self.state.frame;
+        Ok(LeadingParticles {
+            position: (0..n)
+                .map(|i| frame.compose(cell[i].truncate(), pos[i].truncate()))
+                .collect(),
+            radius: pos.iter().map(|p| p.w as f64).collect(),
+            velocity: vel.iter().map(|v| v.truncate().as_dvec3()).collect(),
+        })
     }
 
     /// Downloads one GPU buffer as raw bytes (diagnostics and tests).
