@@ -205,3 +205,21 @@ fn unwritable_output_folder_is_refused_before_the_run() {
     assert!(err.contains("out"), "{err}");
     assert!(!scene.output.exists());
 }
+
+#[test]
+fn an_overlap_scale_below_the_f32_spacing_of_overlaps_is_refused_with_the_numbers() {
+    // Metre-sized, very stiff, nearly weightless spheres: Hertz overlaps of about 1 µm against
+    // an f32 overlap spacing of 0.24 µm.
+    let text = GOOD
+        .replacen("young = 1.0e7", "young = 1.0e12", 1)
+        .replacen("density = 1000.0", "density = 1.0e-6", 1)
+        .replacen("radius = 0.001", "radius = 1.0", 1);
+    let e = match parse_scene(&text, Path::new("scenarios/bad.toml")) {
+        Ok(_) => panic!("accepted"),
+        Err(e) => e.to_string(),
+    };
+    assert!(
+        e.contains("smallest overlap scale") && e.contains("resolves overlaps"),
+        "{e}"
+    );
+}

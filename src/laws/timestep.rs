@@ -79,3 +79,39 @@ pub fn thermal_dt_limit(table: &PairTable, v: f64) -> f64 {
     }
     limit
 }
+
+/// The smallest overlap a scene must resolve [m]: over every pair of body types that can
+/// touch, the Hertz overlap of an impact at speed `v` and, for adhesive pairs, the depth of the
+/// JKR neck |δ_f| = 3 (πΓ/4E*)^{2/3} R*^{1/3}.
+pub fn smallest_overlap_scale(table: &PairTable, v: f64) -> f64 {
+    table
+        .contact_pairs()
+        .map(|(a, b)| {
+            let (ba, bb) = (table.body(a), table.body(b));
+            let pair = table.pair(a, b);
+            let r_star = effective_radius(ba.radius, bb.radius);
+            let m_star = effective_mass(ba.mass, bb.mass);
+            let hertz = hertz_max_overlap(m_star, r_star, pair.e_star, v);
+            if pair.surface_energy > 0.0 {
+                let neck = 3.0
+                    * (std::f64::consts::PI * pair.surface_energy / (4.0 * pair.e_star))
+                        .powf(2.0 / 3.0)
+                    * r_star.cbrt();
+                hertz.min(neck)
+            } else {
+                hertz
+            }
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// The spacing of f32 separations near the largest contact distance 2 r_max [m]: the GPU's
+/// overlaps, r_i + r_j − |x_j − x_i| in f32, are known to this (positions themselves are
+/// resolved far finer, see `common.wgsl`).
+pub fn overlap_resolution(largest_radius: f64) -> f64 {
+    2.0 * largest_radius * f64::from(f32::EPSILON)
+}
+
+/// The finest overlap scale a scene may have: it must span at least this many of the f32
+/// spacings of the overlap.
+pub const OVERLAP_SCALE_RESOLUTION: f64 = 100.0;

@@ -286,7 +286,7 @@ pub fn run_scene(
     let mixing_every = (t.total_steps / t.stats_every / 200).max(1);
     let mut mixing_rows: Vec<(f64, crate::analysis::mixing::Mixing)> = Vec::new();
     let mut collision = matches!(scene.container, crate::scene::Container::Collision { .. })
-        .then(|| report::CollisionRecorder::new(scene, &initial));
+        .then(|| report::CollisionRecorder::new(&initial, scene.time.dt));
     let mut interrupted = false;
     let mut result: Result<(), RunError> = Ok(());
     while sim.step() < end {
@@ -306,7 +306,7 @@ pub fn run_scene(
             break;
         }
         if let Some(recorder) = collision.as_mut() {
-            recorder.record(&sim.read_leading_particles(2)?, t.dt);
+            recorder.record(&sim.read_leading_particles(2)?);
         }
         if sim.step() % t.stats_every == 0 {
             last = sim.stats();

@@ -329,16 +329,13 @@ pub(super) fn write_profiles(scene: &Scene, state: &SimState) -> Result<(), RunE
     })
 }
 
-/// The contact force history of a two-particle collision rig, exact per step: the force on
-/// particle 0 in the step from x_n is m (v_{n+1/2} − v_{n−1/2}) / dt in the leapfrog scheme,
-/// evaluated at the positions x_n before the step, so each row pairs that force with the
-/// overlap of x_n. Rows start at first contact.
+/// The contact force history of a two-particle collision rig: each step's contact force on
+/// particle 0 as `contact_forces` evaluated it (its first contact slot), with the overlap it
+/// was evaluated at, so each row is one evaluation of the law. Rows start at first contact.
 pub(super) struct CollisionRecorder {
-    mass: f64,
-    previous_velocity: glam::DVec3,
-    /// Positions and radii before the step being recorded.
+    /// Positions before the step being recorded (for the normal while not in contact).
     previous_position: [glam::DVec3; 2],
-    radius: [f64; 2],
+    dt: f64,
     step: u64,
     touched: bool,
     /// (time [s], overlap [m], normal force [N] (repulsive > 0), tangential force [N]).
@@ -346,14 +343,11 @@ pub(super) struct CollisionRecorder {
 }
 
 impl CollisionRecorder {
-    pub(super) fn new(scene: &Scene, initial: &SimState) -> Self {
-        let model = crate::model::Model::new(scene, &initial.particles);
+    pub(super) fn new(initial: &SimState, dt: f64) -> Self {
         let p = &initial.particles;
         CollisionRecorder {
-            mass: 1.0 / model.inverse[0].0,
-            previous_velocity: p.velocity[0],
             previous_position: [p.position[0], p.position[1]],
-            radius: [p.radius[0], p.radius[1]],
+            dt,
             step: initial.step,
             touched: false,
             rows: Vec::new(),
@@ -361,21 +355,23 @@ impl CollisionRecorder {
     }
 
     /// Records the step that led to `now` (one step after the last record).
-    pub(super) fn record(&mut self, now: &LeadingParticles, dt: f64) {
+    pub(super) fn record(&mut self, now: &LeadingParticles) {
         let [x0, x1] = self.previous_position;
-        let d = x1 - x0;
-        let n = d / d.length();
-        let overlap = self.radius[0] + self.radius[1] - d.length();
-        let velocity = now.velocity[0];
-        let force = (velocity - self.previous_velocity) * self.mass / dt;
-        let normal = -force.dot(n);
-        let tangential = (force + n * normal).length();
-        self.touched |= overlap > 0.0;
+        let n = (x1 - x0).normalize();
+        let force = now.first_contact_force;
+        let in_contact = force != glam::DVec3::ZERO || now.first_contact_overlap != 0.0;
+        self.touched |= in_contact;
         if self.touched {
+            let overlap = if in_contact {
+                now.first_contact_overlap
+            } else {
+                now.radius[0] + now.radius[1] - (x1 - x0).length()
+            };
+            let normal = -force.dot(n);
+            let tangential = (force + n * normal).length();
             self.rows
-                .push((self.step as f64 * dt, overlap, normal, tangential));
+                .push((self.step as f64 * self.dt, overlap, normal, tangential));
         }
-        self.previous_velocity = velocity;
         self.previous_position = [now.position[0], now.position[1]];
         self.step += 1;
     }

@@ -26,12 +26,17 @@ use crate::state::SimState;
 use crate::stats::Stats;
 use encase::ShaderType;
 
-/// Positions [m], radii [m] and velocities [m/s] of the first particles of a simulation.
+/// Positions [m], radii [m] and velocities [m/s] of the first particles of a simulation, and
+/// what the first contact slot of particle 0 holds: the force of its first listed contact as
+/// the last step evaluated it [N] and the overlap it was evaluated at [m] (zeros when that
+/// contact is not open).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct LeadingParticles {
     pub position: Vec<glam::DVec3>,
     pub radius: Vec<f64>,
     pub velocity: Vec<glam::DVec3>,
+    pub first_contact_force: glam::DVec3,
+    pub first_contact_overlap: f64,
 }
 
 /// Longest batch of steps recorded into one submission.
@@ -223,7 +228,7 @@ impl<'a> GpuSimulation<'a> {
         let bytes = (n * 16) as u64;
         let staging = self.ctx.device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("leading particles"),
-            size: 3 * bytes,
+            size: 3 * bytes + 16,
             usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
@@ -240,11 +245,15 @@ impl<'a> GpuSimulation<'a> {
             let at = k as u64 * bytes;
             encoder.copy_buffer_to_buffer(self.state.buffer(b), 0, &staging, at, bytes);
         }
+        // Slot 0 is particle 0's first listed neighbour (slot-major layout).
+        let slots = self.state.buffer(Buffer::SlotForce);
+        encoder.copy_buffer_to_buffer(slots, 0, &staging, 3 * bytes, 16);
         self.ctx.queue.submit([encoder.finish()]);
-        let raw = read_buffer(self.ctx, &staging, 0, 3 * bytes)?;
+        let raw = read_buffer(self.ctx, &staging, 0, 3 * bytes + 16)?;
         let pos: &[Vec4] = bytemuck::cast_slice(&raw[..n * 16]);
         let cell: &[glam::IVec4] = bytemuck::cast_slice(&raw[n * 16..2 * n * 16]);
-        let vel: &[Vec4] = bytemuck::cast_slice(&raw[2 * n * 16..]);
+        let vel: &[Vec4] = bytemuck::cast_slice(&raw[2 * n * 16..3 * n * 16]);
+        let slot: Vec4 = *bytemuck::from_bytes(&raw[3 * n * 16..]);
         let frame = &self.state.frame;
         Ok(LeadingParticles {
             position: (0..n)
@@ -252,6 +261,8 @@ impl<'a> GpuSimulation<'a> {
                 .collect(),
             radius: pos.iter().map(|p| p.w as f64).collect(),
             velocity: vel.iter().map(|v| v.truncate().as_dvec3()).collect(),
+            first_contact_force: slot.truncate().as_dvec3(),
+            first_contact_overlap: slot.w as f64,
         })
     }
 

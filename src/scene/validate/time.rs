@@ -3,7 +3,10 @@
 use glam::DVec3;
 
 use super::{Checker, SceneError};
-use crate::laws::timestep::{neck_dt_limit, shortest_contact_time, thermal_dt_limit};
+use crate::laws::timestep::{
+    neck_dt_limit, overlap_resolution, shortest_contact_time, smallest_overlap_scale,
+    thermal_dt_limit, OVERLAP_SCALE_RESOLUTION,
+};
 use crate::materials::{Conduction, PairTable};
 use crate::scene::file::{DtFile, SceneFile};
 use crate::scene::{Container, Heat, Material, Species, TimeControl};
@@ -29,6 +32,21 @@ impl Checker<'_> {
         }
         .max(0.01);
         let contact_time = shortest_contact_time(pairs, v);
+        let largest_radius = pairs.bodies().iter().map(|b| b.radius).fold(0.0, f64::max);
+        let scale = smallest_overlap_scale(pairs, v);
+        let resolution = overlap_resolution(largest_radius);
+        if scale < OVERLAP_SCALE_RESOLUTION * resolution {
+            return Err(self.bad(
+                "species",
+                format!("radius up to {largest_radius:e} m"),
+                format!(
+                    "the smallest overlap scale of this scene (a Hertz impact at {v:.3} m/s or a \
+                     JKR neck) is {scale:.3e} m, but the GPU resolves overlaps of particles this \
+                     large to {resolution:.3e} m (f32); it needs {OVERLAP_SCALE_RESOLUTION} \
+                     steps of it: use particles of closer sizes or stiffer contacts"
+                ),
+            ));
+        }
         let dt_limit = contact_time / 10.0;
         let thermal_dt_limit = self.heated.as_ref().map(|_| thermal_dt_limit(pairs, v));
         let neck_dt_limit = neck_dt_limit(pairs, v);

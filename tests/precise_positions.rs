@@ -1,0 +1,166 @@
+//! Positions that keep slow motions (issue 11): impacts converge as dt shrinks, and the GPU
+//! stays with the f64 CPU reference at every dt, wherever the spheres are.
+
+mod common;
+
+use glam::DVec3;
+use kiln::cpu::CpuSimulation;
+use kiln::gpu::{GpuContext, GpuSimulation};
+use kiln::scene::Scene;
+use kiln::state::SimState;
+
+/// A head-on impact of the two 100 µm quartz spheres at 0.5 m/s, 10 nm apart, with dt the
+/// given fraction of the Hertz contact time, run until 12 Hertz contact times after touch.
+fn impact(yield_stress: Option<f64>, dt_fraction: f64) -> Scene {
+    let text = |duration: f64| {
+        common::collision_text(0.5, 0.0, yield_stress, 0.35, "\"auto\"")
+            .replace("gap = 0.0002", "gap = 1.0e-8")
+            .replace(
+                "duration = 2.0e-6",
+                &format!("duration = {duration:e}\ndt_fraction = {dt_fraction:e}"),
+            )
+    };
+    let probe = common::scene(&text(1.0e-6));
+    let contact_time = 10.0 * probe.time.dt_limit;
+    // A nearly plastic contact lasts several Hertz times; the pair must have parted.
+    common::scene(&text(1.0e-8 / 0.5 + 12.0 * contact_time))
+}
+
+fn shifted(scene: &Scene, by: DVec3) -> SimState {
+    let mut state = common::initial_state(scene);
+    state.particles.position.iter_mut().for_each(|x| *x += by);
+    state
+}
+
+fn relative_velocity(state: &SimState) -> DVec3 {
+    state.particles.velocity[0] - state.particles.velocity[1]
+}
+
+/// Restitution of the impact on the CPU and on the GPU, and the GPU's kinetic energy ratio.
+fn restitution(ctx: &GpuContext, scene: &Scene, state: &SimState) -> (f64, f64, f64) {
+    let v_in = relative_velocity(state);
+    let mut cpu = CpuSimulation::new(scene, state);
+    cpu.advance_to(scene.time.total_steps);
+    let mut gpu = GpuSimulation::new(ctx, scene, state).expect("gpu");
+    gpu.advance_to(scene.time.total_steps).expect("run");
+    let g = gpu.read_state().expect("state");
+    let e = |s: &SimState| -relative_velocity(s).x / v_in.x;
+    let p = &g.particles;
+    let ke = |v: &[DVec3]| v[0].length_squared() + v[1].length_squared();
+    (
+        e(cpu.state()),
+        e(&g),
+        ke(&p.velocity[..2]) / ke(&state.particles.velocity[..2]),
+    )
+}
+
+#[test]
+fn impacts_converge_as_dt_shrinks_and_the_gpu_keeps_to_the_cpu_anywhere() {
+    let ctx = common::gpu();
+    // Elastic; elastic–plastic (v/v_y ≈ 5, Thornton 1997); nearly fully plastic (v/v_y ≈ 500).
+    let cases = [
+        ("elastic", None),
+        ("elastic-plastic", Some(4.7e8)),
+        ("nearly plastic", Some(7.4e7)),
+    ];
+    let fractions = [0.1, 0.01, 0.001];
+    for (name, yield_stress) in cases {
+        let mut limit_cpu = Vec::new();
+        for &fraction in &fractions {
+            let scene = impact(yield_stress, fraction);
+            for centre in [0.0, 0.5] {
+                let state = shifted(&scene, DVec3::new(centre, 0.0, 0.0));
+                let (e_cpu, e_gpu, _) = restitution(&ctx, &scene, &state);
+                eprintln!("{name}: dt = t_c × {fraction}, centre {centre} m: e CPU {e_cpu:.6}, GPU {e_gpu:.6}");
+                // Leapfrog at t_c/10 may gain a few 1e-4 of energy in an elastic impact.
+                assert!(e_cpu > 0.0 && e_cpu < 1.01, "{name}: restitution {e_cpu}");
+                assert!(
+                    (e_gpu / e_cpu - 1.0).abs() < 1e-3,
+                    "{name} at dt = t_c × {fraction}, centred {centre} m from the origin: GPU e = {e_gpu}, CPU e = {e_cpu}"
+                );
+                if centre == 0.0 {
+                    limit_cpu.push(e_cpu);
+                }
+            }
+        }
+        // Convergence: the coarse step's error against the finest exceeds the middle one's.
+        let finest = limit_cpu[2];
+        assert!(
+            (limit_cpu[1] - finest).abs() <= (limit_cpu[0] - finest).abs() + 1e-9,
+            "{name}: restitution does not converge: {limit_cpu:?}"
+        );
+    }
+}
+
+#[test]
+fn elastic_impact_a_metre_from_the_origin_conserves_energy() {
+    let ctx = common::gpu();
+    let scene = impact(None, 0.01);
+    let state = shifted(&scene, DVec3::new(1.0, 0.0, 0.0));
+    let (_, _, ratio) = restitution(&ctx, &scene, &state);
+    assert!((ratio - 1.0).abs() < 1e-4, "kinetic energy ratio {ratio}");
+}
+
+#[test]
+fn collision_rows_hold_the_jkr_force_at_their_own_overlap() {
+    use common::quartz::{jkr_break_radius, jkr_force, jkr_overlap, pull_off, r_star, GAMMA};
+    let dir = tempfile::tempdir().unwrap();
+    let text = common::collision_text(0.5, 0.0, None, 0.35, "\"auto\"")
+        .replace(
+            "friction = 0.35",
+            &format!("friction = 0.35\nsurface_energy = {GAMMA:e}"),
+        )
+        .replace("gap = 0.0002", "gap = 1.0e-8")
+        .replace(
+            "duration = 2.0e-6",
+            "duration = 3.0e-6\ndt_fraction = 0.001",
+        );
+    let mut scene = common::scene(&text);
+    scene.output = dir.path().to_owned();
+    let ctx = common::gpu();
+    kiln::run::run_scene(&ctx, &scene, &kiln::run::RunOptions::default()).expect("run");
+    let csv = std::fs::read_to_string(dir.path().join("collision.csv")).unwrap();
+    let r = r_star();
+    let fc = pull_off(r);
+    // The JKR force at an overlap, on the stable branch (a above the break radius), where δ(a)
+    // increases: bisection.
+    let jkr_at = |delta: f64| {
+        let (mut lo, mut hi) = (jkr_break_radius(r), 1.0e-5);
+        for _ in 0..200 {
+            let mid = 0.5 * (lo + hi);
+            if jkr_overlap(mid, r) < delta {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        jkr_force(0.5 * (lo + hi), r)
+    };
+    let rows: Vec<(f64, f64)> = csv
+        .lines()
+        .skip(1)
+        .map(|l| {
+            let v: Vec<f64> = l.split(',').map(|x| x.parse().unwrap()).collect();
+            (v[1], v[2])
+        })
+        .collect();
+    assert!(rows.len() > 100, "{} rows", rows.len());
+    assert!(
+        rows[0].0 >= 0.0,
+        "the first row is at first contact, not in free flight: {:?}",
+        rows[0]
+    );
+    let mut worst = 0.0f64;
+    for &(overlap, force) in rows.iter().filter(|r| r.1 != 0.0) {
+        // collision.csv: repulsive positive.
+        worst = worst.max((force - jkr_at(overlap)).abs() / fc);
+    }
+    eprintln!(
+        "{} rows, worst departure from the JKR curve {worst:.2e} F_c",
+        rows.len()
+    );
+    assert!(
+        worst < 1e-4,
+        "collision.csv departs from the JKR curve by {worst:e} F_c"
+    );
+}
