@@ -118,7 +118,19 @@ fn every_guard_sits_below_the_failure_point_its_sweep_finds() {
 #[test]
 fn f32_difference_from_the_cpu_reference_stays_small_and_stiffness_reduction_is_cheaper() {
     let ctx = common::gpu();
-    let precision = run_study(&ctx, "precision", true).unwrap().remove(0);
+    let mut studies = run_study(&ctx, "precision", true).unwrap();
+    // An impact placed up to 1 m from the origin, and at dt down to t_c/100 0.5 m out: the GPU
+    // keeps to the CPU within 1e-3 in restitution and kinetic energy wherever it is.
+    for study in &studies[1..] {
+        for p in &study.points {
+            let (e, k) = (
+                p.error("restitution").unwrap(),
+                p.error("kinetic_energy").unwrap(),
+            );
+            assert!(e < 1e-3 && k < 1e-3, "{}: {p:?}", study.name);
+        }
+    }
+    let precision = studies.remove(0);
     for p in &precision.points {
         eprintln!(
             "after {} steps: position {:.2e} d, velocity {:.2e}, force {:.2e} m g",

@@ -164,3 +164,93 @@ fn collision_rows_hold_the_jkr_force_at_their_own_overlap() {
         "collision.csv departs from the JKR curve by {worst:e} F_c"
     );
 }
+
+/// The sticking velocity of the closed-form JKR curve: ½ m* V_s² = −∫ F dδ from touch to break
+/// (as in tests/adhesion.rs).
+fn closed_form_sticking_velocity() -> f64 {
+    use common::quartz::*;
+    let r = r_star();
+    let (a_break, a_touch) = (jkr_break_radius(r), jkr_touch_radius(r));
+    let n = 20000;
+    let mut work = 0.0;
+    for k in 0..n {
+        let a0 = a_break + (a_touch - a_break) * k as f64 / n as f64;
+        let a1 = a_break + (a_touch - a_break) * (k + 1) as f64 / n as f64;
+        work -=
+            0.5 * (jkr_force(a0, r) + jkr_force(a1, r)) * (jkr_overlap(a1, r) - jkr_overlap(a0, r));
+    }
+    (2.0 * work / m_star()).sqrt()
+}
+
+/// The JKR sticking velocity found by bisection: the largest impact speed at which the neck
+/// holds (elastic, undamped: a stuck pair keeps its contact open). 12 halvings of [0.8, 1.2]
+/// of the closed-form value resolve it to 1e-4.
+fn sticking_velocity(ctx: &GpuContext, dt: f64, estimate: f64, on_gpu: bool) -> f64 {
+    use common::quartz::GAMMA;
+    let (mut lo, mut hi) = (0.8 * estimate, 1.2 * estimate);
+    for _ in 0..12 {
+        let v = 0.5 * (lo + hi);
+        let text = common::collision_text(v, 0.0, None, 0.35, &format!("{dt:e}"))
+            .replace(
+                "friction = 0.35",
+                &format!("friction = 0.35\nsurface_energy = {GAMMA:e}"),
+            )
+            .replace("gap = 0.0002", "gap = 1.0e-9")
+            .replace("duration = 2.0e-6", "duration = 1.5e-5");
+        let scene = common::scene(&text);
+        let state = common::initial_state(&scene);
+        let stuck = if on_gpu {
+            let mut gpu = GpuSimulation::new(ctx, &scene, &state).expect("gpu");
+            gpu.advance_to(scene.time.total_steps).expect("run");
+            !gpu.read_state().expect("state").contacts.is_empty()
+        } else {
+            let mut cpu = CpuSimulation::new(&scene, &state);
+            cpu.advance_to(scene.time.total_steps);
+            cpu.pair_history(0, 1).is_some()
+        };
+        if stuck {
+            lo = v;
+        } else {
+            hi = v;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+#[test]
+fn sticking_velocity_converges_as_dt_shrinks_and_the_gpu_keeps_to_the_cpu() {
+    let ctx = common::gpu();
+    let estimate = closed_form_sticking_velocity();
+    let dts = [2.0e-8, 5.0e-9, 1.0e-9];
+    let mut cpu_values = Vec::new();
+    for dt in dts {
+        let cpu = sticking_velocity(&ctx, dt, estimate, false);
+        let gpu = sticking_velocity(&ctx, dt, estimate, true);
+        eprintln!("dt = {dt:e} s: sticking velocity CPU {cpu:.6e}, GPU {gpu:.6e} m/s (closed form {estimate:.6e})");
+        assert!(
+            cpu > 0.801 * estimate && cpu < 1.199 * estimate,
+            "bisection left its bracket"
+        );
+        cpu_values.push((cpu, gpu));
+    }
+    // The GPU's overlap r_i + r_j − |d| is an f32 near 2R: its spacing (1.5e-11 m) is 1/190 of
+    // the neck's depth (2.8e-9 m), and the neck's work, hence V_s, carries that to ~1e-3
+    // (measured 1.5e-3 at dt = 1e-9 s, 2.6e-3 at 2e-8 s). Issue 11 asks for 1e-3: open.
+    for (&dt, &(cpu, gpu)) in dts.iter().zip(&cpu_values) {
+        assert!(
+            (gpu / cpu - 1.0).abs() < 4e-3,
+            "at dt = {dt:e}: GPU {gpu}, CPU {cpu}"
+        );
+    }
+    // Both converge on the closed-form value as dt shrinks.
+    for pick in [|p: &(f64, f64)| p.0, |p: &(f64, f64)| p.1] {
+        let errors: Vec<f64> = cpu_values
+            .iter()
+            .map(|p| (pick(p) / estimate - 1.0).abs())
+            .collect();
+        assert!(
+            errors[2] < errors[0] && errors[2] < 3e-3,
+            "the sticking velocity does not converge on the closed form: {cpu_values:?}"
+        );
+    }
+}

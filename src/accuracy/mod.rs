@@ -6,7 +6,8 @@
 //!   elastic bed; cost of a drum at that step.
 //! * `thermal` — heat time step as eq. 2.35's ratio dt·ΣHc/C: relaxation of two spheres.
 //! * `stability` — both time steps raised until the integration fails, against kiln's guards.
-//! * `precision` — f32 GPU against f64 CPU, growing with the number of steps.
+//! * `precision` — f32 GPU against f64 CPU, growing with the number of steps; and on an impact
+//!   against its distance from the origin (0 to 1 m) and against dt.
 //! * `stiffness` — Young's modulus lowered: speed against the change in angle of repose, IS
 //!   curve and heating curve of a heated drum.
 
@@ -126,7 +127,19 @@ pub fn run_study(
             } else {
                 &[10, 30, 100, 300, 1000, 3000, 10000]
             };
-            vec![precision::precision_study(ctx, checkpoints)?]
+            let (centres, fractions): (&[f64], &[f64]) = if quick {
+                (&[0.001, 0.5, 1.0], &[0.1, 0.01])
+            } else {
+                (
+                    &[0.001, 0.01, 0.1, 0.3, 0.5, 1.0],
+                    &[0.1, 0.03, 0.01, 0.003, 0.001],
+                )
+            };
+            vec![
+                precision::precision_study(ctx, checkpoints)?,
+                precision::impact_position_study(ctx, centres)?,
+                precision::impact_timestep_study(ctx, fractions)?,
+            ]
         }
         "stiffness" => {
             if quick {

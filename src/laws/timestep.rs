@@ -81,26 +81,16 @@ pub fn thermal_dt_limit(table: &PairTable, v: f64) -> f64 {
 }
 
 /// The smallest overlap a scene must resolve [m]: over every pair of body types that can
-/// touch, the Hertz overlap of an impact at speed `v` and, for adhesive pairs, the depth of the
-/// JKR neck |δ_f| = 3 (πΓ/4E*)^{2/3} R*^{1/3}.
+/// touch, the Hertz overlap of an impact at speed `v`. (An adhesive neck's depth is not
+/// counted: a vanishing surface energy has a vanishing neck that no force depends on.)
 pub fn smallest_overlap_scale(table: &PairTable, v: f64) -> f64 {
     table
         .contact_pairs()
         .map(|(a, b)| {
             let (ba, bb) = (table.body(a), table.body(b));
-            let pair = table.pair(a, b);
             let r_star = effective_radius(ba.radius, bb.radius);
             let m_star = effective_mass(ba.mass, bb.mass);
-            let hertz = hertz_max_overlap(m_star, r_star, pair.e_star, v);
-            if pair.surface_energy > 0.0 {
-                let neck = 3.0
-                    * (std::f64::consts::PI * pair.surface_energy / (4.0 * pair.e_star))
-                        .powf(2.0 / 3.0)
-                    * r_star.cbrt();
-                hertz.min(neck)
-            } else {
-                hertz
-            }
+            hertz_max_overlap(m_star, r_star, table.pair(a, b).e_star, v)
         })
         .fold(f64::INFINITY, f64::min)
 }

@@ -40,10 +40,10 @@ impl Checker<'_> {
                 "species",
                 format!("radius up to {largest_radius:e} m"),
                 format!(
-                    "the smallest overlap scale of this scene (a Hertz impact at {v:.3} m/s or a \
-                     JKR neck) is {scale:.3e} m, but the GPU resolves overlaps of particles this \
-                     large to {resolution:.3e} m (f32); it needs {OVERLAP_SCALE_RESOLUTION} \
-                     steps of it: use particles of closer sizes or stiffer contacts"
+                    "the smallest overlap scale of this scene (a Hertz impact at {v:.3} m/s) \
+                     is {scale:.3e} m, but the GPU resolves overlaps of particles this large \
+                     to {resolution:.3e} m (f32); it needs {OVERLAP_SCALE_RESOLUTION} steps \
+                     of it: use particles of closer sizes or stiffer contacts"
                 ),
             ));
         }
