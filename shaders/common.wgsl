@@ -98,6 +98,37 @@ fn separation(ci: vec3<i32>, oi: vec3<f32>, cj: vec3<i32>, oj: vec3<f32>) -> vec
     return minimum_image(vec3<f32>(dc) * voxel_size() + (oj - oi));
 }
 
+struct PairSeparation {
+    d: vec3<f32>,     // x_j - x_i, minimum image [m]
+    overlap: f32,     // r_i + r_j - |d| [m]
+}
+
+// A pair's separation and overlap. The overlap is formed as (R² − |d|²)/(R + |d|), R = r_i + r_j,
+// with |d|² split into the voxel part v²·Σdc² (an exact integer times a constant) and the
+// offset part, so that it does not inherit the f32 spacing of |d| ≈ R (1.5e-11 m for 100 µm
+// spheres, 1/190 of a JKR neck): its rounding stays constant while neither particle changes
+// voxel, and the step-to-step change of the overlap is resolved to the offsets' spacing.
+fn pair_separation(ci: vec3<i32>, oi: vec3<f32>, ri: f32, cj: vec3<i32>, oj: vec3<f32>, rj: f32) -> PairSeparation {
+    var dc = cj - ci;
+    if (params.periodic_z == 1u) {
+        let n = periodic_voxels();
+        dc.z = dc.z - n * i32(round(f32(dc.z) / f32(n)));
+    }
+    let v = voxel_size();
+    let h = vec3<f32>(dc) * v;
+    let l = oj - oi;
+    let d = h + l;
+    let radius_sum = ri + rj;
+    if (params.periodic_z == 1u && abs(d.z) > 0.5 * params.period_z) {
+        // A period of fewer than three cells: take the nearest image in f32.
+        let m = minimum_image(d);
+        return PairSeparation(m, radius_sum - length(m));
+    }
+    let voxel_part = dot(vec3<f32>(dc * dc), v * v); // dc² exact while |dc| < 4096
+    let q = (radius_sum * radius_sum - voxel_part) - dot(2.0 * h + l, l);
+    return PairSeparation(d, q / (radius_sum + length(d)));
+}
+
 // The absolute position (statistics only: it has the absolute coordinate's spacing).
 fn absolute_position(c: vec3<i32>, o: vec3<f32>) -> vec3<f32> {
     return params.grid_origin + vec3<f32>(c) * voxel_size() + o;

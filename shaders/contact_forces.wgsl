@@ -67,9 +67,9 @@ fn contact_forces(@builtin(global_invocation_id) gid: vec3<u32>) {
         let slot = slot_index(i, s);
         let j = nbr[slot];
         let pj = pos[j];
-        let d = separation(ci, pi.xyz, pos_cell[j].xyz, pj.xyz);
+        let sep = pair_separation(ci, pi.xyz, pi.w, pos_cell[j].xyz, pj.xyz, pj.w);
         // Touching, or an adhesive contact whose neck may still hold at negative overlap.
-        var queue = in_contact(pi.w + pj.w - length(d));
+        var queue = in_contact(sep.overlap);
         if (!queue) {
             let hb = hist_b[slot];
             queue = MODEL_ADHESION && history_holds_neck(hb);
@@ -87,10 +87,9 @@ fn contact_forces(@builtin(global_invocation_id) gid: vec3<u32>) {
         let j = nbr[slot];
         let other = partner[slot];
         let pj = pos[j];
-        let d = separation(ci, pi.xyz, pos_cell[j].xyz, pj.xyz);
-        let dist = length(d);
-        let overlap = pi.w + pj.w - dist;
-        let n = d / dist;
+        let sep = pair_separation(ci, pi.xyz, pi.w, pos_cell[j].xyz, pj.xyz, pj.w);
+        let overlap = sep.overlap;
+        let n = normalize(sep.d);
         let lever_i = pi.w - 0.5 * overlap;
         let lever_j = pj.w - 0.5 * overlap;
         let u_i = vi + cross(wi, lever_i * n);

@@ -233,12 +233,12 @@ fn sticking_velocity_converges_as_dt_shrinks_and_the_gpu_keeps_to_the_cpu() {
         );
         cpu_values.push((cpu, gpu));
     }
-    // The GPU's overlap r_i + r_j − |d| is an f32 near 2R: its spacing (1.5e-11 m) is 1/190 of
-    // the neck's depth (2.8e-9 m), and the neck's work, hence V_s, carries that to ~1e-3
-    // (measured 1.5e-3 at dt = 1e-9 s, 2.6e-3 at 2e-8 s). Issue 11 asks for 1e-3: open.
+    // Measured: 7.7e-4, 7.8e-4, 4.9e-4. (With the overlap formed as r_i + r_j − |d| in f32, whose
+    // spacing near 2R is 1/190 of the neck's depth, it was 2.6e-3 and 1.5e-3; see
+    // `pair_separation` in common.wgsl.)
     for (&dt, &(cpu, gpu)) in dts.iter().zip(&cpu_values) {
         assert!(
-            (gpu / cpu - 1.0).abs() < 4e-3,
+            (gpu / cpu - 1.0).abs() < 1e-3,
             "at dt = {dt:e}: GPU {gpu}, CPU {cpu}"
         );
     }

@@ -95,9 +95,9 @@ pub fn smallest_overlap_scale(table: &PairTable, v: f64) -> f64 {
         .fold(f64::INFINITY, f64::min)
 }
 
-/// The spacing of f32 separations near the largest contact distance 2 r_max [m]: the GPU's
-/// overlaps, r_i + r_j − |x_j − x_i| in f32, are known to this (positions themselves are
-/// resolved far finer, see `common.wgsl`).
+/// The spacing of f32 numbers near the largest contact distance 2 r_max [m]: the GPU's overlaps
+/// carry a constant bias of this order (the f32 radii and (r_i + r_j)²), while their change from
+/// step to step is resolved far finer (`pair_separation` in `common.wgsl`).
 pub fn overlap_resolution(largest_radius: f64) -> f64 {
     2.0 * largest_radius * f64::from(f32::EPSILON)
 }
