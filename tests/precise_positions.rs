@@ -185,7 +185,7 @@ fn closed_form_sticking_velocity() -> f64 {
 /// The JKR sticking velocity found by bisection: the largest impact speed at which the neck
 /// holds (elastic, undamped: a stuck pair keeps its contact open). 12 halvings of [0.8, 1.2]
 /// of the closed-form value resolve it to 1e-4.
-fn sticking_velocity(ctx: &GpuContext, dt: f64, estimate: f64, on_gpu: bool) -> f64 {
+fn sticking_velocity(ctx: &GpuContext, dt: f64, estimate: f64, on_gpu: bool, centre: f64) -> f64 {
     use common::quartz::GAMMA;
     let (mut lo, mut hi) = (0.8 * estimate, 1.2 * estimate);
     for _ in 0..12 {
@@ -198,7 +198,7 @@ fn sticking_velocity(ctx: &GpuContext, dt: f64, estimate: f64, on_gpu: bool) -> 
             .replace("gap = 0.0002", "gap = 1.0e-9")
             .replace("duration = 2.0e-6", "duration = 1.5e-5");
         let scene = common::scene(&text);
-        let state = common::initial_state(&scene);
+        let state = shifted(&scene, DVec3::new(centre, 0.0, 0.0));
         let stuck = if on_gpu {
             let mut gpu = GpuSimulation::new(ctx, &scene, &state).expect("gpu");
             gpu.advance_to(scene.time.total_steps).expect("run");
@@ -224,8 +224,8 @@ fn sticking_velocity_converges_as_dt_shrinks_and_the_gpu_keeps_to_the_cpu() {
     let dts = [2.0e-8, 5.0e-9, 1.0e-9];
     let mut cpu_values = Vec::new();
     for dt in dts {
-        let cpu = sticking_velocity(&ctx, dt, estimate, false);
-        let gpu = sticking_velocity(&ctx, dt, estimate, true);
+        let cpu = sticking_velocity(&ctx, dt, estimate, false, 0.0);
+        let gpu = sticking_velocity(&ctx, dt, estimate, true, 0.0);
         eprintln!("dt = {dt:e} s: sticking velocity CPU {cpu:.6e}, GPU {gpu:.6e} m/s (closed form {estimate:.6e})");
         assert!(
             cpu > 0.801 * estimate && cpu < 1.199 * estimate,
@@ -242,6 +242,13 @@ fn sticking_velocity_converges_as_dt_shrinks_and_the_gpu_keeps_to_the_cpu() {
             "at dt = {dt:e}: GPU {gpu}, CPU {cpu}"
         );
     }
+    // The same 0.5 m from the origin, at the finest step.
+    let (cpu, gpu) = cpu_values[2];
+    let far = sticking_velocity(&ctx, dts[2], estimate, true, 0.5);
+    assert!(
+        (far / cpu - 1.0).abs() < 1e-3,
+        "0.5 m out: GPU {far}, at the origin {gpu}, CPU {cpu}"
+    );
     // Both converge on the closed-form value as dt shrinks.
     for pick in [|p: &(f64, f64)| p.0, |p: &(f64, f64)| p.1] {
         let errors: Vec<f64> = cpu_values
