@@ -77,10 +77,9 @@ fn minimum_image(d: vec3<f32>) -> vec3<f32> {
 const POSITION_SUBCELLS: i32 = 256;
 const POSITION_SUBCELL_BITS: u32 = 8u;
 
-// Voxel edges [m] (a power-of-two fraction of the cell size: exact; a product by the exact
-// reciprocal, the same bits as the quotient).
+// Voxel edges [m] (a power-of-two fraction of the cell size: exact).
 fn voxel_size() -> vec3<f32> {
-    return params.cell_size * (1.0 / f32(POSITION_SUBCELLS));
+    return params.cell_size / f32(POSITION_SUBCELLS);
 }
 
 // Voxels along the periodic axis.
@@ -125,11 +124,6 @@ fn pair_separation(ci: vec3<i32>, oi: vec3<f32>, ri: f32, cj: vec3<i32>, oj: vec
         let m = minimum_image(d);
         return PairSeparation(m, radius_sum - length(m));
     }
-    if (dot(d, d) > 1.01 * radius_sum * radius_sum) {
-        // Clearly apart, 0.5 % of R beyond touch and beyond any JKR neck (most listed pairs):
-        // the plain difference is exact enough.
-        return PairSeparation(d, radius_sum - length(d));
-    }
     let voxel_part = dot(vec3<f32>(dc * dc), v * v); // dc² exact while |dc| < 4096
     let q = (radius_sum * radius_sum - voxel_part) - dot(2.0 * h + l, l);
     return PairSeparation(d, q / (radius_sum + length(d)));
@@ -155,14 +149,9 @@ fn split_position(relative: vec3<f32>) -> PositionParts {
 // index (the subtraction of one voxel is exact), wrapped along the periodic axis.
 fn displace(voxel: vec3<i32>, offset: vec3<f32>, step: vec3<f32>) -> PositionParts {
     var o = offset + step;
-    var c = voxel;
-    let v = voxel_size();
-    if (any(o < vec3<f32>(0.0)) || any(o >= v)) {
-        // Most steps stay in their voxel; the carry is the exception.
-        let k = floor(o / v);
-        o = o - k * v;
-        c = c + vec3<i32>(k);
-    }
+    let k = floor(o / voxel_size());
+    o = o - k * voxel_size();
+    var c = voxel + vec3<i32>(k);
     if (params.periodic_z == 1u) {
         let n = periodic_voxels();
         c.z = ((c.z % n) + n) % n;
