@@ -90,12 +90,17 @@ fn periodic_voxels() -> i32 {
 // The separation x_j - x_i, minimum image along the periodic axis, accurate to the f32 spacing
 // of the separation itself.
 fn separation(ci: vec3<i32>, oi: vec3<f32>, cj: vec3<i32>, oj: vec3<f32>) -> vec3<f32> {
+    return minimum_image(vec3<f32>(voxel_difference(ci, cj)) * voxel_size() + (oj - oi));
+}
+
+// The voxel index difference cj - ci, wrapped to the nearest image along the periodic axis.
+fn voxel_difference(ci: vec3<i32>, cj: vec3<i32>) -> vec3<i32> {
     var dc = cj - ci;
     if (params.periodic_z == 1u) {
         let n = periodic_voxels();
         dc.z = dc.z - n * i32(round(f32(dc.z) / f32(n)));
     }
-    return minimum_image(vec3<f32>(dc) * voxel_size() + (oj - oi));
+    return dc;
 }
 
 struct PairSeparation {
@@ -109,11 +114,7 @@ struct PairSeparation {
 // spheres, 1/190 of a JKR neck): its rounding stays constant while neither particle changes
 // voxel, and the step-to-step change of the overlap is resolved to the offsets' spacing.
 fn pair_separation(ci: vec3<i32>, oi: vec3<f32>, ri: f32, cj: vec3<i32>, oj: vec3<f32>, rj: f32) -> PairSeparation {
-    var dc = cj - ci;
-    if (params.periodic_z == 1u) {
-        let n = periodic_voxels();
-        dc.z = dc.z - n * i32(round(f32(dc.z) / f32(n)));
-    }
+    let dc = voxel_difference(ci, cj);
     let v = voxel_size();
     let h = vec3<f32>(dc) * v;
     let l = oj - oi;
