@@ -221,6 +221,7 @@ pub fn bench_render(ctx: &GpuContext) -> Result<(), Box<dyn std::error::Error>> 
         body: vec![0; n],
         wall_reference: vec![],
         temperature: vec![],
+        temperature_pending: vec![],
     };
     let state = SimState {
         step: 0,

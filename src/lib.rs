@@ -53,3 +53,4 @@ pub mod scene;
 pub mod setup;
 pub mod state;
 pub mod stats;
+pub mod vtk;

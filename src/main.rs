@@ -38,7 +38,7 @@ enum Command {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match execute(cli.command) {
-        Ok(()) => ExitCode::SUCCESS,
+        Ok(code) => code,
         Err(e) => {
             eprintln!("error: {e}");
             ExitCode::FAILURE
@@ -46,13 +46,14 @@ fn main() -> ExitCode {
     }
 }
 
-fn execute(command: Command) -> Result<(), Box<dyn std::error::Error>> {
+fn execute(command: Command) -> Result<ExitCode, Box<dyn std::error::Error>> {
     match command {
-        Command::Run(args) => cli::run::run(args),
-        Command::Render(args) => cli::render::render(args),
-        Command::Check { scenario } => cli::check::check(&scenario),
-        Command::Info => cli::info::info(),
-        Command::Bench(args) => Ok(kiln::bench::run_bench(&args)?),
-        Command::Accuracy(args) => Ok(kiln::accuracy::run_accuracy(&args)?),
+        Command::Run(args) => return cli::run::run(args),
+        Command::Render(args) => cli::render::render(args)?,
+        Command::Check { scenario } => cli::check::check(&scenario)?,
+        Command::Info => cli::info::info()?,
+        Command::Bench(args) => kiln::bench::run_bench(&args)?,
+        Command::Accuracy(args) => kiln::accuracy::run_accuracy(&args)?,
     }
+    Ok(ExitCode::SUCCESS)
 }

@@ -9,7 +9,7 @@ use crate::laws::tangential::TangentialState;
 use serde::{Deserialize, Serialize};
 
 /// All particles of a scene: free particles first (`0..n_free`), then kinematic wall particles.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Particles {
     /// Number of free (integrated) particles; the rest are wall particles.
     pub n_free: usize,
@@ -30,6 +30,10 @@ pub struct Particles {
     /// Temperatures [K], one per particle (walls at the wall temperature); empty without heat.
     #[serde(default)]
     pub temperature: Vec<f64>,
+    /// The part of each temperature [K] the GPU still holds apart from its f32 base (see
+    /// integrate.wgsl), so that a resumed run continues bit for bit; empty = none.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub temperature_pending: Vec<f64>,
 }
 
 impl Particles {
@@ -48,6 +52,84 @@ impl Particles {
     /// Whether there are no particles at all.
     pub fn is_empty(&self) -> bool {
         self.position.is_empty()
+    }
+
+    /// Checks that the arrays agree in length and hold physical values: what a damaged or
+    /// hand-made state must pass before anything reads it.
+    pub fn check(&self) -> Result<(), String> {
+        let n = self.len();
+        if self.n_free > n {
+            return Err(format!(
+                "n_free = {} but there are only {n} positions",
+                self.n_free
+            ));
+        }
+        let lengths = [
+            ("velocity", self.velocity.len(), n),
+            ("omega", self.omega.len(), n),
+            ("orientation", self.orientation.len(), n),
+            ("radius", self.radius.len(), n),
+            ("body", self.body.len(), n),
+            ("wall_reference", self.wall_reference.len(), n - self.n_free),
+        ];
+        for (name, len, want) in lengths {
+            if len != want {
+                return Err(format!("{name} has {len} entries, expected {want}"));
+            }
+        }
+        for (name, len) in [
+            ("temperature", self.temperature.len()),
+            ("temperature_pending", self.temperature_pending.len()),
+        ] {
+            if len != 0 && len != n {
+                return Err(format!("{name} has {len} entries, expected 0 or {n}"));
+            }
+        }
+        let vectors = [
+            ("position", &self.position),
+            ("velocity", &self.velocity),
+            ("omega", &self.omega),
+            ("wall_reference", &self.wall_reference),
+        ];
+        for (name, xs) in vectors {
+            if let Some(i) = xs.iter().position(|x| !x.is_finite()) {
+                return Err(format!("particle {i}: {name} {} is not finite", xs[i]));
+            }
+        }
+        if let Some(i) = self
+            .orientation
+            .iter()
+            .position(|q| !(q.is_finite() && (q.length() - 1.0).abs() < 1e-3))
+        {
+            return Err(format!(
+                "particle {i}: orientation {} is not a unit quaternion",
+                self.orientation[i]
+            ));
+        }
+        if let Some(i) = self
+            .radius
+            .iter()
+            .position(|r| !(r.is_finite() && *r > 0.0))
+        {
+            return Err(format!(
+                "particle {i}: radius {} is not positive",
+                self.radius[i]
+            ));
+        }
+        if let Some(i) = self
+            .temperature
+            .iter()
+            .position(|t| !(t.is_finite() && *t > 0.0))
+        {
+            return Err(format!(
+                "particle {i}: temperature {} K is not a positive absolute temperature",
+                self.temperature[i]
+            ));
+        }
+        if let Some(i) = self.temperature_pending.iter().position(|t| !t.is_finite()) {
+            return Err(format!("particle {i}: temperature_pending is not finite"));
+        }
+        Ok(())
     }
 }
 
@@ -80,11 +162,14 @@ pub struct PairHistory {
     /// Adhesive contacts: peeling has completed.
     #[serde(default)]
     pub peeled: bool,
+    /// Steps since the contact formed (the wall-contact durations count it).
+    #[serde(default)]
+    pub age: u32,
 }
 
 impl PairHistory {
     /// The record of the contact between particles i < j.
-    pub fn new(i: u32, j: u32, h: &ContactHistory) -> Self {
+    pub fn new(i: u32, j: u32, h: &ContactHistory, age: u32) -> Self {
         let (n, t) = (&h.normal, &h.tangential);
         PairHistory {
             i,
@@ -98,6 +183,7 @@ impl PairHistory {
             plastic_radius: n.plastic_radius,
             yield_radius: n.yield_radius,
             peeled: h.peeled,
+            age,
         }
     }
 
@@ -129,4 +215,36 @@ pub struct SimState {
     pub particles: Particles,
     /// Histories of the contacts open at `step`, sorted by (i, j).
     pub contacts: Vec<PairHistory>,
+}
+
+impl SimState {
+    /// Checks the particles ([`Particles::check`]) and that every contact joins a free
+    /// particle to a later particle with finite history.
+    pub fn check(&self) -> Result<(), String> {
+        self.particles.check()?;
+        let (n_free, n) = (self.particles.n_free, self.particles.len());
+        for (k, c) in self.contacts.iter().enumerate() {
+            let (i, j) = (c.i as usize, c.j as usize);
+            if !(i < n_free && i < j && j < n) {
+                return Err(format!(
+                    "contact {k} joins particles {i} and {j}: expected a free particle and a later one, below {n}"
+                ));
+            }
+            let finite = [
+                c.eta_max,
+                c.reversal,
+                c.contact_radius,
+                c.plastic_force,
+                c.plastic_radius,
+                c.yield_radius,
+            ]
+            .iter()
+            .all(|x| x.is_finite())
+                && c.tangential_force.is_finite();
+            if !finite {
+                return Err(format!("contact {k} ({i}, {j}): its history is not finite"));
+            }
+        }
+        Ok(())
+    }
 }

@@ -169,6 +169,7 @@ stats_interval = 0.01
         body: vec![0, 1],
         wall_reference: vec![DVec3::new(0.0, 0.0, 0.0015)],
         temperature: vec![],
+        temperature_pending: vec![],
     };
     let mut sim = CpuSimulation::new(
         &scene,

@@ -5,7 +5,7 @@ mod common;
 
 use std::path::Path;
 
-use kiln::run::{read_state_file, run_scene, RunOptions};
+use kiln::run::{read_state_file, run_scene, Resume, RunOptions};
 
 fn tiny_drum(output: &Path) -> kiln::scene::Scene {
     let mut scene = common::scene(&format!(
@@ -85,7 +85,7 @@ fn stopped_and_resumed_run_equals_straight_run() {
         &ctx,
         &tiny_drum(&split),
         &RunOptions {
-            resume: Some(split.join("state.json")),
+            resume: Some(Resume::File(split.join("state.json"))),
             ..Default::default()
         },
     )

@@ -76,6 +76,7 @@ fn row_of_particles(n_free: usize, walls: usize, overlap: f64, temps: &[f64]) ->
             radius: vec![R; n],
             body: (0..n).map(|i| if i < n_free { 0 } else { 1 }).collect(),
             temperature: temps.to_vec(),
+            temperature_pending: vec![],
         },
         contacts: vec![],
     }
@@ -358,6 +359,7 @@ fn mixing_measures_separate_segregated_from_mixed_beds() {
             body: vec![],
             wall_reference: vec![],
             temperature: vec![],
+            temperature_pending: vec![],
         };
         for i in 0..40 {
             for j in 0..40 {
@@ -448,6 +450,7 @@ fn wall_contact_histogram_and_radial_profiles_summarise_known_inputs() {
         body: vec![],
         wall_reference: vec![],
         temperature: vec![],
+        temperature_pending: vec![],
     };
     for i in -40..=40 {
         for j in -40..0 {

@@ -35,7 +35,7 @@ fn pair_state(orientation: [DQuat; 2], velocity: [DVec3; 2]) -> SimState {
             radius: vec![r, r],
             body: vec![0, 1],
             wall_reference: vec![],
-            temperature: vec![],
+            ..Default::default()
         },
         contacts: vec![],
     }

@@ -6,6 +6,10 @@
 
 use crate::scene::{Container, Shape};
 
+/// Below this coefficient of determination a fitted rate (h_T, k_mix) is reported as not
+/// resolved: the line explains less than 80 % of the curve's variance.
+pub const POOR_FIT_R_SQUARED: f64 = 0.8;
+
 /// A least-squares line y = slope t + intercept with its coefficient of determination.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LineFit {

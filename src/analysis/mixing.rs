@@ -9,7 +9,7 @@ use crate::state::Particles;
 pub const MIN_PER_CELL: usize = 5;
 
 /// Mixing of one tracer species at one instant.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Mixing {
     /// Intensity of Segregation σ (eq. 2.43).
     pub intensity_of_segregation: f64,

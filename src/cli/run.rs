@@ -1,11 +1,19 @@
 //! `kiln run`: a scenario on the GPU, with progress, clean interruption and a summary.
+//!
+//! Exit status: 0 when the run reached its end (or the step `--stop-at-step` asked for),
+//! [`INTERRUPTED`] when a signal (Ctrl-C, SIGTERM, SIGHUP) stopped it (the state was written;
+//! resume with `--resume`), 1 on an error.
 
 use std::path::PathBuf;
+use std::process::ExitCode;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 
 use kiln::gpu::GpuContext;
-use kiln::run::{run_scene, RunOptions};
+use kiln::run::{run_scene, seconds, Resume, RunOptions};
+
+/// Exit status of a run stopped by a signal (EX_TEMPFAIL: "try again later").
+pub const INTERRUPTED: u8 = 75;
 use kiln::scene::load_scene;
 
 /// The options of `kiln run`.
@@ -13,9 +21,11 @@ use kiln::scene::load_scene;
 pub struct RunArgs {
     /// Scenario file (TOML).
     pub scenario: PathBuf,
-    /// Continue from a state file written by an earlier run of the same scenario.
+    /// Continue an earlier run of the same scenario: from this state file, or without a value
+    /// from the newest whole state.json or checkpoint.json of the run.
     #[arg(long)]
-    pub resume: Option<PathBuf>,
+    #[allow(clippy::option_option)]
+    pub resume: Option<Option<PathBuf>>,
     /// Stop after this many steps in total (the state is written, and can be resumed).
     #[arg(long)]
     pub stop_at_step: Option<u64>,
@@ -30,7 +40,7 @@ pub struct RunArgs {
     pub quiet: bool,
 }
 
-pub fn run(args: RunArgs) -> Result<(), Box<dyn std::error::Error>> {
+pub fn run(args: RunArgs) -> Result<ExitCode, Box<dyn std::error::Error>> {
     let RunArgs {
         scenario,
         resume,
@@ -48,22 +58,27 @@ pub fn run(args: RunArgs) -> Result<(), Box<dyn std::error::Error>> {
     let ctx = GpuContext::new()?;
     let interrupt = Arc::new(AtomicBool::new(false));
     let flag = interrupt.clone();
+    // Ctrl-C, SIGTERM (what batch schedulers send) and SIGHUP (a dropped session): stop at
+    // the next batch and write the state.
     ctrlc::set_handler(move || flag.store(true, Ordering::Relaxed))?;
     eprintln!("kiln: {} on {}", scene.name, ctx.describe());
     let opts = RunOptions {
-        resume,
+        resume: resume.map(|p| p.map_or(Resume::Latest, Resume::File)),
         stop_at_step,
         interrupt: Some(interrupt),
         progress: !quiet,
         allow_unsafe_dt: unsafe_dt,
     };
     let s = run_scene(&ctx, &scene, &opts)?;
+    if let Some(from) = &s.resumed_from {
+        eprintln!("kiln: resumed from {}", from.display());
+    }
     let rate = s.particles as f64 * (s.steps as f64) / s.wall_seconds.max(1e-9);
     println!(
         "{}: {} steps ({} s simulated), {} particles, {:.1} s wall, {:.3e} particle-steps/s, {} list rebuilds{}",
-        if s.complete { "done" } else { "stopped" },
+        if s.complete { "done" } else if s.interrupted { "interrupted" } else { "stopped" },
         s.steps,
-        s.steps as f64 * scene.time.dt,
+        seconds(s.steps as f64 * scene.time.dt),
         s.particles,
         s.wall_seconds,
         rate,
@@ -87,6 +102,10 @@ pub fn run(args: RunArgs) -> Result<(), Box<dyn std::error::Error>> {
             "heating:    <T> = {:.3} K at the end; h_T = {:.3} W/(m2 K) from the log heating curve (slope {:.4e} 1/s, R2 = {:.4}, {} points) -> {}",
             h.final_mean_temperature, h.h_t, h.fit.slope, h.fit.r_squared, h.fit.points, h.path.display()
         );
+        poor_fit("h_T", "log heating curve", &h.fit);
+    }
+    for pvd in &s.vtk {
+        println!("vtk:        {} (open in ParaView)", pvd.display());
     }
     if let Some(m) = &s.mixing {
         println!(
@@ -102,6 +121,7 @@ pub fn run(args: RunArgs) -> Result<(), Box<dyn std::error::Error>> {
             m.nusselt.map(|n| format!(", Nu = {n:.3}")).unwrap_or_default(),
             m.path.display()
         );
+        poor_fit("k_mix", "ln IS", &m.fit);
     }
     if let Some(c) = &s.wall_contacts {
         println!(
@@ -116,10 +136,24 @@ pub fn run(args: RunArgs) -> Result<(), Box<dyn std::error::Error>> {
             String::new()
         };
         println!(
-            "resume with: kiln run {} --resume {}{output}",
+            "resume with: kiln run {} --resume{output}",
             scenario.display(),
-            s.state_path.display()
         );
     }
-    Ok(())
+    Ok(if s.interrupted {
+        ExitCode::from(INTERRUPTED)
+    } else {
+        ExitCode::SUCCESS
+    })
+}
+
+/// Warns when a fitted rate rests on a line that does not fit its points.
+fn poor_fit(what: &str, curve: &str, fit: &kiln::analysis::heating::LineFit) {
+    use kiln::analysis::heating::POOR_FIT_R_SQUARED;
+    if fit.r_squared < POOR_FIT_R_SQUARED {
+        println!(
+            "WARNING: {what} is not resolved: the {curve} fit has R2 = {:.2} < {POOR_FIT_R_SQUARED} over {} points (run longer, or sample more often)",
+            fit.r_squared, fit.points
+        );
+    }
 }

@@ -232,7 +232,7 @@ impl CpuSimulation {
         st.contacts = self
             .history
             .iter()
-            .map(|(&(i, j), h)| PairHistory::new(i, j, h))
+            .map(|(&(i, j), h)| PairHistory::new(i, j, h, 0))
             .collect();
         st
     }

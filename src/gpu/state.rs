@@ -8,7 +8,9 @@ use super::context::{GpuContext, GpuError};
 use super::kernels::REDUCE_THREADS;
 use super::params::{storage_bytes, uniform_bytes, PairParams, Reduced, StepParams};
 use super::readback::read_buffer;
-use crate::laws::history::{history_is_open, pack_history, unpack_history, PackedHistory};
+use crate::laws::history::{
+    history_age, history_is_open, pack_history, unpack_history, PackedHistory,
+};
 use crate::model::Model;
 use crate::state::{PairHistory, Particles, SimState};
 
@@ -99,8 +101,7 @@ impl GpuState {
             if s < k {
                 let slot = slot_index(p.n_free, i, s);
                 nbr[slot] = c.j;
-                // A state file keeps no ages: uploaded contacts count theirs from here.
-                let packed = pack_history(&c.history(), 0.0);
+                let packed = pack_history(&c.history(), c.age as f32);
                 hist[0][slot] = Vec4::from_array(packed.a);
                 hist[1][slot] = Vec4::from_array(packed.b);
                 if adhesive {
@@ -160,8 +161,11 @@ impl GpuState {
                 Buffer::Temp if heated => bytes(
                     &(0..p.len())
                         .map(|i| {
-                            let hi = p.temperature[i] as f32;
-                            let lo = (p.temperature[i] - hi as f64) as f32;
+                            // The split the GPU held when the state was written, if known:
+                            // T − pending rounds back to exactly its f32 base.
+                            let pending = p.temperature_pending.get(i).copied();
+                            let hi = (p.temperature[i] - pending.unwrap_or(0.0)) as f32;
+                            let lo = pending.map_or((p.temperature[i] - hi as f64) as f32, f);
                             [hi, lo, f(model.inverse_heat_capacity[i]), 0.0]
                         })
                         .collect::<Vec<_>>(),
@@ -262,6 +266,7 @@ impl GpuState {
                 .map(|&v| v3(v))
                 .collect(),
             temperature: Vec::new(),
+            temperature_pending: Vec::new(),
         };
         if self.heated {
             let temp = self.download_as::<[f32; 4]>(ctx, Buffer::Temp)?;
@@ -269,6 +274,7 @@ impl GpuState {
                 .iter()
                 .map(|t| t[0] as f64 + t[1] as f64)
                 .collect();
+            particles.temperature_pending = temp[..n].iter().map(|t| t[1] as f64).collect();
         }
         let (nbr, count) = (read_u32(Buffer::Nbr)?, read_u32(Buffer::NbrCount)?);
         let hist = [
@@ -283,7 +289,12 @@ impl GpuState {
                 let j = nbr[slot];
                 let packed = Self::packed_history([&hist[0], &hist[1], &hist[2]], slot);
                 if j as usize > i && history_is_open(packed.b) {
-                    contacts.push(PairHistory::new(i as u32, j, &unpack_history(&packed)));
+                    contacts.push(PairHistory::new(
+                        i as u32,
+                        j,
+                        &unpack_history(&packed),
+                        history_age(packed.b) as u32,
+                    ));
                 }
             }
         }

@@ -1,20 +1,20 @@
 //! `kiln run`: a scene on the GPU from its initial fill (or a state file) to the end, writing
-//! statistics as CSV and the full state at the end or when interrupted.
+//! statistics as CSV, periodic checkpoints, and the full state at the end or when interrupted.
 //!
 //! Outputs, in the scene's output folder:
-//! * `stats.csv` — one row per statistics interval ([`crate::stats::CSV_HEADER`]), and
-//!   `stats.png`, the kinetic energies of the rows this session wrote;
+//! * `stats.csv` — one row per statistics interval ([`crate::stats::CSV_HEADER`]), flushed row
+//!   by row, and `stats.png`, the kinetic energies of the whole run;
 //! * `<series>_<step>.png` — image series of the scene's `[[output.image]]`;
+//! * `<series>_<step>.vtp` and `<series>.pvd` — VTK series of `[[output.vtk]]` (ParaView);
 //! * heated tumblers: `heating.csv` and `heating.png`, the log heating curve and its fit;
-//! * `state.json` — the state file ([`StateFile`]), written atomically (temporary file, then
-//!   rename) at the end of the run and when it is interrupted.
+//! * `checkpoint.json` — the state every checkpoint interval (in the checkpoint folder);
+//! * `state.json` — the state file ([`StateFile`]) at the end of the run and when it is
+//!   interrupted. Both are written atomically and carry the [`RunRecord`], so the end-of-run
+//!   analyses of a resumed run cover the whole run.
 
-use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
-
-use serde::{Deserialize, Serialize};
 
 use crate::gpu::{GpuContext, GpuSimulation, StepError};
 use crate::scene::Scene;
@@ -22,30 +22,19 @@ use crate::setup::initial_particles;
 use crate::state::SimState;
 use crate::stats::{Stats, CSV_HEADER};
 
+mod checkpoint;
+mod progress;
+mod record;
 mod report;
-pub use report::{HeatingSummary, MixingSummary, MIXING_CELL_DIAMETERS};
+mod state_file;
+mod stats_log;
+mod vtk_series;
 
-/// The state file format tag.
-pub const STATE_FORMAT: &str = "kiln-state-1";
-
-/// Contents of `state.json`: what was run and everything needed to continue it.
-#[derive(Clone, Debug, Serialize, Deserialize)]
-pub struct StateFile {
-    /// Always [`STATE_FORMAT`].
-    pub format: String,
-    /// The scene's name.
-    pub scene: String,
-    /// Time step [s] (a resumed run must use the same).
-    pub dt: f64,
-    /// Simulated time [s] = step × dt.
-    pub time: f64,
-    /// Whether the run reached its end (false: interrupted).
-    pub complete: bool,
-    /// The scenario text of the run.
-    #[serde(default)]
-    pub scenario: String,
-    pub state: SimState,
-}
+pub use checkpoint::{checkpoint_path, latest_state, CHECKPOINT_FILE, STATE_FILE};
+pub use progress::{clock, seconds, PROGRESS_LINE_SECONDS};
+pub use record::RunRecord;
+pub use report::{CollisionRecorder, HeatingSummary, MixingSummary, MIXING_CELL_DIAMETERS};
+pub use state_file::{check_belongs, read_state_file, write_state_file, StateFile, STATE_FORMAT};
 
 /// Why a run stopped early.
 #[derive(Debug, thiserror::Error)]
@@ -59,8 +48,10 @@ pub enum RunError {
         path: PathBuf,
         source: std::io::Error,
     },
-    #[error("{path}: not a kiln state file ({reason})")]
+    #[error("{path}: cannot be used as a kiln state ({reason})")]
     BadState { path: PathBuf, reason: String },
+    #[error("nothing to resume in {folder}: no whole state.json or checkpoint.json{}", if refused.is_empty() { String::new() } else { format!(" ({refused})") })]
+    NothingToResume { folder: PathBuf, refused: String },
     #[error("time step {dt:.3e} s is too coarse for the adhesive neck: from touch to break (the JKR pull-off overlap) it must span at least {steps} steps at the scene's characteristic speed, which needs dt <= {limit:.3e} s; lower time.dt (or dt_fraction), or pass --unsafe-dt")]
     NeckTimeStep { dt: f64, limit: f64, steps: f64 },
     #[error("time step {dt:.3e} s is too coarse for the heat exchange (eq. 2.35: dt·ΣHc/(ρcV) must stay below 0.2 for a particle with 12 contacts); the largest safe time step is {limit:.3e} s; lower time.dt, or pass --unsafe-dt to run anyway (the run still stops if the ratio is exceeded)")]
@@ -78,16 +69,26 @@ fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> RunError + '_ {
     }
 }
 
+/// Which state a resumed run continues from.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Resume {
+    /// The newest whole state of the scene's run ([`latest_state`]).
+    Latest,
+    /// This state file.
+    File(PathBuf),
+}
+
 /// How to run.
 #[derive(Clone, Debug, Default)]
 pub struct RunOptions {
-    /// Continue from this state file instead of the initial fill.
-    pub resume: Option<PathBuf>,
+    /// Continue from a state file instead of the initial fill.
+    pub resume: Option<Resume>,
     /// Stop (writing the state) once this many steps have been taken in total.
     pub stop_at_step: Option<u64>,
-    /// Set by a Ctrl-C handler: stop at the next batch, writing the state.
+    /// Set by a signal handler (Ctrl-C, SIGTERM, SIGHUP): stop at the next batch, writing the
+    /// state.
     pub interrupt: Option<Arc<AtomicBool>>,
-    /// Draw a progress bar on the terminal.
+    /// Report progress: a bar on a terminal, otherwise a line on stderr every few seconds.
     pub progress: bool,
     /// Run even if the time step exceeds the stability limit.
     pub allow_unsafe_dt: bool,
@@ -98,6 +99,10 @@ pub struct RunOptions {
 pub struct RunSummary {
     pub steps: u64,
     pub complete: bool,
+    /// Stopped by the interrupt flag (a signal) before the end.
+    pub interrupted: bool,
+    /// The state file the run continued from.
+    pub resumed_from: Option<PathBuf>,
     pub last: Stats,
     pub wall_seconds: f64,
     pub particles: usize,
@@ -111,9 +116,11 @@ pub struct RunSummary {
     pub heating: Option<HeatingSummary>,
     /// Tumblers with several species: the mixing of species 0.
     pub mixing: Option<MixingSummary>,
-    /// Heated scenes: durations of the wall–particle contacts that ended during this session
+    /// Heated scenes: durations of the wall–particle contacts that ended during the run
     /// (written to wall_contacts.csv).
     pub wall_contacts: Option<crate::analysis::contacts::ContactTimes>,
+    /// VTK collections written.
+    pub vtk: Vec<PathBuf>,
 }
 
 /// Refuses a time step above the scene's stability limit unless overridden.
@@ -142,70 +149,6 @@ pub fn check_time_step(scene: &Scene, allow_unsafe: bool) -> Result<(), RunError
     }
 }
 
-/// Reads a state file and checks it belongs to `scene`.
-pub fn read_state_file(path: &Path, scene: Option<&Scene>) -> Result<StateFile, RunError> {
-    let text = std::fs::read_to_string(path).map_err(io_err(path))?;
-    let file: StateFile = serde_json::from_str(&text).map_err(|e| RunError::BadState {
-        path: path.to_owned(),
-        reason: e.to_string(),
-    })?;
-    if file.format != STATE_FORMAT {
-        return Err(RunError::BadState {
-            path: path.to_owned(),
-            reason: format!("format \"{}\", expected \"{STATE_FORMAT}\"", file.format),
-        });
-    }
-    if let Some(scene) = scene {
-        if file.scene != scene.name || file.dt != scene.time.dt {
-            return Err(RunError::BadState {
-                path: path.to_owned(),
-                reason: format!(
-                    "it was written by scene \"{}\" with dt = {:e} s, not \"{}\" with dt = {:e} s",
-                    file.scene, file.dt, scene.name, scene.time.dt
-                ),
-            });
-        }
-    }
-    Ok(file)
-}
-
-/// Writes a state file atomically: a temporary file beside it, flushed, then renamed.
-pub fn write_state_file(path: &Path, file: &StateFile) -> Result<(), RunError> {
-    let tmp = path.with_extension("json.tmp");
-    {
-        let mut out = std::io::BufWriter::new(std::fs::File::create(&tmp).map_err(io_err(&tmp))?);
-        serde_json::to_writer(&mut out, file).map_err(|e| RunError::Io {
-            path: tmp.clone(),
-            source: e.into(),
-        })?;
-        let f = out.into_inner().map_err(|e| RunError::Io {
-            path: tmp.clone(),
-            source: e.into_error(),
-        })?;
-        f.sync_all().map_err(io_err(&tmp))?;
-    }
-    std::fs::rename(&tmp, path).map_err(io_err(path))
-}
-
-/// Keeps the rows of an existing statistics file up to `step` (for a resumed run).
-fn truncate_stats(path: &Path, step: u64) -> Result<Vec<String>, RunError> {
-    let text = match std::fs::read_to_string(path) {
-        Ok(t) => t,
-        Err(_) => return Ok(Vec::new()),
-    };
-    Ok(text
-        .lines()
-        .skip(1)
-        .filter(|l| {
-            l.split(',')
-                .next()
-                .and_then(|s| s.parse::<u64>().ok())
-                .is_some_and(|s| s <= step)
-        })
-        .map(str::to_owned)
-        .collect())
-}
-
 /// Runs a scene on the GPU.
 pub fn run_scene(
     ctx: &GpuContext,
@@ -213,51 +156,67 @@ pub fn run_scene(
     opts: &RunOptions,
 ) -> Result<RunSummary, RunError> {
     check_time_step(scene, opts.allow_unsafe_dt)?;
-    std::fs::create_dir_all(&scene.output).map_err(io_err(&scene.output))?;
-    // Refuse an unwritable output folder now, not hours into the run.
-    let probe = scene.output.join(".kiln-write-test");
-    std::fs::write(&probe, b"").map_err(io_err(&probe))?;
-    let _ = std::fs::remove_file(&probe);
-    let stats_path = scene.output.join("stats.csv");
-    let state_path = scene.output.join("state.json");
-    let (initial, kept_rows) = match &opts.resume {
-        Some(path) => {
-            let file = read_state_file(path, Some(scene))?;
-            let rows = truncate_stats(&stats_path, file.state.step)?;
-            (file.state, rows)
+    // Refuse unwritable folders now, not hours into the run.
+    checkpoint::check_writable(&scene.output)?;
+    checkpoint::check_writable(&scene.checkpoints.folder)?;
+    let stats_path = scene.output.join(STATE_FILE).with_file_name("stats.csv");
+    let state_path = scene.output.join(STATE_FILE);
+    let (resumed_from, initial, mut record) = match &opts.resume {
+        Some(resume) => {
+            let (path, file) = match resume {
+                Resume::Latest => latest_state(scene)?,
+                Resume::File(path) => (path.clone(), read_state_file(path, Some(scene))?),
+            };
+            (Some(path), file.state, file.record)
         }
         None => (
+            None,
             SimState {
                 step: 0,
                 particles: initial_particles(scene)?,
                 contacts: Vec::new(),
             },
-            Vec::new(),
+            RunRecord::default(),
         ),
     };
-    let mut csv =
-        std::io::BufWriter::new(std::fs::File::create(&stats_path).map_err(io_err(&stats_path))?);
-    let heat_columns = if scene.heat.is_some() {
-        crate::stats::CSV_HEAT_COLUMNS
-    } else {
-        ""
-    };
-    writeln!(csv, "{CSV_HEADER}{heat_columns}").map_err(io_err(&stats_path))?;
-    for row in &kept_rows {
-        writeln!(csv, "{row}").map_err(io_err(&stats_path))?;
-    }
+    let header = format!(
+        "{CSV_HEADER}{}",
+        if scene.heat.is_some() {
+            crate::stats::CSV_HEAT_COLUMNS
+        } else {
+            ""
+        }
+    );
+    let mut stats_log = stats_log::StatsLog::create(
+        &stats_path,
+        &header,
+        resumed_from.as_ref().map(|_| initial.step),
+    )?;
     let particles = initial.particles.n_free;
     let renderer = (!scene.images.is_empty()).then(|| crate::render::Renderer::new(ctx));
     let mut sim = GpuSimulation::new(ctx, scene, &initial)?;
-    // Snapshot steps still ahead, across all series.
+    let first_step = sim.step();
+    // Snapshot steps still ahead (images and VTK frames), across all series.
+    let due = |st: u64| st > first_step || (st == 0 && first_step == 0);
     let mut shots: Vec<(u64, usize)> = scene
         .images
         .iter()
         .enumerate()
         .flat_map(|(k, s)| s.steps.iter().map(move |&st| (st, k)))
-        .filter(|&(st, _)| st > sim.step() || (st == 0 && sim.step() == 0))
+        .filter(|&(st, _)| due(st))
         .collect();
     shots.sort_unstable();
+    let mut frames: Vec<(u64, usize)> = scene
+        .vtk
+        .iter()
+        .enumerate()
+        .flat_map(|(k, s)| s.steps.iter().map(move |&st| (st, k)))
+        .filter(|&(st, _)| due(st))
+        .collect();
+    frames.sort_unstable();
+    // Frames listed in the record after the resumed step were written by the run that was
+    // stopped; they are written again.
+    record.vtk_frames.retain(|(_, step, _)| !due(*step));
     let mut images_written = Vec::new();
     take_snapshots(
         ctx,
@@ -267,35 +226,41 @@ pub fn run_scene(
         &mut shots,
         &mut images_written,
     )?;
+    vtk_series::write_due(scene, &sim, &mut frames, &mut record)?;
     let t = &scene.time;
     let end = opts
         .stop_at_step
         .unwrap_or(t.total_steps)
         .min(t.total_steps);
-    let bar = progress_bar(opts.progress, t.total_steps, sim.step());
+    let mut progress = progress::Progress::new(opts.progress, t.total_steps, sim.step());
+    let mut checkpoints = checkpoint::CheckpointClock::new(scene, first_step);
     let start = std::time::Instant::now();
-    let first_step = sim.step();
+    // Wall contacts that ended before this session's GPU state was built.
     let mut last = Stats::default();
-    // (time, ⟨T⟩) rows of this session, for the heating analysis.
-    let mut temperatures: Vec<(f64, f64)> = Vec::new();
-    let mut energies: Vec<(f64, f64, f64)> = Vec::new();
     // Mixing of species 0 in tumblers with several species, sampled at no more than about 200
     // statistics rows (each sample downloads the particles).
     let track_mixing = scene.species.len() >= 2
         && matches!(scene.container, crate::scene::Container::Tumbler { .. });
     let mixing_every = (t.total_steps / t.stats_every / 200).max(1);
-    let mut mixing_rows: Vec<(f64, crate::analysis::mixing::Mixing)> = Vec::new();
-    let mut collision = matches!(scene.container, crate::scene::Container::Collision { .. })
-        .then(|| report::CollisionRecorder::new(&initial, scene.time.dt));
+    if matches!(scene.container, crate::scene::Container::Collision { .. })
+        && record.collision.is_none()
+    {
+        record.collision = Some(CollisionRecorder::new(&initial, scene.time.dt));
+    }
     let mut interrupted = false;
     let mut result: Result<(), RunError> = Ok(());
     while sim.step() < end {
         let next = ((sim.step() / t.stats_every) + 1) * t.stats_every;
         let next_shot = shots.first().map_or(u64::MAX, |&(st, _)| st);
-        let target = next.min(end).min(next_shot);
+        let next_frame = frames.first().map_or(u64::MAX, |&(st, _)| st);
+        let target = next
+            .min(end)
+            .min(next_shot)
+            .min(next_frame)
+            .min(checkpoints.next_step(sim.step()));
         // Advance in slices so that an interrupt is noticed within a fraction of a second; a
         // collision rig goes step by step so that its contact force history is exact.
-        let slice = if collision.is_some() {
+        let slice = if record.collision.is_some() {
             1
         } else {
             4 * crate::gpu::simulation::MAX_BATCH
@@ -305,17 +270,13 @@ pub fn run_scene(
             result = Err(e.into());
             break;
         }
-        if let Some(recorder) = collision.as_mut() {
+        if let Some(recorder) = record.collision.as_mut() {
             recorder.record(&sim.read_leading_particles(2)?);
         }
         if sim.step() % t.stats_every == 0 {
             last = sim.stats();
-            last.write_csv_row(&mut csv).map_err(io_err(&stats_path))?;
-            energies.push((
-                last.time,
-                last.kinetic_translational,
-                last.kinetic_rotational,
-            ));
+            stats_log.write(&last)?;
+            record_row(&mut record, &last);
             if track_mixing && (sim.step() / t.stats_every).is_multiple_of(mixing_every) {
                 let state = sim.read_state()?;
                 if let Some(m) = crate::analysis::mixing::mixing(
@@ -323,11 +284,8 @@ pub fn run_scene(
                     0,
                     MIXING_CELL_DIAMETERS * 2.0 * scene.max_radius(),
                 ) {
-                    mixing_rows.push((last.time, m));
+                    record.mixing.push((last.time, m));
                 }
-            }
-            if let Some(mean) = last.mean_temperature {
-                temperatures.push((last.time, mean));
             }
         }
         if let Err(e) = take_snapshots(
@@ -337,16 +295,21 @@ pub fn run_scene(
             &sim,
             &mut shots,
             &mut images_written,
-        ) {
+        )
+        .and_then(|()| vtk_series::write_due(scene, &sim, &mut frames, &mut record))
+        {
             result = Err(e);
             break;
         }
-        if let Some(bar) = &bar {
-            let done = sim.step();
-            bar.set_position(done);
-            let rate = (done - first_step) as f64 / start.elapsed().as_secs_f64().max(1e-9);
-            bar.set_message(format!("t={:.4}s {:.0} steps/s", done as f64 * t.dt, rate));
-        }
+        let session_steps = (sim.step() - first_step) as f64;
+        let wall = start.elapsed().as_secs_f64().max(1e-9);
+        progress.update(&progress::Position {
+            step: sim.step(),
+            total: t.total_steps,
+            dt: t.dt,
+            rate: particles as f64 * session_steps / wall,
+            steps_per_second: session_steps / wall,
+        });
         if opts
             .interrupt
             .as_ref()
@@ -355,12 +318,31 @@ pub fn run_scene(
             interrupted = true;
             break;
         }
+        if sim.step() < end && checkpoints.due(sim.step()) {
+            let file = state_file(
+                scene,
+                sim.read_state()?,
+                false,
+                session_record(&record, scene, &sim)?,
+            );
+            if file.state.particles.is_finite() {
+                write_state_file(&checkpoint_path(scene), &file)?;
+                checkpoints.written(sim.step());
+            }
+        }
     }
-    csv.flush().map_err(io_err(&stats_path))?;
-    if let Some(bar) = bar {
-        bar.finish_and_clear();
-    }
+    progress.finish();
     let wall_seconds = start.elapsed().as_secs_f64();
+    // The last, shorter statistics interval of a run whose length is not a multiple of it.
+    if result.is_ok()
+        && !interrupted
+        && sim.step() == t.total_steps
+        && stats_log.last_step.is_none_or(|s| s < sim.step())
+    {
+        last = sim.stats();
+        stats_log.write(&last)?;
+        record_row(&mut record, &last);
+    }
     // Keep the state even when the step failed (it shows where), unless it went non-finite:
     // no output holds NaN (statistics rows are written only after a batch passed its checks).
     let state = sim.read_state()?;
@@ -373,42 +355,38 @@ pub fn run_scene(
     if scene.heat.is_some() && matches!(scene.container, crate::scene::Container::Tumbler { .. }) {
         report::write_profiles(scene, &state)?;
     }
-    let file = StateFile {
-        format: STATE_FORMAT.into(),
-        scene: scene.name.clone(),
-        dt: t.dt,
-        time: state.step as f64 * t.dt,
-        complete,
-        scenario: scene.source.clone(),
-        state,
-    };
+    let record = session_record(&record, scene, &sim)?;
+    let file = state_file(scene, state, complete, record);
     write_state_file(&state_path, &file)?;
     result?;
+    let record = &file.record;
     let counters = sim.counters();
     let heating = report::heating_summary(
         scene,
         &initial,
-        &temperatures,
+        &record.temperatures,
         &scene.output.join("heating.csv"),
     )?;
     let mixing = report::mixing_summary(
         scene,
-        &mixing_rows,
+        &record.mixing,
         heating.as_ref(),
         &scene.output.join("mixing.csv"),
     )?;
     let wall_contacts = if scene.heat.is_some() {
-        report::wall_contacts(scene, &sim.wall_contact_durations()?)?
+        report::wall_contacts(scene, &record.wall_contact_durations)?
     } else {
         None
     };
-    report::energy_plot(scene, &energies)?;
-    if let Some(recorder) = &collision {
+    report::energy_plot(scene, &record.energies)?;
+    if let Some(recorder) = &record.collision {
         recorder.write(scene)?;
     }
     Ok(RunSummary {
         steps: sim.step(),
         complete,
+        interrupted,
+        resumed_from,
         last,
         wall_seconds,
         particles,
@@ -420,7 +398,49 @@ pub fn run_scene(
         heating,
         mixing,
         wall_contacts,
+        vtk: scene
+            .vtk
+            .iter()
+            .map(|v| scene.output.join(format!("{}.pvd", v.name)))
+            .collect(),
     })
+}
+
+/// Adds a statistics row's energies and mean temperature to the record.
+fn record_row(record: &mut RunRecord, row: &Stats) {
+    record
+        .energies
+        .push((row.time, row.kinetic_translational, row.kinetic_rotational));
+    if let Some(mean) = row.mean_temperature {
+        record.temperatures.push((row.time, mean));
+    }
+}
+
+/// The record of the whole run at the simulation's current step: `record` with the wall
+/// contacts that ended on the GPU since it was built added.
+fn session_record(
+    record: &RunRecord,
+    scene: &Scene,
+    sim: &GpuSimulation,
+) -> Result<RunRecord, RunError> {
+    let mut r = record.clone();
+    if scene.heat.is_some() {
+        r.wall_contact_durations = record.wall_contacts_with(&sim.wall_contact_durations()?);
+    }
+    Ok(r)
+}
+
+fn state_file(scene: &Scene, state: SimState, complete: bool, record: RunRecord) -> StateFile {
+    StateFile {
+        format: STATE_FORMAT.into(),
+        scene: scene.name.clone(),
+        dt: scene.time.dt,
+        time: state.step as f64 * scene.time.dt,
+        complete,
+        scenario: scene.source.clone(),
+        state,
+        record,
+    }
 }
 
 /// Renders the snapshots due at the simulation's current step.
@@ -455,16 +475,4 @@ fn take_snapshots(
         written.push(path);
     }
     Ok(())
-}
-
-fn progress_bar(enabled: bool, total: u64, at: u64) -> Option<indicatif::ProgressBar> {
-    if !enabled {
-        return None;
-    }
-    let bar = indicatif::ProgressBar::new(total);
-    let style = indicatif::ProgressStyle::with_template("{bar:24} {percent:>3}% {msg} ETA {eta}")
-        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar());
-    bar.set_style(style);
-    bar.set_position(at);
-    Some(bar)
 }

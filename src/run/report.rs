@@ -41,7 +41,7 @@ pub struct HeatingSummary {
     pub path: PathBuf,
 }
 
-/// Kinetic energies of this session's statistics rows, as stats.png.
+/// Kinetic energies of the run's statistics rows, as stats.png.
 pub(super) fn energy_plot(scene: &Scene, energies: &[(f64, f64, f64)]) -> Result<(), RunError> {
     if energies.len() < 2 {
         return Ok(());
@@ -51,7 +51,7 @@ pub(super) fn energy_plot(scene: &Scene, energies: &[(f64, f64, f64)]) -> Result
     let path = scene.output.join("stats.png");
     line_plot(
         &path,
-        &format!("{}: kinetic energy (this session)", scene.name),
+        &format!("{}: kinetic energy", scene.name),
         "time [s]",
         "kinetic energy [J]",
         &[
@@ -73,7 +73,7 @@ pub(super) fn energy_plot(scene: &Scene, energies: &[(f64, f64, f64)]) -> Result
     })
 }
 
-/// Wall-contact durations of this session, as wall_contacts.csv.
+/// Durations of the wall contacts that ended during the run, as wall_contacts.csv.
 pub(super) fn wall_contacts(
     scene: &Scene,
     histogram: &[u32],
@@ -332,7 +332,8 @@ pub(super) fn write_profiles(scene: &Scene, state: &SimState) -> Result<(), RunE
 /// The contact force history of a two-particle collision rig: each step's contact force on
 /// particle 0 as `contact_forces` evaluated it (its first contact slot), with the overlap it
 /// was evaluated at, so each row is one evaluation of the law. Rows start at first contact.
-pub(super) struct CollisionRecorder {
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct CollisionRecorder {
     /// Positions before the step being recorded (for the normal while not in contact).
     previous_position: [glam::DVec3; 2],
     dt: f64,
@@ -343,7 +344,7 @@ pub(super) struct CollisionRecorder {
 }
 
 impl CollisionRecorder {
-    pub(super) fn new(initial: &SimState, dt: f64) -> Self {
+    pub fn new(initial: &SimState, dt: f64) -> Self {
         let p = &initial.particles;
         CollisionRecorder {
             previous_position: [p.position[0], p.position[1]],

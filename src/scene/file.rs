@@ -159,6 +159,26 @@ pub struct OutputFile {
     /// Image series written during the run.
     #[serde(default)]
     pub image: Vec<ImageFile>,
+    /// VTK (ParaView) series written during the run.
+    #[serde(default)]
+    pub vtk: Vec<VtkFile>,
+    /// Checkpoint interval in simulated seconds.
+    pub checkpoint_every: Option<f64>,
+    /// Checkpoint interval in wall-clock minutes; default 10 when neither is given.
+    pub checkpoint_every_minutes: Option<f64>,
+    /// Where checkpoints go; default the output folder.
+    pub checkpoint_folder: Option<String>,
+}
+
+/// One VTK series: give `every` [s], `every_revolutions`, or `at` [s].
+#[derive(Clone, Debug, Default, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct VtkFile {
+    /// File name stem; default "particles".
+    pub name: Option<String>,
+    pub every: Option<f64>,
+    pub every_revolutions: Option<f64>,
+    pub at: Option<Vec<f64>>,
 }
 
 /// One image series: give `every` [s], `every_revolutions`, or `at` [s].

@@ -145,6 +145,10 @@ pub struct Scene {
     pub output: PathBuf,
     /// Image series written during a run.
     pub images: Vec<output::ImageSeries>,
+    /// VTK series written during the run.
+    pub vtk: Vec<output::VtkSeries>,
+    /// When and where checkpoints are written.
+    pub checkpoints: output::Checkpoints,
     /// The scenario text this scene was built from (state files carry it, so that a state can
     /// be rendered or inspected without the original file).
     pub source: String,

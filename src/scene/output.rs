@@ -1,4 +1,5 @@
-//! What a run writes besides statistics: images (their options and schedule).
+//! What a run writes besides statistics: images (their options and schedule), VTK series and
+//! checkpoints.
 
 /// What the colour of a particle shows.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -92,4 +93,25 @@ pub struct ImageSeries {
     /// Steps at which to render (sorted, within the run).
     pub steps: Vec<u64>,
     pub options: RenderOptions,
+}
+
+/// A VTK series written by `kiln run`: `<name>_<step>.vtp` at the given steps, indexed by
+/// `<name>.pvd`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct VtkSeries {
+    pub name: String,
+    /// Steps at which to write (sorted, within the run).
+    pub steps: Vec<u64>,
+}
+
+/// Checkpoint interval when the scene sets none [wall-clock minutes].
+pub const DEFAULT_CHECKPOINT_MINUTES: f64 = 10.0;
+
+/// When and where a run writes its checkpoint (`checkpoint.json`): after every `every_steps`
+/// steps and/or every `wall_seconds` of wall-clock time, whichever comes first.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Checkpoints {
+    pub every_steps: Option<u64>,
+    pub wall_seconds: Option<f64>,
+    pub folder: std::path::PathBuf,
 }

@@ -125,6 +125,7 @@ pub fn initial_particles(scene: &Scene) -> Result<Particles, FillError> {
         body,
         wall_reference: walls,
         temperature,
+        temperature_pending: Vec::new(),
     })
 }
 
@@ -284,5 +285,6 @@ fn collision_pair(scene: &Scene, speed: f64, angle: f64, gap: f64) -> Particles 
             ],
             None => Vec::new(),
         },
+        temperature_pending: Vec::new(),
     }
 }

@@ -63,19 +63,6 @@ impl Checker<'_> {
                 "field maps are cross-sections: use view = \"axial\"",
             ));
         }
-        let dt = time.dt;
-        let end = time.total_steps;
-        let every_steps = |every: f64, what: &str| -> Result<Vec<u64>, SceneError> {
-            let n = (every / dt).round() as u64;
-            if !(every.is_finite() && n >= 1) {
-                return Err(self.bad(
-                    key(what),
-                    every,
-                    "must be a positive interval of at least one time step",
-                ));
-            }
-            Ok((1..=end / n).map(|m| m * n).collect())
-        };
         if options.coloring == crate::scene::output::Coloring::Temperature && self.heated.is_none()
         {
             return Err(self.bad(
@@ -84,54 +71,12 @@ impl Checker<'_> {
                 "the scene has no [heat] table, so no temperatures",
             ));
         }
-        let steps = match (im.every, im.every_revolutions, &im.at) {
-            (Some(e), None, None) => every_steps(e, "every")?,
-            (None, Some(r), None) => match container {
-                Container::Tumbler { omega, .. } if *omega > 0.0 => {
-                    // Revolutions count from the end of settling.
-                    let per = r * std::f64::consts::TAU / omega;
-                    let n = (per / dt).round().max(1.0) as u64;
-                    (1..)
-                        .map(|m| time.settle_steps + m * n)
-                        .take_while(|&s| s <= end)
-                        .collect()
-                }
-                _ => {
-                    return Err(self.bad(
-                        key("every_revolutions"),
-                        r,
-                        "only a rotating tumbler counts revolutions; use `every` [s]",
-                    ))
-                }
-            },
-            (None, None, Some(at)) => {
-                let mut steps = Vec::new();
-                for &t in at {
-                    let s = (t / dt).round();
-                    if !(t.is_finite() && t >= 0.0) || s as u64 > end {
-                        return Err(self.bad(
-                            key("at"),
-                            t,
-                            format!(
-                                "snapshot times must lie within the run, 0..={:.6} s",
-                                end as f64 * dt
-                            ),
-                        ));
-                    }
-                    steps.push(s as u64);
-                }
-                steps.sort_unstable();
-                steps.dedup();
-                steps
-            }
-            _ => {
-                return Err(self.bad(
-                    key("every"),
-                    "(schedule)",
-                    "give exactly one of every [s], every_revolutions or at = [times in s]",
-                ))
-            }
-        };
+        let steps = self.schedule(
+            &format!("output.image[{k}]"),
+            (im.every, im.every_revolutions, im.at.as_deref()),
+            time,
+            container,
+        )?;
         Ok(ImageSeries {
             name: im.name.clone().unwrap_or_else(|| format!("image{k}")),
             steps,

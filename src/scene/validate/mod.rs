@@ -7,6 +7,7 @@ mod container;
 mod heat;
 mod images;
 mod materials;
+mod output;
 mod time;
 
 use time::pair_table;
@@ -160,6 +161,8 @@ impl Checker<'_> {
             .enumerate()
             .map(|(k, im)| self.image_series(k, im, &time, &container))
             .collect::<Result<_, _>>()?;
+        let vtk = self.vtk_series(&f.output, &time, &container)?;
+        let checkpoints = self.checkpoints(&f.output, &time, &output)?;
         Ok(Scene {
             name: f.name,
             materials,
@@ -172,6 +175,8 @@ impl Checker<'_> {
             time,
             output,
             images,
+            vtk,
+            checkpoints,
             source: String::new(),
         })
     }

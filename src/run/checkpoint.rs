@@ -1,0 +1,100 @@
+//! Periodic checkpoints and finding the state to resume from.
+
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+use super::state_file::{read_state_file, StateFile};
+use super::RunError;
+use crate::scene::Scene;
+
+/// File name of the checkpoint in the scene's checkpoint folder.
+pub const CHECKPOINT_FILE: &str = "checkpoint.json";
+/// File name of the state at the end (or interruption) of a run, in the output folder.
+pub const STATE_FILE: &str = "state.json";
+
+/// Where the run's checkpoint goes.
+pub fn checkpoint_path(scene: &Scene) -> PathBuf {
+    scene.checkpoints.folder.join(CHECKPOINT_FILE)
+}
+
+/// When the next checkpoint is due: a step interval, a wall-clock interval, or both.
+pub(super) struct CheckpointClock {
+    every_steps: Option<u64>,
+    wall: Option<Duration>,
+    last_wall: Instant,
+    last_step: u64,
+}
+
+impl CheckpointClock {
+    pub(super) fn new(scene: &Scene, step: u64) -> Self {
+        CheckpointClock {
+            every_steps: scene.checkpoints.every_steps,
+            wall: scene.checkpoints.wall_seconds.map(Duration::from_secs_f64),
+            last_wall: Instant::now(),
+            last_step: step,
+        }
+    }
+
+    /// The next step at which a step-interval checkpoint falls (u64::MAX: none).
+    pub(super) fn next_step(&self, step: u64) -> u64 {
+        self.every_steps.map_or(u64::MAX, |n| (step / n + 1) * n)
+    }
+
+    /// Whether a checkpoint is due at `step` (called at slice boundaries).
+    pub(super) fn due(&self, step: u64) -> bool {
+        if step == self.last_step {
+            return false;
+        }
+        self.every_steps.is_some_and(|n| step.is_multiple_of(n))
+            || self.wall.is_some_and(|w| self.last_wall.elapsed() >= w)
+    }
+
+    pub(super) fn written(&mut self, step: u64) {
+        self.last_wall = Instant::now();
+        self.last_step = step;
+    }
+}
+
+/// The newest whole state of `scene`'s run: the end-of-run state file or the checkpoint,
+/// whichever has taken more steps. A damaged candidate is reported and passed over.
+pub fn latest_state(scene: &Scene) -> Result<(PathBuf, StateFile), RunError> {
+    let candidates = [scene.output.join(STATE_FILE), checkpoint_path(scene)];
+    let mut best: Option<(PathBuf, StateFile)> = None;
+    let mut refused = Vec::new();
+    for path in candidates.iter().filter(|p| p.exists()) {
+        match read_state_file(path, Some(scene)) {
+            Ok(file) => {
+                if best
+                    .as_ref()
+                    .is_none_or(|(_, b)| file.state.step > b.state.step)
+                {
+                    best = Some((path.clone(), file));
+                }
+            }
+            Err(e) => refused.push(e.to_string()),
+        }
+    }
+    for reason in &refused {
+        eprintln!("kiln: passing over {reason}");
+    }
+    best.ok_or_else(|| RunError::NothingToResume {
+        folder: scene.output.clone(),
+        refused: refused.join("; "),
+    })
+}
+
+/// Whether `path` can be written in (created if missing), checked before the first step.
+pub(super) fn check_writable(folder: &Path) -> Result<(), RunError> {
+    let io = |source| RunError::Io {
+        path: folder.to_owned(),
+        source,
+    };
+    std::fs::create_dir_all(folder).map_err(io)?;
+    let probe = folder.join(".kiln-write-test");
+    std::fs::write(&probe, b"").map_err(|source| RunError::Io {
+        path: probe.clone(),
+        source,
+    })?;
+    let _ = std::fs::remove_file(&probe);
+    Ok(())
+}

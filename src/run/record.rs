@@ -1,0 +1,40 @@
+//! What a run gathers for its end-of-run analyses, carried in every state file and checkpoint so
+//! that the analyses of a resumed run cover the whole run, as if it had never stopped.
+
+use serde::{Deserialize, Serialize};
+
+use super::report::CollisionRecorder;
+use crate::analysis::mixing::Mixing;
+
+/// The run's history up to the state it travels with.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct RunRecord {
+    /// (time [s], ⟨T⟩ [K]) of every statistics row of a heated scene.
+    pub temperatures: Vec<(f64, f64)>,
+    /// (time [s], translational, rotational kinetic energy [J]) of every statistics row.
+    pub energies: Vec<(f64, f64, f64)>,
+    /// (time [s], mixing of species 0) of the sampled statistics rows.
+    pub mixing: Vec<(f64, Mixing)>,
+    /// Histogram of the wall contacts that have ended (power-of-two bins of steps).
+    pub wall_contact_durations: Vec<u32>,
+    /// Collision rigs: the contact force history so far.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub collision: Option<CollisionRecorder>,
+    /// (series, step, file name) of the VTK frames written, for the `.pvd` collections.
+    pub vtk_frames: Vec<(String, u64, String)>,
+}
+
+impl RunRecord {
+    /// The wall-contact histogram of the whole run: this record's plus `session`'s, the
+    /// histogram of the GPU state since it was built from this record's state.
+    pub fn wall_contacts_with(&self, session: &[u32]) -> Vec<u32> {
+        let n = self.wall_contact_durations.len().max(session.len());
+        (0..n)
+            .map(|b| {
+                self.wall_contact_durations.get(b).copied().unwrap_or(0)
+                    + session.get(b).copied().unwrap_or(0)
+            })
+            .collect()
+    }
+}

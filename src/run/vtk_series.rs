@@ -1,0 +1,56 @@
+//! The `[[output.vtk]]` series of a run: `<name>_<step>.vtp` (free particles) and
+//! `<name>_walls_<step>.vtp` (wall particles, if any) at the scheduled steps, indexed by
+//! `<name>.pvd` and `<name>_walls.pvd`, which are rewritten after every frame so that a
+//! stopped run leaves collections that open.
+
+use super::{RunError, RunRecord};
+use crate::gpu::GpuSimulation;
+use crate::scene::Scene;
+use crate::vtk::{write_collection, write_particles, Part};
+
+/// Writes the frames due at the simulation's current step.
+pub(super) fn write_due(
+    scene: &Scene,
+    sim: &GpuSimulation,
+    frames: &mut Vec<(u64, usize)>,
+    record: &mut RunRecord,
+) -> Result<(), RunError> {
+    let io = |path: &std::path::Path, e: String| RunError::Io {
+        path: path.to_owned(),
+        source: std::io::Error::other(e),
+    };
+    while let Some(&(step, k)) = frames.first() {
+        if step != sim.step() {
+            break;
+        }
+        frames.remove(0);
+        let series = &scene.vtk[k];
+        let state = sim.read_state()?;
+        let has_walls = state.particles.len() > state.particles.n_free;
+        for (part, suffix) in [(Part::Free, ""), (Part::Walls, "_walls")] {
+            if part == Part::Walls && !has_walls {
+                continue;
+            }
+            let file = format!("{}{suffix}_{step:08}.vtp", series.name);
+            let path = scene.output.join(&file);
+            write_particles(&path, &state, part).map_err(|e| io(&path, e))?;
+            record
+                .vtk_frames
+                .push((format!("{}{suffix}", series.name), step, file));
+        }
+        for stem in [series.name.clone(), format!("{}_walls", series.name)] {
+            let listed: Vec<(f64, String)> = record
+                .vtk_frames
+                .iter()
+                .filter(|(s, _, _)| *s == stem)
+                .map(|(_, st, f)| (*st as f64 * scene.time.dt, f.clone()))
+                .collect();
+            if listed.is_empty() {
+                continue;
+            }
+            let path = scene.output.join(format!("{stem}.pvd"));
+            write_collection(&path, &listed).map_err(|e| io(&path, e.to_string()))?;
+        }
+    }
+    Ok(())
+}

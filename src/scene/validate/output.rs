@@ -1,0 +1,178 @@
+//! `[output]` besides images: the snapshot schedule every series shares, VTK series and
+//! checkpoints.
+
+use std::path::PathBuf;
+
+use super::{Checker, SceneError};
+use crate::scene::file::OutputFile;
+use crate::scene::output::{Checkpoints, VtkSeries, DEFAULT_CHECKPOINT_MINUTES};
+use crate::scene::{Container, TimeControl};
+
+impl Checker<'_> {
+    /// The steps of a snapshot schedule: `every` [s], `every_revolutions` (tumblers, counted
+    /// from the end of settling) or `at` = [times in s]; `prefix` names the table in messages.
+    pub(super) fn schedule(
+        &self,
+        prefix: &str,
+        schedule: (Option<f64>, Option<f64>, Option<&[f64]>),
+        time: &TimeControl,
+        container: &Container,
+    ) -> Result<Vec<u64>, SceneError> {
+        let key = |field: &str| format!("{prefix}.{field}");
+        let dt = time.dt;
+        let end = time.total_steps;
+        let every_steps = |every: f64, what: &str| -> Result<Vec<u64>, SceneError> {
+            let n = (every / dt).round() as u64;
+            if !(every.is_finite() && n >= 1) {
+                return Err(self.bad(
+                    key(what),
+                    every,
+                    "must be a positive interval of at least one time step",
+                ));
+            }
+            Ok((1..=end / n).map(|m| m * n).collect())
+        };
+        let steps = match schedule {
+            (Some(e), None, None) => every_steps(e, "every")?,
+            (None, Some(r), None) => match container {
+                Container::Tumbler { omega, .. } if *omega > 0.0 => {
+                    // Revolutions count from the end of settling.
+                    let per = r * std::f64::consts::TAU / omega;
+                    let n = (per / dt).round().max(1.0) as u64;
+                    (1..)
+                        .map(|m| time.settle_steps + m * n)
+                        .take_while(|&s| s <= end)
+                        .collect()
+                }
+                _ => {
+                    return Err(self.bad(
+                        key("every_revolutions"),
+                        r,
+                        "only a rotating tumbler counts revolutions; use `every` [s]",
+                    ))
+                }
+            },
+            (None, None, Some(at)) => {
+                let mut steps = Vec::new();
+                for &t in at {
+                    let s = (t / dt).round();
+                    if !(t.is_finite() && t >= 0.0) || s as u64 > end {
+                        return Err(self.bad(
+                            key("at"),
+                            t,
+                            format!(
+                                "snapshot times must lie within the run, 0..={:.6} s",
+                                end as f64 * dt
+                            ),
+                        ));
+                    }
+                    steps.push(s as u64);
+                }
+                steps.sort_unstable();
+                steps.dedup();
+                steps
+            }
+            _ => {
+                return Err(self.bad(
+                    key("every"),
+                    "(schedule)",
+                    "give exactly one of every [s], every_revolutions or at = [times in s]",
+                ))
+            }
+        };
+        Ok(steps)
+    }
+
+    /// `[[output.vtk]]` series.
+    pub(super) fn vtk_series(
+        &self,
+        out: &OutputFile,
+        time: &TimeControl,
+        container: &Container,
+    ) -> Result<Vec<VtkSeries>, SceneError> {
+        let mut series: Vec<VtkSeries> = Vec::new();
+        for (k, v) in out.vtk.iter().enumerate() {
+            let prefix = format!("output.vtk[{k}]");
+            let name = v.name.clone().unwrap_or_else(|| {
+                if k == 0 {
+                    "particles".to_owned()
+                } else {
+                    format!("particles{k}")
+                }
+            });
+            if name.is_empty()
+                || !name
+                    .chars()
+                    .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
+            {
+                return Err(self.bad(
+                    format!("{prefix}.name"),
+                    format!("\"{name}\""),
+                    "a file name stem: letters, digits, _ and - only",
+                ));
+            }
+            if series.iter().any(|s| s.name == name) {
+                return Err(self.bad(
+                    format!("{prefix}.name"),
+                    format!("\"{name}\""),
+                    "another VTK series has this name",
+                ));
+            }
+            let steps = self.schedule(
+                &prefix,
+                (v.every, v.every_revolutions, v.at.as_deref()),
+                time,
+                container,
+            )?;
+            series.push(VtkSeries { name, steps });
+        }
+        Ok(series)
+    }
+
+    /// `checkpoint_every` [s simulated], `checkpoint_every_minutes` [wall] and
+    /// `checkpoint_folder` (default: the output folder).
+    pub(super) fn checkpoints(
+        &self,
+        out: &OutputFile,
+        time: &TimeControl,
+        output: &std::path::Path,
+    ) -> Result<Checkpoints, SceneError> {
+        let every_steps = match out.checkpoint_every {
+            Some(s) => {
+                let n = (s / time.dt).round();
+                if !(s.is_finite() && s > 0.0 && n >= 1.0) {
+                    return Err(self.bad(
+                        "output.checkpoint_every",
+                        s,
+                        format!(
+                            "must be a positive simulated interval of at least one time step ({:e} s)",
+                            time.dt
+                        ),
+                    ));
+                }
+                Some(n as u64)
+            }
+            None => None,
+        };
+        let wall_seconds = match out.checkpoint_every_minutes {
+            Some(m) if m.is_finite() && m > 0.0 => Some(60.0 * m),
+            Some(m) => {
+                return Err(self.bad(
+                    "output.checkpoint_every_minutes",
+                    m,
+                    "must be a positive number of wall-clock minutes",
+                ))
+            }
+            None if every_steps.is_none() => Some(60.0 * DEFAULT_CHECKPOINT_MINUTES),
+            None => None,
+        };
+        Ok(Checkpoints {
+            every_steps,
+            wall_seconds,
+            folder: out
+                .checkpoint_folder
+                .as_ref()
+                .map_or_else(|| output.to_owned(), PathBuf::from),
+        })
+    }
+}
