@@ -24,6 +24,8 @@ enum Command {
     Run(cli::run::RunArgs),
     /// Render a state file written by `kiln run` to a PNG image.
     Render(cli::render::RenderArgs),
+    /// Write a state file's particles as packing CSV (read back by `fill.file`) or VTK.
+    Export(cli::export::ExportArgs),
     /// Validate a scenario and print what it describes, without running it.
     Check { scenario: PathBuf },
     /// Print the GPU adapter, its backend and limits.
@@ -50,6 +52,7 @@ fn execute(command: Command) -> Result<ExitCode, Box<dyn std::error::Error>> {
     match command {
         Command::Run(args) => return cli::run::run(args),
         Command::Render(args) => cli::render::render(args)?,
+        Command::Export(args) => cli::export::export(args)?,
         Command::Check { scenario } => cli::check::check(&scenario)?,
         Command::Info => cli::info::info()?,
         Command::Bench(args) => kiln::bench::run_bench(&args)?,

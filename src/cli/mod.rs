@@ -3,6 +3,7 @@
 //! (`kiln::bench`, `kiln::accuracy`) called directly.
 
 pub mod check;
+pub mod export;
 pub mod info;
 pub mod render;
 pub mod run;

@@ -52,6 +52,7 @@ pub fn render(args: RenderArgs) -> Result<(), Box<dyn std::error::Error>> {
         .into());
     }
     let scene = kiln::scene::parse_scene(&file.scenario, &state)?;
+    kiln::run::check_belongs(&state, &file, &scene)?;
     let (width, height) = parse_size(&size)?;
     if let Some(s) = slice {
         if !(s.is_finite() && s > 0.0) {

@@ -111,6 +111,9 @@ pub struct FillFile {
     pub jitter: Option<f64>,
     /// Seed of the fill's random numbers; default 1.
     pub seed: Option<u64>,
+    /// Free particles from a file instead of the lattice: .csv, .json (kiln state) or .vtp,
+    /// relative to the scenario file.
+    pub file: Option<String>,
 }
 
 #[derive(Clone, Debug, Deserialize, Serialize)]

@@ -82,6 +82,16 @@ pub enum Container {
     },
 }
 
+impl Container {
+    /// Length of the periodic z axis [m]; `None` where z is not periodic.
+    pub fn periodic_length(&self) -> Option<f64> {
+        match *self {
+            Container::Tumbler { length, .. } | Container::Box { length, .. } => Some(length),
+            Container::Collision { .. } => None,
+        }
+    }
+}
+
 /// How species are placed in the initial bed.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Arrangement {
@@ -102,6 +112,9 @@ pub struct Fill {
     /// Lattice jitter as a fraction of the largest diameter.
     pub jitter: f64,
     pub seed: u64,
+    /// A packing file (CSV, kiln state, VTK) that gives the free particles instead of the
+    /// lattice; resolved against the scenario file's folder.
+    pub file: Option<std::path::PathBuf>,
 }
 
 /// Time control of a run.

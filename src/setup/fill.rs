@@ -13,10 +13,12 @@ use crate::state::Particles;
 pub enum FillError {
     #[error("the container holds only {sites} lattice sites but fill.level asks for {wanted} particles; lower fill.level or enlarge the container")]
     TooFull { sites: usize, wanted: usize },
+    #[error("packing refused: {0}")]
+    Packing(#[from] super::packing::PackingError),
 }
 
 /// Whether `p` (container frame) lies inside the cross-section with `margin` to spare.
-fn inside(container: &Container, p: DVec3, margin: f64) -> bool {
+pub(super) fn inside(container: &Container, p: DVec3, margin: f64) -> bool {
     match *container {
         Container::Tumbler {
             shape, diameter, ..
@@ -71,11 +73,19 @@ pub fn initial_particles(scene: &Scene) -> Result<Particles, FillError> {
     let r_max = scene.max_radius();
     let d = 2.0 * r_max;
     let wall_body = scene.species.len() as u32;
-    let (free, species) = match scene.container {
-        Container::Collision { speed, angle, gap } => {
+    let packed = match &scene.fill.file {
+        Some(path) => Some(super::packing::read_packing(scene, path)?),
+        None => None,
+    };
+    let (free, species) = match (&packed, &scene.container) {
+        (Some(packed), _) => (
+            packed.iter().map(|p| p.position).collect(),
+            packed.iter().map(|p| p.species).collect(),
+        ),
+        (None, &Container::Collision { speed, angle, gap }) => {
             return Ok(collision_pair(scene, speed, angle, gap))
         }
-        ref c => lattice_fill(scene, c, d)?,
+        (None, c) => lattice_fill(scene, c, d)?,
     };
     let walls = match scene.container {
         Container::Tumbler {
@@ -115,7 +125,7 @@ pub fn initial_particles(scene: &Scene) -> Result<Particles, FillError> {
             .collect(),
         None => Vec::new(),
     };
-    Ok(Particles {
+    let mut particles = Particles {
         n_free,
         position,
         velocity: vec![DVec3::ZERO; n],
@@ -126,7 +136,16 @@ pub fn initial_particles(scene: &Scene) -> Result<Particles, FillError> {
         wall_reference: walls,
         temperature,
         temperature_pending: Vec::new(),
-    })
+    };
+    for (i, p) in packed.iter().flatten().enumerate() {
+        particles.velocity[i] = p.velocity;
+        particles.omega[i] = p.omega;
+        particles.orientation[i] = p.orientation;
+        if let (Some(t), false) = (p.temperature, particles.temperature.is_empty()) {
+            particles.temperature[i] = t;
+        }
+    }
+    Ok(particles)
 }
 
 fn lattice_fill(

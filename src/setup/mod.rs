@@ -1,6 +1,8 @@
-//! Initial state of a scene: the lattice fill of free particles and the wall particles.
+//! Initial state of a scene: the free particles (a lattice fill, or a packing file) and the
+//! wall particles.
 
 mod fill;
+pub mod packing;
 mod walls;
 
 pub use fill::{initial_particles, FillError};

@@ -190,6 +190,27 @@ impl Checker<'_> {
                 "in [0, 0.05) diameters (larger jitter makes initial overlaps)",
             )?,
             seed: f.seed.unwrap_or(1),
+            file: match &f.file {
+                Some(name) => {
+                    if f.arrangement.is_some() || f.jitter.is_some() {
+                        return Err(self.bad(
+                            "fill.file",
+                            format!("\"{name}\""),
+                            "a packing file places the particles itself: leave out fill.arrangement and fill.jitter",
+                        ));
+                    }
+                    let path = self.path.parent().unwrap_or(std::path::Path::new("")).join(name);
+                    if !path.is_file() {
+                        return Err(self.bad(
+                            "fill.file",
+                            format!("\"{name}\""),
+                            format!("no such file ({})", path.display()),
+                        ));
+                    }
+                    Some(path)
+                }
+                None => None,
+            },
         })
     }
 }

@@ -1,0 +1,505 @@
+//! Packings from files: the free particles of a scene read from CSV, a kiln state file or a VTK
+//! `.vtp` file, checked before the first step (overlaps, the container, species, values); and
+//! the CSV writer that `kiln export` uses, whose output reads back bit for bit.
+//!
+//! CSV columns (a header row names them, in any order): `x, y, z` [m], `radius` [m], `species`
+//! (a name or an index) are required; `vx, vy, vz` [m/s], `wx, wy, wz` [rad/s], `temperature`
+//! [K], `qw, qx, qy, qz` (orientation, body → world) are optional, each group whole.
+
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+
+use glam::{DQuat, DVec3};
+
+use crate::scene::{Container, Scene};
+
+/// Largest overlap of two imported particles, or of one with the container wall, as a fraction
+/// of the smaller radius: deeper overlaps start with forces far beyond any the run would build.
+pub const MAX_IMPORT_OVERLAP: f64 = 0.02;
+/// Largest relative difference between an imported radius and its species' radius (a species
+/// has one radius; f32 round trips differ by about 6e-8).
+pub const RADIUS_TOLERANCE: f64 = 1e-5;
+
+/// One free particle of a packing.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PackedParticle {
+    pub position: DVec3,
+    pub species: u32,
+    pub velocity: DVec3,
+    pub omega: DVec3,
+    pub orientation: DQuat,
+    /// Absent: the species' initial temperature.
+    pub temperature: Option<f64>,
+}
+
+/// Why a packing was refused: the file, the row (1-based, the header is row 1) or particle,
+/// and what is wrong.
+#[derive(Debug, thiserror::Error)]
+#[error("{}{}: {reason}", path.display(), at.as_ref().map(|a| format!(", {a}")).unwrap_or_default())]
+pub struct PackingError {
+    pub path: PathBuf,
+    pub at: Option<String>,
+    pub reason: String,
+}
+
+fn refuse(path: &Path, at: Option<String>, reason: impl Into<String>) -> PackingError {
+    PackingError {
+        path: path.to_owned(),
+        at,
+        reason: reason.into(),
+    }
+}
+
+/// Reads the packing named by the scene's `fill.file` and checks it against the scene.
+pub fn read_packing(scene: &Scene, path: &Path) -> Result<Vec<PackedParticle>, PackingError> {
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .unwrap_or("")
+        .to_ascii_lowercase();
+    let (particles, rows) = match ext.as_str() {
+        "csv" => read_csv(scene, path)?,
+        "json" => read_state(scene, path)?,
+        "vtp" => read_vtp(scene, path)?,
+        other => {
+            return Err(refuse(
+                path,
+                None,
+                format!("unknown packing format \".{other}\"; kiln reads .csv, .json (a kiln state file) and .vtp"),
+            ))
+        }
+    };
+    check_packing(scene, path, &particles, rows)?;
+    Ok(particles)
+}
+
+/// How each particle is named in messages: a CSV row, or a particle index.
+#[derive(Clone, Copy)]
+enum Rows {
+    Csv,
+    Index,
+}
+
+impl Rows {
+    fn name(self, k: usize) -> String {
+        match self {
+            Rows::Csv => format!("row {}", k + 2),
+            Rows::Index => format!("particle {k}"),
+        }
+    }
+}
+
+fn species_index(scene: &Scene, text: &str) -> Option<u32> {
+    let text = text.trim();
+    scene
+        .species
+        .iter()
+        .position(|s| s.name == text)
+        .map(|k| k as u32)
+        .or_else(|| {
+            text.parse::<u32>()
+                .ok()
+                .filter(|&k| (k as usize) < scene.species.len())
+        })
+}
+
+const CSV_COLUMNS: [&str; 16] = [
+    "x",
+    "y",
+    "z",
+    "radius",
+    "species",
+    "vx",
+    "vy",
+    "vz",
+    "wx",
+    "wy",
+    "wz",
+    "temperature",
+    "qw",
+    "qx",
+    "qy",
+    "qz",
+];
+
+fn read_csv(scene: &Scene, path: &Path) -> Result<(Vec<PackedParticle>, Rows), PackingError> {
+    let text = std::fs::read_to_string(path).map_err(|e| refuse(path, None, e.to_string()))?;
+    let mut lines = text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty());
+    let Some((_, header)) = lines.next() else {
+        return Err(refuse(path, None, "empty: expected a header row and one row per particle"));
+    };
+    let names: Vec<&str> = header.split(',').map(str::trim).collect();
+    for name in &names {
+        if !CSV_COLUMNS.contains(name) {
+            return Err(refuse(
+                path,
+                Some("row 1".into()),
+                format!("unknown column \"{name}\"; known: {}", CSV_COLUMNS.join(", ")),
+            ));
+        }
+    }
+    let column = |name: &str| names.iter().position(|n| *n == name);
+    for required in ["x", "y", "z", "radius", "species"] {
+        if column(required).is_none() {
+            return Err(refuse(
+                path,
+                Some("row 1".into()),
+                format!("missing column \"{required}\" (x, y, z, radius and species are required)"),
+            ));
+        }
+    }
+    let group = |cols: &[&str]| -> Result<Option<Vec<usize>>, PackingError> {
+        let found: Vec<Option<usize>> = cols.iter().map(|c| column(c)).collect();
+        match found.iter().filter(|f| f.is_some()).count() {
+            0 => Ok(None),
+            n if n == cols.len() => Ok(Some(found.into_iter().flatten().collect())),
+            _ => Err(refuse(
+                path,
+                Some("row 1".into()),
+                format!("give all of the columns {} or none", cols.join(", ")),
+            )),
+        }
+    };
+    let pos = group(&["x", "y", "z"])?.unwrap_or_default();
+    let vel = group(&["vx", "vy", "vz"])?;
+    let spin = group(&["wx", "wy", "wz"])?;
+    let quat = group(&["qw", "qx", "qy", "qz"])?;
+    let (radius_col, species_col, temp_col) = (
+        column("radius").unwrap_or(0),
+        column("species").unwrap_or(0),
+        column("temperature"),
+    );
+    let mut out = Vec::new();
+    for (line, row) in lines {
+        let at = || Some(format!("row {}", line + 1));
+        let fields: Vec<&str> = row.split(',').map(str::trim).collect();
+        if fields.len() != names.len() {
+            return Err(refuse(
+                path,
+                at(),
+                format!("{} fields, the header names {}", fields.len(), names.len()),
+            ));
+        }
+        let num = |c: usize| -> Result<f64, PackingError> {
+            fields[c]
+                .parse::<f64>()
+                .map_err(|_| refuse(path, at(), format!("{} = \"{}\" is not a number", names[c], fields[c])))
+        };
+        let v3 = |cols: &[usize]| -> Result<DVec3, PackingError> {
+            Ok(DVec3::new(num(cols[0])?, num(cols[1])?, num(cols[2])?))
+        };
+        let species = species_index(scene, fields[species_col]).ok_or_else(|| {
+            let known: Vec<_> = scene.species.iter().map(|s| s.name.as_str()).collect();
+            refuse(
+                path,
+                at(),
+                format!(
+                    "species \"{}\" is not a species of the scene (names: {}; or an index below {})",
+                    fields[species_col],
+                    known.join(", "),
+                    known.len()
+                ),
+            )
+        })?;
+        let radius = num(radius_col)?;
+        check_radius(scene, path, at(), radius, species)?;
+        out.push(PackedParticle {
+            position: v3(&pos)?,
+            species,
+            velocity: vel.as_deref().map(v3).transpose()?.unwrap_or(DVec3::ZERO),
+            omega: spin.as_deref().map(v3).transpose()?.unwrap_or(DVec3::ZERO),
+            orientation: match &quat {
+                Some(q) => DQuat::from_xyzw(num(q[1])?, num(q[2])?, num(q[3])?, num(q[0])?),
+                None => DQuat::IDENTITY,
+            },
+            temperature: temp_col.map(num).transpose()?,
+        });
+    }
+    Ok((out, Rows::Csv))
+}
+
+fn check_radius(
+    scene: &Scene,
+    path: &Path,
+    at: Option<String>,
+    radius: f64,
+    species: u32,
+) -> Result<(), PackingError> {
+    let want = scene.species[species as usize].radius;
+    if !(radius.is_finite() && radius > 0.0) {
+        return Err(refuse(path, at, format!("radius {radius} is not a positive length")));
+    }
+    if ((radius - want) / want).abs() > RADIUS_TOLERANCE {
+        return Err(refuse(
+            path,
+            at,
+            format!(
+                "radius {radius:e} m, but species \"{}\" has radius {want:e} m (a species has one radius; define one species per size)",
+                scene.species[species as usize].name
+            ),
+        ));
+    }
+    Ok(())
+}
+
+fn read_state(scene: &Scene, path: &Path) -> Result<(Vec<PackedParticle>, Rows), PackingError> {
+    let file = crate::run::read_state_file(path, None)
+        .map_err(|e| refuse(path, None, e.to_string()))?;
+    let p = &file.state.particles;
+    let mut out = Vec::with_capacity(p.n_free);
+    for i in 0..p.n_free {
+        let at = || Some(format!("particle {i}"));
+        let species = p.body[i];
+        if species as usize >= scene.species.len() {
+            return Err(refuse(
+                path,
+                at(),
+                format!("species {species}, the scene has {}", scene.species.len()),
+            ));
+        }
+        check_radius(scene, path, at(), p.radius[i], species)?;
+        out.push(PackedParticle {
+            position: p.position[i],
+            species,
+            velocity: p.velocity[i],
+            omega: p.omega[i],
+            orientation: p.orientation[i],
+            temperature: p.temperature.get(i).copied(),
+        });
+    }
+    Ok((out, Rows::Index))
+}
+
+fn read_vtp(scene: &Scene, path: &Path) -> Result<(Vec<PackedParticle>, Rows), PackingError> {
+    use vtkio::model::{Attribute, DataSet, Piece};
+    let bad = |reason: String| refuse(path, None, reason);
+    let mut vtk = vtkio::Vtk::import(path).map_err(|e| bad(format!("not a VTK file ({e})")))?;
+    vtk.load_all_pieces()
+        .map_err(|e| bad(format!("cannot load its pieces ({e})")))?;
+    let DataSet::PolyData { pieces, .. } = vtk.data else {
+        return Err(bad("not PolyData: kiln reads particles as the points of a .vtp file".into()));
+    };
+    let mut out = Vec::new();
+    for piece in pieces {
+        let Piece::Inline(piece) = piece else {
+            return Err(bad("a piece is not inline".into()));
+        };
+        let points: Vec<f64> = piece
+            .points
+            .cast_into::<f64>()
+            .ok_or_else(|| bad("points are not numbers".into()))?;
+        let n = points.len() / 3;
+        let array = |name: &str, comps: usize| -> Result<Option<Vec<f64>>, PackingError> {
+            let found = piece.data.point.iter().find_map(|a| match a {
+                Attribute::DataArray(d) if d.name == name => Some(d),
+                _ => None,
+            });
+            let Some(d) = found else { return Ok(None) };
+            let v: Vec<f64> = d
+                .data
+                .clone()
+                .cast_into::<f64>()
+                .ok_or_else(|| bad(format!("point array \"{name}\" is not numeric")))?;
+            if v.len() != n * comps {
+                return Err(bad(format!(
+                    "point array \"{name}\" has {} values, expected {} ({n} points × {comps})",
+                    v.len(),
+                    n * comps
+                )));
+            }
+            Ok(Some(v))
+        };
+        let radius = array("radius", 1)?
+            .ok_or_else(|| bad("no point array \"radius\"".into()))?;
+        let species = array("species", 1)?
+            .ok_or_else(|| bad("no point array \"species\" (species indices)".into()))?;
+        let velocity = array("velocity", 3)?;
+        let omega = array("angular_velocity", 3)?;
+        let axis = array("orientation_axis", 3)?;
+        let temperature = array("temperature", 1)?;
+        let v3 = |v: &Option<Vec<f64>>, i: usize| {
+            v.as_ref()
+                .map_or(DVec3::ZERO, |v| DVec3::new(v[3 * i], v[3 * i + 1], v[3 * i + 2]))
+        };
+        let base = out.len();
+        for i in 0..n {
+            let at = || Some(format!("particle {}", base + i));
+            let s = species[i];
+            if !(s >= 0.0 && s.fract() == 0.0 && (s as usize) < scene.species.len()) {
+                return Err(refuse(
+                    path,
+                    at(),
+                    format!("species {s}: not a species index below {}", scene.species.len()),
+                ));
+            }
+            check_radius(scene, path, at(), radius[i], s as u32)?;
+            let a = v3(&axis, i);
+            out.push(PackedParticle {
+                position: DVec3::new(points[3 * i], points[3 * i + 1], points[3 * i + 2]),
+                species: s as u32,
+                velocity: v3(&velocity, i),
+                omega: v3(&omega, i),
+                // A face direction fixes the orientation up to a spin about it.
+                orientation: if axis.is_some() && a.length() > 0.5 {
+                    DQuat::from_rotation_arc(DVec3::Z, a.normalize())
+                } else {
+                    DQuat::IDENTITY
+                },
+                temperature: temperature.as_ref().map(|t| t[i]),
+            });
+        }
+    }
+    Ok((out, Rows::Index))
+}
+
+/// Values, container and overlaps of a packing.
+fn check_packing(
+    scene: &Scene,
+    path: &Path,
+    particles: &[PackedParticle],
+    rows: Rows,
+) -> Result<(), PackingError> {
+    if particles.is_empty() {
+        return Err(refuse(path, None, "holds no particles"));
+    }
+    if let Container::Collision { .. } = scene.container {
+        if particles.len() != 2 {
+            return Err(refuse(
+                path,
+                None,
+                format!("a collision rig takes exactly 2 particles, the file has {}", particles.len()),
+            ));
+        }
+    }
+    let radius = |p: &PackedParticle| scene.species[p.species as usize].radius;
+    for (k, p) in particles.iter().enumerate() {
+        let at = || Some(rows.name(k));
+        let finite = p.position.is_finite()
+            && p.velocity.is_finite()
+            && p.omega.is_finite()
+            && p.orientation.is_finite();
+        if !finite {
+            return Err(refuse(path, at(), "a position, velocity, spin or orientation is not finite"));
+        }
+        if (p.orientation.length() - 1.0).abs() > 1e-6 {
+            return Err(refuse(
+                path,
+                at(),
+                format!("orientation {} is not a unit quaternion", p.orientation),
+            ));
+        }
+        match (p.temperature, &scene.heat) {
+            (Some(t), Some(_)) if !(t.is_finite() && t > 0.0) => {
+                return Err(refuse(path, at(), format!("temperature {t} K is not a positive absolute temperature")))
+            }
+            (Some(_), None) => {
+                return Err(refuse(path, at(), "has a temperature, but the scene has no [heat] table"))
+            }
+            _ => {}
+        }
+        let r = radius(p);
+        if !super::fill::inside(&scene.container, p.position, r * (1.0 - MAX_IMPORT_OVERLAP)) {
+            return Err(refuse(
+                path,
+                at(),
+                format!(
+                    "the particle at ({:e}, {:e}, {:e}) m does not lie inside the container (within {} % of its radius)",
+                    p.position.x,
+                    p.position.y,
+                    p.position.z,
+                    100.0 * MAX_IMPORT_OVERLAP
+                ),
+            ));
+        }
+        if let Some(length) = scene.container.periodic_length() {
+            if !(0.0..length).contains(&p.position.z) {
+                return Err(refuse(
+                    path,
+                    at(),
+                    format!("z = {:e} m lies outside the periodic axis [0, {length:e}) m", p.position.z),
+                ));
+            }
+        }
+    }
+    // Overlaps, through a hash of cells one largest diameter wide.
+    let cell = 2.0 * scene.max_radius();
+    let period = scene.container.periodic_length();
+    let key = |x: DVec3| {
+        (
+            (x.x / cell).floor() as i64,
+            (x.y / cell).floor() as i64,
+            (x.z / cell).floor() as i64,
+        )
+    };
+    let mut cells: HashMap<(i64, i64, i64), Vec<usize>> = HashMap::new();
+    for (k, p) in particles.iter().enumerate() {
+        cells.entry(key(p.position)).or_default().push(k);
+    }
+    let nz = period.map(|l| (l / cell).floor() as i64);
+    for (k, p) in particles.iter().enumerate() {
+        let (cx, cy, cz) = key(p.position);
+        for dx in -1..=1 {
+            for dy in -1..=1 {
+                for dz in -1..=1 {
+                    let mut z = cz + dz;
+                    if let Some(nz) = nz {
+                        z = z.rem_euclid(nz.max(1));
+                    }
+                    let Some(list) = cells.get(&(cx + dx, cy + dy, z)) else {
+                        continue;
+                    };
+                    for &m in list.iter().filter(|&&m| m > k) {
+                        let q = &particles[m];
+                        let mut d = q.position - p.position;
+                        if let Some(l) = period {
+                            d.z -= l * (d.z / l).round();
+                        }
+                        let (ri, rj) = (radius(p), radius(q));
+                        let overlap = ri + rj - d.length();
+                        if overlap > MAX_IMPORT_OVERLAP * ri.min(rj) {
+                            return Err(refuse(
+                                path,
+                                Some(rows.name(m)),
+                                format!(
+                                    "overlaps {} by {:.3} % of the smaller radius (at most {} % is accepted)",
+                                    rows.name(k),
+                                    100.0 * overlap / ri.min(rj),
+                                    100.0 * MAX_IMPORT_OVERLAP
+                                ),
+                            ));
+                        }
+                    }
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The free particles of a state as packing CSV (every column; floats written shortest
+/// round-trip, so that reading the file back gives the same numbers bit for bit).
+pub fn packing_csv(scene: &Scene, state: &crate::state::SimState) -> String {
+    let p = &state.particles;
+    let heated = !p.temperature.is_empty();
+    let mut out = String::from("x,y,z,radius,species,vx,vy,vz,wx,wy,wz,qw,qx,qy,qz");
+    if heated {
+        out.push_str(",temperature");
+    }
+    out.push('\n');
+    for i in 0..p.n_free {
+        let (x, v, w, q) = (p.position[i], p.velocity[i], p.omega[i], p.orientation[i]);
+        let species = scene
+            .species
+            .get(p.body[i] as usize)
+            .map_or_else(|| p.body[i].to_string(), |s| s.name.clone());
+        out.push_str(&format!(
+            "{:?},{:?},{:?},{:?},{species},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?}",
+            x.x, x.y, x.z, p.radius[i], v.x, v.y, v.z, w.x, w.y, w.z, q.w, q.x, q.y, q.z
+        ));
+        if heated {
+            out.push_str(&format!(",{:?}", p.temperature[i]));
+        }
+        out.push('\n');
+    }
+    out
+}
