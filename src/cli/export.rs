@@ -28,17 +28,29 @@ pub fn export(args: ExportArgs) -> Result<(), Box<dyn std::error::Error>> {
     if let Some(csv) = &args.csv {
         std::fs::write(csv, kiln::setup::packing::packing_csv(&scene, &file.state))
             .map_err(|e| format!("{}: {e}", csv.display()))?;
-        println!("wrote {} ({} particles, step {})", csv.display(), p.n_free, file.state.step);
+        println!(
+            "wrote {} ({} particles, step {})",
+            csv.display(),
+            p.n_free,
+            file.state.step
+        );
     }
     if let Some(vtp) = &args.vtk {
         use kiln::vtk::{write_particles, Part};
         write_particles(vtp, &file.state, Part::Free)?;
         println!("wrote {} ({} particles)", vtp.display(), p.n_free);
         if p.len() > p.n_free {
-            let stem = vtp.file_stem().and_then(|s| s.to_str()).unwrap_or("particles");
+            let stem = vtp
+                .file_stem()
+                .and_then(|s| s.to_str())
+                .unwrap_or("particles");
             let walls = vtp.with_file_name(format!("{stem}_walls.vtp"));
             write_particles(&walls, &file.state, Part::Walls)?;
-            println!("wrote {} ({} wall particles)", walls.display(), p.len() - p.n_free);
+            println!(
+                "wrote {} ({} wall particles)",
+                walls.display(),
+                p.len() - p.n_free
+            );
         }
     }
     Ok(())

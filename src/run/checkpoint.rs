@@ -14,7 +14,12 @@ pub const STATE_FILE: &str = "state.json";
 
 /// Where the run's checkpoint goes.
 pub fn checkpoint_path(scene: &Scene) -> PathBuf {
-    scene.checkpoints.folder.join(CHECKPOINT_FILE)
+    checkpoint_folder(scene).join(CHECKPOINT_FILE)
+}
+
+/// The scene's checkpoint folder: its own, or the output folder.
+pub fn checkpoint_folder(scene: &Scene) -> &Path {
+    scene.checkpoints.folder.as_deref().unwrap_or(&scene.output)
 }
 
 /// When the next checkpoint is due: a step interval, a wall-clock interval, or both.

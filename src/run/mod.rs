@@ -158,7 +158,7 @@ pub fn run_scene(
     check_time_step(scene, opts.allow_unsafe_dt)?;
     // Refuse unwritable folders now, not hours into the run.
     checkpoint::check_writable(&scene.output)?;
-    checkpoint::check_writable(&scene.checkpoints.folder)?;
+    checkpoint::check_writable(checkpoint::checkpoint_folder(scene))?;
     let stats_path = scene.output.join(STATE_FILE).with_file_name("stats.csv");
     let state_path = scene.output.join(STATE_FILE);
     let (resumed_from, initial, mut record) = match &opts.resume {

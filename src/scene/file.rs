@@ -89,7 +89,8 @@ pub enum ContainerFile {
     },
     /// Two particles colliding in free space.
     Collision {
-        /// Relative impact speed [m/s].
+        /// Relative impact speed [m/s]. With `fill.file` the particles move as the file says,
+        /// and `speed` is only the characteristic speed of the time-step checks.
         speed: f64,
         /// Angle between the relative velocity and the line of centres [degrees].
         angle_deg: Option<f64>,

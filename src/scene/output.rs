@@ -113,5 +113,6 @@ pub const DEFAULT_CHECKPOINT_MINUTES: f64 = 10.0;
 pub struct Checkpoints {
     pub every_steps: Option<u64>,
     pub wall_seconds: Option<f64>,
-    pub folder: std::path::PathBuf,
+    /// `None`: the output folder (wherever `--output` puts it).
+    pub folder: Option<std::path::PathBuf>,
 }

@@ -124,9 +124,16 @@ const CSV_COLUMNS: [&str; 16] = [
 
 fn read_csv(scene: &Scene, path: &Path) -> Result<(Vec<PackedParticle>, Rows), PackingError> {
     let text = std::fs::read_to_string(path).map_err(|e| refuse(path, None, e.to_string()))?;
-    let mut lines = text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty());
+    let mut lines = text
+        .lines()
+        .enumerate()
+        .filter(|(_, l)| !l.trim().is_empty());
     let Some((_, header)) = lines.next() else {
-        return Err(refuse(path, None, "empty: expected a header row and one row per particle"));
+        return Err(refuse(
+            path,
+            None,
+            "empty: expected a header row and one row per particle",
+        ));
     };
     let names: Vec<&str> = header.split(',').map(str::trim).collect();
     for name in &names {
@@ -134,7 +141,10 @@ fn read_csv(scene: &Scene, path: &Path) -> Result<(Vec<PackedParticle>, Rows), P
             return Err(refuse(
                 path,
                 Some("row 1".into()),
-                format!("unknown column \"{name}\"; known: {}", CSV_COLUMNS.join(", ")),
+                format!(
+                    "unknown column \"{name}\"; known: {}",
+                    CSV_COLUMNS.join(", ")
+                ),
             ));
         }
     }
@@ -181,9 +191,13 @@ fn read_csv(scene: &Scene, path: &Path) -> Result<(Vec<PackedParticle>, Rows), P
             ));
         }
         let num = |c: usize| -> Result<f64, PackingError> {
-            fields[c]
-                .parse::<f64>()
-                .map_err(|_| refuse(path, at(), format!("{} = \"{}\" is not a number", names[c], fields[c])))
+            fields[c].parse::<f64>().map_err(|_| {
+                refuse(
+                    path,
+                    at(),
+                    format!("{} = \"{}\" is not a number", names[c], fields[c]),
+                )
+            })
         };
         let v3 = |cols: &[usize]| -> Result<DVec3, PackingError> {
             Ok(DVec3::new(num(cols[0])?, num(cols[1])?, num(cols[2])?))
@@ -227,7 +241,11 @@ fn check_radius(
 ) -> Result<(), PackingError> {
     let want = scene.species[species as usize].radius;
     if !(radius.is_finite() && radius > 0.0) {
-        return Err(refuse(path, at, format!("radius {radius} is not a positive length")));
+        return Err(refuse(
+            path,
+            at,
+            format!("radius {radius} is not a positive length"),
+        ));
     }
     if ((radius - want) / want).abs() > RADIUS_TOLERANCE {
         return Err(refuse(
@@ -243,8 +261,8 @@ fn check_radius(
 }
 
 fn read_state(scene: &Scene, path: &Path) -> Result<(Vec<PackedParticle>, Rows), PackingError> {
-    let file = crate::run::read_state_file(path, None)
-        .map_err(|e| refuse(path, None, e.to_string()))?;
+    let file =
+        crate::run::read_state_file(path, None).map_err(|e| refuse(path, None, e.to_string()))?;
     let p = &file.state.particles;
     let mut out = Vec::with_capacity(p.n_free);
     for i in 0..p.n_free {
@@ -277,7 +295,9 @@ fn read_vtp(scene: &Scene, path: &Path) -> Result<(Vec<PackedParticle>, Rows), P
     vtk.load_all_pieces()
         .map_err(|e| bad(format!("cannot load its pieces ({e})")))?;
     let DataSet::PolyData { pieces, .. } = vtk.data else {
-        return Err(bad("not PolyData: kiln reads particles as the points of a .vtp file".into()));
+        return Err(bad(
+            "not PolyData: kiln reads particles as the points of a .vtp file".into(),
+        ));
     };
     let mut out = Vec::new();
     for piece in pieces {
@@ -309,8 +329,7 @@ fn read_vtp(scene: &Scene, path: &Path) -> Result<(Vec<PackedParticle>, Rows), P
             }
             Ok(Some(v))
         };
-        let radius = array("radius", 1)?
-            .ok_or_else(|| bad("no point array \"radius\"".into()))?;
+        let radius = array("radius", 1)?.ok_or_else(|| bad("no point array \"radius\"".into()))?;
         let species = array("species", 1)?
             .ok_or_else(|| bad("no point array \"species\" (species indices)".into()))?;
         let velocity = array("velocity", 3)?;
@@ -318,8 +337,9 @@ fn read_vtp(scene: &Scene, path: &Path) -> Result<(Vec<PackedParticle>, Rows), P
         let axis = array("orientation_axis", 3)?;
         let temperature = array("temperature", 1)?;
         let v3 = |v: &Option<Vec<f64>>, i: usize| {
-            v.as_ref()
-                .map_or(DVec3::ZERO, |v| DVec3::new(v[3 * i], v[3 * i + 1], v[3 * i + 2]))
+            v.as_ref().map_or(DVec3::ZERO, |v| {
+                DVec3::new(v[3 * i], v[3 * i + 1], v[3 * i + 2])
+            })
         };
         let base = out.len();
         for i in 0..n {
@@ -329,7 +349,10 @@ fn read_vtp(scene: &Scene, path: &Path) -> Result<(Vec<PackedParticle>, Rows), P
                 return Err(refuse(
                     path,
                     at(),
-                    format!("species {s}: not a species index below {}", scene.species.len()),
+                    format!(
+                        "species {s}: not a species index below {}",
+                        scene.species.len()
+                    ),
                 ));
             }
             check_radius(scene, path, at(), radius[i], s as u32)?;
@@ -367,7 +390,10 @@ fn check_packing(
             return Err(refuse(
                 path,
                 None,
-                format!("a collision rig takes exactly 2 particles, the file has {}", particles.len()),
+                format!(
+                    "a collision rig takes exactly 2 particles, the file has {}",
+                    particles.len()
+                ),
             ));
         }
     }
@@ -379,7 +405,11 @@ fn check_packing(
             && p.omega.is_finite()
             && p.orientation.is_finite();
         if !finite {
-            return Err(refuse(path, at(), "a position, velocity, spin or orientation is not finite"));
+            return Err(refuse(
+                path,
+                at(),
+                "a position, velocity, spin or orientation is not finite",
+            ));
         }
         if (p.orientation.length() - 1.0).abs() > 1e-6 {
             return Err(refuse(
@@ -390,10 +420,18 @@ fn check_packing(
         }
         match (p.temperature, &scene.heat) {
             (Some(t), Some(_)) if !(t.is_finite() && t > 0.0) => {
-                return Err(refuse(path, at(), format!("temperature {t} K is not a positive absolute temperature")))
+                return Err(refuse(
+                    path,
+                    at(),
+                    format!("temperature {t} K is not a positive absolute temperature"),
+                ))
             }
             (Some(_), None) => {
-                return Err(refuse(path, at(), "has a temperature, but the scene has no [heat] table"))
+                return Err(refuse(
+                    path,
+                    at(),
+                    "has a temperature, but the scene has no [heat] table",
+                ))
             }
             _ => {}
         }
@@ -403,7 +441,7 @@ fn check_packing(
                 path,
                 at(),
                 format!(
-                    "the particle at ({:e}, {:e}, {:e}) m does not lie inside the container (within {} % of its radius)",
+                    "the particle at ({:?}, {:?}, {:?}) m does not lie inside the container (within {} % of its radius)",
                     p.position.x,
                     p.position.y,
                     p.position.z,
@@ -416,7 +454,10 @@ fn check_packing(
                 return Err(refuse(
                     path,
                     at(),
-                    format!("z = {:e} m lies outside the periodic axis [0, {length:e}) m", p.position.z),
+                    format!(
+                        "z = {:?} m lies outside the periodic axis [0, {length:?}) m",
+                        p.position.z
+                    ),
                 ));
             }
         }

@@ -199,7 +199,11 @@ impl Checker<'_> {
                             "a packing file places the particles itself: leave out fill.arrangement and fill.jitter",
                         ));
                     }
-                    let path = self.path.parent().unwrap_or(std::path::Path::new("")).join(name);
+                    let path = self
+                        .path
+                        .parent()
+                        .unwrap_or(std::path::Path::new(""))
+                        .join(name);
                     if !path.is_file() {
                         return Err(self.bad(
                             "fill.file",

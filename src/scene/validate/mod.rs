@@ -162,7 +162,7 @@ impl Checker<'_> {
             .map(|(k, im)| self.image_series(k, im, &time, &container))
             .collect::<Result<_, _>>()?;
         let vtk = self.vtk_series(&f.output, &time, &container)?;
-        let checkpoints = self.checkpoints(&f.output, &time, &output)?;
+        let checkpoints = self.checkpoints(&f.output, &time)?;
         Ok(Scene {
             name: f.name,
             materials,

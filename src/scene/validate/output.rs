@@ -135,7 +135,6 @@ impl Checker<'_> {
         &self,
         out: &OutputFile,
         time: &TimeControl,
-        output: &std::path::Path,
     ) -> Result<Checkpoints, SceneError> {
         let every_steps = match out.checkpoint_every {
             Some(s) => {
@@ -169,10 +168,7 @@ impl Checker<'_> {
         Ok(Checkpoints {
             every_steps,
             wall_seconds,
-            folder: out
-                .checkpoint_folder
-                .as_ref()
-                .map_or_else(|| output.to_owned(), PathBuf::from),
+            folder: out.checkpoint_folder.as_ref().map(PathBuf::from),
         })
     }
 }

@@ -1,0 +1,213 @@
+//! Damaged, inconsistent or foreign state files fed to `kiln render` and `kiln run --resume`
+//! (the real binary): each is refused with a message naming what is wrong, and none panics.
+
+use std::path::Path;
+use std::process::Command;
+
+const KILN: &str = env!("CARGO_BIN_EXE_kiln");
+
+const SCENE: &str = r#"
+name = "damaged"
+[[material]]
+name = "bead"
+young = 1.0e7
+poisson = 0.3
+density = 1000.0
+friction = 0.35
+damping = 5.0e-5
+[[species]]
+name = "bead"
+material = "bead"
+radius = 0.001
+[container]
+kind = "tumbler"
+shape = "circle"
+diameter_d = 10
+length_d = 3
+rpm = 30
+[fill]
+level = 0.4
+[time]
+dt = 1.0e-5
+duration = 0.02
+stats_interval = 0.01
+"#;
+
+/// Runs kiln; returns (exit code, stderr).
+fn kiln(args: &[&std::ffi::OsStr]) -> (Option<i32>, String) {
+    let out = Command::new(KILN).args(args).output().unwrap();
+    (
+        out.status.code(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn refused(what: &str, expect: &str, dir: &Path, scenario: &Path, state: &Path) {
+    let (code, err) = kiln(&["render".as_ref(), state.as_os_str()]);
+    assert_eq!(code, Some(1), "render of {what}: status {code:?}\n{err}");
+    assert!(
+        err.contains("error:") && err.contains(expect) && !err.contains("panicked"),
+        "render of {what}: expected a message with \"{expect}\", got\n{err}"
+    );
+    let (code, err) = kiln(&[
+        "run".as_ref(),
+        scenario.as_os_str(),
+        "--output".as_ref(),
+        dir.join("resumed").as_os_str(),
+        "--resume".as_ref(),
+        state.as_os_str(),
+    ]);
+    assert_eq!(code, Some(1), "resume from {what}: status {code:?}\n{err}");
+    assert!(
+        err.contains("error:") && err.contains(expect) && !err.contains("panicked"),
+        "resume from {what}: expected a message with \"{expect}\", got\n{err}"
+    );
+}
+
+#[test]
+fn damaged_state_files_are_refused_with_a_reason() {
+    let dir = tempfile::tempdir().unwrap();
+    let scenario = dir.path().join("damaged.toml");
+    std::fs::write(&scenario, SCENE).unwrap();
+    let out = dir.path().join("run");
+    let (code, err) = kiln(&[
+        "run".as_ref(),
+        scenario.as_os_str(),
+        "--output".as_ref(),
+        out.as_os_str(),
+        "--quiet".as_ref(),
+    ]);
+    assert_eq!(code, Some(0), "{err}");
+    let good = std::fs::read_to_string(out.join("state.json")).unwrap();
+    let json: serde_json::Value = serde_json::from_str(&good).unwrap();
+
+    let write = |name: &str, text: &str| {
+        let path = dir.path().join(name);
+        std::fs::write(&path, text).unwrap();
+        path
+    };
+    let edited = |name: &str, edit: &dyn Fn(&mut serde_json::Value)| {
+        let mut v = json.clone();
+        edit(&mut v);
+        write(name, &serde_json::to_string(&v).unwrap())
+    };
+
+    let truncated = write("truncated.json", &good[..good.len() / 2]);
+    refused(
+        "a truncated file",
+        "truncated",
+        dir.path(),
+        &scenario,
+        &truncated,
+    );
+
+    let n_free = edited("n_free.json", &|v| {
+        v["state"]["particles"]["n_free"] = 100_000.into();
+    });
+    refused(
+        "n_free beyond the arrays",
+        "n_free = 100000",
+        dir.path(),
+        &scenario,
+        &n_free,
+    );
+
+    let short = edited("short.json", &|v| {
+        v["state"]["particles"]["radius"]
+            .as_array_mut()
+            .unwrap()
+            .pop();
+    });
+    refused(
+        "a short radius array",
+        "radius has",
+        dir.path(),
+        &scenario,
+        &short,
+    );
+
+    let negative = edited("negative.json", &|v| {
+        v["state"]["particles"]["radius"][3] = (-0.001).into();
+    });
+    refused(
+        "a negative radius",
+        "particle 3: radius -0.001",
+        dir.path(),
+        &scenario,
+        &negative,
+    );
+
+    // JSON has no NaN: serde writes null for it, which is refused as not a number.
+    let nan = edited("nan.json", &|v| {
+        v["state"]["particles"]["position"][2][1] = serde_json::Value::Null;
+    });
+    refused("a NaN position", "null", dir.path(), &scenario, &nan);
+    let nan_text = write(
+        "nan_text.json",
+        &good.replacen("\"velocity\":[[", "\"velocity\":[[NaN,", 1),
+    );
+    refused(
+        "a NaN literal",
+        "not JSON",
+        dir.path(),
+        &scenario,
+        &nan_text,
+    );
+
+    let version = edited("version.json", &|v| {
+        v["format"] = "kiln-state-1".into();
+    });
+    refused(
+        "another format version",
+        "kiln-state-1",
+        dir.path(),
+        &scenario,
+        &version,
+    );
+
+    let contact = edited("contact.json", &|v| {
+        let c = &mut v["state"]["contacts"][0];
+        c["j"] = 9_999_999.into();
+    });
+    refused(
+        "a contact beyond the particles",
+        "contact 0 joins",
+        dir.path(),
+        &scenario,
+        &contact,
+    );
+
+    let species = edited("species.json", &|v| {
+        v["state"]["particles"]["body"][0] = 7.into();
+    });
+    refused(
+        "an unknown species",
+        "species 7",
+        dir.path(),
+        &scenario,
+        &species,
+    );
+
+    // Another scene's state: render draws it with its own scenario, but resume refuses it.
+    let other = edited("other.json", &|v| {
+        v["scene"] = "elsewhere".into();
+        v["scenario"] = v["scenario"]
+            .as_str()
+            .unwrap()
+            .replace("name = \"damaged\"", "name = \"elsewhere\"")
+            .into();
+    });
+    let (code, err) = kiln(&[
+        "run".as_ref(),
+        scenario.as_os_str(),
+        "--output".as_ref(),
+        dir.path().join("resumed").as_os_str(),
+        "--resume".as_ref(),
+        other.as_os_str(),
+    ]);
+    assert_eq!(code, Some(1), "{err}");
+    assert!(err.contains("written by scene \"elsewhere\""), "{err}");
+
+    let not_json = write("garbage.json", "\u{1}\u{2}binary");
+    refused("garbage", "not JSON", dir.path(), &scenario, &not_json);
+}

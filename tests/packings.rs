@@ -1,0 +1,211 @@
+//! Packings: a run's initial packing exported to CSV and imported as `fill.file` reproduces the
+//! run bit for bit; a collision rig starts from exact positions (two spheres touching at rest);
+//! bad packings are refused with the file, the row and the reason, before the first step.
+
+mod common;
+
+use std::path::Path;
+
+use kiln::run::{run_scene, RunOptions};
+use kiln::scene::{load_scene, Scene};
+
+fn drum_text(fill: &str) -> String {
+    format!(
+        r#"
+name = "packing"
+{bead}
+[[species]]
+name = "small"
+material = "bead"
+radius = 0.001
+[[species]]
+name = "large"
+material = "bead"
+radius = 0.0012
+[container]
+kind = "tumbler"
+shape = "circle"
+diameter_d = 10
+length_d = 3
+rpm = 30
+[fill]
+level = 0.4
+{fill}
+[time]
+dt = 1.0e-5
+settle = 0.005
+duration = 0.01
+stats_interval = 0.001
+"#,
+        bead = common::SOFT_BEAD
+    )
+}
+
+fn scene_in(dir: &Path, name: &str, text: &str, output: &str) -> Scene {
+    let path = dir.join(name);
+    std::fs::write(&path, text).unwrap();
+    let mut scene = load_scene(&path).unwrap_or_else(|e| panic!("{e}"));
+    scene.output = dir.join(output);
+    scene
+}
+
+#[test]
+fn an_exported_packing_reproduces_its_run_bit_for_bit() {
+    let ctx = common::gpu();
+    let dir = tempfile::tempdir().unwrap();
+    let original = scene_in(
+        dir.path(),
+        "a.toml",
+        &drum_text("arrangement = \"left_right\""),
+        "a",
+    );
+    // The initial state as the GPU holds it, then its particles as CSV.
+    run_scene(
+        &ctx,
+        &original,
+        &RunOptions {
+            stop_at_step: Some(0),
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let start = kiln::run::read_state_file(&dir.path().join("a/state.json"), None).unwrap();
+    let csv = kiln::setup::packing::packing_csv(&original, &start.state);
+    std::fs::write(dir.path().join("packing.csv"), &csv).unwrap();
+    assert_eq!(csv.lines().count(), 1 + start.state.particles.n_free);
+
+    let full = run_scene(&ctx, &original, &RunOptions::default()).unwrap();
+    let imported = scene_in(
+        dir.path(),
+        "b.toml",
+        &drum_text("file = \"packing.csv\""),
+        "b",
+    );
+    let again = run_scene(&ctx, &imported, &RunOptions::default()).unwrap();
+    assert_eq!(full.steps, again.steps);
+    let stats = |d: &str| std::fs::read(dir.path().join(d).join("stats.csv")).unwrap();
+    assert!(
+        stats("a") == stats("b"),
+        "statistics differ after the CSV round trip"
+    );
+    let state = |d: &str| {
+        kiln::run::read_state_file(&dir.path().join(d).join("state.json"), None)
+            .unwrap()
+            .state
+    };
+    assert!(
+        state("a") == state("b"),
+        "final states differ after the CSV round trip"
+    );
+}
+
+#[test]
+fn a_collision_rig_starts_from_two_spheres_touching_at_rest() {
+    let dir = tempfile::tempdir().unwrap();
+    let r = 1.0e-4;
+    // Touching exactly, at rest: a legal start, which stays at rest (no force at zero overlap).
+    std::fs::write(
+        dir.path().join("pair.csv"),
+        format!(
+            "x,y,z,radius,species,vx,vy,vz\n{:?},0,0,{r:?},p,0,0,0\n{r:?},0,0,{r:?},p,0,0,0\n",
+            -r
+        ),
+    )
+    .unwrap();
+    let text = common::collision_text(0.01, 0.0, None, 0.3, "1.0e-9")
+        .replace("name = \"collision\"", "name = \"touching\"")
+        .replace("[container]", "[fill]\nfile = \"pair.csv\"\n[container]");
+    let scene = scene_in(dir.path(), "pair.toml", &text, "out");
+    let start = common::initial_state(&scene);
+    assert_eq!(start.particles.position[0].x, -r);
+    assert_eq!(start.particles.position[1].x, r);
+    assert_eq!(start.particles.velocity[1], glam::DVec3::ZERO);
+    let ctx = common::gpu();
+    let summary = run_scene(&ctx, &scene, &RunOptions::default()).unwrap();
+    assert!(summary.complete);
+    assert_eq!(summary.last.kinetic_translational, 0.0);
+    let end = kiln::run::read_state_file(&dir.path().join("out/state.json"), None).unwrap();
+    let gap = (end.state.particles.position[1] - end.state.particles.position[0]).length();
+    assert!(
+        (gap - 2.0 * r).abs() < 1e-12,
+        "the pair moved: centre distance {gap:e} m"
+    );
+}
+
+/// Refusals of bad packing files, each naming the row and the reason.
+#[test]
+fn bad_packings_are_refused_with_row_and_reason() {
+    let dir = tempfile::tempdir().unwrap();
+    let cases: [(&str, &str, &str); 9] = [
+        (
+            "x,y,z,radius,species\n0,0,NaN,0.001,small\n",
+            "row 2",
+            "not finite",
+        ),
+        (
+            "x,y,z,radius,species\n0,0,0.001,-0.001,small\n",
+            "row 2",
+            "radius -0.001 is not a positive",
+        ),
+        (
+            "x,y,radius,species\n0,0,0.001,small\n",
+            "row 1",
+            "missing column \"z\"",
+        ),
+        (
+            "x,y,z,radius,species,vx\n0,0,0.001,0.001,small,1\n",
+            "row 1",
+            "give all of the columns vx, vy, vz",
+        ),
+        (
+            "x,y,z,radius,species\n0,0,0.001,0.001,sand\n",
+            "row 2",
+            "species \"sand\"",
+        ),
+        (
+            "x,y,z,radius,species\n0,0,0.001,0.002,small\n",
+            "row 2",
+            "species \"small\" has radius",
+        ),
+        (
+            "x,y,z,radius,species\n0,0.5,0.001,0.001,small\n",
+            "row 2",
+            "inside the container",
+        ),
+        (
+            "x,y,z,radius,species\n0,0,0.001,0.001,small\n0.001,0,0.001,0.001,small\n",
+            "row 3",
+            "overlaps row 2",
+        ),
+        (
+            "x,y,z,radius,species,colour\n0,0,0.001,0.001,small,red\n",
+            "row 1",
+            "unknown column \"colour\"",
+        ),
+    ];
+    for (k, (csv, row, reason)) in cases.iter().enumerate() {
+        let file = format!("bad{k}.csv");
+        std::fs::write(dir.path().join(&file), csv).unwrap();
+        let scene = scene_in(
+            dir.path(),
+            &format!("bad{k}.toml"),
+            &drum_text(&format!("file = \"{file}\"")),
+            "out",
+        );
+        let err = kiln::setup::initial_particles(&scene)
+            .expect_err(&format!("case {k} should be refused"))
+            .to_string();
+        assert!(
+            err.contains(&file) && err.contains(row) && err.contains(reason),
+            "case {k}: expected {row} and \"{reason}\", got: {err}"
+        );
+    }
+    // A missing file is refused when the scene loads, naming the key.
+    let path = dir.path().join("missing.toml");
+    std::fs::write(&path, drum_text("file = \"nowhere.csv\"")).unwrap();
+    let err = load_scene(&path).unwrap_err().to_string();
+    assert!(
+        err.contains("fill.file") && err.contains("no such file"),
+        "{err}"
+    );
+}

@@ -1,0 +1,121 @@
+//! kiln's VTK series read back by an independent reader: VTK's own `vtkXMLPolyDataReader`
+//! (Python `vtk`, what ParaView uses), compared with the state file of the same step.
+//!
+//! Needs `python3` with the `vtk` package (`.ci/run` installs it and sets
+//! KILN_REQUIRE_VTK_READER=1, so CI fails rather than skips without it).
+
+mod common;
+
+use std::process::Command;
+
+fn reader_available() -> bool {
+    Command::new("python3")
+        .args(["-c", "import vtkmodules.vtkIOXML"])
+        .output()
+        .is_ok_and(|o| o.status.success())
+}
+
+#[test]
+fn vtk_series_reads_back_in_vtk() {
+    if !reader_available() {
+        assert!(
+            std::env::var_os("KILN_REQUIRE_VTK_READER").is_none(),
+            "python3 with the vtk package is required (python3 -m pip install vtk)"
+        );
+        eprintln!("SKIPPED: no python3 vtk package (python3 -m pip install vtk)");
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let mut scene = common::scene(&format!(
+        r#"
+name = "vtk"
+{bead}conductivity = 1.0
+heat_capacity = 400.0
+[[species]]
+name = "a"
+material = "bead"
+radius = 0.001
+[[species]]
+name = "b"
+material = "bead"
+radius = 0.001
+[container]
+kind = "tumbler"
+shape = "circle"
+diameter_d = 10
+length_d = 3
+rpm = 30
+[fill]
+level = 0.4
+arrangement = "left_right"
+[heat]
+initial_temperature = 300.0
+wall_temperature = 350.0
+[time]
+dt = 1.0e-5
+settle = 0.005
+duration = 0.01
+stats_interval = 0.005
+[[output.vtk]]
+every = 0.005
+"#,
+        bead = common::SOFT_BEAD
+    ));
+    scene.output = dir.path().to_owned();
+    let ctx = common::gpu();
+    let summary = kiln::run::run_scene(&ctx, &scene, &Default::default()).unwrap();
+    assert_eq!(summary.vtk, vec![dir.path().join("particles.pvd")]);
+    let out = Command::new("python3")
+        .arg(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/tests/tools/read_vtk.py"
+        ))
+        .arg(dir.path().join("particles.pvd"))
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let read: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let entries = read["entries"].as_array().unwrap();
+    assert_eq!(entries.len(), 3, "frames at 0.005, 0.01, 0.015 s");
+    assert!((entries[2][0].as_f64().unwrap() - 0.015).abs() < 1e-12);
+
+    let state = kiln::run::read_state_file(&dir.path().join("state.json"), None).unwrap();
+    let p = &state.state.particles;
+    assert_eq!(read["vertices"].as_u64(), Some(p.n_free as u64));
+    let points = read["points"].as_array().unwrap();
+    let arrays = &read["arrays"];
+    // The state's values are f32 on the GPU; the files hold them as Float64, so "to f32
+    // precision" is met exactly here (a reader that lost bits would show differences).
+    let f32_close = |a: f64, b: f64, scale: f64| (a - b).abs() <= 1e-7 * scale.max(a.abs());
+    for i in 0..p.n_free {
+        for (c, x) in points[i].as_array().unwrap().iter().enumerate() {
+            let x = x.as_f64().unwrap();
+            assert!(
+                f32_close(x, p.position[i][c], 0.01),
+                "particle {i}: position {x} against {}",
+                p.position[i][c]
+            );
+        }
+        let r = arrays["radius"][i].as_f64().unwrap();
+        assert!(f32_close(r, p.radius[i], 0.0), "radius {r}");
+        let t = arrays["temperature"][i].as_f64().unwrap();
+        assert!(f32_close(t, p.temperature[i], 300.0), "temperature {t}");
+        assert_eq!(arrays["species"][i].as_u64(), Some(p.body[i] as u64));
+        let v = arrays["velocity"][i][1].as_f64().unwrap();
+        assert!(f32_close(v, p.velocity[i].y, 1.0), "velocity {v}");
+    }
+    let heated = p.temperature[..p.n_free]
+        .iter()
+        .filter(|&&t| t > 300.0)
+        .count();
+    assert!(heated > 0, "the wall should have heated some particles");
+    for name in ["angular_velocity", "orientation_axis", "contacts", "id"] {
+        assert!(arrays.get(name).is_some(), "no {name} array");
+    }
+    // The wall particles have their own series.
+    assert!(dir.path().join("particles_walls.pvd").exists());
+}
