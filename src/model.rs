@@ -79,10 +79,7 @@ impl Model {
         // The period is a whole number of cells of f32 size (within 6e-8 of the container's
         // length): the GPU wraps cell indices, the CPU reference wraps by this period.
         let period_z = period_z.map(|_| grid.dims[2] as f64 * grid.cell_size.z);
-        // Within 1.25 d a dense random packing has about 10 neighbours, the initial lattice 12,
-        // plus wall particles; a large particle among small ones has up to (r_max/r_min)² more.
-        let ratio = (r_max / r_min).max(1.0);
-        let max_neighbors = ((24.0 * ratio * ratio).ceil() as u32).clamp(24, 256);
+        let max_neighbors = neighbor_capacity(scene);
         Model {
             pairs,
             period_z,
@@ -104,6 +101,19 @@ impl Model {
     pub fn pair(&self, a: u32, b: u32) -> &Pair {
         self.pairs.pair(a as usize, b as usize)
     }
+}
+
+/// Neighbour-list capacity per free particle: within 1.25 d a dense random packing has about
+/// 10 neighbours, the initial lattice 12, plus wall particles; a large particle among small
+/// ones has up to (r_max/r_min)² more.
+pub fn neighbor_capacity(scene: &Scene) -> u32 {
+    let r_min = scene
+        .species
+        .iter()
+        .map(|s| s.radius)
+        .fold(f64::INFINITY, f64::min);
+    let ratio = (scene.max_radius() / r_min).max(1.0);
+    ((24.0 * ratio * ratio).ceil() as u32).clamp(24, 256)
 }
 
 fn grid_for(scene: &Scene, particles: &Particles, reach: f64, period_z: Option<f64>) -> Grid {

@@ -6,7 +6,17 @@ use kiln::scene::load_scene;
 
 pub fn check(scenario: &Path) -> Result<(), Box<dyn std::error::Error>> {
     let scene = load_scene(scenario)?;
+    // Memory first: a scene too large for this machine is refused before anything is built.
+    let ctx = kiln::gpu::GpuContext::new().ok();
+    let estimate = kiln::gpu::memory::check_scene(&scene, ctx.as_ref().map(|c| &c.limits))?;
     let particles = kiln::setup::initial_particles(&scene)?;
+    let estimate = estimate.unwrap_or_else(|| {
+        kiln::gpu::memory::MemoryEstimate::new(kiln::gpu::memory::Layout::of_scene(
+            &scene,
+            particles.n_free as u64,
+            (particles.len() - particles.n_free) as u64,
+        ))
+    });
     let t = &scene.time;
     println!(
         "{}: {} free particles, {} wall particles",
@@ -27,6 +37,7 @@ pub fn check(scenario: &Path) -> Result<(), Box<dyn std::error::Error>> {
             kiln::laws::timestep::NECK_STEPS
         );
     }
+    print_memory(&estimate, ctx.as_ref());
     let bonds = kiln::analysis::bond::scene_bond_numbers(&scene);
     if !bonds.is_empty() {
         let list: Vec<String> = bonds
@@ -48,4 +59,33 @@ pub fn check(scenario: &Path) -> Result<(), Box<dyn std::error::Error>> {
     }
     kiln::run::check_time_step(&scene, false)?;
     Ok(())
+}
+
+fn print_memory(e: &kiln::gpu::memory::MemoryEstimate, ctx: Option<&kiln::gpu::GpuContext>) {
+    use kiln::gpu::memory::{available_host_memory, human_bytes};
+    println!(
+        "memory: device {} ({:.0} bytes per free particle; {} neighbour slots each), largest buffer {} {}; host peak about {}{}",
+        human_bytes(e.device),
+        e.device_per_particle(),
+        e.layout.max_neighbors,
+        e.largest.0.name(),
+        human_bytes(e.largest.1),
+        human_bytes(e.host),
+        available_host_memory()
+            .map(|a| format!(" of {} available", human_bytes(a)))
+            .unwrap_or_default()
+    );
+    match ctx {
+        Some(ctx) => println!(
+            "adapter {}: one binding holds {}, so about {} free particles of this scene fit",
+            ctx.describe(),
+            human_bytes(
+                ctx.limits
+                    .max_storage_buffer_binding_size
+                    .min(ctx.limits.max_buffer_size)
+            ),
+            e.largest_fitting(&ctx.limits)
+        ),
+        None => println!("no GPU adapter found: the adapter's limits were not checked"),
+    }
 }

@@ -8,6 +8,7 @@
 pub mod buffers;
 pub mod context;
 pub mod kernels;
+pub mod memory;
 pub mod params;
 pub mod readback;
 pub mod simulation;

@@ -48,6 +48,8 @@ pub enum RunError {
         path: PathBuf,
         source: std::io::Error,
     },
+    #[error(transparent)]
+    Memory(#[from] crate::gpu::memory::MemoryError),
     #[error("{path}: cannot be used as a kiln state ({reason})")]
     BadState { path: PathBuf, reason: String },
     #[error("nothing to resume in {folder}: no whole state.json or checkpoint.json{}", if refused.is_empty() { String::new() } else { format!(" ({refused})") })]
@@ -161,6 +163,7 @@ pub fn run_scene(
     checkpoint::check_writable(checkpoint::checkpoint_folder(scene))?;
     let stats_path = scene.output.join(STATE_FILE).with_file_name("stats.csv");
     let state_path = scene.output.join(STATE_FILE);
+    crate::gpu::memory::check_scene(scene, Some(&ctx.limits))?;
     let (resumed_from, initial, mut record) = match &opts.resume {
         Some(resume) => {
             let (path, file) = match resume {

@@ -68,6 +68,71 @@ fn container_volume(container: &Container) -> f64 {
     }
 }
 
+/// How many free and wall particles the scene's fill will build, counted without building them
+/// (for the memory estimate before anything is allocated); the free count is `None` for a
+/// packing file other than CSV.
+pub fn planned_counts(scene: &Scene) -> (Option<usize>, usize) {
+    let d = 2.0 * scene.max_radius();
+    let walls = match scene.container {
+        Container::Tumbler {
+            shape,
+            diameter,
+            length,
+            ..
+        } => {
+            let perimeter = match shape {
+                Shape::Circle => std::f64::consts::PI * diameter,
+                Shape::Square => 4.0 * diameter,
+                Shape::Ellipse { aspect } => {
+                    // Ramanujan's approximation.
+                    let (a, b) = (diameter / 2.0, aspect * diameter / 2.0);
+                    std::f64::consts::PI * (3.0 * (a + b) - ((3.0 * a + b) * (a + 3.0 * b)).sqrt())
+                }
+            };
+            (perimeter / d).floor().max(3.0) * (length / d).round().max(1.0)
+        }
+        Container::Box {
+            width,
+            height,
+            length,
+            ..
+        } => {
+            let n = |x: f64| (x / d).round().max(1.0);
+            n(length) * (n(width) + 2.0 * n(height))
+        }
+        Container::Collision { .. } => 0.0,
+    };
+    let free = match &scene.fill.file {
+        Some(path)
+            if path
+                .extension()
+                .is_some_and(|e| e.eq_ignore_ascii_case("csv")) =>
+        {
+            std::fs::read_to_string(path).ok().map(|t| {
+                t.lines()
+                    .filter(|l| !l.trim().is_empty())
+                    .count()
+                    .saturating_sub(1)
+            })
+        }
+        Some(_) => None,
+        None => Some(match scene.container {
+            Container::Collision { .. } => 2,
+            ref c => {
+                let vol = |r: f64| 4.0 / 3.0 * std::f64::consts::PI * r.powi(3);
+                let bed = scene.fill.level * container_volume(c) * scene.fill.packing;
+                scene
+                    .species
+                    .iter()
+                    .map(|s| (bed * s.share / vol(s.radius)).round())
+                    .sum::<f64>()
+                    .min(usize::MAX as f64) as usize
+            }
+        }),
+    };
+    (free, walls.min(usize::MAX as f64) as usize)
+}
+
 /// Builds the initial particles of a scene (free particles at rest, then wall particles).
 pub fn initial_particles(scene: &Scene) -> Result<Particles, FillError> {
     let r_max = scene.max_radius();

@@ -5,7 +5,7 @@ mod fill;
 pub mod packing;
 mod walls;
 
-pub use fill::{initial_particles, FillError};
+pub use fill::{initial_particles, planned_counts, FillError};
 
 /// Small deterministic generator (SplitMix64) for fills: the same seed gives the same bed on
 /// every machine.

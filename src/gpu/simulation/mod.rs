@@ -193,6 +193,33 @@ impl<'a> GpuSimulation<'a> {
         }
     }
 
+    /// The allocated size of every buffer [bytes].
+    pub fn buffer_bytes(&self) -> Vec<(Buffer, u64)> {
+        Buffer::ALL
+            .iter()
+            .map(|&b| (b, self.state.buffers[b].size()))
+            .collect()
+    }
+
+    /// The layout the buffers were sized for (see [`crate::gpu::memory::Layout`]).
+    pub fn layout(&self) -> crate::gpu::memory::Layout {
+        let s = &self.state;
+        crate::gpu::memory::Layout {
+            n_free: s.n_free as u64,
+            n_total: s.n_total as u64,
+            max_neighbors: s.max_neighbors as u64,
+            n_cells: s.n_cells as u64,
+            n_body_types: self.model.n_body_types() as u64,
+            adhesive: self
+                .model
+                .pairs
+                .pairs()
+                .iter()
+                .any(|p| p.surface_energy > 0.0),
+            heated: s.heated,
+        }
+    }
+
     /// Neighbour-list counters.
     pub fn counters(&self) -> ListCounters {
         self.counters

@@ -65,17 +65,22 @@ impl Checker<'_> {
                         *diameter_d,
                         4.0,
                         1e5,
-                        "in particle diameters, > 4",
+                        "in particle diameters, in (4, 100000)",
                     )?,
                     length: d * self.range(
                         "container.length_d",
                         *length_d,
                         2.999,
                         1e5,
-                        "in particle diameters, >= 3 (the periodic axis needs 3 cells)",
+                        "in particle diameters, in [3, 100000) (the periodic axis needs 3 cells)",
                     )?,
-                    omega: self.range("container.rpm", *rpm, -1e-300, 1e4, "in rpm, >= 0")?
-                        * std::f64::consts::TAU
+                    omega: self.range(
+                        "container.rpm",
+                        *rpm,
+                        -1e-300,
+                        1e4,
+                        "in rpm, in [0, 10000)",
+                    )? * std::f64::consts::TAU
                         / 60.0,
                     wall_material: wall("container.wall_material", wall_material)?,
                 }
@@ -91,21 +96,21 @@ impl Checker<'_> {
                     *width_d,
                     1.0,
                     1e5,
-                    "in particle diameters, > 1",
+                    "in particle diameters, in (1, 100000)",
                 )?,
                 height: d * self.range(
                     "container.height_d",
                     *height_d,
                     1.0,
                     1e5,
-                    "in particle diameters, > 1",
+                    "in particle diameters, in (1, 100000)",
                 )?,
                 length: d * self.range(
                     "container.length_d",
                     *length_d,
                     2.999,
                     1e5,
-                    "in particle diameters, >= 3",
+                    "in particle diameters, in [3, 100000)",
                 )?,
                 wall_material: wall("container.wall_material", wall_material)?,
             },
