@@ -34,11 +34,12 @@ pub const CSV_HEADER: &str = "step,time_s,kinetic_translational_J,kinetic_rotati
 pub const CSV_HEAT_COLUMNS: &str = ",mean_temperature_K,heat_content_J,max_thermal_ratio";
 
 impl Stats {
-    /// One CSV row (full precision, so that identical runs give identical files).
+    /// One CSV row: every number the shortest text that reads back to the same f64 (`300.0`,
+    /// `1.5e-7`), so that identical runs give identical files.
     pub fn write_csv_row(&self, out: &mut impl Write) -> std::io::Result<()> {
         write!(
             out,
-            "{},{:e},{:e},{:e},{},{:e},{:e},{:e},{:e}",
+            "{},{:?},{:?},{:?},{},{:?},{:?},{:?},{:?}",
             self.step,
             self.time,
             self.kinetic_translational,
@@ -54,7 +55,7 @@ impl Stats {
             self.heat_content,
             self.max_thermal_ratio,
         ) {
-            write!(out, ",{t:e},{h:e},{r:e}")?;
+            write!(out, ",{t:?},{h:?},{r:?}")?;
         }
         writeln!(out)
     }

@@ -223,3 +223,38 @@ fn an_overlap_scale_below_the_f32_spacing_of_overlaps_is_refused_with_the_number
         "{e}"
     );
 }
+
+#[test]
+fn a_misspelt_key_is_reported_at_its_own_line() {
+    // In the tagged [container] table the TOML reader would point at the table's header.
+    let msg = refused("rpm = 10", "rmp = 10");
+    assert!(
+        msg.contains("line 18: unknown key `rmp`") && msg.contains("`rpm`"),
+        "{msg}"
+    );
+    let msg = refused("friction = 0.35", "frictoin = 0.35");
+    assert!(msg.contains("line 8") && msg.contains("frictoin"), "{msg}");
+}
+
+#[test]
+fn output_checkpoints_and_vtk_are_checked() {
+    let msg = refused("[time]", "[output]\ncheckpoint_every = -1.0\n[time]");
+    assert!(
+        msg.contains("output.checkpoint_every") && msg.contains("positive"),
+        "{msg}"
+    );
+    let msg = refused("[time]", "[output]\ncheckpoint_every_minutes = 0\n[time]");
+    assert!(msg.contains("output.checkpoint_every_minutes"), "{msg}");
+    let msg = refused(
+        "[time]",
+        "[[output.vtk]]\nname = \"a b\"\nevery = 0.001\n[time]",
+    );
+    assert!(msg.contains("output.vtk[0].name"), "{msg}");
+    let msg = refused("[time]", "[[output.vtk]]\nat = [5.0]\n[time]");
+    assert!(
+        msg.contains("output.vtk[0].at") && msg.contains("within the run"),
+        "{msg}"
+    );
+    let msg = refused("diameter_d = 10", "diameter_d = 1000000");
+    assert!(msg.contains("100000"), "the upper bound is stated: {msg}");
+}

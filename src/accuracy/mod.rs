@@ -175,11 +175,11 @@ pub fn write_csv(study: &Study, folder: &Path) -> std::io::Result<PathBuf> {
     out.push('\n');
     for p in &study.points {
         out.push_str(&format!(
-            "{:e},{:e},{:e}",
+            "{:?},{:?},{:?}",
             p.knob, p.cost.particle_steps_per_second, p.cost.wall_per_simulated
         ));
         for (_, e) in &p.errors {
-            out.push_str(&format!(",{e:e}"));
+            out.push_str(&format!(",{e:?}"));
         }
         out.push('\n');
     }

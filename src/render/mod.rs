@@ -33,9 +33,29 @@ pub struct Sphere {
 
 const TARGET_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
 const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
-/// Pixels of the title band and the legend margin at text scale 2.
+/// Pixels of the title band and the narrowest legend margin at text scale 2.
 const TITLE_BAND: u32 = 28;
 const LEGEND_WIDTH: u32 = 170;
+
+/// The legend margin: wide enough for its longest label (swatch, gap, text at scale 2),
+/// at most a third of the image.
+fn legend_width(scene: &Scene, opts: &RenderOptions) -> u32 {
+    let longest = match opts.coloring {
+        Coloring::Species if !opts.field_map => scene
+            .species
+            .iter()
+            .map(|s| text::text_width(&s.name, 2))
+            .max()
+            .unwrap_or(0),
+        Coloring::Species | Coloring::Orientation if opts.field_map => scene
+            .species
+            .first()
+            .map_or(0, |s| text::text_width(&s.name, 2))
+            .saturating_sub(26),
+        _ => 0,
+    };
+    (12 + 26 + longest + 10).clamp(LEGEND_WIDTH, opts.width / 3)
+}
 
 /// The compiled render pipeline, reused for every image.
 pub struct Renderer {
@@ -129,7 +149,7 @@ impl Renderer {
         opts: &RenderOptions,
     ) -> Result<RgbaImage, GpuError> {
         let (width, height) = (opts.width, opts.height);
-        let view_w = width.saturating_sub(LEGEND_WIDTH).max(16);
+        let view_w = width.saturating_sub(legend_width(scene, opts)).max(16);
         let view_h = height.saturating_sub(TITLE_BAND).max(16);
         let (spheres, speed_max) = spheres(scene, state, opts);
         let mut img = if opts.field_map {

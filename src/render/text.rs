@@ -8,10 +8,7 @@ use image::{Rgba, RgbaImage};
 pub fn draw_text(img: &mut RgbaImage, x: i64, y: i64, scale: u32, colour: [u8; 3], text: &str) {
     let mut cx = x;
     for ch in text.chars() {
-        let glyph = font8x8::BASIC_FONTS
-            .get(ch)
-            .or_else(|| font8x8::LATIN_FONTS.get(ch))
-            .unwrap_or([0; 8]);
+        let glyph = glyph(ch);
         for (row, bits) in glyph.iter().enumerate() {
             for col in 0..8 {
                 if bits & (1 << col) != 0 {
@@ -28,6 +25,21 @@ pub fn draw_text(img: &mut RgbaImage, x: i64, y: i64, scale: u32, colour: [u8; 3
         }
         cx += 8 * scale as i64;
     }
+}
+
+/// A lower-case l whose foot turns right: the font's own differs from its "1" only in the
+/// base serif, so "wall" read as "wa11". Rows top to bottom, bit 0 the leftmost column.
+const LOWER_L: [u8; 8] = [0x0E, 0x0C, 0x0C, 0x0C, 0x0C, 0x0C, 0x38, 0x00];
+
+/// The 8×8 glyph of a character (blank when the font has none).
+fn glyph(ch: char) -> [u8; 8] {
+    if ch == 'l' {
+        return LOWER_L;
+    }
+    font8x8::BASIC_FONTS
+        .get(ch)
+        .or_else(|| font8x8::LATIN_FONTS.get(ch))
+        .unwrap_or([0; 8])
 }
 
 /// Width in pixels of `text` at `scale`.

@@ -84,7 +84,7 @@ pub(super) fn wall_contacts(
     let path = scene.output.join("wall_contacts.csv");
     let mut out = String::from("duration_from_s,duration_to_s,contacts\n");
     for (lo, hi, n) in &c.bins {
-        out.push_str(&format!("{lo:e},{hi:e},{n}\n"));
+        out.push_str(&format!("{lo:?},{hi:?},{n}\n"));
     }
     std::fs::write(&path, out).map_err(io_err(&path))?;
     Ok(Some(c))
@@ -117,7 +117,7 @@ pub(super) fn heating_summary(
     );
     for (&(time, mean), &(_, y)) in rows.iter().zip(&curve) {
         out.push_str(&format!(
-            "{time:e},{mean:e},{y:e}
+            "{time:?},{mean:?},{y:?}
 "
         ));
     }
@@ -188,7 +188,7 @@ pub(super) fn mixing_summary(
     let mut out = String::from("time_s,intensity_of_segregation,lacey,poole,cells\n");
     for (t, m) in rows {
         out.push_str(&format!(
-            "{t:e},{:e},{:e},{:e},{}\n",
+            "{t:?},{:?},{:?},{:?},{}\n",
             m.intensity_of_segregation, m.lacey, m.poole, m.cells
         ));
     }
@@ -290,7 +290,7 @@ pub(super) fn write_profiles(scene: &Scene, state: &SimState) -> Result<(), RunE
         String::from("angle_from_surface_deg,distance_from_axis_m,mean_temperature_K,particles\n");
     for p in &profiles {
         for (s, temp, n) in &p.points {
-            out.push_str(&format!("{},{s:e},{temp:e},{n}\n", p.angle_deg));
+            out.push_str(&format!("{:?},{s:?},{temp:?},{n}\n", p.angle_deg));
         }
     }
     std::fs::write(&path, out).map_err(io_err(&path))?;
@@ -382,7 +382,7 @@ impl CollisionRecorder {
         let path = scene.output.join("collision.csv");
         let mut out = String::from("time_s,overlap_m,normal_force_N,tangential_force_N\n");
         for (t, o, f_n, f_t) in &self.rows {
-            out.push_str(&format!("{t:e},{o:e},{f_n:e},{f_t:e}\n"));
+            out.push_str(&format!("{t:?},{o:?},{f_n:?},{f_t:?}\n"));
         }
         std::fs::write(&path, out).map_err(io_err(&path))?;
         // Only the stretch where the particles interact (forces come from f32 velocity

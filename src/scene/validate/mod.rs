@@ -51,7 +51,7 @@ pub fn load_scene(path: &Path) -> Result<Scene, SceneError> {
 pub fn parse_scene(text: &str, path: &Path) -> Result<Scene, SceneError> {
     let file: SceneFile = toml::from_str(text).map_err(|e| SceneError::Parse {
         path: path.to_owned(),
-        message: e.to_string(),
+        message: locate_unknown_key(text, &e.to_string()).unwrap_or_else(|| e.to_string()),
     })?;
     let mut scene = Checker {
         path,
@@ -61,6 +61,31 @@ pub fn parse_scene(text: &str, path: &Path) -> Result<Scene, SceneError> {
     .scene(file)?;
     scene.source = text.to_owned();
     Ok(scene)
+}
+
+/// An unknown key inside a tagged table (`[container]`) is reported by the TOML reader at the
+/// table's header; this finds the key's own line, when exactly one line sets it.
+fn locate_unknown_key(text: &str, message: &str) -> Option<String> {
+    let rest = message.split("unknown field `").nth(1)?;
+    let key = &rest[..rest.find('`')?];
+    let expected = rest.split_once(", expected ").map(|(_, e)| e.trim());
+    let lines: Vec<usize> = text
+        .lines()
+        .enumerate()
+        .filter(|(_, l)| {
+            l.trim_start()
+                .strip_prefix(key)
+                .is_some_and(|r| r.trim_start().starts_with('='))
+        })
+        .map(|(n, _)| n + 1)
+        .collect();
+    let [line] = lines[..] else { return None };
+    Some(format!(
+        "line {line}: unknown key `{key}`{}",
+        expected
+            .map(|e| format!("; expected {e}"))
+            .unwrap_or_default()
+    ))
 }
 
 struct Checker<'a> {
