@@ -211,3 +211,35 @@ fn damaged_state_files_are_refused_with_a_reason() {
     let not_json = write("garbage.json", "\u{1}\u{2}binary");
     refused("garbage", "not JSON", dir.path(), &scenario, &not_json);
 }
+
+#[test]
+fn an_unwritable_checkpoint_folder_is_refused_before_the_first_step() {
+    let dir = tempfile::tempdir().unwrap();
+    let scenario = dir.path().join("unwritable.toml");
+    // A folder below a regular file cannot be created, even by root.
+    let blocker = dir.path().join("a_file");
+    std::fs::write(&blocker, "").unwrap();
+    let folder = blocker.join("checkpoints");
+    std::fs::write(
+        &scenario,
+        format!(
+            "{SCENE}[output]\ncheckpoint_every = 0.001\ncheckpoint_folder = \"{}\"\n",
+            folder.display()
+        ),
+    )
+    .unwrap();
+    let out = dir.path().join("run");
+    let (code, err) = kiln(&[
+        "run".as_ref(),
+        scenario.as_os_str(),
+        "--output".as_ref(),
+        out.as_os_str(),
+        "--quiet".as_ref(),
+    ]);
+    assert_eq!(code, Some(1), "{err}");
+    assert!(err.contains(&folder.display().to_string()), "{err}");
+    assert!(
+        !out.join("stats.csv").exists(),
+        "refused before the first step, nothing written"
+    );
+}
