@@ -6,7 +6,8 @@
 //! [rad/s], `species` (body type: the species index; walls are `n_species`), `temperature` [K]
 //! (heated scenes), `orientation_axis` (the body z axis in the world frame: the direction of a
 //! Janus particle's face A), `contacts` (open contacts of each particle), `id` (index in the
-//! state). Positions and arrays are Float64, as the state holds them.
+//! state). Positions and arrays are Float64, as the state holds them. Contacts are a line set
+//! ([`write_contacts`]).
 
 use std::path::Path;
 
@@ -16,6 +17,7 @@ use vtkio::model::{
     Version, VertexNumbers, Vtk,
 };
 
+use crate::scene::Scene;
 use crate::state::SimState;
 
 /// zlib level of the arrays (1: fastest; positions compress little whatever the level).
@@ -45,23 +47,6 @@ pub fn write_particles(path: &Path, state: &SimState, part: Part) -> Result<(), 
     }
     let flat =
         |v: &[DVec3]| -> Vec<f64> { v[range.clone()].iter().flat_map(|x| x.to_array()).collect() };
-    let vector = |name: &str, data: Vec<f64>| {
-        Attribute::DataArray(DataArray {
-            name: name.into(),
-            elem: ElementType::Vectors,
-            data: IOBuffer::F64(data),
-        })
-    };
-    let scalar = |name: &str, data: IOBuffer| {
-        Attribute::DataArray(DataArray {
-            name: name.into(),
-            elem: ElementType::Scalars {
-                num_comp: 1,
-                lookup_table: None,
-            },
-            data,
-        })
-    };
     let axis: Vec<DVec3> = p.orientation.iter().map(|q| *q * DVec3::Z).collect();
     let mut point = vec![
         scalar("radius", IOBuffer::F64(p.radius[range.clone()].to_vec())),
@@ -98,18 +83,7 @@ pub fn write_particles(path: &Path, state: &SimState, part: Part) -> Result<(), 
             cell: Vec::new(),
         },
     };
-    let vtk = Vtk {
-        version: Version::XML { major: 1, minor: 0 },
-        title: String::new(),
-        byte_order: ByteOrder::LittleEndian,
-        data: DataSet::from(piece),
-        file_path: None,
-    };
-    let xml = vtk
-        .try_into_xml_format(vtkio::xml::Compressor::ZLib, COMPRESSION_LEVEL)
-        .map_err(|e| format!("{}: {e}", path.display()))?;
-    xml.export(path)
-        .map_err(|e| format!("{}: {e}", path.display()))
+    export(path, piece)
 }
 
 /// Writes a `.pvd` collection: (time [s], file name relative to the collection) per frame.
@@ -134,4 +108,129 @@ fn xml_escape(s: &str) -> String {
         .replace('"', "&quot;")
         .replace('<', "&lt;")
         .replace('>', "&gt;")
+}
+
+/// Writes the open contacts of `state` as a line set: one line per contact from particle i to
+/// particle j (the nearest periodic image). Cell arrays: `overlap` [m], `normal_force` [N]
+/// (the elastic and adhesive part of the normal law at this overlap and history, positive
+/// when repulsive; contact damping, which needs the step's relative velocity, is left out),
+/// `tangential_force` on i [N] (the contact's history), `contact_radius` [m], `heat_flow` into
+/// i [W] (heated scenes), `i` and `j`.
+pub fn write_contacts(path: &Path, scene: &Scene, state: &SimState) -> Result<(), String> {
+    use crate::laws::adhesion::thornton_ning_normal;
+    use crate::laws::contact::contact_conductance;
+    use crate::laws::normal::thornton_normal;
+    use crate::materials::effective_radius;
+
+    let p = &state.particles;
+    let period = scene.container.periodic_length();
+    let heated = !p.temperature.is_empty();
+    let n = state.contacts.len();
+    let mut points = Vec::with_capacity(6 * n);
+    let (mut overlap, mut normal_force, mut radius, mut heat) =
+        (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    let mut tangential = Vec::with_capacity(3 * n);
+    let (mut ids_i, mut ids_j) = (Vec::new(), Vec::new());
+    for c in &state.contacts {
+        let (i, j) = (c.i as usize, c.j as usize);
+        let mut d = p.position[j] - p.position[i];
+        if let Some(l) = period {
+            d.z -= l * (d.z / l).round();
+        }
+        let eta = p.radius[i] + p.radius[j] - d.length();
+        let pair = scene.pairs.pair(p.body[i] as usize, p.body[j] as usize);
+        let r_star = effective_radius(p.radius[i], p.radius[j]);
+        let h = c.history();
+        let normal = if pair.surface_energy > 0.0 {
+            thornton_ning_normal(
+                eta,
+                &h.normal,
+                pair.e_star,
+                r_star,
+                pair.surface_energy,
+                pair.yield_pressure,
+            )
+            .map(|a| a.normal)
+        } else {
+            Some(thornton_normal(
+                eta,
+                h.normal.eta_max.max(eta),
+                pair.e_star,
+                r_star,
+                pair.yield_pressure,
+            ))
+        };
+        let (force, a) = normal.map_or((0.0, 0.0), |n| (n.force, n.contact_radius));
+        points.extend(p.position[i].to_array());
+        points.extend((p.position[i] + d).to_array());
+        overlap.push(eta);
+        normal_force.push(force);
+        radius.push(a);
+        tangential.extend(c.tangential_force.to_array());
+        if heated {
+            heat.push(contact_conductance(pair, a) * (p.temperature[j] - p.temperature[i]));
+        }
+        ids_i.push(c.i as i64);
+        ids_j.push(c.j as i64);
+    }
+    let mut cell = vec![
+        scalar("overlap", IOBuffer::F64(overlap)),
+        scalar("normal_force", IOBuffer::F64(normal_force)),
+        vector("tangential_force", tangential),
+        scalar("contact_radius", IOBuffer::F64(radius)),
+        scalar("i", IOBuffer::I64(ids_i)),
+        scalar("j", IOBuffer::I64(ids_j)),
+    ];
+    if heated {
+        cell.push(scalar("heat_flow", IOBuffer::F64(heat)));
+    }
+    let piece = PolyDataPiece {
+        points: IOBuffer::F64(points),
+        verts: None,
+        lines: Some(VertexNumbers::XML {
+            connectivity: (0..2 * n as u64).collect(),
+            offsets: (1..=n as u64).map(|k| 2 * k).collect(),
+        }),
+        polys: None,
+        strips: None,
+        data: Attributes {
+            point: Vec::new(),
+            cell,
+        },
+    };
+    export(path, piece)
+}
+
+fn vector(name: &str, data: Vec<f64>) -> Attribute {
+    Attribute::DataArray(DataArray {
+        name: name.into(),
+        elem: ElementType::Vectors,
+        data: IOBuffer::F64(data),
+    })
+}
+
+fn scalar(name: &str, data: IOBuffer) -> Attribute {
+    Attribute::DataArray(DataArray {
+        name: name.into(),
+        elem: ElementType::Scalars {
+            num_comp: 1,
+            lookup_table: None,
+        },
+        data,
+    })
+}
+
+fn export(path: &Path, piece: PolyDataPiece) -> Result<(), String> {
+    let vtk = Vtk {
+        version: Version::XML { major: 1, minor: 0 },
+        title: String::new(),
+        byte_order: ByteOrder::LittleEndian,
+        data: DataSet::from(piece),
+        file_path: None,
+    };
+    let xml = vtk
+        .try_into_xml_format(vtkio::xml::Compressor::ZLib, COMPRESSION_LEVEL)
+        .map_err(|e| format!("{}: {e}", path.display()))?;
+    xml.export(path)
+        .map_err(|e| format!("{}: {e}", path.display()))
 }

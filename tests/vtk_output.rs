@@ -58,6 +58,7 @@ duration = 0.01
 stats_interval = 0.005
 [[output.vtk]]
 every = 0.005
+contacts = true
 "#,
         bead = common::SOFT_BEAD
     ));
@@ -118,4 +119,54 @@ every = 0.005
     }
     // The wall particles have their own series.
     assert!(dir.path().join("particles_walls.pvd").exists());
+
+    // Contacts as lines: one per open contact of the state, each with its overlap, a
+    // repulsive normal force where the spheres overlap, and a heat flow down the gradient.
+    let lines = read_with_vtk(&dir.path().join("particles_contacts.pvd"));
+    let contacts = &state.state.contacts;
+    assert!(contacts.len() > 50, "{} contacts", contacts.len());
+    assert_eq!(lines["lines"].as_u64(), Some(contacts.len() as u64));
+    let cells = &lines["cell_arrays"];
+    for (k, c) in contacts.iter().enumerate() {
+        assert_eq!(cells["i"][k].as_u64(), Some(c.i as u64));
+        assert_eq!(cells["j"][k].as_u64(), Some(c.j as u64));
+        let (i, j) = (c.i as usize, c.j as usize);
+        let mut d = p.position[j] - p.position[i];
+        d.z -= 0.006 * (d.z / 0.006).round();
+        let overlap = p.radius[i] + p.radius[j] - d.length();
+        let read = cells["overlap"][k].as_f64().unwrap();
+        assert!(
+            (read - overlap).abs() < 1e-12,
+            "contact {k}: overlap {read:e} against {overlap:e}"
+        );
+        let force = cells["normal_force"][k].as_f64().unwrap();
+        assert!(
+            overlap <= 0.0 || force > 0.0,
+            "contact {k}: overlap {overlap:e}, force {force:e}"
+        );
+        let q = cells["heat_flow"][k].as_f64().unwrap();
+        let dt = p.temperature[j] - p.temperature[i];
+        assert!(
+            q * dt >= 0.0,
+            "contact {k}: heat {q:e} W against a difference of {dt:e} K"
+        );
+    }
+}
+
+/// The last file of a `.pvd` collection as VTK reads it (tests/tools/read_vtk.py).
+fn read_with_vtk(pvd: &std::path::Path) -> serde_json::Value {
+    let out = Command::new("python3")
+        .arg(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/tests/tools/read_vtk.py"
+        ))
+        .arg(pvd)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).unwrap()
 }

@@ -11,8 +11,8 @@ pub struct ExportArgs {
     /// Write the free particles as packing CSV.
     #[arg(long)]
     pub csv: Option<PathBuf>,
-    /// Write the free particles as VTK PolyData (and the wall particles beside it as
-    /// <stem>_walls.vtp).
+    /// Write the free particles as VTK PolyData (and beside it the wall particles as
+    /// <stem>_walls.vtp, the contacts as lines in <stem>_contacts.vtp).
     #[arg(long)]
     pub vtk: Option<PathBuf>,
 }
@@ -39,17 +39,26 @@ pub fn export(args: ExportArgs) -> Result<(), Box<dyn std::error::Error>> {
         use kiln::vtk::{write_particles, Part};
         write_particles(vtp, &file.state, Part::Free)?;
         println!("wrote {} ({} particles)", vtp.display(), p.n_free);
+        let stem = vtp
+            .file_stem()
+            .and_then(|s| s.to_str())
+            .unwrap_or("particles");
         if p.len() > p.n_free {
-            let stem = vtp
-                .file_stem()
-                .and_then(|s| s.to_str())
-                .unwrap_or("particles");
             let walls = vtp.with_file_name(format!("{stem}_walls.vtp"));
             write_particles(&walls, &file.state, Part::Walls)?;
             println!(
                 "wrote {} ({} wall particles)",
                 walls.display(),
                 p.len() - p.n_free
+            );
+        }
+        if !file.state.contacts.is_empty() {
+            let lines = vtp.with_file_name(format!("{stem}_contacts.vtp"));
+            kiln::vtk::write_contacts(&lines, &scene, &file.state)?;
+            println!(
+                "wrote {} ({} contacts)",
+                lines.display(),
+                file.state.contacts.len()
             );
         }
     }

@@ -1,12 +1,13 @@
 //! The `[[output.vtk]]` series of a run: `<name>_<step>.vtp` (free particles) and
-//! `<name>_walls_<step>.vtp` (wall particles, if any) at the scheduled steps, indexed by
-//! `<name>.pvd` and `<name>_walls.pvd`, which are rewritten after every frame so that a
-//! stopped run leaves collections that open.
+//! `<name>_walls_<step>.vtp` (wall particles, if any) and, if asked, `<name>_contacts_<step>.vtp`
+//! (contacts as lines) at the scheduled steps, indexed by `<name>.pvd`, `<name>_walls.pvd` and
+//! `<name>_contacts.pvd`, rewritten after every frame so that a stopped run leaves collections
+//! that open.
 
 use super::{RunError, RunRecord};
 use crate::gpu::GpuSimulation;
 use crate::scene::Scene;
-use crate::vtk::{write_collection, write_particles, Part};
+use crate::vtk::{write_collection, write_contacts, write_particles, Part};
 
 /// Writes the frames due at the simulation's current step.
 pub(super) fn write_due(
@@ -38,7 +39,14 @@ pub(super) fn write_due(
                 .vtk_frames
                 .push((format!("{}{suffix}", series.name), step, file));
         }
-        for stem in [series.name.clone(), format!("{}_walls", series.name)] {
+        if series.contacts {
+            let stem = format!("{}_contacts", series.name);
+            let file = format!("{stem}_{step:08}.vtp");
+            let path = scene.output.join(&file);
+            write_contacts(&path, scene, &state).map_err(|e| io(&path, e))?;
+            record.vtk_frames.push((stem, step, file));
+        }
+        for stem in ["", "_walls", "_contacts"].map(|s| format!("{}{s}", series.name)) {
             let listed: Vec<(f64, String)> = record
                 .vtk_frames
                 .iter()

@@ -183,6 +183,8 @@ pub struct VtkFile {
     pub every: Option<f64>,
     pub every_revolutions: Option<f64>,
     pub at: Option<Vec<f64>>,
+    /// Also write the open contacts (overlap, forces, heat flow) as line sets; default false.
+    pub contacts: Option<bool>,
 }
 
 /// One image series: give `every` [s], `every_revolutions`, or `at` [s].

@@ -102,6 +102,8 @@ pub struct VtkSeries {
     pub name: String,
     /// Steps at which to write (sorted, within the run).
     pub steps: Vec<u64>,
+    /// Also write the contacts as line sets, `<name>_contacts_<step>.vtp`.
+    pub contacts: bool,
 }
 
 /// Checkpoint interval when the scene sets none [wall-clock minutes].

@@ -1,5 +1,6 @@
 """Reads kiln's VTK output with VTK's own XML reader (the one ParaView uses) and prints, as
-JSON, the collection's entries and the points and arrays of the last particle file."""
+JSON, the collection's entries and the points, cell counts and point and cell arrays of its
+last file."""
 import json
 import sys
 import xml.etree.ElementTree as ET
@@ -22,13 +23,20 @@ arrays = {
     data.GetArrayName(k): vtk_to_numpy(data.GetArray(k)).tolist()
     for k in range(data.GetNumberOfArrays())
 }
+cells = poly.GetCellData()
+cell_arrays = {
+    cells.GetArrayName(k): vtk_to_numpy(cells.GetArray(k)).tolist()
+    for k in range(cells.GetNumberOfArrays())
+}
 print(
     json.dumps(
         {
             "entries": entries,
             "points": vtk_to_numpy(poly.GetPoints().GetData()).tolist(),
             "vertices": poly.GetNumberOfVerts(),
+            "lines": poly.GetNumberOfLines(),
             "arrays": arrays,
+            "cell_arrays": cell_arrays,
         }
     )
 )

@@ -124,7 +124,11 @@ impl Checker<'_> {
                 time,
                 container,
             )?;
-            series.push(VtkSeries { name, steps });
+            series.push(VtkSeries {
+                name,
+                steps,
+                contacts: v.contacts.unwrap_or(false),
+            });
         }
         Ok(series)
     }
