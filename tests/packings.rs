@@ -1,5 +1,5 @@
-//! Packings: a run's initial packing exported to CSV and imported as `fill.file` reproduces the
-//! run bit for bit; a collision rig starts from exact positions (two spheres touching at rest);
+//! Packings: a run's initial packing exported to CSV (or VTK, or its state file) and imported as
+//! `fill.file` reproduces the run bit for bit; a collision rig starts from exact positions (two spheres touching at rest);
 //! bad packings are refused with the file, the row and the reason, before the first step.
 
 mod common;
@@ -74,29 +74,48 @@ fn an_exported_packing_reproduces_its_run_bit_for_bit() {
     std::fs::write(dir.path().join("packing.csv"), &csv).unwrap();
     assert_eq!(csv.lines().count(), 1 + start.state.particles.n_free);
 
+    // The same packing as VTK and as the state file itself.
+    kiln::vtk::write_particles(
+        &dir.path().join("packing.vtp"),
+        &start.state,
+        kiln::vtk::Part::Free,
+    )
+    .unwrap();
+    std::fs::copy(
+        dir.path().join("a/state.json"),
+        dir.path().join("packing.json"),
+    )
+    .unwrap();
+
     let full = run_scene(&ctx, &original, &RunOptions::default()).unwrap();
-    let imported = scene_in(
-        dir.path(),
-        "b.toml",
-        &drum_text("file = \"packing.csv\""),
-        "b",
-    );
-    let again = run_scene(&ctx, &imported, &RunOptions::default()).unwrap();
-    assert_eq!(full.steps, again.steps);
     let stats = |d: &str| std::fs::read(dir.path().join(d).join("stats.csv")).unwrap();
-    assert!(
-        stats("a") == stats("b"),
-        "statistics differ after the CSV round trip"
-    );
     let state = |d: &str| {
         kiln::run::read_state_file(&dir.path().join(d).join("state.json"), None)
             .unwrap()
             .state
     };
-    assert!(
-        state("a") == state("b"),
-        "final states differ after the CSV round trip"
-    );
+    for (k, file) in ["packing.csv", "packing.vtp", "packing.json"]
+        .iter()
+        .enumerate()
+    {
+        let out = format!("b{k}");
+        let imported = scene_in(
+            dir.path(),
+            &format!("b{k}.toml"),
+            &drum_text(&format!("file = \"{file}\"")),
+            &out,
+        );
+        let again = run_scene(&ctx, &imported, &RunOptions::default()).unwrap();
+        assert_eq!(full.steps, again.steps);
+        assert!(
+            stats("a") == stats(&out),
+            "statistics differ after the round trip through {file}"
+        );
+        assert!(
+            state("a") == state(&out),
+            "final states differ after the round trip through {file}"
+        );
+    }
 }
 
 #[test]
