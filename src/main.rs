@@ -28,6 +28,9 @@ enum Command {
     Export(cli::export::ExportArgs),
     /// Validate a scenario and print what it describes, without running it.
     Check { scenario: PathBuf },
+    /// Granular Bond numbers of a scenario or of ratios α, β, φ; flow-aid design (chapter 5)
+    /// and its phase diagram (Fig. 31).
+    Bond(cli::bond::BondArgs),
     /// Print the GPU adapter, its backend and limits.
     Info,
     /// Throughput of the peers' rotating drums (particle-steps per second).
@@ -54,6 +57,7 @@ fn execute(command: Command) -> Result<ExitCode, Box<dyn std::error::Error>> {
         Command::Render(args) => cli::render::render(args)?,
         Command::Export(args) => cli::export::export(args)?,
         Command::Check { scenario } => cli::check::check(&scenario)?,
+        Command::Bond(args) => cli::bond::bond(args)?,
         Command::Info => cli::info::info()?,
         Command::Bench(args) => kiln::bench::run_bench(&args)?,
         Command::Accuracy(args) => kiln::accuracy::run_accuracy(&args)?,

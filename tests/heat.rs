@@ -427,7 +427,8 @@ fn time_step_past_the_thermal_criterion_is_refused_with_the_safe_step() {
 #[test]
 fn wall_contact_histogram_and_radial_profiles_summarise_known_inputs() {
     use kiln::analysis::contacts::contact_times;
-    use kiln::analysis::profiles::{free_surface_angle, radial_profiles};
+    use kiln::analysis::profiles::radial_profiles;
+    use kiln::analysis::repose::dynamic_angle;
     // 10 contacts of 1 step, 10 of 8..15 steps: median in the first bin, mean between.
     let mut hist = vec![0u32; 32];
     hist[0] = 10;
@@ -463,17 +464,14 @@ fn wall_contact_histogram_and_radial_profiles_summarise_known_inputs() {
                 p.position.push(DVec3::new(xr, yr, 0.0));
                 p.temperature.push(300.0 + 100.0 * (x * x + y * y).sqrt());
                 p.body.push(0);
+                p.radius.push(0.005);
             }
         }
     }
     p.n_free = p.position.len();
-    let angle = free_surface_angle(&p, 0.02).unwrap();
-    assert!(
-        (angle - tilt).abs() < 0.05,
-        "surface at {} deg",
-        angle.to_degrees()
-    );
-    let profiles = radial_profiles(&p, &[90.0], 0.02, 0.011).unwrap();
+    let angle = dynamic_angle(&p, 0.8, 0.02).unwrap().angle_deg;
+    assert!((angle - 30.0).abs() < 3.0, "surface at {angle} deg");
+    let profiles = radial_profiles(&p, 0.8, &[90.0], 0.02, 0.011).unwrap();
     // Perpendicular into the bed, T rises linearly with distance: 100 K per metre.
     for &(s, t, _) in &profiles[0].points {
         assert!((t - (300.0 + 100.0 * s)).abs() < 1.5, "T({s}) = {t}");

@@ -4,7 +4,7 @@
 
 use super::rigs;
 use super::{Point, Study};
-use crate::analysis::{mixing::mixing, profiles::free_surface_angle};
+use crate::analysis::{mixing::mixing, repose::dynamic_angle};
 use crate::gpu::{GpuContext, GpuSimulation};
 
 /// What one drum run produced.
@@ -48,8 +48,8 @@ fn drum_run(
         // The dynamic angle of repose: the fitted free surface, averaged over the second half.
         if 2 * k > samples {
             angles.push(
-                free_surface_angle(&p, 2.0 * scene.max_radius())
-                    .map_or(f64::NAN, |a| a.to_degrees().abs()),
+                dynamic_angle(&p, drum_diameter(&scene), 2.0 * scene.max_radius())
+                    .map_or(f64::NAN, |f| f.angle_deg.abs()),
             );
         }
     }
@@ -126,4 +126,11 @@ pub fn stiffness_study(
         guard: None,
         failure: None,
     })
+}
+
+fn drum_diameter(scene: &crate::scene::Scene) -> f64 {
+    match scene.container {
+        crate::scene::Container::Tumbler { diameter, .. } => diameter,
+        _ => 0.0,
+    }
 }

@@ -53,7 +53,7 @@ pub fn binary_ratios(alpha: f64, beta: f64, phi: f64) -> (f64, f64) {
 
 /// Eq. 3.1 over a pair of body types of the table: Γ of the pair (its mixing or wall rule),
 /// R* of the two radii, and the lighter particle's mass (the wall is immovable).
-fn table_bond_number(table: &PairTable, a: usize, b: usize, gravity: f64) -> f64 {
+pub fn table_bond_number(table: &PairTable, a: usize, b: usize, gravity: f64) -> f64 {
     let (ba, bb) = (table.body(a), table.body(b));
     let r_star = effective_radius(ba.radius, bb.radius);
     2.0 * std::f64::consts::PI * table.pair(a, b).surface_energy * r_star

@@ -2,6 +2,8 @@
 
 pub mod bond;
 pub mod contacts;
+pub mod flow_aid;
 pub mod heating;
 pub mod mixing;
 pub mod profiles;
+pub mod repose;

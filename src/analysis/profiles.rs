@@ -13,34 +13,12 @@ pub struct Profile {
     pub points: Vec<(f64, f64, usize)>,
 }
 
-/// The free surface's slope angle [rad] (counter-clockwise from +x): a least-squares line
-/// through the highest free particle of each column `cell` wide.
-pub fn free_surface_angle(p: &Particles, cell: f64) -> Option<f64> {
-    use std::collections::BTreeMap;
-    let mut top: BTreeMap<i64, f64> = BTreeMap::new();
-    for x in &p.position[..p.n_free] {
-        let e = top
-            .entry((x.x / cell).floor() as i64)
-            .or_insert(f64::NEG_INFINITY);
-        *e = e.max(x.y);
-    }
-    let points: Vec<(f64, f64)> = top
-        .iter()
-        .map(|(&k, &y)| ((k as f64 + 0.5) * cell, y))
-        .collect();
-    // Drop the outermost columns, where the surface meets the wall.
-    let inner = if points.len() > 4 {
-        &points[1..points.len() - 1]
-    } else {
-        &points[..]
-    };
-    super::heating::fit_line(inner).map(|f| f.slope.atan())
-}
-
-/// Profiles along lines from the axis (origin of x–y) at `angles_deg` from the free surface,
-/// turning into the bed; particles within `half_width` of a line, binned by distance `cell`.
+/// Profiles along lines from the axis (origin of x–y) at `angles_deg` from the free surface
+/// (`super::repose::dynamic_angle` of a drum `diameter` across), turning into the bed;
+/// particles within `half_width` of a line, binned by distance `cell`.
 pub fn radial_profiles(
     p: &Particles,
+    diameter: f64,
     angles_deg: &[f64],
     cell: f64,
     half_width: f64,
@@ -48,7 +26,9 @@ pub fn radial_profiles(
     if p.temperature.len() < p.n_free {
         return None;
     }
-    let surface = free_surface_angle(p, cell)?;
+    let surface = super::repose::dynamic_angle(p, diameter, cell)?
+        .angle_deg
+        .to_radians();
     let tangent = DVec2::new(surface.cos(), surface.sin());
     // Into the bed: the normal pointing down (away from the empty upper part).
     let normal = DVec2::new(tangent.y, -tangent.x);

@@ -2,6 +2,7 @@
 //! `main.rs`) and calls the library's stages. `bench` and `accuracy` are library modules
 //! (`kiln::bench`, `kiln::accuracy`) called directly.
 
+pub mod bond;
 pub mod check;
 pub mod export;
 pub mod info;

@@ -123,6 +123,17 @@ pub fn run(args: RunArgs) -> Result<ExitCode, Box<dyn std::error::Error>> {
         );
         poor_fit("k_mix", "ln IS", &m.fit);
     }
+    if let Some(r) = &s.repose {
+        println!(
+            "repose:     dynamic angle {:.1} deg (sd {:.1} deg over {} samples, t = {} to {} s) -> {}",
+            r.mean_deg,
+            r.std_deg,
+            r.samples,
+            seconds(r.window.0),
+            seconds(r.window.1),
+            r.path.display()
+        );
+    }
     if let Some(c) = &s.wall_contacts {
         println!(
             "wall contacts: {} ended, mean duration {:.3e} s, median {:.3e} s (wall_contacts.csv)",

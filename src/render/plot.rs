@@ -9,6 +9,13 @@ use plotters::prelude::*;
 static FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
 static REGISTER: Once = Once::new();
 
+/// Registers the compiled-in font as "sans-serif" (once).
+pub(super) fn register_font() {
+    REGISTER.call_once(|| {
+        let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, FONT);
+    });
+}
+
 /// Why a plot could not be drawn.
 #[derive(Debug, thiserror::Error)]
 #[error("cannot plot {path}: {reason}")]
@@ -99,9 +106,7 @@ pub fn scaled_plot(
         path: path.display().to_string(),
         reason: e.to_string(),
     };
-    REGISTER.call_once(|| {
-        let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, FONT);
-    });
+    register_font();
     let all = series
         .iter()
         .flat_map(|s| s.points.iter())

@@ -33,7 +33,9 @@ mod vtk_series;
 pub use checkpoint::{checkpoint_path, latest_state, CHECKPOINT_FILE, STATE_FILE};
 pub use progress::{clock, seconds, PROGRESS_LINE_SECONDS};
 pub use record::RunRecord;
-pub use report::{CollisionRecorder, HeatingSummary, MixingSummary, MIXING_CELL_DIAMETERS};
+pub use report::{
+    CollisionRecorder, HeatingSummary, MixingSummary, ReposeSummary, MIXING_CELL_DIAMETERS,
+};
 pub use state_file::{check_belongs, read_state_file, write_state_file, StateFile, STATE_FORMAT};
 
 /// Why a run stopped early.
@@ -121,6 +123,8 @@ pub struct RunSummary {
     /// Heated scenes: durations of the wall–particle contacts that ended during the run
     /// (written to wall_contacts.csv).
     pub wall_contacts: Option<crate::analysis::contacts::ContactTimes>,
+    /// Rotating tumblers: the dynamic angle of repose (repose.csv, repose.png).
+    pub repose: Option<ReposeSummary>,
     /// VTK collections written.
     pub vtk: Vec<PathBuf>,
 }
@@ -245,6 +249,13 @@ pub fn run_scene(
     let track_mixing = scene.species.len() >= 2
         && matches!(scene.container, crate::scene::Container::Tumbler { .. });
     let mixing_every = (t.total_steps / t.stats_every / 200).max(1);
+    // Rotating tumblers: the dynamic angle of repose at the same samples.
+    let drum = match scene.container {
+        crate::scene::Container::Tumbler {
+            diameter, omega, ..
+        } if omega > 0.0 => Some(diameter),
+        _ => None,
+    };
     if matches!(scene.container, crate::scene::Container::Collision { .. })
         && record.collision.is_none()
     {
@@ -280,14 +291,27 @@ pub fn run_scene(
             last = sim.stats();
             stats_log.write(&last)?;
             record_row(&mut record, &last);
-            if track_mixing && (sim.step() / t.stats_every).is_multiple_of(mixing_every) {
+            if (track_mixing || drum.is_some())
+                && (sim.step() / t.stats_every).is_multiple_of(mixing_every)
+            {
                 let state = sim.read_state()?;
-                if let Some(m) = crate::analysis::mixing::mixing(
-                    &state.particles,
-                    0,
-                    MIXING_CELL_DIAMETERS * 2.0 * scene.max_radius(),
-                ) {
+                let d = 2.0 * scene.max_radius();
+                if let Some(m) = track_mixing
+                    .then(|| {
+                        crate::analysis::mixing::mixing(
+                            &state.particles,
+                            0,
+                            MIXING_CELL_DIAMETERS * d,
+                        )
+                    })
+                    .flatten()
+                {
                     record.mixing.push((last.time, m));
+                }
+                if let Some(fit) = drum.and_then(|diameter| {
+                    crate::analysis::repose::dynamic_angle(&state.particles, diameter, d)
+                }) {
+                    record.surface_angles.push((last.time, fit.angle_deg.abs()));
                 }
             }
         }
@@ -382,6 +406,7 @@ pub fn run_scene(
         None
     };
     report::energy_plot(scene, &record.energies)?;
+    let repose = report::repose_summary(scene, &record.surface_angles)?;
     if let Some(recorder) = &record.collision {
         recorder.write(scene)?;
     }
@@ -401,6 +426,7 @@ pub fn run_scene(
         heating,
         mixing,
         wall_contacts,
+        repose,
         vtk: scene
             .vtk
             .iter()

@@ -28,6 +28,87 @@ pub struct MixingSummary {
     pub path: PathBuf,
 }
 
+/// The dynamic angle of repose of a rotating tumbler run: the free surface's inclination
+/// (`analysis::repose`) averaged over the last revolution after settling (or the whole
+/// rotating part, if shorter).
+#[derive(Clone, Debug)]
+pub struct ReposeSummary {
+    /// Mean and standard deviation over the window [degrees].
+    pub mean_deg: f64,
+    pub std_deg: f64,
+    /// The window averaged [s] and the samples in it.
+    pub window: (f64, f64),
+    pub samples: usize,
+    pub path: PathBuf,
+}
+
+/// Writes repose.csv and repose.png and averages the angle over the last revolution.
+pub(super) fn repose_summary(
+    scene: &Scene,
+    angles: &[(f64, f64)],
+) -> Result<Option<ReposeSummary>, RunError> {
+    let crate::scene::Container::Tumbler { omega, .. } = scene.container else {
+        return Ok(None);
+    };
+    let Some(&(end, _)) = angles.last() else {
+        return Ok(None);
+    };
+    let path = scene.output.join("repose.csv");
+    let mut out = String::from("time_s,dynamic_angle_of_repose_deg\n");
+    for (t, a) in angles {
+        out.push_str(&format!("{t:?},{a:?}\n"));
+    }
+    std::fs::write(&path, out).map_err(io_err(&path))?;
+    let settle = scene.time.settle_steps as f64 * scene.time.dt;
+    let start = settle.max(end - std::f64::consts::TAU / omega);
+    let window: Vec<f64> = angles
+        .iter()
+        .filter(|(t, _)| *t > start)
+        .map(|(_, a)| *a)
+        .collect();
+    if window.is_empty() {
+        return Ok(None);
+    }
+    let n = window.len() as f64;
+    let mean = window.iter().sum::<f64>() / n;
+    let std = (window.iter().map(|a| (a - mean).powi(2)).sum::<f64>() / n).sqrt();
+    let plot_path = path.with_extension("png");
+    let band = [(start, mean), (end, mean)];
+    line_plot(
+        &plot_path,
+        &format!("{}: dynamic angle of repose", scene.name),
+        "time [s]",
+        "free-surface angle [deg]",
+        &[
+            Series {
+                name: "fitted over the middle half of the drum",
+                points: angles,
+                markers: true,
+            },
+            Series {
+                name: &if start > settle {
+                    format!("mean over the last revolution {mean:.1} deg")
+                } else {
+                    format!("mean after settling (under a revolution) {mean:.1} deg")
+                },
+                points: &band,
+                markers: false,
+            },
+        ],
+    )
+    .map_err(|e| RunError::Io {
+        path: plot_path.clone(),
+        source: std::io::Error::other(e),
+    })?;
+    Ok(Some(ReposeSummary {
+        mean_deg: mean,
+        std_deg: std,
+        window: (start, end),
+        samples: window.len(),
+        path,
+    }))
+}
+
 /// The apparent heat transfer coefficient of a heated tumbler run (eq. 6.3).
 #[derive(Clone, Debug)]
 pub struct HeatingSummary {
@@ -277,12 +358,19 @@ pub(super) fn mixing_summary(
 /// profiles.csv and profiles.png.
 pub(super) fn write_profiles(scene: &Scene, state: &SimState) -> Result<(), RunError> {
     let d = 2.0 * scene.max_radius();
+    let crate::scene::Container::Tumbler { diameter, .. } = scene.container else {
+        return Ok(());
+    };
     let Some(heat) = &scene.heat else {
         return Ok(());
     };
-    let Some(profiles) =
-        crate::analysis::profiles::radial_profiles(&state.particles, &heat.profile_angles, d, d)
-    else {
+    let Some(profiles) = crate::analysis::profiles::radial_profiles(
+        &state.particles,
+        diameter,
+        &heat.profile_angles,
+        d,
+        d,
+    ) else {
         return Ok(());
     };
     let path = scene.output.join("profiles.csv");

@@ -1,0 +1,88 @@
+//! The free surface of a bed and its angle of repose (chapter 5): static for a heap left in a
+//! hopper, dynamic for the rolling bed of a tumbler. One measure serves both, and the radial
+//! temperature profiles of chapter 6 read their surface from it too.
+//!
+//! The surface: the bed is cut into vertical columns `column` wide over the fit range; in each,
+//! the surface height is the top (y + r) of the highest particle still joined to the bed — a
+//! particle separated from the next one below by more than [`DETACHED_GAP`] diameters is a
+//! saltating grain in flight and is passed over. A least-squares line through the column
+//! heights gives the slope; the angle is its inclination from the horizontal (x), positive
+//! when the surface rises towards +x.
+
+use crate::analysis::heating::{fit_line, LineFit};
+use crate::state::Particles;
+
+/// A grain whose centre lies more than this many diameters above the next one in its column
+/// is in flight, not part of the surface.
+pub const DETACHED_GAP: f64 = 1.5;
+
+/// Columns needed for a fit.
+pub const MIN_COLUMNS: usize = 4;
+
+/// A fitted free surface.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SurfaceFit {
+    /// Inclination from the horizontal [degrees], positive rising towards +x.
+    pub angle_deg: f64,
+    /// The line y = slope x + intercept through the column heights [m].
+    pub line: LineFit,
+    /// The x range fitted [m].
+    pub range: (f64, f64),
+    /// (column centre x, surface height y) [m] of the columns fitted.
+    pub points: Vec<(f64, f64)>,
+}
+
+/// The free surface of the free particles over `range` in x, in columns `column` wide.
+pub fn free_surface(p: &Particles, column: f64, range: (f64, f64)) -> Option<SurfaceFit> {
+    let (lo, hi) = range;
+    if !(column > 0.0 && hi > lo) {
+        return None;
+    }
+    let n_cols = ((hi - lo) / column).floor() as usize;
+    let mut columns: Vec<Vec<(f64, f64)>> = vec![Vec::new(); n_cols];
+    for i in 0..p.n_free {
+        let x = p.position[i];
+        let k = ((x.x - lo) / column).floor();
+        if k >= 0.0 && (k as usize) < n_cols {
+            columns[k as usize].push((x.y, p.radius[i]));
+        }
+    }
+    let points: Vec<(f64, f64)> = columns
+        .iter_mut()
+        .enumerate()
+        .filter_map(|(k, col)| {
+            col.sort_by(|a, b| b.0.total_cmp(&a.0));
+            // Walk down from the highest grain to the first joined to the one below it.
+            let top = col
+                .windows(2)
+                .find(|w| w[0].0 - w[1].0 <= DETACHED_GAP * 2.0 * w[0].1)
+                .map(|w| w[0])
+                .or_else(|| (col.len() == 1).then(|| col[0]))?;
+            Some((lo + (k as f64 + 0.5) * column, top.0 + top.1))
+        })
+        .collect();
+    if points.len() < MIN_COLUMNS {
+        return None;
+    }
+    let line = fit_line(&points)?;
+    Some(SurfaceFit {
+        angle_deg: line.slope.atan().to_degrees(),
+        line,
+        range,
+        points,
+    })
+}
+
+/// The fit range of a rolling bed in a drum of `diameter` centred on the axis: the middle
+/// half of the chord the surface cuts, i.e. x within ±`diameter`/4 of the axis, where the
+/// surface is straight (the reference's "auxiliary lines" of Figs. 35–37).
+pub fn tumbler_range(diameter: f64) -> (f64, f64) {
+    (-diameter / 4.0, diameter / 4.0)
+}
+
+/// The free surface of a rolling bed: fitted over [`tumbler_range`] in columns `column` wide.
+/// Its magnitude is the dynamic angle of repose (the bed of a drum turning clockwise rises to
+/// the left, so its `angle_deg` is negative).
+pub fn dynamic_angle(p: &Particles, diameter: f64, column: f64) -> Option<SurfaceFit> {
+    free_surface(p, column, tumbler_range(diameter))
+}
