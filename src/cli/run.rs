@@ -109,7 +109,7 @@ pub fn run(args: RunArgs) -> Result<ExitCode, Box<dyn std::error::Error>> {
     }
     if let Some(m) = &s.mixing {
         println!(
-            "mixing:     IS = {:.4} (Lacey {:.3}, Poole {:.2}) at the end; k_mix = {:.3e} 1/s (ln IS fit R2 = {:.3}, {} points){}{}{} -> {}",
+            "mixing:     IS = {:.4} (Lacey {:.3}, Poole {:.2}) at the end; k_mix = {:.3e} 1/s (ln IS fit R2 = {:.3}, {} points){}{}{}{} -> {}",
             m.last.intensity_of_segregation,
             m.last.lacey,
             m.last.poole,
@@ -117,6 +117,7 @@ pub fn run(args: RunArgs) -> Result<ExitCode, Box<dyn std::error::Error>> {
             m.fit.r_squared,
             m.fit.points,
             if m.k_mix <= 0.0 { "; IS did not decay over this run (too short to mix)" } else { "" },
+            m.asymptotic_is.map(|(is, n, from)| format!("; asymptotic IS {is:.4} (mean of {n} samples after t = {} s: the last half revolution, or the rotating part)", seconds(from))).unwrap_or_default(),
             m.peclet.map(|p| format!("; Pe = {p:.3}")).unwrap_or_default(),
             m.nusselt.map(|n| format!(", Nu = {n:.3}")).unwrap_or_default(),
             m.path.display()

@@ -20,6 +20,9 @@ pub struct MixingSummary {
     pub fit: crate::analysis::heating::LineFit,
     /// The last sample.
     pub last: crate::analysis::mixing::Mixing,
+    /// The asymptotic IS as the reference reports it: the mean over the last half revolution
+    /// (over the rotating part when that is shorter): (IS, samples averaged, from time [s]).
+    pub asymptotic_is: Option<(f64, usize, f64)>,
     /// Heated scenes: Péclet number 2π k_mix λ² / α_T (eq. 6.2) with λ the drum's equal-area
     /// diameter and α_T = k_s / (ρ_s c) (the bed's ε cancels), and Nusselt number h_T λ / k_bed
     /// with k_bed = k_s (1 − ε).
@@ -266,11 +269,23 @@ pub(super) fn mixing_summary(
     if rows.len() < 3 {
         return Ok(None);
     }
-    let mut out = String::from("time_s,intensity_of_segregation,lacey,poole,cells\n");
+    // Revolutions since the end of settling (0 where the container does not turn).
+    let settle_time = scene.time.settle_steps as f64 * scene.time.dt;
+    let revolutions = |t: f64| match scene.container {
+        crate::scene::Container::Tumbler { omega, .. } => {
+            ((t - settle_time) * omega / std::f64::consts::TAU).max(0.0)
+        }
+        _ => 0.0,
+    };
+    let mut out = String::from("time_s,revolutions,intensity_of_segregation,lacey,poole,cells\n");
     for (t, m) in rows {
         out.push_str(&format!(
-            "{t:?},{:?},{:?},{:?},{}\n",
-            m.intensity_of_segregation, m.lacey, m.poole, m.cells
+            "{t:?},{:?},{:?},{:?},{:?},{}\n",
+            revolutions(*t),
+            m.intensity_of_segregation,
+            m.lacey,
+            m.poole,
+            m.cells
         ));
     }
     std::fs::write(path, out).map_err(io_err(path))?;
@@ -344,10 +359,30 @@ pub(super) fn mixing_summary(
         }
     }
     let last = rows[rows.len() - 1].1;
+    let asymptotic_is = match scene.container {
+        crate::scene::Container::Tumbler { omega, .. } if omega > 0.0 => {
+            let end = rows[rows.len() - 1].0;
+            let from = settle.max(end - std::f64::consts::PI / omega);
+            let tail: Vec<f64> = rows
+                .iter()
+                .filter(|(t, _)| *t > from)
+                .map(|(_, m)| m.intensity_of_segregation)
+                .collect();
+            (!tail.is_empty()).then(|| {
+                (
+                    tail.iter().sum::<f64>() / tail.len() as f64,
+                    tail.len(),
+                    from,
+                )
+            })
+        }
+        _ => None,
+    };
     Ok(Some(MixingSummary {
         k_mix,
         fit,
         last,
+        asymptotic_is,
         peclet,
         nusselt,
         path: path.to_owned(),
