@@ -22,6 +22,18 @@ struct StepClock {
     wall_cos: f32,             // cos of the container angle after this step
     wall_sin: f32,             // sin of the same (the angle is clockwise positive)
     wall_omega: f32,           // container angular velocity after this step [rad/s]
+    plane_time: f32,           // simulated time at the start of this step (planar walls) [s]
+}
+
+// A planar wall (see laws/plane.rs): its point at time 0 as a position voxel and offset, its
+// motion, and its extent.
+struct Plane {
+    voxel: vec4<i32>,          // xyz: the point's position voxel
+    offset: vec4<f32>,         // xyz: the point's offset in it [m]; w: temperature [K] (< 0: none)
+    normal: vec4<f32>,         // xyz: unit normal towards the particles; w: half side along axis (< 0: infinite)
+    axis: vec4<f32>,           // xyz: in-plane unit axis of a rectangle; w: half side along normal x axis [m]
+    velocity: vec4<f32>,       // xyz: translation velocity while moving [m/s]; w: moves_from [s]
+    motion: vec4<f32>,         // x: moves_until [s]
 }
 
 // Constants of a contact between two body types (species or wall).

@@ -54,6 +54,18 @@ fn integrate(@builtin(global_invocation_id) gid: vec3<u32>) {
             heat = heat + slot_heat[slot_index(i, s)];
         }
     }
+    if (MODEL_PLANES) {
+        // The planar walls' effect (plane_contacts.wgsl), after the slots, as on the CPU.
+        let f = plane_effect[3u * i];
+        let t = plane_effect[3u * i + 1u];
+        force = force + f.xyz;
+        deepest = max(deepest, f.w);
+        torque = torque + t.xyz;
+        contacts = contacts + t.w;
+        if (MODEL_HEAT) {
+            heat = heat + plane_effect[3u * i + 2u].xy;
+        }
+    }
     var thermal_ratio = 0.0;
     if (MODEL_HEAT) {
         // Eq. 2.34, explicit: dT_i = dt sum_j Q_ij / (rho_i c_i V_i). Near 300 K an f32

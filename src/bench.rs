@@ -163,6 +163,7 @@ pub fn bench_case(
         step: 0,
         particles,
         contacts: Vec::new(),
+        plane_contacts: Vec::new(),
     };
     let mut sim = GpuSimulation::new(ctx, scene, &state)?;
     let settle = scene.time.settle_steps;
@@ -227,6 +228,7 @@ pub fn bench_render(ctx: &GpuContext) -> Result<(), Box<dyn std::error::Error>> 
         step: 0,
         particles,
         contacts: vec![],
+        plane_contacts: Vec::new(),
     };
     let opts = crate::render::RenderOptions {
         width: 1920,

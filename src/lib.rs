@@ -30,7 +30,7 @@
 //! stats_interval = 1.0e-7
 //! "#;
 //! let scene = parse_scene(text, Path::new("example.toml")).unwrap();
-//! let state = SimState { step: 0, particles: initial_particles(&scene).unwrap(), contacts: vec![] };
+//! let state = SimState { particles: initial_particles(&scene).unwrap(), ..Default::default() };
 //! let mut sim = CpuSimulation::new(&scene, &state);
 //! sim.advance_to(scene.time.total_steps);
 //! // An elastic head-on impact: the spheres bounce back with the speed they came in with.

@@ -37,6 +37,8 @@ pub struct Model {
     pub inverse_heat_capacity: Vec<f64>,
     /// Neighbour-list capacity per particle.
     pub max_neighbors: u32,
+    /// The scene's planar walls.
+    pub planes: Vec<crate::scene::Plane>,
 }
 
 impl Model {
@@ -89,6 +91,7 @@ impl Model {
             inverse,
             inverse_heat_capacity,
             max_neighbors,
+            planes: scene.planes.clone(),
         }
     }
 

@@ -208,13 +208,17 @@ impl PairHistory {
 }
 
 /// Everything needed to continue a run.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct SimState {
     /// Steps taken since the start of the run.
     pub step: u64,
     pub particles: Particles,
     /// Histories of the contacts open at `step`, sorted by (i, j).
     pub contacts: Vec<PairHistory>,
+    /// Histories of the open contacts with planar walls: `j` is the wall's index in the
+    /// scene's `[[wall]]` list; sorted by (i, j).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub plane_contacts: Vec<PairHistory>,
 }
 
 impl SimState {

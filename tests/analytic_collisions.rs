@@ -177,6 +177,7 @@ stats_interval = 0.01
             step: 0,
             particles,
             contacts: vec![],
+            plane_contacts: Vec::new(),
         },
     );
     sim.advance_to(50_000);

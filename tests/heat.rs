@@ -79,6 +79,7 @@ fn row_of_particles(n_free: usize, walls: usize, overlap: f64, temps: &[f64]) ->
             temperature_pending: vec![],
         },
         contacts: vec![],
+        plane_contacts: Vec::new(),
     }
 }
 

@@ -357,6 +357,7 @@ fn wgsl_contact_law_matches_rust_on_every_branch() {
         heat: true,
         adhesion: true,
         orientation: false,
+        planes: 0,
     };
     let gpu = run_probe(&ctx, all, &cases);
     let fams = families();
@@ -515,6 +516,7 @@ fn wgsl_contact_law_matches_rust_on_every_branch() {
         heat: false,
         adhesion: false,
         orientation: false,
+        planes: 0,
     };
     let elastic: Vec<usize> = (0..states.len())
         .filter(|&k| {

@@ -38,6 +38,7 @@ fn pair_state(orientation: [DQuat; 2], velocity: [DVec3; 2]) -> SimState {
             ..Default::default()
         },
         contacts: vec![],
+        plane_contacts: Vec::new(),
     }
 }
 

@@ -258,3 +258,35 @@ fn output_checkpoints_and_vtk_are_checked() {
     let msg = refused("diameter_d = 10", "diameter_d = 1000000");
     assert!(msg.contains("100000"), "the upper bound is stated: {msg}");
 }
+
+#[test]
+fn bad_planar_walls_are_refused_with_key_and_reason() {
+    let wall = |keys: &str| format!("[[wall]]\n{keys}\n[time]");
+    let cases = [
+        ("point = [0.0, 0.0, 0.0]\nnormal = [0.0, 0.0, 0.0]", "wall[0].normal", "non-zero"),
+        ("point = [0.0, nan, 0.0]\nnormal = [0.0, 1.0, 0.0]", "wall[0].point", "finite"),
+        ("point = [0.0, 0.0, 0.0]\nnormal = [0.0, 1.0, 0.0]\nsize = [0.01, 0.01]\naxis = [0.0, 1.0, 0.0]", "wall[0].axis", "in the plane"),
+        ("point = [0.0, 0.0, 0.0]\nnormal = [0.0, 1.0, 0.0]\nsize = [0.01, 0.01]", "wall[0].axis", "needs"),
+        ("point = [0.0, 0.0, 0.0]\nnormal = [0.0, 1.0, 0.0]\ntemperature = 400.0", "wall[0].temperature", "[heat]"),
+        ("point = [0.0, 0.0, 0.0]\nnormal = [0.0, 1.0, 0.0]\nvelocity = [0.1, 0.0, 0.0]\nmoves_from = 5.0", "wall[0].moves_from", "run ends"),
+        ("point = [0.0, 0.0, 0.0]\nnormal = [0.0, 0.0, 1.0]", "wall[0].normal", "periodic"),
+        ("point = [0.0, 0.0, 0.0]\nnormal = [0.0, 1.0, 0.0]\nmaterial = \"steel\"", "wall[0].material", "no such material"),
+    ];
+    for (keys, key, reason) in cases {
+        let msg = refused("[time]", &wall(keys));
+        assert!(msg.contains(key) && msg.contains(reason), "{keys}: {msg}");
+    }
+}
+
+#[test]
+fn a_wall_that_starts_inside_the_bed_is_refused() {
+    // A horizontal plane through the middle of the initial bed.
+    let text = GOOD.replacen(
+        "[time]",
+        "[[wall]]\nname = \"shelf\"\npoint = [0.0, 0.0, 0.0]\nnormal = [0.0, 1.0, 0.0]\n[time]",
+        1,
+    );
+    let scene = parse_scene(&text, Path::new("shelf.toml")).unwrap();
+    let err = kiln::setup::initial_particles(&scene).unwrap_err().to_string();
+    assert!(err.contains("\"shelf\" starts inside the bed"), "{err}");
+}

@@ -3,19 +3,22 @@
 //! WGSL structs (encase `ShaderType`s) lay out every field at the WGSL's offset.
 
 use encase::ShaderType;
-use glam::{Mat4, UVec3, Vec2, Vec3, Vec4};
+use glam::{IVec4, Mat4, UVec3, Vec2, Vec3, Vec4};
 use kiln::gpu::kernels::{compose, Kernel, KernelConstants, KERNELS};
-use kiln::gpu::params::{storage_bytes, uniform_bytes, PairParams, Reduced, StepClock, StepParams};
+use kiln::gpu::params::{
+    storage_bytes, uniform_bytes, PairParams, Plane, Reduced, StepClock, StepParams,
+};
 
-/// All 2^5 combinations of the `MODEL_*` switches.
+/// All 2^6 combinations of the `MODEL_*` switches (planar walls: none or two).
 fn every_model() -> impl Iterator<Item = KernelConstants> {
-    (0..32u32).map(|bits| KernelConstants {
+    (0..64u32).map(|bits| KernelConstants {
         max_neighbors: 24,
         plastic: bits & 1 != 0,
         damping: bits & 2 != 0,
         heat: bits & 4 != 0,
         adhesion: bits & 8 != 0,
         orientation: bits & 16 != 0,
+        planes: if bits & 32 != 0 { 2 } else { 0 },
     })
 }
 
@@ -127,7 +130,20 @@ fn rust_structs_mirror_wgsl_layouts() {
         StepClock {
             wall_cos: 1.0,
             wall_sin: 2.0,
-            wall_omega: 3.0
+            wall_omega: 3.0,
+            plane_time: 4.0
+        }
+    );
+    check_struct!(
+        m,
+        storage_bytes,
+        Plane {
+            voxel: IVec4::new(1, 2, 3, 4),
+            offset: Vec4::new(5.0, 6.0, 7.0, 8.0),
+            normal: Vec4::new(9.0, 10.0, 11.0, 12.0),
+            axis: Vec4::new(13.0, 14.0, 15.0, 16.0),
+            velocity: Vec4::new(17.0, 18.0, 19.0, 20.0),
+            motion: Vec4::new(21.0, 22.0, 23.0, 24.0)
         }
     );
     check_struct!(

@@ -38,6 +38,7 @@ pub fn initial_state(scene: &Scene) -> SimState {
         step: 0,
         particles: initial_particles(scene).unwrap_or_else(|e| panic!("{}: {e}", scene.name)),
         contacts: Vec::new(),
+        plane_contacts: Vec::new(),
     }
 }
 

@@ -6,6 +6,7 @@ use std::collections::BTreeMap;
 
 use glam::{DQuat, DVec3};
 
+use crate::laws::plane::plane_contact;
 use crate::laws::{contact_force, ContactGeometry, ContactHistory};
 use crate::model::Model;
 use crate::scene::Scene;
@@ -18,6 +19,8 @@ pub struct CpuSimulation {
     model: Model,
     state: SimState,
     history: BTreeMap<(u32, u32), ContactHistory>,
+    /// Contacts with planar walls, by (particle, wall).
+    plane_history: BTreeMap<(u32, u32), ContactHistory>,
     contacts: u64,
     max_overlap: f64,
     max_thermal_ratio: f64,
@@ -39,11 +42,17 @@ impl CpuSimulation {
             .iter()
             .map(|c| ((c.i, c.j), c.history()))
             .collect();
+        let plane_history = state
+            .plane_contacts
+            .iter()
+            .map(|c| ((c.i, c.j), c.history()))
+            .collect();
         CpuSimulation {
             scene: scene.clone(),
             model,
             state: state.clone(),
             history,
+            plane_history,
             contacts: 0,
             max_overlap: 0.0,
             max_thermal_ratio: 0.0,
@@ -52,6 +61,11 @@ impl CpuSimulation {
 
     pub fn state(&self) -> &SimState {
         &self.state
+    }
+
+    /// The history of the open contact of particle i with planar wall k, if there is one.
+    pub fn plane_history(&self, i: u32, k: u32) -> Option<ContactHistory> {
+        self.plane_history.get(&(i, k)).copied()
     }
 
     /// The history of the open contact between particles i < j, if there is one.
@@ -132,6 +146,49 @@ impl CpuSimulation {
                         heat[j] -= q;
                         conductance_sum[j] += hc;
                     }
+                }
+            }
+        }
+        // Planar walls: spheres of infinite radius and mass (laws/plane.rs), at their place and
+        // velocity at the start of the step.
+        let t = self.state.step as f64 * dt;
+        for (k, plane) in self.scene.planes.iter().enumerate() {
+            let point = plane.point + plane.displacement(t);
+            for i in 0..n_free {
+                let key = (i as u32, k as u32);
+                let old = self.plane_history.get(&key).copied();
+                let rel = self.minimum_image(p.position[i] - point);
+                let r = p.radius[i];
+                let Some(g) = plane_contact(rel, plane.normal, plane.rectangle, r) else {
+                    self.plane_history.remove(&key);
+                    continue;
+                };
+                if g.overlap <= 0.0 && old.is_none() {
+                    continue;
+                }
+                let lever = r - g.overlap;
+                let geo = ContactGeometry {
+                    normal: g.normal,
+                    overlap: g.overlap,
+                    r_star: r,
+                    relative_velocity: p.velocity[i] + p.omega[i].cross(g.normal * lever)
+                        - plane.velocity_at(t),
+                };
+                let pair = self.model.pairs.plane_pair(p.body[i] as usize, k);
+                let (out, hist) = contact_force(&geo, pair, &old.unwrap_or_default(), dt);
+                if out.open {
+                    self.plane_history.insert(key, hist);
+                    contacts += 1;
+                    deepest = deepest.max(g.overlap);
+                } else {
+                    self.plane_history.remove(&key);
+                }
+                force[i] += out.force;
+                torque[i] += out.torque_per_lever * lever;
+                if let (true, true, Some(tw)) = (heated, out.open, plane.temperature) {
+                    let hc = crate::laws::contact::contact_conductance(pair, out.contact_radius);
+                    heat[i] += hc * (tw - p.temperature[i]);
+                    conductance_sum[i] += hc;
                 }
             }
         }
@@ -233,6 +290,11 @@ impl CpuSimulation {
             .history
             .iter()
             .map(|(&(i, j), h)| PairHistory::new(i, j, h, 0))
+            .collect();
+        st.plane_contacts = self
+            .plane_history
+            .iter()
+            .map(|(&(i, k), h)| PairHistory::new(i, k, h, 0))
             .collect();
         st
     }

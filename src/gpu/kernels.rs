@@ -23,6 +23,7 @@ pub enum Access {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Kernel {
     ContactForces,
+    PlaneContacts,
     Integrate,
     BinCount,
     BinScan,
@@ -35,8 +36,9 @@ pub enum Kernel {
 
 impl Kernel {
     /// All kernels, in [`KERNELS`] order.
-    pub const ALL: [Kernel; 9] = [
+    pub const ALL: [Kernel; 10] = [
         Kernel::ContactForces,
+        Kernel::PlaneContacts,
         Kernel::Integrate,
         Kernel::BinCount,
         Kernel::BinScan,
@@ -82,6 +84,7 @@ const LAWS: [&str; 6] = [
 ];
 const CONTACT_FORCES: &str = include_str!("../../shaders/contact_forces.wgsl");
 const INTEGRATE: &str = include_str!("../../shaders/integrate.wgsl");
+const PLANE_CONTACTS: &str = include_str!("../../shaders/plane_contacts.wgsl");
 const BIN: &str = include_str!("../../shaders/bin.wgsl");
 const NEIGHBORS: &str = include_str!("../../shaders/neighbors.wgsl");
 const REDUCE: &str = include_str!("../../shaders/reduce.wgsl");
@@ -90,7 +93,7 @@ use Access::{Read, ReadWrite, Uniform};
 use Buffer as B;
 
 /// Every kernel of the step, indexed by [`Kernel`].
-pub static KERNELS: [KernelSpec; 9] = [
+pub static KERNELS: [KernelSpec; 10] = [
     KernelSpec {
         kernel: Kernel::ContactForces,
         entry: "contact_forces",
@@ -122,6 +125,30 @@ pub static KERNELS: [KernelSpec; 9] = [
         ],
     },
     KernelSpec {
+        kernel: Kernel::PlaneContacts,
+        entry: "plane_contacts",
+        source: PLANE_CONTACTS,
+        uses_grid: false,
+        uses_laws: true,
+        uses_clock: true,
+        bindings: &[
+            (B::Params, Uniform),
+            (B::Pos, Read),
+            (B::PosCell, Read),
+            (B::Vel, Read),
+            (B::Omega, Read),
+            (B::Body, Read),
+            (B::Temp, Read),
+            (B::Planes, Read),
+            (B::PlanePairs, Read),
+            (B::PlaneHistA, ReadWrite),
+            (B::PlaneHistB, ReadWrite),
+            (B::PlaneHistC, ReadWrite),
+            (B::PlaneEffect, ReadWrite),
+            (B::ContactTimes, ReadWrite),
+        ],
+    },
+    KernelSpec {
         kernel: Kernel::Integrate,
         entry: "integrate",
         source: INTEGRATE,
@@ -142,6 +169,7 @@ pub static KERNELS: [KernelSpec; 9] = [
             (B::ContactStats, ReadWrite),
             (B::Temp, ReadWrite),
             (B::SlotHeat, Read),
+            (B::PlaneEffect, Read),
         ],
     },
     KernelSpec {
@@ -281,6 +309,8 @@ pub struct KernelConstants {
     pub adhesion: bool,
     /// The scene reads particle orientations (an orientation image): quaternions are advanced.
     pub orientation: bool,
+    /// Planar walls (`N_PLANES`; 0 compiles the plane pass and its sums out).
+    pub planes: u32,
 }
 
 impl KernelConstants {
@@ -293,11 +323,24 @@ impl KernelConstants {
     ) -> Self {
         KernelConstants {
             max_neighbors,
-            plastic: pairs.pairs().iter().any(|p| p.yield_pressure.is_some()),
-            damping: pairs.pairs().iter().any(|p| p.damping > 0.0),
+            plastic: pairs
+                .pairs()
+                .iter()
+                .chain(pairs.plane_pairs())
+                .any(|p| p.yield_pressure.is_some()),
+            damping: pairs
+                .pairs()
+                .iter()
+                .chain(pairs.plane_pairs())
+                .any(|p| p.damping > 0.0),
             heat,
-            adhesion: pairs.pairs().iter().any(|p| p.surface_energy > 0.0),
+            adhesion: pairs
+                .pairs()
+                .iter()
+                .chain(pairs.plane_pairs())
+                .any(|p| p.surface_energy > 0.0),
             orientation,
+            planes: pairs.n_planes() as u32,
         }
     }
 }
@@ -329,8 +372,17 @@ fn prelude(entry: &str, c: KernelConstants) -> String {
          const MODEL_DAMPING: bool = {};\n\
          const MODEL_HEAT: bool = {};\n\
          const MODEL_ADHESION: bool = {};\n\
-         const MODEL_ORIENTATION: bool = {};\n",
-        c.max_neighbors, c.plastic, c.damping, c.heat, c.adhesion, c.orientation
+         const MODEL_ORIENTATION: bool = {};\n\
+         const N_PLANES: u32 = {}u;\n\
+         const MODEL_PLANES: bool = {};\n",
+        c.max_neighbors,
+        c.plastic,
+        c.damping,
+        c.heat,
+        c.adhesion,
+        c.orientation,
+        c.planes,
+        c.planes > 0
     )
 }
 

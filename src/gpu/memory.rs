@@ -4,7 +4,7 @@
 
 use super::buffers::{Buffer, CONTACT_TIME_BINS};
 use super::kernels::REDUCE_THREADS;
-use super::params::{storage_bytes, uniform_bytes, PairParams, Reduced, StepParams};
+use super::params::{storage_bytes, uniform_bytes, PairParams, Plane, Reduced, StepParams};
 use crate::scene::{Container, Scene};
 
 /// What sizes the GPU buffers.
@@ -15,6 +15,8 @@ pub struct Layout {
     pub max_neighbors: u64,
     pub n_cells: u64,
     pub n_body_types: u64,
+    /// Planar walls.
+    pub n_planes: u64,
     pub adhesive: bool,
     pub heated: bool,
 }
@@ -49,6 +51,7 @@ impl Layout {
             max_neighbors: crate::model::neighbor_capacity(scene) as u64,
             n_cells: n_cells.min(u64::MAX as f64) as u64,
             n_body_types: scene.pairs.len() as u64,
+            n_planes: scene.planes.len() as u64,
             adhesive: scene.pairs.pairs().iter().any(|p| p.surface_energy > 0.0),
             heated: scene.heat.is_some(),
         }
@@ -64,6 +67,11 @@ impl Buffer {
             storage_bytes(&vec![PairParams::default(); 1]).len(),
             storage_bytes(&vec![PairParams::default(); 2]).len(),
         );
+        let plane_stride = stride(
+            storage_bytes(&vec![Plane::default(); 1]).len(),
+            storage_bytes(&vec![Plane::default(); 2]).len(),
+        );
+        let plane_slots = l.n_free * l.n_planes;
         let reduced_stride = stride(
             storage_bytes(&vec![Reduced::default(); 1]).len(),
             storage_bytes(&vec![Reduced::default(); 2]).len(),
@@ -72,6 +80,17 @@ impl Buffer {
             Buffer::Params => uniform_bytes(&StepParams::default()).len() as u64,
             Buffer::Body => 4 * n,
             Buffer::Pairs => pair_stride * l.n_body_types * l.n_body_types,
+            Buffer::Planes => plane_stride * l.n_planes,
+            Buffer::PlanePairs => pair_stride * (l.n_body_types - 1) * l.n_planes,
+            Buffer::PlaneHistA | Buffer::PlaneHistB => 16 * plane_slots,
+            Buffer::PlaneHistC => {
+                if l.adhesive {
+                    16 * plane_slots
+                } else {
+                    0
+                }
+            }
+            Buffer::PlaneEffect => 48 * plane_slots.min(l.n_free),
             Buffer::WallRef => 16 * (n - l.n_free),
             Buffer::Pos
             | Buffer::PosBuild

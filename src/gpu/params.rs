@@ -31,6 +31,18 @@ pub struct StepClock {
     pub wall_cos: f32,
     pub wall_sin: f32,
     pub wall_omega: f32,
+    pub plane_time: f32,
+}
+
+/// A planar wall as the kernels read it (`Plane` in common.wgsl).
+#[derive(Clone, Copy, Debug, Default, PartialEq, ShaderType)]
+pub struct Plane {
+    pub voxel: glam::IVec4,
+    pub offset: glam::Vec4,
+    pub normal: glam::Vec4,
+    pub axis: glam::Vec4,
+    pub velocity: glam::Vec4,
+    pub motion: glam::Vec4,
 }
 
 /// Reduced statistics read back after each batch.

@@ -6,7 +6,9 @@ use glam::{DQuat, DVec3, IVec3, IVec4, Vec4};
 use super::buffers::{Buffer, GpuBuffers, CONTACT_TIME_BINS};
 use super::context::{GpuContext, GpuError};
 use super::kernels::REDUCE_THREADS;
-use super::params::{storage_bytes, uniform_bytes, PairParams, Reduced, StepParams};
+use super::params::{
+    storage_bytes, uniform_bytes, PairParams, Plane as GpuPlane, Reduced, StepParams,
+};
 use super::readback::read_buffer;
 use crate::laws::history::{
     history_age, history_is_open, pack_history, unpack_history, PackedHistory,
@@ -23,6 +25,8 @@ pub struct GpuState {
     pub n_cells: u32,
     /// Whether temperatures are kept (heated scenes).
     pub heated: bool,
+    /// Planar walls.
+    pub n_planes: u32,
     /// How positions are split into cells and offsets.
     pub frame: PositionFrame,
 }
@@ -116,6 +120,41 @@ impl GpuState {
             .map(|i| split[i].1.as_vec3().extend(f(p.radius[i])))
             .collect();
         let cells: Vec<IVec4> = split.iter().map(|(c, _)| c.extend(0)).collect();
+        // Planar walls: their points split like positions (voxel + offset), so that a sphere's
+        // distance from a plane is as precise as a pair's separation; histories per (wall,
+        // particle), wall-major.
+        let n_planes = model.planes.len();
+        let planes: Vec<GpuPlane> = model
+            .planes
+            .iter()
+            .map(|pl| {
+                let (voxel, offset) = frame.split(pl.point);
+                let (axis, half_u, half_v) = pl.rectangle.unwrap_or((DVec3::X, -1.0, -1.0));
+                GpuPlane {
+                    voxel: voxel.extend(0),
+                    offset: offset.as_vec3().extend(f(pl.temperature.unwrap_or(-1.0))),
+                    normal: pl.normal.as_vec3().extend(f(half_u)),
+                    axis: axis.as_vec3().extend(f(half_v)),
+                    velocity: pl.velocity.as_vec3().extend(f(pl.moves.0)),
+                    motion: Vec4::new(f(pl.moves.1.min(f32::MAX as f64)), 0.0, 0.0, 0.0),
+                }
+            })
+            .collect();
+        let plane_slots = n_planes * p.n_free;
+        let mut plane_hist = [
+            vec![Vec4::ZERO; plane_slots],
+            vec![Vec4::ZERO; plane_slots],
+            vec![Vec4::ZERO; if adhesive { plane_slots } else { 0 }],
+        ];
+        for c in &state.plane_contacts {
+            let slot = c.j as usize * p.n_free + c.i as usize;
+            let packed = pack_history(&c.history(), c.age as f32);
+            plane_hist[0][slot] = Vec4::from_array(packed.a);
+            plane_hist[1][slot] = Vec4::from_array(packed.b);
+            if adhesive {
+                plane_hist[2][slot] = Vec4::from_array(packed.c);
+            }
+        }
         let zeros4 = vec![Vec4::ZERO; slots];
         let per_free = vec![0u32; p.n_free.max(1)];
         let per_particle = vec![0u32; p.len().max(1)];
@@ -133,6 +172,20 @@ impl GpuState {
                         .map(PairParams::from)
                         .collect::<Vec<_>>(),
                 ),
+                Buffer::Planes if n_planes > 0 => storage_bytes(&planes),
+                Buffer::PlanePairs if n_planes > 0 => storage_bytes(
+                    &model
+                        .pairs
+                        .plane_pairs()
+                        .iter()
+                        .map(PairParams::from)
+                        .collect::<Vec<_>>(),
+                ),
+                Buffer::PlaneHistA => bytes(&plane_hist[0]),
+                Buffer::PlaneHistB => bytes(&plane_hist[1]),
+                Buffer::PlaneHistC => bytes(&plane_hist[2]),
+                Buffer::PlaneEffect => bytes(&vec![Vec4::ZERO; 3 * p.n_free.min(plane_slots)]),
+                Buffer::Planes | Buffer::PlanePairs => Vec::new(),
                 Buffer::WallRef => bytes(
                     &p.wall_reference
                         .iter()
@@ -197,6 +250,7 @@ impl GpuState {
             n_free: p.n_free as u32,
             n_total: p.len() as u32,
             max_neighbors: model.max_neighbors,
+            n_planes: model.planes.len() as u32,
             n_cells: params.n_cells,
             heated,
             frame,
@@ -298,10 +352,37 @@ impl GpuState {
                 }
             }
         }
+        let mut plane_contacts = Vec::new();
+        let n_planes = self.n_planes as usize;
+        if n_planes > 0 {
+            let plane_hist = [
+                read4(Buffer::PlaneHistA)?,
+                read4(Buffer::PlaneHistB)?,
+                read4(Buffer::PlaneHistC)?,
+            ];
+            for i in 0..n_free {
+                for k in 0..n_planes {
+                    let slot = k * n_free + i;
+                    let packed = Self::packed_history(
+                        [&plane_hist[0], &plane_hist[1], &plane_hist[2]],
+                        slot,
+                    );
+                    if history_is_open(packed.b) {
+                        plane_contacts.push(PairHistory::new(
+                            i as u32,
+                            k as u32,
+                            &unpack_history(&packed),
+                            history_age(packed.b) as u32,
+                        ));
+                    }
+                }
+            }
+        }
         Ok(SimState {
             step,
             particles,
             contacts,
+            plane_contacts,
         })
     }
 }

@@ -6,6 +6,7 @@ pub mod adhesion;
 pub mod contact;
 pub mod history;
 pub mod normal;
+pub mod plane;
 pub mod tangential;
 pub mod tangential_adhesion;
 pub mod timestep;

@@ -27,13 +27,8 @@ pub const THERMAL_COORDINATION: f64 = 12.0;
 /// Shortest Hertz contact time over every pair of body types that can touch, at speed `v` [s].
 pub fn shortest_contact_time(table: &PairTable, v: f64) -> f64 {
     table
-        .contact_pairs()
-        .map(|(a, b)| {
-            let (ba, bb) = (table.body(a), table.body(b));
-            let m_star = effective_mass(ba.mass, bb.mass);
-            let r_star = effective_radius(ba.radius, bb.radius);
-            hertz_contact_time(m_star, r_star, table.pair(a, b).e_star, v)
-        })
+        .contact_kinds()
+        .map(|(pair, r_star, m_star)| hertz_contact_time(m_star, r_star, pair.e_star, v))
         .fold(f64::INFINITY, f64::min)
 }
 
@@ -42,11 +37,9 @@ pub fn shortest_contact_time(table: &PairTable, v: f64) -> f64 {
 /// without adhesion.
 pub fn neck_dt_limit(table: &PairTable, v: f64) -> Option<f64> {
     table
-        .contact_pairs()
-        .filter(|&(a, b)| table.pair(a, b).surface_energy > 0.0)
-        .map(|(a, b)| {
-            let pair = table.pair(a, b);
-            let r_star = effective_radius(table.body(a).radius, table.body(b).radius);
+        .contact_kinds()
+        .filter(|(pair, _, _)| pair.surface_energy > 0.0)
+        .map(|(pair, r_star, _)| {
             let neck = 3.0
                 * (std::f64::consts::PI * pair.surface_energy / (4.0 * pair.e_star))
                     .powf(2.0 / 3.0)
@@ -76,6 +69,15 @@ pub fn thermal_dt_limit(table: &PairTable, v: f64) -> f64 {
                 limit = limit.min(THERMAL_RATIO_LIMIT * capacity / (THERMAL_COORDINATION * hc));
             }
         }
+        for k in 0..table.n_planes() {
+            let pair = table.plane_pair(s, k);
+            let a =
+                (body.radius * hertz_max_overlap(body.mass, body.radius, pair.e_star, v)).sqrt();
+            let hc = super::contact::contact_conductance(pair, a);
+            if hc > 0.0 {
+                limit = limit.min(THERMAL_RATIO_LIMIT * capacity / (THERMAL_COORDINATION * hc));
+            }
+        }
     }
     limit
 }
@@ -85,13 +87,8 @@ pub fn thermal_dt_limit(table: &PairTable, v: f64) -> f64 {
 /// counted: a vanishing surface energy has a vanishing neck that no force depends on.)
 pub fn smallest_overlap_scale(table: &PairTable, v: f64) -> f64 {
     table
-        .contact_pairs()
-        .map(|(a, b)| {
-            let (ba, bb) = (table.body(a), table.body(b));
-            let r_star = effective_radius(ba.radius, bb.radius);
-            let m_star = effective_mass(ba.mass, bb.mass);
-            hertz_max_overlap(m_star, r_star, table.pair(a, b).e_star, v)
-        })
+        .contact_kinds()
+        .map(|(pair, r_star, m_star)| hertz_max_overlap(m_star, r_star, pair.e_star, v))
         .fold(f64::INFINITY, f64::min)
 }
 

@@ -37,6 +37,9 @@ pub struct PairTable {
     conduction: Conduction,
     /// `bodies.len()²` pairs, row-major.
     pairs: Vec<Pair>,
+    /// Planar walls: one pair per species and plane, species-major.
+    plane_pairs: Vec<Pair>,
+    n_planes: usize,
 }
 
 impl PairTable {
@@ -102,7 +105,71 @@ impl PairTable {
             walls: wall.is_some(),
             conduction,
             pairs,
+            plane_pairs: Vec::new(),
+            n_planes: 0,
         }
+    }
+
+    /// The table with the scene's planar walls, each given as (material, held at a
+    /// temperature): a species against a plane pairs its material with the plane's under the
+    /// wall rules — the plane material's Γ, and conduction only with a plane held at a
+    /// temperature (scaled by Hc_WP/Hc_PP when the scene sets it).
+    pub fn with_planes(mut self, materials: &[Material], planes: &[(usize, bool)]) -> Self {
+        let species = self.wall();
+        self.n_planes = planes.len();
+        self.plane_pairs = (0..species)
+            .flat_map(|s| planes.iter().map(move |&p| (s, p)))
+            .map(|(s, (material, held))| {
+                let wall = &materials[material];
+                let mut pair = Pair::between(&materials[self.bodies[s].material], wall);
+                pair.surface_energy = wall.surface_energy;
+                pair.conductance = match self.conduction {
+                    Conduction::None => 0.0,
+                    _ if !held => 0.0,
+                    Conduction::InsulatedWalls => pair.conductance,
+                    Conduction::Walls { ratio } => pair.conductance * ratio,
+                };
+                pair
+            })
+            .collect();
+        self
+    }
+
+    /// Number of planar walls.
+    pub fn n_planes(&self) -> usize {
+        self.n_planes
+    }
+
+    /// The constants of species `s` against planar wall `k`.
+    pub fn plane_pair(&self, s: usize, k: usize) -> &Pair {
+        &self.plane_pairs[s * self.n_planes + k]
+    }
+
+    /// All species–plane pairs, species-major (`s * n_planes() + k`).
+    pub fn plane_pairs(&self) -> &[Pair] {
+        &self.plane_pairs
+    }
+
+    /// Every kind of contact the scene can make, as (pair, R*, m*): each species pair, each
+    /// species with the wall particles (if any), each species with each plane (R* = R,
+    /// m* = m: a plane is a sphere of infinite radius and mass).
+    pub fn contact_kinds(&self) -> impl Iterator<Item = (&Pair, f64, f64)> + '_ {
+        use super::{effective_mass, effective_radius};
+        let particles = self.contact_pairs().map(move |(a, b)| {
+            let (ba, bb) = (self.body(a), self.body(b));
+            (
+                self.pair(a, b),
+                effective_radius(ba.radius, bb.radius),
+                effective_mass(ba.mass, bb.mass),
+            )
+        });
+        let planes = (0..self.wall()).flat_map(move |s| {
+            (0..self.n_planes).map(move |k| {
+                let b = self.body(s);
+                (self.plane_pair(s, k), b.radius, b.mass)
+            })
+        });
+        particles.chain(planes)
     }
 
     /// Number of body types (species + 1).

@@ -182,6 +182,7 @@ pub fn run_scene(
                 step: 0,
                 particles: initial_particles(scene)?,
                 contacts: Vec::new(),
+                plane_contacts: Vec::new(),
             },
             RunRecord::default(),
         ),
@@ -257,6 +258,7 @@ pub fn run_scene(
         _ => None,
     };
     if matches!(scene.container, crate::scene::Container::Collision { .. })
+        && initial.particles.n_free == 2
         && record.collision.is_none()
     {
         record.collision = Some(CollisionRecorder::new(&initial, scene.time.dt));

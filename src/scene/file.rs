@@ -22,6 +22,35 @@ pub struct SceneFile {
     pub heat: Option<HeatFile>,
     /// Gravity vector [m/s²]; default (0, −9.81, 0), none for a collision rig.
     pub gravity: Option<[f64; 3]>,
+    /// Rigid planar walls (analytic planes or rectangles), in metres.
+    #[serde(default)]
+    pub wall: Vec<WallFile>,
+}
+
+/// A rigid planar wall: an infinite plane, or a rectangle of it; optionally held at a
+/// temperature, optionally translating at a constant velocity over a time window (a gate).
+#[derive(Clone, Debug, Default, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct WallFile {
+    /// Name in messages; default "wall<k>".
+    pub name: Option<String>,
+    /// A point of the plane [m] (a rectangle's centre).
+    pub point: [f64; 3],
+    /// Normal pointing to the side the particles are on (normalised on load).
+    pub normal: [f64; 3],
+    /// Material; default the container's wall material, else the first material.
+    pub material: Option<String>,
+    /// A rectangle's side lengths [m] along `axis` and along normal × axis; absent = infinite.
+    pub size: Option<[f64; 2]>,
+    /// In-plane direction of `size[0]` (needed with `size`).
+    pub axis: Option<[f64; 3]>,
+    /// Heated scenes: the wall's temperature [K]; absent = insulated.
+    pub temperature: Option<f64>,
+    /// Translation velocity [m/s] while moving.
+    pub velocity: Option<[f64; 3]>,
+    /// Simulated time the motion starts and ends [s]; default 0 and the end of the run.
+    pub moves_from: Option<f64>,
+    pub moves_until: Option<f64>,
 }
 
 #[derive(Clone, Debug, Deserialize, Serialize)]

@@ -82,6 +82,44 @@ pub enum Container {
     },
 }
 
+/// A rigid planar wall (section 5's hopper walls and gates; flat walls of the impact rigs):
+/// contacts with it follow the sphere–sphere laws with R* = R, m* = m and the pair constants
+/// of the particle's material against the wall's.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Plane {
+    pub name: String,
+    /// A point of the plane at time 0 [m].
+    pub point: DVec3,
+    /// Unit normal towards the particles' side.
+    pub normal: DVec3,
+    pub material: usize,
+    /// A rectangle: unit in-plane axis u and half sides (along u, along normal × u) [m].
+    pub rectangle: Option<(DVec3, f64, f64)>,
+    /// Heated scenes: held at this temperature [K]; `None` insulated.
+    pub temperature: Option<f64>,
+    /// Constant translation velocity [m/s] between `moves` = (from, until) [s].
+    pub velocity: DVec3,
+    pub moves: (f64, f64),
+}
+
+impl Plane {
+    /// The displacement from the plane's position at time 0 to time `t` [m].
+    pub fn displacement(&self, t: f64) -> DVec3 {
+        let (from, until) = self.moves;
+        self.velocity * (t.clamp(from, until) - from)
+    }
+
+    /// Its velocity at time `t` [m/s] (zero outside the motion window).
+    pub fn velocity_at(&self, t: f64) -> DVec3 {
+        let (from, until) = self.moves;
+        if t > from && t <= until {
+            self.velocity
+        } else {
+            DVec3::ZERO
+        }
+    }
+}
+
 impl Container {
     /// Length of the periodic z axis [m]; `None` where z is not periodic.
     pub fn periodic_length(&self) -> Option<f64> {
@@ -158,6 +196,8 @@ pub struct Scene {
     pub output: PathBuf,
     /// Image series written during a run.
     pub images: Vec<output::ImageSeries>,
+    /// Rigid planar walls.
+    pub planes: Vec<Plane>,
     /// VTK series written during the run.
     pub vtk: Vec<output::VtkSeries>,
     /// When and where checkpoints are written.

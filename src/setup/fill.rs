@@ -15,6 +15,13 @@ pub enum FillError {
     TooFull { sites: usize, wanted: usize },
     #[error("packing refused: {0}")]
     Packing(#[from] super::packing::PackingError),
+    #[error("wall \"{wall}\" starts inside the bed: it overlaps free particle {particle} by {percent:.1} % of its radius (at most {limit} %); move the wall or lower fill.level")]
+    WallInsideBed {
+        wall: String,
+        particle: usize,
+        percent: f64,
+        limit: f64,
+    },
 }
 
 /// Whether `p` (container frame) lies inside the cross-section with `margin` to spare.
@@ -66,6 +73,30 @@ fn container_volume(container: &Container) -> f64 {
         } => width * height * length,
         Container::Collision { .. } => 0.0,
     }
+}
+
+/// Refuses a bed that a planar wall cuts at time 0 (an overlap beyond the packing tolerance).
+fn check_planes(scene: &Scene, p: &Particles) -> Result<(), FillError> {
+    use super::packing::MAX_IMPORT_OVERLAP;
+    for plane in &scene.planes {
+        for i in 0..p.n_free {
+            let rel = p.position[i] - plane.point;
+            let Some(g) =
+                crate::laws::plane::plane_contact(rel, plane.normal, plane.rectangle, p.radius[i])
+            else {
+                continue;
+            };
+            if g.overlap > MAX_IMPORT_OVERLAP * p.radius[i] {
+                return Err(FillError::WallInsideBed {
+                    wall: plane.name.clone(),
+                    particle: i,
+                    percent: 100.0 * g.overlap / p.radius[i],
+                    limit: 100.0 * MAX_IMPORT_OVERLAP,
+                });
+            }
+        }
+    }
+    Ok(())
 }
 
 /// How many free and wall particles the scene's fill will build, counted without building them
@@ -202,6 +233,7 @@ pub fn initial_particles(scene: &Scene) -> Result<Particles, FillError> {
         temperature,
         temperature_pending: Vec::new(),
     };
+    check_planes(scene, &particles)?;
     for (i, p) in packed.iter().flatten().enumerate() {
         particles.velocity[i] = p.velocity;
         particles.omega[i] = p.omega;

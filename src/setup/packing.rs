@@ -386,12 +386,17 @@ fn check_packing(
         return Err(refuse(path, None, "holds no particles"));
     }
     if let Container::Collision { .. } = scene.container {
-        if particles.len() != 2 {
+        let allowed = if scene.planes.is_empty() {
+            2..=2
+        } else {
+            1..=2
+        };
+        if !allowed.contains(&particles.len()) {
             return Err(refuse(
                 path,
                 None,
                 format!(
-                    "a collision rig takes exactly 2 particles, the file has {}",
+                    "a collision rig takes two particles (or one with a [[wall]] to hit), the file has {}",
                     particles.len()
                 ),
             ));

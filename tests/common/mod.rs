@@ -25,6 +25,7 @@ pub fn initial_state(scene: &Scene) -> SimState {
         step: 0,
         particles: initial_particles(scene).expect("fill"),
         contacts: Vec::new(),
+        plane_contacts: Vec::new(),
     }
 }
 

@@ -4,7 +4,8 @@
 //! 1. `rebuild` (when due): bin the particles into cells (`bin_count`, `bin_scan`,
 //!    `bin_scatter`), build the Verlet lists (`build_neighbors`), carry each contact's history
 //!    to its new slot (`carry_history`), and make the new lists current;
-//! 2. `steps`: per step `contact_forces` then `integrate`;
+//! 2. `steps`: per step `contact_forces`, `plane_contacts` (scenes with planar walls), then
+//!    `integrate`;
 //! 3. `reduce`: `reduce_partial` and `reduce_final` into 64 bytes of statistics;
 //! 4. `readback`: the statistics and the guard flags to the host.
 //!
@@ -77,16 +78,25 @@ impl GpuSimulation<'_> {
         });
         let (n_free, n_total) = (self.state.n_free, self.state.n_total);
         let contact = &self.kernels.get(Kernel::ContactForces).pipeline;
+        let planes = &self.kernels.get(Kernel::PlaneContacts).pipeline;
         let integrate = &self.kernels.get(Kernel::Integrate).pipeline;
+        let has_planes = self.state.n_planes > 0;
         let groups_free = n_free.div_ceil(WORKGROUP_SIZE).max(1);
         let groups_total = n_total.div_ceil(WORKGROUP_SIZE).max(1);
         for k in 0..count {
             pass.set_pipeline(contact);
             pass.set_bind_group(0, &self.bind_groups[Kernel::ContactForces], &[]);
             pass.dispatch_workgroups(groups_free, 1, 1);
+            let clock = [(k * self.clock_stride) as u32];
+            if has_planes {
+                pass.set_pipeline(planes);
+                pass.set_bind_group(0, &self.bind_groups[Kernel::PlaneContacts], &[]);
+                pass.set_bind_group(1, &self.clock_group, &clock);
+                pass.dispatch_workgroups(groups_free, 1, 1);
+            }
             pass.set_pipeline(integrate);
             pass.set_bind_group(0, &self.bind_groups[Kernel::Integrate], &[]);
-            pass.set_bind_group(1, &self.clock_group, &[(k * self.clock_stride) as u32]);
+            pass.set_bind_group(1, &self.clock_group, &clock);
             pass.dispatch_workgroups(groups_total, 1, 1);
         }
         drop(pass);
@@ -125,6 +135,7 @@ impl GpuSimulation<'_> {
                 wall_cos: angle.cos() as f32,
                 wall_sin: angle.sin() as f32,
                 wall_omega: self.scene.container_omega(after) as f32,
+                plane_time: ((after - 1) as f64 * self.scene.time.dt) as f32,
             };
             let entry = uniform_bytes(&c);
             let at = k as usize * stride;

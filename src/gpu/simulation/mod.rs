@@ -210,6 +210,7 @@ impl<'a> GpuSimulation<'a> {
             max_neighbors: s.max_neighbors as u64,
             n_cells: s.n_cells as u64,
             n_body_types: self.model.n_body_types() as u64,
+            n_planes: self.model.pairs.n_planes() as u64,
             adhesive: self
                 .model
                 .pairs

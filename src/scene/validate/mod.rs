@@ -9,6 +9,7 @@ mod images;
 mod materials;
 mod output;
 mod time;
+mod walls;
 
 use time::pair_table;
 
@@ -173,8 +174,38 @@ impl Checker<'_> {
             None => None,
         };
         self.heated = heat.clone();
-        let pairs = pair_table(&materials, &species, &container, heat.as_ref());
+        let default_wall = match container {
+            Container::Tumbler { wall_material, .. } | Container::Box { wall_material, .. } => {
+                wall_material
+            }
+            Container::Collision { .. } => 0,
+        };
+        let planes = self.planes(
+            &f.wall,
+            &materials,
+            default_wall,
+            heat.is_some(),
+            container.periodic_length().is_some(),
+        )?;
+        let plane_materials: Vec<(usize, bool)> = planes
+            .iter()
+            .map(|p| (p.material, p.temperature.is_some()))
+            .collect();
+        let pairs = pair_table(&materials, &species, &container, heat.as_ref())
+            .with_planes(&materials, &plane_materials);
         let time = self.time(&f, &pairs, &container, gravity)?;
+        let end = time.total_steps as f64 * time.dt;
+        if let Some((k, p)) = planes
+            .iter()
+            .enumerate()
+            .find(|(_, p)| p.velocity != glam::DVec3::ZERO && p.moves.0 >= end)
+        {
+            return Err(self.bad(
+                format!("wall[{k}].moves_from"),
+                p.moves.0,
+                format!("the run ends at {end} s: a wall must start moving within it"),
+            ));
+        }
         let output = match &f.output.folder {
             Some(folder) => PathBuf::from(folder),
             None => PathBuf::from("out").join(&f.name),
@@ -200,6 +231,7 @@ impl Checker<'_> {
             time,
             output,
             images,
+            planes,
             vtk,
             checkpoints,
             source: String::new(),
