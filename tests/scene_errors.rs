@@ -287,6 +287,8 @@ fn a_wall_that_starts_inside_the_bed_is_refused() {
         1,
     );
     let scene = parse_scene(&text, Path::new("shelf.toml")).unwrap();
-    let err = kiln::setup::initial_particles(&scene).unwrap_err().to_string();
+    let err = kiln::setup::initial_particles(&scene)
+        .unwrap_err()
+        .to_string();
     assert!(err.contains("\"shelf\" starts inside the bed"), "{err}");
 }

@@ -17,6 +17,26 @@ pub fn check(scenario: &Path) -> Result<(), Box<dyn std::error::Error>> {
             (particles.len() - particles.n_free) as u64,
         ))
     });
+    if !scene.planes.is_empty() {
+        let names: Vec<String> = scene
+            .planes
+            .iter()
+            .map(|p| {
+                let shape = if p.rectangle.is_some() {
+                    "rectangle"
+                } else {
+                    "plane"
+                };
+                let moving = if p.velocity != glam::DVec3::ZERO {
+                    ", moving"
+                } else {
+                    ""
+                };
+                format!("{} ({shape}{moving})", p.name)
+            })
+            .collect();
+        println!("planar walls: {}", names.join(", "));
+    }
     let t = &scene.time;
     println!(
         "{}: {} free particles, {} wall particles",
