@@ -234,3 +234,57 @@ fn export(path: &Path, piece: PolyDataPiece) -> Result<(), String> {
     xml.export(path)
         .map_err(|e| format!("{}: {e}", path.display()))
 }
+
+/// Writes the scene's planar walls at time `t` as quads: a rectangle as itself, an infinite
+/// plane as a square around its point as wide as the particles' extent. Cell arrays: `wall`
+/// (index in `[[wall]]`), `temperature` [K] (−1: insulated), `velocity` [m/s].
+pub fn write_planes(path: &Path, scene: &Scene, state: &SimState, t: f64) -> Result<(), String> {
+    let p = &state.particles;
+    let (lo, hi) = p
+        .position
+        .iter()
+        .fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(lo, hi), x| {
+            (lo.min(*x), hi.max(*x))
+        });
+    let span = if lo.is_finite() {
+        (hi - lo).length().max(10.0 * scene.max_radius())
+    } else {
+        10.0 * scene.max_radius()
+    };
+    let mut points = Vec::new();
+    let (mut index, mut temperature, mut velocity) = (Vec::new(), Vec::new(), Vec::new());
+    for (k, plane) in scene.planes.iter().enumerate() {
+        let centre = plane.point + plane.displacement(t);
+        let (u, hu, hv) = plane.rectangle.unwrap_or_else(|| {
+            let u = plane.normal.any_orthonormal_vector();
+            (u, span, span)
+        });
+        let v = plane.normal.cross(u);
+        for (a, b) in [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)] {
+            points.extend((centre + u * (a * hu) + v * (b * hv)).to_array());
+        }
+        index.push(k as i32);
+        temperature.push(plane.temperature.unwrap_or(-1.0));
+        velocity.extend(plane.velocity_at(t).to_array());
+    }
+    let n = scene.planes.len() as u64;
+    let piece = PolyDataPiece {
+        points: IOBuffer::F64(points),
+        verts: None,
+        lines: None,
+        polys: Some(VertexNumbers::XML {
+            connectivity: (0..4 * n).collect(),
+            offsets: (1..=n).map(|k| 4 * k).collect(),
+        }),
+        strips: None,
+        data: Attributes {
+            point: Vec::new(),
+            cell: vec![
+                scalar("wall", IOBuffer::I32(index)),
+                scalar("temperature", IOBuffer::F64(temperature)),
+                vector("velocity", velocity),
+            ],
+        },
+    };
+    export(path, piece)
+}

@@ -170,3 +170,41 @@ fn read_with_vtk(pvd: &std::path::Path) -> serde_json::Value {
     );
     serde_json::from_slice(&out.stdout).unwrap()
 }
+
+#[test]
+fn planar_walls_are_written_as_their_own_vtk_series() {
+    if !reader_available() {
+        assert!(std::env::var_os("KILN_REQUIRE_VTK_READER").is_none());
+        eprintln!("SKIPPED: no python3 vtk package (python3 -m pip install vtk)");
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let text = common::collision_text(0.5, 0.0, None, 0.3, "1.0e-9")
+        .replace("duration = 2.0e-6", "duration = 1.0e-7")
+        + "[[wall]]\nname = \"plate\"\npoint = [0.01, 0.0, 0.0]\nnormal = [-1.0, 0.0, 0.0]\nsize = [0.002, 0.001]\naxis = [0.0, 1.0, 0.0]\n[[output.vtk]]\nat = [1.0e-7]\n";
+    let mut scene = common::scene(&text);
+    scene.output = dir.path().to_owned();
+    let ctx = common::gpu();
+    kiln::run::run_scene(&ctx, &scene, &Default::default()).unwrap();
+    let planes = read_with_vtk(&dir.path().join("particles_planes.pvd"));
+    assert_eq!(planes["polys"].as_u64(), Some(1));
+    let corners = planes["points"].as_array().unwrap();
+    assert_eq!(corners.len(), 4);
+    for c in corners {
+        let c: Vec<f64> = c
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect();
+        assert!(
+            (c[0] - 0.01).abs() < 1e-12,
+            "corner {c:?} off the plane x = 0.01"
+        );
+        assert!(
+            (c[1].abs() - 0.001).abs() < 1e-12 && (c[2].abs() - 0.0005).abs() < 1e-12,
+            "corner {c:?}"
+        );
+    }
+    assert_eq!(planes["cell_arrays"]["wall"][0].as_i64(), Some(0));
+}

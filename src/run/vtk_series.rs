@@ -1,13 +1,13 @@
 //! The `[[output.vtk]]` series of a run: `<name>_<step>.vtp` (free particles) and
-//! `<name>_walls_<step>.vtp` (wall particles, if any) and, if asked, `<name>_contacts_<step>.vtp`
-//! (contacts as lines) at the scheduled steps, indexed by `<name>.pvd`, `<name>_walls.pvd` and
-//! `<name>_contacts.pvd`, rewritten after every frame so that a stopped run leaves collections
-//! that open.
+//! `<name>_walls_<step>.vtp` (wall particles, if any), `<name>_planes_<step>.vtp` (planar walls,
+//! if any) and, if asked, `<name>_contacts_<step>.vtp` (contacts as lines) at the scheduled
+//! steps, each series indexed by its `.pvd`, rewritten after every frame so that a stopped run
+//! leaves collections that open.
 
 use super::{RunError, RunRecord};
 use crate::gpu::GpuSimulation;
 use crate::scene::Scene;
-use crate::vtk::{write_collection, write_contacts, write_particles, Part};
+use crate::vtk::{write_collection, write_contacts, write_particles, write_planes, Part};
 
 /// Writes the frames due at the simulation's current step.
 pub(super) fn write_due(
@@ -39,6 +39,14 @@ pub(super) fn write_due(
                 .vtk_frames
                 .push((format!("{}{suffix}", series.name), step, file));
         }
+        if !scene.planes.is_empty() {
+            let stem = format!("{}_planes", series.name);
+            let file = format!("{stem}_{step:08}.vtp");
+            let path = scene.output.join(&file);
+            write_planes(&path, scene, &state, step as f64 * scene.time.dt)
+                .map_err(|e| io(&path, e))?;
+            record.vtk_frames.push((stem, step, file));
+        }
         if series.contacts {
             let stem = format!("{}_contacts", series.name);
             let file = format!("{stem}_{step:08}.vtp");
@@ -46,7 +54,7 @@ pub(super) fn write_due(
             write_contacts(&path, scene, &state).map_err(|e| io(&path, e))?;
             record.vtk_frames.push((stem, step, file));
         }
-        for stem in ["", "_walls", "_contacts"].map(|s| format!("{}{s}", series.name)) {
+        for stem in ["", "_walls", "_planes", "_contacts"].map(|s| format!("{}{s}", series.name)) {
             let listed: Vec<(f64, String)> = record
                 .vtk_frames
                 .iter()

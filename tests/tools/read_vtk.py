@@ -35,6 +35,7 @@ print(
             "points": vtk_to_numpy(poly.GetPoints().GetData()).tolist(),
             "vertices": poly.GetNumberOfVerts(),
             "lines": poly.GetNumberOfLines(),
+            "polys": poly.GetNumberOfPolys(),
             "arrays": arrays,
             "cell_arrays": cell_arrays,
         }
