@@ -292,3 +292,51 @@ fn a_wall_that_starts_inside_the_bed_is_refused() {
         .to_string();
     assert!(err.contains("\"shelf\" starts inside the bed"), "{err}");
 }
+
+#[test]
+fn a_random_fill_places_non_overlapping_particles_inside_the_drum() {
+    use kiln::setup::initial_particles;
+    let random = GOOD.replacen("level = 0.4", "level = 0.4\nplacement = \"random\"", 1);
+    let scene = parse_scene(&random, Path::new("random.toml")).unwrap();
+    let p = initial_particles(&scene).unwrap();
+    let lattice = initial_particles(&parse_scene(GOOD, Path::new("good.toml")).unwrap()).unwrap();
+    assert_eq!(
+        p.n_free, lattice.n_free,
+        "the same count as the lattice fill"
+    );
+    let (d, drum, length) = (0.002, 0.02, 0.006);
+    for i in 0..p.n_free {
+        let x = p.position[i];
+        assert!(
+            x.x.hypot(x.y) <= drum / 2.0 - 0.5 * d,
+            "particle {i} outside the drum"
+        );
+        assert!((0.0..length).contains(&x.z));
+        for j in 0..i {
+            let mut s = p.position[j] - x;
+            s.z -= length * (s.z / length).round();
+            assert!(s.length() >= d, "particles {i} and {j} overlap");
+        }
+    }
+    // Spread over the whole drum (to be poured), not stacked from the bottom.
+    assert!(p.position[..p.n_free].iter().any(|x| x.y > drum / 4.0));
+    // Deterministic by seed.
+    assert_eq!(initial_particles(&scene).unwrap(), p);
+    let other = parse_scene(
+        &random.replacen("level = 0.4", "level = 0.4\nseed = 7", 1),
+        Path::new("r.toml"),
+    )
+    .unwrap();
+    assert_ne!(initial_particles(&other).unwrap().position, p.position);
+    // Past random packing's jamming point: refused with the count placed.
+    let full = random.replacen("level = 0.4", "level = 0.9", 1);
+    let err = initial_particles(&parse_scene(&full, Path::new("full.toml")).unwrap())
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("random placement found room for only"),
+        "{err}"
+    );
+    let msg = refused("level = 0.4", "level = 0.4\nplacement = \"heap\"");
+    assert!(msg.contains("fill.placement"), "{msg}");
+}

@@ -141,6 +141,9 @@ pub struct FillFile {
     pub jitter: Option<f64>,
     /// Seed of the fill's random numbers; default 1.
     pub seed: Option<u64>,
+    /// lattice (default) | random: particles placed at random over the whole container,
+    /// without overlaps, to be poured and settled (the reference's "randomly placed").
+    pub placement: Option<String>,
     /// Free particles from a file instead of the lattice: .csv, .json (kiln state) or .vtp,
     /// relative to the scenario file.
     pub file: Option<String>,

@@ -150,6 +150,9 @@ pub struct Fill {
     /// Lattice jitter as a fraction of the largest diameter.
     pub jitter: f64,
     pub seed: u64,
+    /// Sites on a jittered lattice, or at random (random sequential addition) over the whole
+    /// container, to be poured and settled.
+    pub random: bool,
     /// A packing file (CSV, kiln state, VTK) that gives the free particles instead of the
     /// lattice; resolved against the scenario file's folder.
     pub file: Option<std::path::PathBuf>,

@@ -13,6 +13,8 @@ use crate::state::Particles;
 pub enum FillError {
     #[error("the container holds only {sites} lattice sites but fill.level asks for {wanted} particles; lower fill.level or enlarge the container")]
     TooFull { sites: usize, wanted: usize },
+    #[error("random placement found room for only {placed} of {wanted} particles (random sequential addition jams near a solid fraction of 0.38); lower fill.level or use placement = \"lattice\"")]
+    RandomTooFull { placed: usize, wanted: usize },
     #[error("packing refused: {0}")]
     Packing(#[from] super::packing::PackingError),
     #[error("wall \"{wall}\" starts inside the bed: it overlaps free particle {particle} by {percent:.1} % of its radius (at most {limit} %); move the wall or lower fill.level")]
@@ -149,16 +151,7 @@ pub fn planned_counts(scene: &Scene) -> (Option<usize>, usize) {
         Some(_) => None,
         None => Some(match scene.container {
             Container::Collision { .. } => 2,
-            ref c => {
-                let vol = |r: f64| 4.0 / 3.0 * std::f64::consts::PI * r.powi(3);
-                let bed = scene.fill.level * container_volume(c) * scene.fill.packing;
-                scene
-                    .species
-                    .iter()
-                    .map(|s| (bed * s.share / vol(s.radius)).round())
-                    .sum::<f64>()
-                    .min(usize::MAX as f64) as usize
-            }
+            ref c => planned_species_counts(scene, c).iter().sum(),
         }),
     };
     (free, walls.min(usize::MAX as f64) as usize)
@@ -181,6 +174,7 @@ pub fn initial_particles(scene: &Scene) -> Result<Particles, FillError> {
         (None, &Container::Collision { speed, angle, gap }) => {
             return Ok(collision_pair(scene, speed, angle, gap))
         }
+        (None, c) if scene.fill.random => random_fill(scene, c, d)?,
         (None, c) => lattice_fill(scene, c, d)?,
     };
     let walls = match scene.container {
@@ -245,6 +239,121 @@ pub fn initial_particles(scene: &Scene) -> Result<Particles, FillError> {
     Ok(particles)
 }
 
+/// Attempts at a random site per particle before the container counts as full.
+const RANDOM_ATTEMPTS: usize = 2000;
+
+/// Random sequential addition over the whole container: the particles of every species,
+/// largest first, each at the first random site (uniform in the container's bounds, inside it
+/// with its radius to spare) that overlaps none placed before; then shuffled so that the
+/// particle order carries no species pattern. A mixed start, meant to be poured and settled.
+fn random_fill(
+    scene: &Scene,
+    container: &Container,
+    d: f64,
+) -> Result<(Vec<DVec3>, Vec<u32>), FillError> {
+    use std::collections::HashMap;
+    let counts = planned_species_counts(scene, container);
+    let wanted: usize = counts.iter().sum();
+    let (lo, hi, length) = match *container {
+        Container::Tumbler {
+            diameter, length, ..
+        } => (
+            DVec3::new(-diameter / 2.0, -diameter / 2.0, 0.0),
+            DVec3::new(diameter / 2.0, diameter / 2.0, 0.0),
+            length,
+        ),
+        Container::Box {
+            width,
+            height,
+            length,
+            ..
+        } => (
+            DVec3::new(-width / 2.0, 0.0, 0.0),
+            DVec3::new(width / 2.0, height, 0.0),
+            length,
+        ),
+        Container::Collision { .. } => unreachable!("collision rigs are not filled"),
+    };
+    let mut order: Vec<u32> = counts
+        .iter()
+        .enumerate()
+        .flat_map(|(s, &n)| std::iter::repeat_n(s as u32, n))
+        .collect();
+    let radius = |s: u32| scene.species[s as usize].radius;
+    order.sort_by(|a, b| radius(*b).total_cmp(&radius(*a)));
+    // Cells one largest diameter wide: every neighbour within reach is in the 27 around.
+    let key = |p: DVec3| {
+        (
+            (p.x / d).floor() as i64,
+            (p.y / d).floor() as i64,
+            (p.z / d).floor() as i64,
+        )
+    };
+    let nz = ((length / d).floor() as i64).max(1);
+    let mut rng = SplitMix(scene.fill.seed);
+    let unit = |rng: &mut SplitMix| 0.5 * (rng.symmetric() + 1.0);
+    let mut cells: HashMap<(i64, i64, i64), Vec<(DVec3, f64)>> = HashMap::new();
+    let mut placed: Vec<(DVec3, u32)> = Vec::with_capacity(wanted);
+    'particles: for &s in &order {
+        let r = radius(s);
+        for _ in 0..RANDOM_ATTEMPTS {
+            let p = DVec3::new(
+                lo.x + unit(&mut rng) * (hi.x - lo.x),
+                lo.y + unit(&mut rng) * (hi.y - lo.y),
+                unit(&mut rng) * length,
+            );
+            if !inside(container, p, 1.05 * r) {
+                continue;
+            }
+            let (cx, cy, cz) = key(p);
+            let clear = (-1..=1).all(|dx| {
+                (-1..=1).all(|dy| {
+                    (-1..=1).all(|dz| {
+                        let z = (cz + dz).rem_euclid(nz);
+                        cells.get(&(cx + dx, cy + dy, z)).is_none_or(|list| {
+                            list.iter().all(|&(q, rq)| {
+                                let mut sep = q - p;
+                                sep.z -= length * (sep.z / length).round();
+                                sep.length() >= 1.01 * (r + rq)
+                            })
+                        })
+                    })
+                })
+            });
+            if clear {
+                cells
+                    .entry((cx, cy, cz.rem_euclid(nz)))
+                    .or_default()
+                    .push((p, r));
+                placed.push((p, s));
+                continue 'particles;
+            }
+        }
+        return Err(FillError::RandomTooFull {
+            placed: placed.len(),
+            wanted,
+        });
+    }
+    // Fisher–Yates with the fill's generator.
+    for i in (1..placed.len()).rev() {
+        let j = (rng.next_u64() % (i as u64 + 1)) as usize;
+        placed.swap(i, j);
+    }
+    Ok(placed.into_iter().unzip())
+}
+
+/// Particles of each species the fill level asks for: level × volume × packing over the
+/// particle volume, by volume share.
+fn planned_species_counts(scene: &Scene, container: &Container) -> Vec<usize> {
+    let vol = |r: f64| 4.0 / 3.0 * std::f64::consts::PI * r.powi(3);
+    let bed_volume = scene.fill.level * container_volume(container) * scene.fill.packing;
+    scene
+        .species
+        .iter()
+        .map(|s| (bed_volume * s.share / vol(s.radius)).round() as usize)
+        .collect()
+}
+
 fn lattice_fill(
     scene: &Scene,
     container: &Container,
@@ -254,14 +363,7 @@ fn lattice_fill(
         Container::Tumbler { length, .. } | Container::Box { length, .. } => length,
         Container::Collision { .. } => unreachable!("collision rigs have no lattice"),
     };
-    // Count: fill level × volume × packing / mean particle volume (shares are by volume).
-    let vol = |r: f64| 4.0 / 3.0 * std::f64::consts::PI * r.powi(3);
-    let bed_volume = scene.fill.level * container_volume(container) * scene.fill.packing;
-    let counts: Vec<usize> = scene
-        .species
-        .iter()
-        .map(|s| (bed_volume * s.share / vol(s.radius)).round() as usize)
-        .collect();
+    let counts = planned_species_counts(scene, container);
     let wanted: usize = counts.iter().sum();
 
     // Hexagonal lattice: triangular layers in the cross-section (rows a apart along x, a√3/2

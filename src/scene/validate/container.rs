@@ -195,13 +195,38 @@ impl Checker<'_> {
                 "in [0, 0.05) diameters (larger jitter makes initial overlaps)",
             )?,
             seed: f.seed.unwrap_or(1),
+            random: match f.placement.as_deref() {
+                None | Some("lattice") => false,
+                Some("random") if f.jitter.is_some() => {
+                    return Err(self.bad(
+                        "fill.jitter",
+                        f.jitter.unwrap_or(0.0),
+                        "jitter shakes lattice sites: leave it out with placement = \"random\"",
+                    ))
+                }
+                Some("random") if !matches!(f.arrangement.as_deref(), None | Some("mixed")) => {
+                    return Err(self.bad(
+                        "fill.arrangement",
+                        format!("\"{}\"", f.arrangement.as_deref().unwrap_or("")),
+                        "random placement is a mixed start; segregated starts use placement = \"lattice\"",
+                    ))
+                }
+                Some("random") => true,
+                Some(other) => {
+                    return Err(self.bad(
+                        "fill.placement",
+                        format!("\"{other}\""),
+                        "must be \"lattice\" or \"random\"",
+                    ))
+                }
+            },
             file: match &f.file {
                 Some(name) => {
-                    if f.arrangement.is_some() || f.jitter.is_some() {
+                    if f.arrangement.is_some() || f.jitter.is_some() || f.placement.is_some() {
                         return Err(self.bad(
                             "fill.file",
                             format!("\"{name}\""),
-                            "a packing file places the particles itself: leave out fill.arrangement and fill.jitter",
+                            "a packing file places the particles itself: leave out fill.arrangement, fill.placement and fill.jitter",
                         ));
                     }
                     let path = self
