@@ -34,6 +34,8 @@ struct Plane {
     axis: vec4<f32>,           // xyz: in-plane unit axis of a rectangle; w: half side along normal x axis [m]
     velocity: vec4<f32>,       // xyz: translation velocity while moving [m/s]; w: moves_from [s]
     motion: vec4<f32>,         // x: moves_until [s]
+    spin: vec4<f32>,           // xyz: unit axis of a turning wall; w: angular velocity [rad/s] (0: none)
+    lever: vec4<f32>,          // xyz: the point at time 0 less the turn's centre [m]
 }
 
 // Constants of a contact between two body types (species or wall).

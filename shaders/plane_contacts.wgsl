@@ -11,31 +11,55 @@ struct PlaneGeometry {
     touches: bool,       // in front of the wall, and on its rectangle
 }
 
-// The twin of `plane_contact` in laws/plane.rs; `rel` = x - p.
-fn plane_contact(rel: vec3<f32>, plane: Plane, radius: f32) -> PlaneGeometry {
-    let n = plane.normal.xyz;
+// The twin of `plane_contact` in laws/plane.rs; `rel` = x - p, the rectangle's half sides
+// along `axis` and normal x axis (half_u < 0: an infinite plane).
+fn plane_contact(rel: vec3<f32>, n: vec3<f32>, axis: vec3<f32>, half_u: f32, half_v: f32, radius: f32) -> PlaneGeometry {
     let distance = dot(rel, n);
     var touches = distance > 0.0;
-    if (plane.normal.w >= 0.0) {
-        let u = plane.axis.xyz;
-        let v = cross(n, u);
-        touches = touches && abs(dot(rel, u)) <= plane.normal.w && abs(dot(rel, v)) <= plane.axis.w;
+    if (half_u >= 0.0) {
+        let v = cross(n, axis);
+        touches = touches && abs(dot(rel, axis)) <= half_u && abs(dot(rel, v)) <= half_v;
     }
     return PlaneGeometry(radius - distance, -n, touches);
 }
 
-// How far the wall has moved by time t (`Plane::displacement` in scene/mod.rs).
-fn plane_displacement(plane: Plane, t: f32) -> vec3<f32> {
-    let start = plane.velocity.w;
-    return plane.velocity.xyz * (clamp(t, start, plane.motion.x) - start);
+// Rodrigues' rotation of v by angle a about the unit axis k.
+fn rotate(v: vec3<f32>, k: vec3<f32>, a: f32) -> vec3<f32> {
+    let c = cos(a);
+    return v * c + cross(k, v) * sin(a) + k * dot(k, v) * (1.0 - c);
 }
 
-// Its velocity at time t (`Plane::velocity_at`).
-fn plane_velocity(plane: Plane, t: f32) -> vec3<f32> {
-    if (t > plane.velocity.w && t <= plane.motion.x) {
-        return plane.velocity.xyz;
+// Where a wall is at time t (`Plane::pose` in scene/mod.rs): its displacement from time 0,
+// normal, rectangle axis, and (turning walls) its point less the turn's centre.
+struct PlanePose {
+    displacement: vec3<f32>,
+    normal: vec3<f32>,
+    axis: vec3<f32>,
+    lever: vec3<f32>,
+}
+
+fn plane_pose(plane: Plane, t: f32) -> PlanePose {
+    let start = plane.velocity.w;
+    let tau = clamp(t, start, plane.motion.x) - start;
+    if (plane.spin.w != 0.0) {
+        let a = plane.spin.w * tau;
+        let k = plane.spin.xyz;
+        let lever = rotate(plane.lever.xyz, k, a);
+        return PlanePose(lever - plane.lever.xyz, rotate(plane.normal.xyz, k, a), rotate(plane.axis.xyz, k, a), lever);
     }
-    return vec3<f32>(0.0);
+    return PlanePose(plane.velocity.xyz * tau, plane.normal.xyz, plane.axis.xyz, vec3<f32>(0.0));
+}
+
+// The wall's surface velocity at time t at a point `from_centre` from a turning wall's centre
+// (`Plane::surface_velocity`).
+fn plane_surface_velocity(plane: Plane, t: f32, from_centre: vec3<f32>) -> vec3<f32> {
+    if (!(t > plane.velocity.w && t <= plane.motion.x)) {
+        return vec3<f32>(0.0);
+    }
+    if (plane.spin.w != 0.0) {
+        return cross(plane.spin.xyz * plane.spin.w, from_centre);
+    }
+    return plane.velocity.xyz;
 }
 
 fn load_plane_history(slot: u32) -> PackedHistory {
@@ -86,9 +110,10 @@ fn plane_contacts(@builtin(global_invocation_id) gid: vec3<u32>) {
     for (var k = 0u; k < N_PLANES; k = k + 1u) {
         let plane = planes[k];
         let slot = k * params.n_free + i;
+        let pose = plane_pose(plane, t);
         // x_i - p(t), through the voxels as a pair's separation.
-        let rel = -separation(ci, pi.xyz, plane.voxel.xyz, plane.offset.xyz + plane_displacement(plane, t));
-        let g = plane_contact(rel, plane, pi.w);
+        let rel = -separation(ci, pi.xyz, plane.voxel.xyz, plane.offset.xyz + pose.displacement);
+        let g = plane_contact(rel, pose.normal, pose.axis, plane.normal.w, plane.axis.w, pi.w);
         let hb = plane_hist_b[slot];
         let held = MODEL_ADHESION && history_holds_neck(hb);
         if (!g.touches || (!in_contact(g.overlap) && !held)) {
@@ -96,7 +121,8 @@ fn plane_contacts(@builtin(global_invocation_id) gid: vec3<u32>) {
             continue;
         }
         let lever = pi.w - g.overlap;
-        let u = vi + cross(wi, lever * g.normal) - plane_velocity(plane, t);
+        let u = vi + cross(wi, lever * g.normal)
+            - plane_surface_velocity(plane, t, pose.lever + rel + g.normal * lever);
         let geo = ContactGeometry(g.normal, g.overlap, pi.w, u);
         let packed = load_plane_history(slot);
         let pair = plane_pairs[bi * N_PLANES + k];

@@ -254,18 +254,19 @@ pub fn write_planes(path: &Path, scene: &Scene, state: &SimState, t: f64) -> Res
     let mut points = Vec::new();
     let (mut index, mut temperature, mut velocity) = (Vec::new(), Vec::new(), Vec::new());
     for (k, plane) in scene.planes.iter().enumerate() {
-        let centre = plane.point + plane.displacement(t);
-        let (u, hu, hv) = plane.rectangle.unwrap_or_else(|| {
-            let u = plane.normal.any_orthonormal_vector();
+        let pose = plane.pose(t);
+        let centre = pose.point;
+        let (u, hu, hv) = pose.rectangle.unwrap_or_else(|| {
+            let u = pose.normal.any_orthonormal_vector();
             (u, span, span)
         });
-        let v = plane.normal.cross(u);
+        let v = pose.normal.cross(u);
         for (a, b) in [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)] {
             points.extend((centre + u * (a * hu) + v * (b * hv)).to_array());
         }
         index.push(k as i32);
         temperature.push(plane.temperature.unwrap_or(-1.0));
-        velocity.extend(plane.velocity_at(t).to_array());
+        velocity.extend(plane.surface_velocity(t, centre).to_array());
     }
     let n = scene.planes.len() as u64;
     let piece = PolyDataPiece {

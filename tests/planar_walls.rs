@@ -284,3 +284,67 @@ fn a_heated_plane_warms_a_resting_sphere_alike_on_gpu_and_cpu() {
         "GPU {t_gpu} K against CPU {t_cpu} K"
     );
 }
+
+#[test]
+fn a_turning_floor_lifts_a_resting_sphere_alike_on_gpu_and_cpu() {
+    // The floor turns about z through the origin at 60 rpm from t = 0 and lifts a sphere
+    // resting 5 mm from the axis; the sphere is thrown and rolls down the tilting floor.
+    let text = r#"
+name = "turning_floor"
+[[material]]
+name = "m"
+young = 1.0e7
+poisson = 0.3
+density = 1000.0
+friction = 0.5
+damping = 2.0e-4
+[[species]]
+name = "p"
+material = "m"
+radius = 0.001
+[container]
+kind = "collision"
+speed = 0.1
+[[wall]]
+point = [0.0, 0.0, 0.0]
+normal = [0.0, 1.0, 0.0]
+spin_axis = [0.0, 0.0, 1.0]
+spin_rpm = 60.0
+[time]
+dt = 2.0e-6
+duration = 0.1
+stats_interval = 0.01
+"#;
+    let scene = common::scene(text).with_gravity();
+    let start = particles(
+        vec![DVec3::new(0.005, 0.001 - 1.0e-7, 0.0)],
+        vec![DVec3::ZERO],
+        0.001,
+    );
+    let mut cpu = CpuSimulation::new(&scene, &start);
+    let ctx = common::gpu();
+    let mut gpu = GpuSimulation::new(&ctx, &scene, &start).unwrap();
+    for step in [2_000u64, 5_000, 10_000] {
+        cpu.advance_to(step);
+        gpu.advance_to(step).unwrap();
+        let (a, b) = (
+            cpu.state().particles.position[0],
+            gpu.read_state().unwrap().particles.position[0],
+        );
+        let moved = (a - start.particles.position[0]).length();
+        assert!(
+            (a - b).length() < 1e-3 * moved.max(1e-6),
+            "step {step}: CPU {a:?} against GPU {b:?} (moved {moved:e} m)"
+        );
+        // The floor's surface under the sphere rises as it turns counter-clockwise.
+        assert!(
+            a.y > 0.001 - 1.0e-6,
+            "step {step}: the sphere sank to {a:?}"
+        );
+    }
+    let end = cpu.state().particles.position[0];
+    assert!(
+        end.y > 0.0012,
+        "the turning floor should have lifted the sphere: {end:?}"
+    );
+}

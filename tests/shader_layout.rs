@@ -143,7 +143,9 @@ fn rust_structs_mirror_wgsl_layouts() {
             normal: Vec4::new(9.0, 10.0, 11.0, 12.0),
             axis: Vec4::new(13.0, 14.0, 15.0, 16.0),
             velocity: Vec4::new(17.0, 18.0, 19.0, 20.0),
-            motion: Vec4::new(21.0, 22.0, 23.0, 24.0)
+            motion: Vec4::new(21.0, 22.0, 23.0, 24.0),
+            spin: Vec4::new(25.0, 26.0, 27.0, 28.0),
+            lever: Vec4::new(29.0, 30.0, 31.0, 32.0)
         }
     );
     check_struct!(

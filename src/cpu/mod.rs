@@ -153,13 +153,13 @@ impl CpuSimulation {
         // velocity at the start of the step.
         let t = self.state.step as f64 * dt;
         for (k, plane) in self.scene.planes.iter().enumerate() {
-            let point = plane.point + plane.displacement(t);
+            let pose = plane.pose(t);
             for i in 0..n_free {
                 let key = (i as u32, k as u32);
                 let old = self.plane_history.get(&key).copied();
-                let rel = self.minimum_image(p.position[i] - point);
+                let rel = self.minimum_image(p.position[i] - pose.point);
                 let r = p.radius[i];
-                let Some(g) = plane_contact(rel, plane.normal, plane.rectangle, r) else {
+                let Some(g) = plane_contact(rel, pose.normal, pose.rectangle, r) else {
                     self.plane_history.remove(&key);
                     continue;
                 };
@@ -172,7 +172,7 @@ impl CpuSimulation {
                     overlap: g.overlap,
                     r_star: r,
                     relative_velocity: p.velocity[i] + p.omega[i].cross(g.normal * lever)
-                        - plane.velocity_at(t),
+                        - plane.surface_velocity(t, pose.point + rel + g.normal * lever),
                 };
                 let pair = self.model.pairs.plane_pair(p.body[i] as usize, k);
                 let (out, hist) = contact_force(&geo, pair, &old.unwrap_or_default(), dt);

@@ -43,6 +43,8 @@ pub struct Plane {
     pub axis: glam::Vec4,
     pub velocity: glam::Vec4,
     pub motion: glam::Vec4,
+    pub spin: glam::Vec4,
+    pub lever: glam::Vec4,
 }
 
 /// Reduced statistics read back after each batch.

@@ -137,6 +137,12 @@ impl GpuState {
                     axis: axis.as_vec3().extend(f(half_v)),
                     velocity: pl.velocity.as_vec3().extend(f(pl.moves.0)),
                     motion: Vec4::new(f(pl.moves.1.min(f32::MAX as f64)), 0.0, 0.0, 0.0),
+                    spin: pl.spin.map_or(Vec4::ZERO, |(axis, _, omega)| {
+                        axis.as_vec3().extend(f(omega))
+                    }),
+                    lever: pl.spin.map_or(Vec4::ZERO, |(_, centre, _)| {
+                        (pl.point - centre).as_vec3().extend(0.0)
+                    }),
                 }
             })
             .collect();

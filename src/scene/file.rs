@@ -48,6 +48,11 @@ pub struct WallFile {
     pub temperature: Option<f64>,
     /// Translation velocity [m/s] while moving.
     pub velocity: Option<[f64; 3]>,
+    /// Or a turn while moving: the axis, a point on it [m] (default `point`), and the rate
+    /// [rpm], right-handed about the axis.
+    pub spin_axis: Option<[f64; 3]>,
+    pub spin_centre: Option<[f64; 3]>,
+    pub spin_rpm: Option<f64>,
     /// Simulated time the motion starts and ends [s]; default 0 and the end of the run.
     pub moves_from: Option<f64>,
     pub moves_until: Option<f64>,

@@ -84,39 +84,81 @@ pub enum Container {
 
 /// A rigid planar wall (section 5's hopper walls and gates; flat walls of the impact rigs):
 /// contacts with it follow the sphere–sphere laws with R* = R, m* = m and the pair constants
-/// of the particle's material against the wall's.
+/// of the particle's material against the wall's. It may move during `moves` = (from, until)
+/// [s]: translate at `velocity`, or turn about an axis through a centre (`spin`).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Plane {
     pub name: String,
     /// A point of the plane at time 0 [m].
     pub point: DVec3,
-    /// Unit normal towards the particles' side.
+    /// Unit normal towards the particles' side at time 0.
     pub normal: DVec3,
     pub material: usize,
-    /// A rectangle: unit in-plane axis u and half sides (along u, along normal × u) [m].
+    /// A rectangle: unit in-plane axis u (at time 0) and half sides (along u, along
+    /// normal × u) [m].
     pub rectangle: Option<(DVec3, f64, f64)>,
     /// Heated scenes: held at this temperature [K]; `None` insulated.
     pub temperature: Option<f64>,
-    /// Constant translation velocity [m/s] between `moves` = (from, until) [s].
+    /// Constant translation velocity [m/s] while moving.
     pub velocity: DVec3,
+    /// A turn while moving: unit axis, a centre on it [m], angular velocity [rad/s]
+    /// (right-handed about the axis).
+    pub spin: Option<(DVec3, DVec3, f64)>,
     pub moves: (f64, f64),
 }
 
+/// Where a planar wall is at some time.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PlanePose {
+    pub point: DVec3,
+    pub normal: DVec3,
+    pub rectangle: Option<(DVec3, f64, f64)>,
+}
+
 impl Plane {
-    /// The displacement from the plane's position at time 0 to time `t` [m].
-    pub fn displacement(&self, t: f64) -> DVec3 {
+    /// Time moved by `t` [s].
+    fn moving_time(&self, t: f64) -> f64 {
         let (from, until) = self.moves;
-        self.velocity * (t.clamp(from, until) - from)
+        t.clamp(from, until) - from
     }
 
-    /// Its velocity at time `t` [m/s] (zero outside the motion window).
-    pub fn velocity_at(&self, t: f64) -> DVec3 {
-        let (from, until) = self.moves;
-        if t > from && t <= until {
-            self.velocity
-        } else {
-            DVec3::ZERO
+    /// Its pose at time `t`: translated by v·τ, or turned by ω·τ about its axis (Rodrigues),
+    /// τ the time it has moved.
+    pub fn pose(&self, t: f64) -> PlanePose {
+        let tau = self.moving_time(t);
+        match self.spin {
+            Some((axis, centre, omega)) => {
+                let q = glam::DQuat::from_axis_angle(axis, omega * tau);
+                PlanePose {
+                    point: centre + q * (self.point - centre),
+                    normal: q * self.normal,
+                    rectangle: self.rectangle.map(|(u, a, b)| (q * u, a, b)),
+                }
+            }
+            None => PlanePose {
+                point: self.point + self.velocity * tau,
+                normal: self.normal,
+                rectangle: self.rectangle,
+            },
         }
+    }
+
+    /// The velocity of the wall's surface at `x` at time `t` [m/s] (zero outside the motion
+    /// window).
+    pub fn surface_velocity(&self, t: f64, x: DVec3) -> DVec3 {
+        let (from, until) = self.moves;
+        if !(t > from && t <= until) {
+            return DVec3::ZERO;
+        }
+        match self.spin {
+            Some((axis, centre, omega)) => (axis * omega).cross(x - centre),
+            None => self.velocity,
+        }
+    }
+
+    /// Whether it ever moves.
+    pub fn moves(&self) -> bool {
+        self.velocity != DVec3::ZERO || self.spin.is_some_and(|s| s.2 != 0.0)
     }
 }
 

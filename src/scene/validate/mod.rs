@@ -198,7 +198,7 @@ impl Checker<'_> {
         if let Some((k, p)) = planes
             .iter()
             .enumerate()
-            .find(|(_, p)| p.velocity != glam::DVec3::ZERO && p.moves.0 >= end)
+            .find(|(_, p)| p.moves() && p.moves.0 >= end)
         {
             return Err(self.bad(
                 format!("wall[{k}].moves_from"),

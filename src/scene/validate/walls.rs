@@ -31,11 +31,15 @@ impl Checker<'_> {
             .map(|(k, w)| {
                 let plane = self.plane(k, w, materials, default_material, heated)?;
                 // A wall across the periodic axis would meet its own images.
-                if periodic_z && (plane.normal.z.abs() > 1e-9 || plane.velocity.z != 0.0) {
+                let tilts = plane
+                    .spin
+                    .is_some_and(|(a, _, _)| a.x.abs() > 1e-9 || a.y.abs() > 1e-9);
+                if periodic_z && (plane.normal.z.abs() > 1e-9 || plane.velocity.z != 0.0 || tilts)
+                {
                     return Err(self.bad(
                         format!("wall[{k}].normal"),
                         format!("{:?}", w.normal),
-                        "z is periodic in this container: a wall must be parallel to z (normal and velocity with z = 0)",
+                        "z is periodic in this container: a wall must stay parallel to z (normal and velocity with z = 0, spin about z)",
                     ));
                 }
                 Ok(plane)
@@ -128,6 +132,35 @@ impl Checker<'_> {
             Some(v) => vector("velocity", v)?,
             None => DVec3::ZERO,
         };
+        let spin = match (w.spin_axis, w.spin_rpm) {
+            (None, None) if w.spin_centre.is_none() => None,
+            (Some(axis), Some(rpm)) => {
+                if w.velocity.is_some() {
+                    return Err(self.bad(
+                        key("spin_axis"),
+                        format!("{axis:?}"),
+                        "a wall either translates (velocity) or turns (spin_axis, spin_rpm), not both",
+                    ));
+                }
+                let rate = self.range(&key("spin_rpm"), rpm, -1e4, 1e4, "a rate in rpm")?;
+                let centre = match w.spin_centre {
+                    Some(c) => vector("spin_centre", c)?,
+                    None => point,
+                };
+                Some((
+                    unit("spin_axis", axis)?,
+                    centre,
+                    rate * std::f64::consts::TAU / 60.0,
+                ))
+            }
+            _ => {
+                return Err(self.bad(
+                    key("spin_axis"),
+                    "(incomplete)",
+                    "a turning wall needs spin_axis and spin_rpm (spin_centre defaults to point)",
+                ))
+            }
+        };
         let from = w.moves_from.unwrap_or(0.0);
         let until = w.moves_until.unwrap_or(f64::INFINITY);
         if !(from.is_finite() && from >= 0.0) {
@@ -144,6 +177,7 @@ impl Checker<'_> {
             rectangle,
             temperature,
             velocity,
+            spin,
             moves: (from, until),
         })
     }
