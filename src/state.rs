@@ -249,6 +249,17 @@ impl SimState {
                 return Err(format!("contact {k} ({i}, {j}): its history is not finite"));
             }
         }
+        for (k, c) in self.plane_contacts.iter().enumerate() {
+            if c.i as usize >= n_free {
+                return Err(format!(
+                    "wall contact {k} is of particle {}, not a free particle (below {n_free})",
+                    c.i
+                ));
+            }
+            if !(c.eta_max.is_finite() && c.tangential_force.is_finite()) {
+                return Err(format!("wall contact {k}: its history is not finite"));
+            }
+        }
         Ok(())
     }
 }

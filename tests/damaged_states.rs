@@ -208,6 +208,19 @@ fn damaged_state_files_are_refused_with_a_reason() {
     assert_eq!(code, Some(1), "{err}");
     assert!(err.contains("written by scene \"elsewhere\""), "{err}");
 
+    let wall = edited("wall.json", &|v| {
+        let mut c = v["state"]["contacts"][0].clone();
+        c["j"] = 3.into();
+        v["state"]["plane_contacts"] = serde_json::Value::Array(vec![c]);
+    });
+    refused(
+        "a contact with a missing wall",
+        "names wall 3",
+        dir.path(),
+        &scenario,
+        &wall,
+    );
+
     let not_json = write("garbage.json", "\u{1}\u{2}binary");
     refused("garbage", "not JSON", dir.path(), &scenario, &not_json);
 }

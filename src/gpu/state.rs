@@ -153,6 +153,9 @@ impl GpuState {
             vec![Vec4::ZERO; if adhesive { plane_slots } else { 0 }],
         ];
         for c in &state.plane_contacts {
+            if c.j as usize >= n_planes || c.i as usize >= p.n_free {
+                continue; // refused with a reason by the state file's checks
+            }
             let slot = c.j as usize * p.n_free + c.i as usize;
             let packed = pack_history(&c.history(), c.age as f32);
             plane_hist[0][slot] = Vec4::from_array(packed.a);

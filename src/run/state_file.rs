@@ -113,6 +113,21 @@ pub fn check_belongs(path: &Path, file: &StateFile, scene: &Scene) -> Result<(),
             ),
         ));
     }
+    if let Some(c) = file
+        .state
+        .plane_contacts
+        .iter()
+        .find(|c| c.j as usize >= scene.planes.len())
+    {
+        return Err(bad(
+            path,
+            format!(
+                "a wall contact names wall {}, the scene has {} planar walls",
+                c.j,
+                scene.planes.len()
+            ),
+        ));
+    }
     if p.temperature.is_empty() != scene.heat.is_none() {
         return Err(bad(
             path,
