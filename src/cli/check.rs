@@ -17,6 +17,13 @@ pub fn check(scenario: &Path) -> Result<(), Box<dyn std::error::Error>> {
             (particles.len() - particles.n_free) as u64,
         ))
     });
+    let t = &scene.time;
+    println!(
+        "{}: {} free particles, {} wall particles",
+        scene.name,
+        particles.n_free,
+        particles.len() - particles.n_free
+    );
     if !scene.planes.is_empty() {
         let names: Vec<String> = scene
             .planes
@@ -27,23 +34,12 @@ pub fn check(scenario: &Path) -> Result<(), Box<dyn std::error::Error>> {
                 } else {
                     "plane"
                 };
-                let moving = if p.velocity != glam::DVec3::ZERO {
-                    ", moving"
-                } else {
-                    ""
-                };
+                let moving = if p.moves() { ", moving" } else { "" };
                 format!("{} ({shape}{moving})", p.name)
             })
             .collect();
         println!("planar walls: {}", names.join(", "));
     }
-    let t = &scene.time;
-    println!(
-        "{}: {} free particles, {} wall particles",
-        scene.name,
-        particles.n_free,
-        particles.len() - particles.n_free
-    );
     println!(
         "dt = {:.3e} s (limit {:.3e} s), {} steps ({} settling), statistics every {} steps",
         t.dt, t.dt_limit, t.total_steps, t.settle_steps, t.stats_every

@@ -244,7 +244,7 @@ const RANDOM_ATTEMPTS: usize = 2000;
 
 /// Random sequential addition over the whole container: the particles of every species,
 /// largest first, each at the first random site (uniform in the container's bounds, inside it
-/// with its radius to spare) that overlaps none placed before; then shuffled so that the
+/// and clear of the planar walls with its radius to spare) that overlaps none placed before; then shuffled so that the
 /// particle order carries no species pattern. A mixed start, meant to be poured and settled.
 fn random_fill(
     scene: &Scene,
@@ -303,6 +303,14 @@ fn random_fill(
                 unit(&mut rng) * length,
             );
             if !inside(container, p, 1.05 * r) {
+                continue;
+            }
+            // Poured grains start clear of the planar walls too.
+            let touches_wall = scene.planes.iter().any(|w| {
+                crate::laws::plane::plane_contact(p - w.point, w.normal, w.rectangle, 1.05 * r)
+                    .is_some_and(|g| g.overlap > 0.0)
+            });
+            if touches_wall {
                 continue;
             }
             let (cx, cy, cz) = key(p);
