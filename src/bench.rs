@@ -164,6 +164,7 @@ pub fn bench_case(
         particles,
         contacts: Vec::new(),
         plane_contacts: Vec::new(),
+        grid: None,
     };
     let mut sim = GpuSimulation::new(ctx, scene, &state)?;
     let settle = scene.time.settle_steps;
@@ -229,6 +230,7 @@ pub fn bench_render(ctx: &GpuContext) -> Result<(), Box<dyn std::error::Error>> 
         particles,
         contacts: vec![],
         plane_contacts: Vec::new(),
+        grid: None,
     };
     let opts = crate::render::RenderOptions {
         width: 1920,

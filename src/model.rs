@@ -10,8 +10,9 @@ use crate::state::Particles;
 /// Neighbour-list skin as a fraction of the largest diameter (LIGGGHTS/LAMMPS drums use d/4).
 pub const SKIN_FRACTION: f64 = 0.25;
 
-/// The cell grid for neighbour search.
-#[derive(Clone, Debug, PartialEq)]
+/// The cell grid for neighbour search. It also frames the GPU's positions (voxel + offset),
+/// so a run keeps the grid it started with: state files carry it, and a resumed run reuses it.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Grid {
     pub origin: DVec3,
     pub cell_size: DVec3,
@@ -42,6 +43,19 @@ pub struct Model {
 }
 
 impl Model {
+    /// The constants of a run continuing from `state`: its grid if it carries one (a resumed
+    /// run), else a grid for its particles.
+    pub fn for_state(scene: &Scene, state: &crate::state::SimState) -> Self {
+        let mut model = Model::new(scene, &state.particles);
+        if let Some(grid) = &state.grid {
+            model.period_z = model
+                .period_z
+                .map(|_| grid.dims[2] as f64 * grid.cell_size.z);
+            model.grid = grid.clone();
+        }
+        model
+    }
+
     pub fn new(scene: &Scene, particles: &Particles) -> Self {
         let pairs = scene.pairs.clone();
         // Per particle from its body type, not from the particle's stored radius (a state file

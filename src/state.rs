@@ -219,6 +219,10 @@ pub struct SimState {
     /// scene's `[[wall]]` list; sorted by (i, j).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub plane_contacts: Vec<PairHistory>,
+    /// The neighbour grid the run started with (it frames the GPU's positions); `None` for a
+    /// state that has not run yet.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub grid: Option<crate::model::Grid>,
 }
 
 impl SimState {
@@ -247,6 +251,17 @@ impl SimState {
                 && c.tangential_force.is_finite();
             if !finite {
                 return Err(format!("contact {k} ({i}, {j}): its history is not finite"));
+            }
+        }
+        if let Some(g) = &self.grid {
+            let ok = g.origin.is_finite()
+                && g.cell_size.is_finite()
+                && g.cell_size.min_element() > 0.0
+                && g.dims.iter().all(|&d| d >= 1);
+            if !ok {
+                return Err(format!(
+                    "grid {g:?}: needs a finite origin, positive cell sizes and at least one cell along each axis"
+                ));
             }
         }
         for (k, c) in self.plane_contacts.iter().enumerate() {

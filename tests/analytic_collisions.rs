@@ -178,6 +178,7 @@ stats_interval = 0.01
             particles,
             contacts: vec![],
             plane_contacts: Vec::new(),
+            grid: None,
         },
     );
     sim.advance_to(50_000);

@@ -99,3 +99,68 @@ fn stopped_and_resumed_run_equals_straight_run() {
         std::fs::read(split.join("state.json")).unwrap()
     );
 }
+
+/// An open box (its bed's top sets no grid bound any more) with a tilted planar wall: a run
+/// stopped with wall contacts open and resumed equals the straight run bit for bit.
+#[test]
+fn a_box_with_a_planar_wall_resumes_bit_for_bit() {
+    let ctx = common::gpu();
+    let dir = tempfile::tempdir().unwrap();
+    let text = format!(
+        r#"
+name = "ramp"
+{bead}
+[[species]]
+name = "bead"
+material = "bead"
+radius = 0.001
+[container]
+kind = "box"
+width_d = 10
+height_d = 10
+length_d = 3
+[fill]
+level = 0.3
+placement = "random"
+[[wall]]
+name = "ramp"
+point = [0.0, 0.004, 0.0]
+normal = [-0.3, 1.0, 0.0]
+size = [0.008, 0.012]
+axis = [1.0, 0.3, 0.0]
+[time]
+dt = 2.0e-6
+duration = 0.03
+stats_interval = 0.002
+"#,
+        bead = common::SOFT_BEAD
+    );
+    let scene = |out: &Path| {
+        let mut s = common::scene(&text);
+        s.output = out.to_owned();
+        s
+    };
+    let (straight, split) = (dir.path().join("straight"), dir.path().join("split"));
+    run_scene(&ctx, &scene(&straight), &RunOptions::default()).unwrap();
+    let stop = RunOptions {
+        stop_at_step: Some(9_123),
+        ..Default::default()
+    };
+    run_scene(&ctx, &scene(&split), &stop).unwrap();
+    let saved = read_state_file(&split.join("state.json"), None).unwrap();
+    assert!(
+        !saved.state.plane_contacts.is_empty(),
+        "the stopped state should carry wall contacts"
+    );
+    let resume = RunOptions {
+        resume: Some(Resume::Latest),
+        ..Default::default()
+    };
+    run_scene(&ctx, &scene(&split), &resume).unwrap();
+    for file in ["stats.csv", "state.json"] {
+        assert!(
+            std::fs::read(straight.join(file)).unwrap() == std::fs::read(split.join(file)).unwrap(),
+            "{file} differs after resume"
+        );
+    }
+}

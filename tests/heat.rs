@@ -80,6 +80,7 @@ fn row_of_particles(n_free: usize, walls: usize, overlap: f64, temps: &[f64]) ->
         },
         contacts: vec![],
         plane_contacts: Vec::new(),
+        grid: None,
     }
 }
 

@@ -39,6 +39,7 @@ fn pair_state(orientation: [DQuat; 2], velocity: [DVec3; 2]) -> SimState {
         },
         contacts: vec![],
         plane_contacts: Vec::new(),
+        grid: None,
     }
 }
 

@@ -39,6 +39,7 @@ pub fn initial_state(scene: &Scene) -> SimState {
         particles: initial_particles(scene).unwrap_or_else(|e| panic!("{}: {e}", scene.name)),
         contacts: Vec::new(),
         plane_contacts: Vec::new(),
+        grid: None,
     }
 }
 

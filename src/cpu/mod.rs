@@ -36,7 +36,7 @@ pub struct PairRecord {
 
 impl CpuSimulation {
     pub fn new(scene: &Scene, state: &SimState) -> Self {
-        let model = Model::new(scene, &state.particles);
+        let model = Model::for_state(scene, state);
         let history = state
             .contacts
             .iter()
@@ -291,6 +291,7 @@ impl CpuSimulation {
             .iter()
             .map(|(&(i, j), h)| PairHistory::new(i, j, h, 0))
             .collect();
+        st.grid = Some(self.model.grid.clone());
         st.plane_contacts = self
             .plane_history
             .iter()

@@ -392,6 +392,7 @@ impl GpuState {
             particles,
             contacts,
             plane_contacts,
+            grid: None,
         })
     }
 }

@@ -183,6 +183,7 @@ pub fn run_scene(
                 particles: initial_particles(scene)?,
                 contacts: Vec::new(),
                 plane_contacts: Vec::new(),
+                grid: None,
             },
             RunRecord::default(),
         ),

@@ -26,6 +26,7 @@ pub fn initial_state(scene: &Scene) -> SimState {
         particles: initial_particles(scene).expect("fill"),
         contacts: Vec::new(),
         plane_contacts: Vec::new(),
+        grid: None,
     }
 }
 

@@ -80,7 +80,7 @@ impl<'a> GpuSimulation<'a> {
     /// Uploads `state` and compiles the kernels for `scene`. Refuses a scene whose buffers or
     /// dispatches exceed the adapter's limits.
     pub fn new(ctx: &'a GpuContext, scene: &Scene, state: &SimState) -> Result<Self, StepError> {
-        let model = Model::new(scene, &state.particles);
+        let model = Model::for_state(scene, state);
         guards::check_limits(ctx, &model, state)?;
         let g = &model.grid;
         let params = StepParams {
@@ -301,6 +301,8 @@ impl<'a> GpuSimulation<'a> {
 
     /// Downloads the full state (particles and open contacts).
     pub fn read_state(&self) -> Result<SimState, StepError> {
-        Ok(self.state.read_state(self.ctx, self.step)?)
+        let mut state = self.state.read_state(self.ctx, self.step)?;
+        state.grid = Some(self.model.grid.clone());
+        Ok(state)
     }
 }
