@@ -87,10 +87,7 @@ impl Model {
             .fold(f64::INFINITY, f64::min);
         let skin = SKIN_FRACTION * 2.0 * r_max;
         let reach = 2.0 * r_max + skin;
-        let period_z = match scene.container {
-            Container::Tumbler { length, .. } | Container::Box { length, .. } => Some(length),
-            Container::Collision { .. } => None,
-        };
+        let period_z = scene.container.periodic_length();
         let grid = grid_for(scene, particles, reach, period_z);
         // The period is a whole number of cells of f32 size (within 6e-8 of the container's
         // length): the GPU wraps cell indices, the CPU reference wraps by this period.
@@ -146,6 +143,11 @@ fn grid_for(scene: &Scene, particles: &Particles, reach: f64, period_z: Option<f
         let h = diameter / 2.0 + 2.0 * scene.max_radius();
         lo = lo.min(DVec3::new(-h, -h, lo.z));
         hi = hi.max(DVec3::new(h, h, hi.z));
+    }
+    if let Container::Hopper { width, height, .. } = scene.container {
+        // From the catch floor to the top: where discharged grains go.
+        lo = lo.min(DVec3::new(0.0, -height, lo.z));
+        hi = hi.max(DVec3::new(width, height, hi.z));
     }
     lo -= DVec3::splat(2.0 * reach);
     hi += DVec3::splat(2.0 * reach);

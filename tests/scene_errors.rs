@@ -119,11 +119,7 @@ fn every_shipped_scenario_loads_and_fills() {
                 .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
             assert!(p.n_free >= 2, "{}", path.display());
             // The fill starts without overlaps (free–free and free–wall; z periodic).
-            let period = match scene.container {
-                kiln::scene::Container::Tumbler { length, .. }
-                | kiln::scene::Container::Box { length, .. } => Some(length),
-                kiln::scene::Container::Collision { .. } => None,
-            };
+            let period = scene.container.periodic_length();
             for i in 0..p.n_free {
                 for j in i + 1..p.len() {
                     let mut d = p.position[j] - p.position[i];

@@ -124,6 +124,28 @@ pub fn run(args: RunArgs) -> Result<ExitCode, Box<dyn std::error::Error>> {
         );
         poor_fit("k_mix", "ln IS", &m.fit);
     }
+    if let Some(h) = &s.hopper {
+        let stop = h.stopped_at.map_or_else(
+            || "the run ended before the flow stopped".to_owned(),
+            |t| format!("the flow stopped by t = {} s", seconds(t)),
+        );
+        println!(
+            "hopper:     {:.1} % of the mass discharged, {stop} -> {}",
+            100.0 * h.discharged,
+            h.path.display()
+        );
+        match &h.surface {
+            Some(f) => println!(
+                "            static angle of repose {:.1} deg (the heap's surface fitted over x = {:.4} to {:.4} m, {} columns, R2 = {:.3})",
+                f.angle_deg.abs(),
+                f.range.0,
+                f.range.1,
+                f.points.len(),
+                f.line.r_squared
+            ),
+            None => println!("            no heap surface to fit (too few columns of grains)"),
+        }
+    }
     if let Some(r) = &s.repose {
         println!(
             "repose:     dynamic angle {:.1} deg (sd {:.1} deg over {} samples, t = {} to {} s) -> {}",

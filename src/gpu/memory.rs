@@ -43,6 +43,12 @@ impl Layout {
                 length,
                 ..
             } => cells(width + 2.0 * r) * cells(height + r) * (length / reach).floor().max(1.0),
+            Container::Hopper {
+                width,
+                height,
+                length,
+                ..
+            } => cells(width) * cells(2.0 * height) * (length / reach).floor().max(1.0),
             Container::Collision { gap, .. } => cells(4.0 * r + gap) * cells(2.0 * r).powi(2),
         };
         Layout {

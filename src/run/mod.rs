@@ -34,7 +34,8 @@ pub use checkpoint::{checkpoint_path, latest_state, CHECKPOINT_FILE, STATE_FILE}
 pub use progress::{clock, seconds, PROGRESS_LINE_SECONDS};
 pub use record::RunRecord;
 pub use report::{
-    CollisionRecorder, HeatingSummary, MixingSummary, ReposeSummary, MIXING_CELL_DIAMETERS,
+    flow_stopped, CollisionRecorder, HeatingSummary, HopperSummary, MixingSummary, ReposeSummary,
+    FLOW_STOPPED, FLOW_WINDOW, MIXING_CELL_DIAMETERS,
 };
 pub use state_file::{check_belongs, read_state_file, write_state_file, StateFile, STATE_FORMAT};
 
@@ -125,6 +126,8 @@ pub struct RunSummary {
     pub wall_contacts: Option<crate::analysis::contacts::ContactTimes>,
     /// Rotating tumblers: the dynamic angle of repose (repose.csv, repose.png).
     pub repose: Option<ReposeSummary>,
+    /// Hoppers: the discharge and the static angle of repose of the heap left.
+    pub hopper: Option<HopperSummary>,
     /// VTK collections written.
     pub vtk: Vec<PathBuf>,
 }
@@ -264,6 +267,11 @@ pub fn run_scene(
     {
         record.collision = Some(CollisionRecorder::new(&initial, scene.time.dt));
     }
+    let opens_at = match scene.container {
+        crate::scene::Container::Hopper { opens_at, .. } => Some(opens_at),
+        _ => None,
+    };
+    let mut flow_stopped = false;
     let mut interrupted = false;
     let mut result: Result<(), RunError> = Ok(());
     while sim.step() < end {
@@ -294,6 +302,16 @@ pub fn run_scene(
             last = sim.stats();
             stats_log.write(&last)?;
             record_row(&mut record, &last);
+            if let Some(opens_at) = opens_at {
+                let state = sim.read_state()?;
+                record
+                    .discharge
+                    .push((last.time, report::discharged_fraction(scene, &state)));
+                if report::flow_stopped(&record.discharge, opens_at) {
+                    flow_stopped = true;
+                    break;
+                }
+            }
             if (track_mixing || drum.is_some())
                 && (sim.step() / t.stats_every).is_multiple_of(mixing_every)
             {
@@ -376,7 +394,7 @@ pub fn run_scene(
     // Keep the state even when the step failed (it shows where), unless it went non-finite:
     // no output holds NaN (statistics rows are written only after a batch passed its checks).
     let state = sim.read_state()?;
-    let complete = state.step >= t.total_steps && !interrupted;
+    let complete = (state.step >= t.total_steps || flow_stopped) && !interrupted;
     if !state.particles.is_finite() {
         eprintln!("{}: not written, the state holds non-finite values; stats.csv ends at the last good batch", state_path.display());
         result?;
@@ -410,6 +428,7 @@ pub fn run_scene(
     };
     report::energy_plot(scene, &record.energies)?;
     let repose = report::repose_summary(scene, &record.surface_angles)?;
+    let hopper = report::hopper_summary(scene, &record.discharge, &file.state, flow_stopped)?;
     if let Some(recorder) = &record.collision {
         recorder.write(scene)?;
     }
@@ -430,6 +449,7 @@ pub fn run_scene(
         mixing,
         wall_contacts,
         repose,
+        hopper,
         vtk: scene
             .vtk
             .iter()

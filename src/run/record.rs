@@ -18,6 +18,8 @@ pub struct RunRecord {
     pub mixing: Vec<(f64, Mixing)>,
     /// Rotating tumblers: (time [s], dynamic angle of repose [degrees]) of the sampled rows.
     pub surface_angles: Vec<(f64, f64)>,
+    /// Hoppers: (time [s], discharged fraction of the bed's mass) of every statistics row.
+    pub discharge: Vec<(f64, f64)>,
     /// Histogram of the wall contacts that have ended (power-of-two bins of steps).
     pub wall_contact_durations: Vec<u32>,
     /// Collision rigs: the contact force history so far.

@@ -112,6 +112,100 @@ pub(super) fn repose_summary(
     }))
 }
 
+/// The flow out of a hopper counts as stopped once less than this fraction of the bed's mass
+/// left it over the last [`FLOW_WINDOW`] seconds.
+pub const FLOW_STOPPED: f64 = 1e-3;
+/// Seconds over which a hopper's discharge rate is judged.
+pub const FLOW_WINDOW: f64 = 0.1;
+
+/// Whether a hopper's flow has stopped: its gate open for a window, and less than
+/// [`FLOW_STOPPED`] of the mass discharged over the last window.
+pub fn flow_stopped(discharge: &[(f64, f64)], opens_at: f64) -> bool {
+    let Some(&(now, last)) = discharge.last() else {
+        return false;
+    };
+    if now < opens_at + 2.0 * FLOW_WINDOW {
+        return false;
+    }
+    discharge
+        .iter()
+        .rev()
+        .find(|(t, _)| *t <= now - FLOW_WINDOW)
+        .is_some_and(|&(_, before)| last - before < FLOW_STOPPED)
+}
+
+/// The discharged fraction of the bed's mass: free particles below the hopper floor.
+pub(super) fn discharged_fraction(scene: &Scene, state: &SimState) -> f64 {
+    let p = &state.particles;
+    let (mut out, mut total) = (0.0, 0.0);
+    for i in 0..p.n_free {
+        let m = scene.pairs.body(p.body[i] as usize).mass;
+        total += m;
+        if p.position[i].y < 0.0 {
+            out += m;
+        }
+    }
+    out / total.max(f64::MIN_POSITIVE)
+}
+
+/// A hopper run: the discharge curve and the static angle of repose of the heap left.
+#[derive(Clone, Debug)]
+pub struct HopperSummary {
+    /// Discharged fraction of the bed's mass at the end.
+    pub discharged: f64,
+    /// When the flow was judged stopped [s] (`None`: the run ended first).
+    pub stopped_at: Option<f64>,
+    /// The heap's free surface fitted from 5 diameters off the left wall to a diameter short
+    /// of the orifice; its `angle_deg` is negative (the heap falls towards the orifice).
+    pub surface: Option<crate::analysis::repose::SurfaceFit>,
+    pub path: PathBuf,
+}
+
+/// Writes discharge.csv and discharge.png and fits the heap's surface.
+pub(super) fn hopper_summary(
+    scene: &Scene,
+    discharge: &[(f64, f64)],
+    state: &SimState,
+    stopped: bool,
+) -> Result<Option<HopperSummary>, RunError> {
+    let crate::scene::Container::Hopper { width, orifice, .. } = scene.container else {
+        return Ok(None);
+    };
+    let path = scene.output.join("discharge.csv");
+    let mut out = String::from("time_s,discharged_mass_fraction\n");
+    for (t, f) in discharge {
+        out.push_str(&format!("{t:?},{f:?}\n"));
+    }
+    std::fs::write(&path, out).map_err(io_err(&path))?;
+    if discharge.len() >= 2 {
+        let plot = path.with_extension("png");
+        line_plot(
+            &plot,
+            &format!("{}: hopper discharge", scene.name),
+            "time [s]",
+            "discharged fraction of the mass",
+            &[Series {
+                name: "below the floor",
+                points: discharge,
+                markers: false,
+            }],
+        )
+        .map_err(|e| RunError::Io {
+            path: plot.clone(),
+            source: std::io::Error::other(e),
+        })?;
+    }
+    let d = 2.0 * scene.max_radius();
+    let surface =
+        crate::analysis::repose::free_surface(&state.particles, d, (5.0 * d, width - orifice - d));
+    Ok(Some(HopperSummary {
+        discharged: discharged_fraction(scene, state),
+        stopped_at: stopped.then_some(state.step as f64 * scene.time.dt),
+        surface,
+        path,
+    }))
+}
+
 /// The apparent heat transfer coefficient of a heated tumbler run (eq. 6.3).
 #[derive(Clone, Debug)]
 pub struct HeatingSummary {

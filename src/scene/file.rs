@@ -121,6 +121,20 @@ pub enum ContainerFile {
         length_d: f64,
         wall_material: Option<String>,
     },
+    /// A flat-bottomed hopper of planar walls (Fig. 32): x from 0 to the width, the floor at
+    /// y = 0 with an orifice at the right end closed by a gate that slides open, and a catch
+    /// floor one height below; periodic along z.
+    Hopper {
+        width_d: f64,
+        height_d: f64,
+        length_d: f64,
+        /// Orifice width at the right end, in particle diameters.
+        orifice_d: f64,
+        /// When the gate starts to slide open [s].
+        opens_at: f64,
+        /// Material of the walls; default the first material.
+        wall_material: Option<String>,
+    },
     /// Two particles colliding in free space.
     Collision {
         /// Relative impact speed [m/s]. With `fill.file` the particles move as the file says,

@@ -72,6 +72,17 @@ pub enum Container {
         length: f64,
         wall_material: usize,
     },
+    /// A hopper of planar walls (`Scene::planes` holds them): x in [0, width], floor at y = 0,
+    /// the orifice x in [width − orifice, width], periodic z.
+    Hopper {
+        width: f64,
+        height: f64,
+        length: f64,
+        orifice: f64,
+        /// When its gate starts to slide open [s].
+        opens_at: f64,
+        wall_material: usize,
+    },
     Collision {
         /// Relative impact speed [m/s].
         speed: f64,
@@ -166,7 +177,19 @@ impl Container {
     /// Length of the periodic z axis [m]; `None` where z is not periodic.
     pub fn periodic_length(&self) -> Option<f64> {
         match *self {
-            Container::Tumbler { length, .. } | Container::Box { length, .. } => Some(length),
+            Container::Tumbler { length, .. }
+            | Container::Box { length, .. }
+            | Container::Hopper { length, .. } => Some(length),
+            Container::Collision { .. } => None,
+        }
+    }
+
+    /// The wall material of a container with walls.
+    pub fn wall_material(&self) -> Option<usize> {
+        match *self {
+            Container::Tumbler { wall_material, .. }
+            | Container::Box { wall_material, .. }
+            | Container::Hopper { wall_material, .. } => Some(wall_material),
             Container::Collision { .. } => None,
         }
     }

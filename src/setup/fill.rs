@@ -45,6 +45,9 @@ pub(super) fn inside(container: &Container, p: DVec3, margin: f64) -> bool {
         Container::Box { width, height, .. } => {
             p.x.abs() <= width / 2.0 - margin && p.y >= margin && p.y <= height - margin
         }
+        Container::Hopper { width, height, .. } => {
+            p.x >= margin && p.x <= width - margin && p.y >= margin && p.y <= height - margin
+        }
         Container::Collision { .. } => true,
     }
 }
@@ -68,6 +71,12 @@ fn container_volume(container: &Container) -> f64 {
             area * length
         }
         Container::Box {
+            width,
+            height,
+            length,
+            ..
+        }
+        | Container::Hopper {
             width,
             height,
             length,
@@ -133,7 +142,7 @@ pub fn planned_counts(scene: &Scene) -> (Option<usize>, usize) {
             let n = |x: f64| (x / d).round().max(1.0);
             n(length) * (n(width) + 2.0 * n(height))
         }
-        Container::Collision { .. } => 0.0,
+        Container::Hopper { .. } | Container::Collision { .. } => 0.0,
     };
     let free = match &scene.fill.file {
         Some(path)
@@ -190,7 +199,7 @@ pub fn initial_particles(scene: &Scene) -> Result<Particles, FillError> {
             length,
             ..
         } => box_wall(width, height, length, r_max),
-        Container::Collision { .. } => Vec::new(),
+        Container::Hopper { .. } | Container::Collision { .. } => Vec::new(),
     };
     let n_free = free.len();
     let mut radius: Vec<f64> = species
@@ -239,22 +248,10 @@ pub fn initial_particles(scene: &Scene) -> Result<Particles, FillError> {
     Ok(particles)
 }
 
-/// Attempts at a random site per particle before the container counts as full.
-const RANDOM_ATTEMPTS: usize = 2000;
-
-/// Random sequential addition over the whole container: the particles of every species,
-/// largest first, each at the first random site (uniform in the container's bounds, inside it
-/// and clear of the planar walls with its radius to spare) that overlaps none placed before; then shuffled so that the
-/// particle order carries no species pattern. A mixed start, meant to be poured and settled.
-fn random_fill(
-    scene: &Scene,
-    container: &Container,
-    d: f64,
-) -> Result<(Vec<DVec3>, Vec<u32>), FillError> {
-    use std::collections::HashMap;
-    let counts = planned_species_counts(scene, container);
-    let wanted: usize = counts.iter().sum();
-    let (lo, hi, length) = match *container {
+/// The cross-section's bounding box (z = 0) and the periodic length of a container that is
+/// filled.
+fn fill_bounds(container: &Container) -> (DVec3, DVec3, f64) {
+    match *container {
         Container::Tumbler {
             diameter, length, ..
         } => (
@@ -272,8 +269,32 @@ fn random_fill(
             DVec3::new(width / 2.0, height, 0.0),
             length,
         ),
+        Container::Hopper {
+            width,
+            height,
+            length,
+            ..
+        } => (DVec3::ZERO, DVec3::new(width, height, 0.0), length),
         Container::Collision { .. } => unreachable!("collision rigs are not filled"),
-    };
+    }
+}
+
+/// Attempts at a random site per particle before the container counts as full.
+const RANDOM_ATTEMPTS: usize = 2000;
+
+/// Random sequential addition over the whole container: the particles of every species,
+/// largest first, each at the first random site (uniform in the container's bounds, inside it
+/// and clear of the planar walls with its radius to spare) that overlaps none placed before; then shuffled so that the
+/// particle order carries no species pattern. A mixed start, meant to be poured and settled.
+fn random_fill(
+    scene: &Scene,
+    container: &Container,
+    d: f64,
+) -> Result<(Vec<DVec3>, Vec<u32>), FillError> {
+    use std::collections::HashMap;
+    let counts = planned_species_counts(scene, container);
+    let wanted: usize = counts.iter().sum();
+    let (lo, hi, length) = fill_bounds(container);
     let mut order: Vec<u32> = counts
         .iter()
         .enumerate()
@@ -367,10 +388,7 @@ fn lattice_fill(
     container: &Container,
     d: f64,
 ) -> Result<(Vec<DVec3>, Vec<u32>), FillError> {
-    let length = match *container {
-        Container::Tumbler { length, .. } | Container::Box { length, .. } => length,
-        Container::Collision { .. } => unreachable!("collision rigs have no lattice"),
-    };
+    let (lo, hi, length) = fill_bounds(container);
     let counts = planned_species_counts(scene, container);
     let wanted: usize = counts.iter().sum();
 
@@ -389,17 +407,7 @@ fn lattice_fill(
     let n_layers = n_layers.max(period);
     let dz = length / n_layers as f64;
     let row = a * 3f64.sqrt() / 2.0;
-    let (lo, hi) = match *container {
-        Container::Tumbler { diameter, .. } => (
-            DVec3::new(-diameter / 2.0, -diameter / 2.0, 0.0),
-            DVec3::new(diameter / 2.0, diameter / 2.0, 0.0),
-        ),
-        Container::Box { width, height, .. } => (
-            DVec3::new(-width / 2.0, 0.0, 0.0),
-            DVec3::new(width / 2.0, height, 0.0),
-        ),
-        Container::Collision { .. } => unreachable!(),
-    };
+
     let n_x = ((hi.x - lo.x) / a).ceil() as i64 + 1;
     let n_y = ((hi.y - lo.y) / row).ceil() as i64 + 1;
     let mut sites = Vec::new();

@@ -85,6 +85,55 @@ impl Checker<'_> {
                     wall_material: wall("container.wall_material", wall_material)?,
                 }
             }
+            ContainerFile::Hopper {
+                width_d,
+                height_d,
+                length_d,
+                orifice_d,
+                opens_at,
+                wall_material,
+            } => {
+                let diameters = |key: &str, v: f64, lo: f64| {
+                    self.range(
+                        key,
+                        v,
+                        lo,
+                        1e5,
+                        &format!("in particle diameters, in ({lo}, 100000)"),
+                    )
+                };
+                let width = diameters("container.width_d", *width_d, 2.0)?;
+                let orifice = diameters("container.orifice_d", *orifice_d, 1.0)?;
+                if orifice >= width {
+                    return Err(self.bad(
+                        "container.orifice_d",
+                        orifice_d,
+                        format!(
+                            "the orifice must be narrower than the hopper ({width_d} diameters)"
+                        ),
+                    ));
+                }
+                Container::Hopper {
+                    width: d * width,
+                    height: d * diameters("container.height_d", *height_d, 2.0)?,
+                    length: d * self.range(
+                        "container.length_d",
+                        *length_d,
+                        2.999,
+                        1e5,
+                        "in particle diameters, in [3, 100000) (the periodic axis needs 3 cells)",
+                    )?,
+                    orifice: d * orifice,
+                    opens_at: self.range(
+                        "container.opens_at",
+                        *opens_at,
+                        -1e-300,
+                        1e9,
+                        "a time >= 0 in s",
+                    )?,
+                    wall_material: wall("container.wall_material", wall_material)?,
+                }
+            }
             ContainerFile::Box {
                 width_d,
                 height_d,

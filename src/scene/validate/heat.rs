@@ -44,12 +44,8 @@ impl Checker<'_> {
         )?;
         // Every material in thermal contact needs both properties.
         let mut used: Vec<usize> = species.iter().map(|s| s.material).collect();
-        if let (
-            Container::Tumbler { wall_material, .. } | Container::Box { wall_material, .. },
-            Some(_),
-        ) = (container, wall_temperature)
-        {
-            used.push(*wall_material);
+        if let (Some(wall_material), Some(_)) = (container.wall_material(), wall_temperature) {
+            used.push(wall_material);
         }
         for &m in &used {
             let mat = &materials[m];

@@ -89,6 +89,62 @@ fn locate_unknown_key(text: &str, message: &str) -> Option<String> {
     ))
 }
 
+/// Gate speed of a hopper: its orifice opens within this many particle diameters per second.
+const GATE_SPEED_D: f64 = 100.0;
+
+/// The planar walls of a hopper (after the scene's own `[[wall]]`s): side walls at x = 0 and
+/// x = width, the floor up to the orifice, the gate over the orifice (sliding out to +x from
+/// `opens_at`), and a catch floor one height below that keeps what was discharged. The floor
+/// and the gate span twice the periodic length (a rectangle must cover the period). Held at the
+/// wall temperature in heated scenes that give one.
+fn hopper_planes(container: &Container, d: f64, heat: Option<&Heat>) -> Vec<crate::scene::Plane> {
+    let Container::Hopper {
+        width,
+        height,
+        length,
+        orifice,
+        opens_at,
+        wall_material,
+    } = *container
+    else {
+        return Vec::new();
+    };
+    let temperature = heat.and_then(|h| h.wall_temperature);
+    let wall = |name: &str, point: DVec3, normal: DVec3| crate::scene::Plane {
+        name: name.to_owned(),
+        point,
+        normal,
+        material: wall_material,
+        rectangle: None,
+        temperature,
+        velocity: DVec3::ZERO,
+        spin: None,
+        moves: (0.0, f64::INFINITY),
+    };
+    let z = length / 2.0;
+    let floor = width - orifice;
+    let speed = GATE_SPEED_D * d;
+    vec![
+        wall("hopper left", DVec3::ZERO, DVec3::X),
+        wall("hopper right", DVec3::new(width, 0.0, 0.0), -DVec3::X),
+        crate::scene::Plane {
+            rectangle: Some((DVec3::X, floor / 2.0, length)),
+            ..wall("hopper floor", DVec3::new(floor / 2.0, 0.0, z), DVec3::Y)
+        },
+        crate::scene::Plane {
+            rectangle: Some((DVec3::X, orifice / 2.0, length)),
+            velocity: DVec3::new(speed, 0.0, 0.0),
+            moves: (opens_at, opens_at + (orifice + d) / speed),
+            ..wall(
+                "hopper gate",
+                DVec3::new(width - orifice / 2.0, 0.0, z),
+                DVec3::Y,
+            )
+        },
+        wall("catch floor", DVec3::new(0.0, -height, 0.0), DVec3::Y),
+    ]
+}
+
 struct Checker<'a> {
     path: &'a Path,
     /// The scene's heat settings, once checked (image colourings depend on them).
@@ -174,19 +230,15 @@ impl Checker<'_> {
             None => None,
         };
         self.heated = heat.clone();
-        let default_wall = match container {
-            Container::Tumbler { wall_material, .. } | Container::Box { wall_material, .. } => {
-                wall_material
-            }
-            Container::Collision { .. } => 0,
-        };
-        let planes = self.planes(
+        let default_wall = container.wall_material().unwrap_or(0);
+        let mut planes = self.planes(
             &f.wall,
             &materials,
             default_wall,
             heat.is_some(),
             container.periodic_length().is_some(),
         )?;
+        planes.extend(hopper_planes(&container, d, heat.as_ref()));
         let plane_materials: Vec<(usize, bool)> = planes
             .iter()
             .map(|p| (p.material, p.temperature.is_some()))
@@ -195,6 +247,15 @@ impl Checker<'_> {
             .with_planes(&materials, &plane_materials);
         let time = self.time(&f, &pairs, &container, gravity)?;
         let end = time.total_steps as f64 * time.dt;
+        if let Container::Hopper { opens_at, .. } = container {
+            if opens_at >= end {
+                return Err(self.bad(
+                    "container.opens_at",
+                    opens_at,
+                    format!("the run ends at {end} s: the gate must open within it"),
+                ));
+            }
+        }
         if let Some((k, p)) = planes
             .iter()
             .enumerate()

@@ -29,6 +29,8 @@ impl Checker<'_> {
                 .sqrt()
                 .max(omega * diameter / 2.0),
             Container::Box { height, .. } => (2.0 * g.length() * height).sqrt(),
+            // A grain falling from the top to the catch floor.
+            Container::Hopper { height, .. } => (4.0 * g.length() * height).sqrt(),
         }
         .max(0.01);
         let contact_time = shortest_contact_time(pairs, v);
@@ -140,11 +142,12 @@ pub(super) fn pair_table(
     container: &Container,
     heat: Option<&Heat>,
 ) -> PairTable {
+    // Wall particles line tumblers and boxes; a hopper's walls are planes.
     let wall = match container {
         Container::Tumbler { wall_material, .. } | Container::Box { wall_material, .. } => {
             Some(*wall_material)
         }
-        Container::Collision { .. } => None,
+        Container::Hopper { .. } | Container::Collision { .. } => None,
     };
     let conduction = match heat {
         None => Conduction::None,
