@@ -111,5 +111,8 @@ fn bad_hoppers_are_refused() {
     )
     .unwrap_err()
     .to_string();
-    assert!(err.contains("container.opens_at") && err.contains("within"), "{err}");
+    assert!(
+        err.contains("container.opens_at") && err.contains("within"),
+        "{err}"
+    );
 }
