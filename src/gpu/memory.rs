@@ -96,7 +96,14 @@ impl Buffer {
                     0
                 }
             }
-            Buffer::PlaneEffect => 48 * plane_slots.min(l.n_free),
+            // Three vec4 per free particle, in scenes with walls.
+            Buffer::PlaneEffect => {
+                if l.n_planes > 0 {
+                    48 * l.n_free
+                } else {
+                    0
+                }
+            }
             Buffer::WallRef => 16 * (n - l.n_free),
             Buffer::Pos
             | Buffer::PosBuild

@@ -193,7 +193,8 @@ impl GpuState {
                 Buffer::PlaneHistA => bytes(&plane_hist[0]),
                 Buffer::PlaneHistB => bytes(&plane_hist[1]),
                 Buffer::PlaneHistC => bytes(&plane_hist[2]),
-                Buffer::PlaneEffect => bytes(&vec![Vec4::ZERO; 3 * p.n_free.min(plane_slots)]),
+                Buffer::PlaneEffect if n_planes > 0 => bytes(&vec![Vec4::ZERO; 3 * p.n_free]),
+                Buffer::PlaneEffect => Vec::new(),
                 Buffer::Planes | Buffer::PlanePairs => Vec::new(),
                 Buffer::WallRef => bytes(
                     &p.wall_reference

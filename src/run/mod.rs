@@ -168,7 +168,7 @@ pub fn run_scene(
     // Refuse unwritable folders now, not hours into the run.
     checkpoint::check_writable(&scene.output)?;
     checkpoint::check_writable(checkpoint::checkpoint_folder(scene))?;
-    let stats_path = scene.output.join(STATE_FILE).with_file_name("stats.csv");
+    let stats_path = scene.output.join("stats.csv");
     let state_path = scene.output.join(STATE_FILE);
     crate::gpu::memory::check_scene(scene, Some(&ctx.limits))?;
     let (resumed_from, initial, mut record) = match &opts.resume {

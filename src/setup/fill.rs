@@ -90,10 +90,11 @@ fn container_volume(container: &Container) -> f64 {
 fn check_planes(scene: &Scene, p: &Particles) -> Result<(), FillError> {
     use super::packing::MAX_IMPORT_OVERLAP;
     for plane in &scene.planes {
+        let pose = plane.pose(0.0);
         for i in 0..p.n_free {
-            let rel = p.position[i] - plane.point;
+            let rel = p.position[i] - pose.point;
             let Some(g) =
-                crate::laws::plane::plane_contact(rel, plane.normal, plane.rectangle, p.radius[i])
+                crate::laws::plane::plane_contact(rel, pose.normal, pose.rectangle, p.radius[i])
             else {
                 continue;
             };
@@ -315,6 +316,7 @@ fn random_fill(
     let unit = |rng: &mut SplitMix| 0.5 * (rng.symmetric() + 1.0);
     let mut cells: HashMap<(i64, i64, i64), Vec<(DVec3, f64)>> = HashMap::new();
     let mut placed: Vec<(DVec3, u32)> = Vec::with_capacity(wanted);
+    let walls: Vec<_> = scene.planes.iter().map(|w| w.pose(0.0)).collect();
     'particles: for &s in &order {
         let r = radius(s);
         for _ in 0..RANDOM_ATTEMPTS {
@@ -327,7 +329,7 @@ fn random_fill(
                 continue;
             }
             // Poured grains start clear of the planar walls too.
-            let touches_wall = scene.planes.iter().any(|w| {
+            let touches_wall = walls.iter().any(|w| {
                 crate::laws::plane::plane_contact(p - w.point, w.normal, w.rectangle, 1.05 * r)
                     .is_some_and(|g| g.overlap > 0.0)
             });
