@@ -1,26 +1,33 @@
 // Pass "plane_contacts" (scenes with [[wall]] only): each free particle against each planar
 // wall, after contact_forces and before integrate. A wall is a sphere of infinite radius and
-// mass (laws/plane.rs): the laws of contact.wgsl with R* = R, the overlap R - (x - p).n, the
-// normal -n and the lever R - overlap (the wall does not deform). Histories are kept per
+// mass (laws/plane.rs): the laws of contact.wgsl with R* = R, the overlap R less the distance
+// to the wall's nearest point (its face, or a rectangle's rim), the normal towards that point
+// and the lever R - overlap (the wall does not deform). Histories are kept per
 // (wall, particle), wall-major; the walls' effects are summed in wall order into plane_effect
 // (force + deepest overlap, torque + contacts, heat), which integrate adds to the slots' sums.
 
 struct PlaneGeometry {
     overlap: f32,
     normal: vec3<f32>,   // from the particle into the wall
-    touches: bool,       // in front of the wall, and on its rectangle
+    touches: bool,       // in front of the wall
 }
 
 // The twin of `plane_contact` in laws/plane.rs; `rel` = x - p, the rectangle's half sides
 // along `axis` and normal x axis (half_u < 0: an infinite plane).
 fn plane_contact(rel: vec3<f32>, n: vec3<f32>, axis: vec3<f32>, half_u: f32, half_v: f32, radius: f32) -> PlaneGeometry {
     let distance = dot(rel, n);
-    var touches = distance > 0.0;
+    // From the nearest point of the wall to the centre: the face, or the rectangle's rim.
+    var offset = distance * n;
     if (half_u >= 0.0) {
         let v = cross(n, axis);
-        touches = touches && abs(dot(rel, axis)) <= half_u && abs(dot(rel, v)) <= half_v;
+        let su = dot(rel, axis);
+        let sv = dot(rel, v);
+        if (abs(su) > half_u || abs(sv) > half_v) {
+            offset = rel - clamp(su, -half_u, half_u) * axis - clamp(sv, -half_v, half_v) * v;
+        }
     }
-    return PlaneGeometry(radius - distance, -n, touches);
+    let gap = max(length(offset), 1e-30);
+    return PlaneGeometry(radius - gap, -offset / gap, distance > 0.0);
 }
 
 // Rodrigues' rotation of v by angle a about the unit axis k.

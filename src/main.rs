@@ -27,7 +27,12 @@ enum Command {
     /// Write a state file's particles as packing CSV (read back by `fill.file`) or VTK.
     Export(cli::export::ExportArgs),
     /// Validate a scenario and print what it describes, without running it.
-    Check { scenario: PathBuf },
+    Check {
+        scenario: PathBuf,
+        /// Set a key of the scenario (as `kiln run --set`).
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<kiln::scene::Override>,
+    },
     /// Granular Bond numbers of a scenario or of ratios α, β, φ; flow-aid design (chapter 5)
     /// and its phase diagram (Fig. 31).
     Bond(cli::bond::BondArgs),
@@ -56,7 +61,7 @@ fn execute(command: Command) -> Result<ExitCode, Box<dyn std::error::Error>> {
         Command::Run(args) => return cli::run::run(args),
         Command::Render(args) => cli::render::render(args)?,
         Command::Export(args) => cli::export::export(args)?,
-        Command::Check { scenario } => cli::check::check(&scenario)?,
+        Command::Check { scenario, set } => cli::check::check(&scenario, &set)?,
         Command::Bond(args) => cli::bond::bond(args)?,
         Command::Info => cli::info::info()?,
         Command::Bench(args) => kiln::bench::run_bench(&args)?,

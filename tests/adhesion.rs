@@ -188,8 +188,10 @@ fn time_step_too_coarse_for_the_neck_is_refused_with_the_bound() {
         err.contains("adhesive neck") && err.contains(&format!("{limit:.3e}")),
         "{err}"
     );
-    // The bound: the break overlap over five steps at the impact speed.
-    let expected = -break_overlap() / (5.0 * 0.5);
+    // The bound: the break overlap over five steps at the impact speed, or at the slower speed
+    // whose kinetic energy ½ m* v² equals the neck's work F_c |δ_f|.
+    let neck_speed = (2.0 * pull_off() * -break_overlap() / m_star()).sqrt();
+    let expected = -break_overlap() / (5.0 * neck_speed.min(0.5));
     assert!(
         (limit / expected - 1.0).abs() < 1e-9,
         "{limit:e} vs {expected:e}"

@@ -125,3 +125,82 @@ fn table_7_is_reproduced_from_alpha_beta_phi() {
         assert_eq!(b.mixes(1.0), mixes, "phi {phi}, alpha {alpha}");
     }
 }
+
+/// The flow-aid scenarios carry Table 7's systems: their scene Bond numbers (eq. 3.1 over
+/// their materials) print as the table's columns for the aid each is named after.
+#[test]
+fn the_flow_aid_scenarios_are_table_7s_systems() {
+    let columns = [
+        ("B", ["0.09", "2.49", "0.31", "0.03"]),
+        ("D", ["0.74", "9.9", "0.62", "0.067"]),
+        ("A", ["1.49", "9.9", "1.24", "0.13"]),
+        ("E", ["2.98", "9.9", "2.48", "0.26"]),
+    ];
+    let mut seen = 0;
+    for entry in std::fs::read_dir("scenarios/flow_aids").unwrap() {
+        let path = entry.unwrap().path();
+        let aid = path
+            .file_stem()
+            .unwrap()
+            .to_str()
+            .unwrap()
+            .rsplit('_')
+            .next()
+            .unwrap()
+            .to_owned();
+        let scene = kiln::scene::load_scene(&path).unwrap();
+        let system = kiln::analysis::flow_aid::scene_flow_aid(&scene).expect("host + aid");
+        let b = system.bond();
+        assert!(
+            prints_as(b.bo_11, "9.3"),
+            "{}: Bo11 {}",
+            path.display(),
+            b.bo_11
+        );
+        let (_, printed) = columns.iter().find(|c| c.0 == aid).expect("aid of Table 7");
+        for (v, p) in [b.bo_aa, b.bo_1a, b.bo_1a1, b.r3].iter().zip(printed) {
+            assert!(prints_as(*v, p), "{}: {v} against {p}", path.display());
+        }
+        seen += 1;
+    }
+    assert_eq!(seen, 5, "two hoppers (B, D) and three tumblers (E, A, D)");
+}
+
+/// `area_share` fills the bed by cross-section area, N r² (the reference's "occupied area"):
+/// 25 % aids D of half the host's radius are four times as many per unit of area.
+#[test]
+fn area_shares_fill_the_bed_by_particle_area() {
+    let path = std::path::Path::new("scenarios/flow_aids/hopper_aid_D.toml");
+    let area = |set: &[&str]| {
+        let overrides: Vec<kiln::scene::Override> =
+            set.iter().map(|s| s.parse().unwrap()).collect();
+        let scene = kiln::scene::load_scene_with(path, &overrides).unwrap();
+        let p = kiln::setup::initial_particles(&scene).unwrap();
+        let mut by_species = [0.0f64; 2];
+        for i in 0..p.n_free {
+            by_species[p.body[i] as usize] += p.radius[i].powi(2);
+        }
+        (by_species[1] / (by_species[0] + by_species[1]), scene)
+    };
+    for (set, expected) in [
+        (&[][..], 0.25),
+        (&["species.aid.area_share=0.33"][..], 0.33),
+    ] {
+        let (share, _) = area(set);
+        // Counts are rounded to whole particles (a few hundred of each).
+        assert!(
+            (share - expected).abs() < 0.005,
+            "{set:?}: aid area share {share}"
+        );
+    }
+    // The host alone: no aids, and the aids' contacts no longer set the time step.
+    let (share, alone) = area(&["species.aid.area_share=0"]);
+    let with_aids = kiln::scene::load_scene(path).unwrap();
+    assert_eq!(share, 0.0);
+    assert!(
+        alone.time.dt > 2.0 * with_aids.time.dt,
+        "host alone dt {:e} against {:e} with aids",
+        alone.time.dt,
+        with_aids.time.dt
+    );
+}

@@ -348,3 +348,72 @@ stats_interval = 0.01
         "the turning floor should have lifted the sphere: {end:?}"
     );
 }
+
+#[test]
+fn a_sphere_striking_a_rectangles_rim_is_pushed_off_the_edge_alike_on_gpu_and_cpu() {
+    // A rectangle 4R × 4R at x = 0 facing +x; the sphere comes in head-on with its centre
+    // R/2 beyond the rim (y = 2.5R): it meets the rim, not the face, where |x − rim| < R.
+    let text = scene(R, 2650.0, "", true);
+    let mut rim_scene = text.clone();
+    rim_scene.planes[0].rectangle = Some((DVec3::Y, 2.0 * R, 2.0 * R));
+    // A gap from the rim: its centre at √((R + gap)² − (R/2)²) in front of the plane.
+    let start = |y: f64| {
+        let x = ((R + GAP).powi(2) - (y - 2.0 * R).powi(2))
+            .max(0.25 * R * R)
+            .sqrt();
+        particles(
+            vec![DVec3::new(x, y, 0.0)],
+            vec![DVec3::new(-SPEED, 0.0, 0.0)],
+            R,
+        )
+    };
+    let rim_start = start(2.5 * R);
+    let mut cpu = CpuSimulation::new(&rim_scene, &rim_start);
+    let ctx = common::gpu();
+    let mut gpu = GpuSimulation::new(&ctx, &rim_scene, &rim_start).unwrap();
+    let mut deepest = 0.0f64;
+    for step in (10..=2 * STEPS).step_by(10) {
+        cpu.advance_to(step);
+        gpu.advance_to(step).unwrap();
+        let (c, g) = (
+            cpu.state().particles.clone(),
+            gpu.read_state().unwrap().particles,
+        );
+        // The overlap with the rim (the line x = 0, y = 2R).
+        let x = c.position[0];
+        deepest = deepest.max(R - (x - DVec3::new(0.0, 2.0 * R, x.z)).length());
+        assert!(
+            (c.position[0] - g.position[0]).length() < 1e-3 * R
+                && (c.velocity[0] - g.velocity[0]).length() < 2e-3 * SPEED,
+            "step {step}: CPU {:?} {:?} against GPU {:?} {:?}",
+            c.position[0],
+            c.velocity[0],
+            g.position[0],
+            g.velocity[0]
+        );
+    }
+    let end = cpu.state().particles.clone();
+    // Pushed off along the rim's normal: away from the rectangle (+y) and back (+x), never as
+    // deep as a head-on strike of the face (whose peak the elastic case reaches).
+    let face_peak = cpu_history(&scene(R, 2650.0, "", true), &plane_start())
+        .iter()
+        .map(|h| h.0)
+        .fold(0.0, f64::max);
+    assert!(
+        end.velocity[0].y > 0.1 * SPEED && end.velocity[0].x > 0.0,
+        "{:?}",
+        end.velocity[0]
+    );
+    assert!(
+        deepest > 0.0 && deepest < face_peak,
+        "rim overlap {deepest:e}, face {face_peak:e}"
+    );
+    // A sphere just clear of the rim (R/2 in front of the plane, 1.01R beyond the rim's line)
+    // is not touched.
+    let mut clear = CpuSimulation::new(&rim_scene, &start(3.01 * R));
+    clear.advance_to(2 * STEPS);
+    assert_eq!(
+        clear.state().particles.velocity[0],
+        DVec3::new(-SPEED, 0.0, 0.0)
+    );
+}

@@ -322,3 +322,44 @@ fn line_plot_writes_a_labelled_png() {
         .count();
     assert!(blue > 200 && dark > 500, "blue {blue}, dark {dark}");
 }
+
+#[test]
+fn an_overlay_line_lands_where_its_world_points_project() {
+    // A horizontal line through the pair's centres (y = 0) from x = −r to +r: drawn in red
+    // along the view's middle row from one sphere centre to the other, over the spheres.
+    let ctx = common::gpu();
+    let r = 1.0e-4;
+    let opts = RenderOptions {
+        width: W,
+        height: H,
+        ..Default::default()
+    };
+    let overlay = kiln::render::Overlay {
+        from: DVec3::new(-r, 0.0, 0.0),
+        to: DVec3::new(r, 0.0, 0.0),
+        label: "fitted".into(),
+    };
+    let state = pair_state([DQuat::IDENTITY; 2], [DVec3::ZERO; 2]);
+    let img = Renderer::new(&ctx)
+        .render_with(&ctx, &two_species_scene(), &state, &opts, &[overlay])
+        .unwrap();
+    let red = |p: [u8; 3]| p[0] > 180 && p[1] < 60 && p[2] < 60;
+    for (right, dx) in [(false, 0), (false, 20), (true, -20), (true, 0)] {
+        let p = sphere_centre_pixel(&img, right, dx);
+        assert!(
+            red(p),
+            "right {right}, dx {dx}: {p:?} is not the line's red"
+        );
+    }
+    // Off the line (a sphere's centre a few rows up) the sphere shows, and the line stops at
+    // the projected ends: well outside them, no red on the middle row.
+    let cy = TITLE_BAND + (H - TITLE_BAND) / 2;
+    let above = img.get_pixel((W - LEGEND) / 4, cy - 12);
+    assert!(!red([above[0], above[1], above[2]]), "{above:?}");
+    let view_w = (W - LEGEND) as f64;
+    let beyond = img.get_pixel((view_w / 2.0 * (1.0 + 1.3 / 2.08)) as u32, cy);
+    assert!(!red([beyond[0], beyond[1], beyond[2]]), "{beyond:?}");
+    // The plain render has no red at all.
+    let plain = render(&state, Coloring::Species);
+    assert!(!plain.pixels().any(|p| red([p[0], p[1], p[2]])));
+}

@@ -336,3 +336,40 @@ fn a_random_fill_places_non_overlapping_particles_inside_the_drum() {
     let msg = refused("level = 0.4", "level = 0.4\nplacement = \"heap\"");
     assert!(msg.contains("fill.placement"), "{msg}");
 }
+
+#[test]
+fn area_shares_outside_zero_to_one_or_mixed_with_volume_shares_are_refused() {
+    let path = std::path::Path::new("scenarios/flow_aids/hopper_aid_D.toml");
+    let refused = |set: &[&str]| {
+        let o: Vec<kiln::scene::Override> = set.iter().map(|s| s.parse().unwrap()).collect();
+        kiln::scene::load_scene_with(path, &o)
+            .unwrap_err()
+            .to_string()
+    };
+    let e = refused(&["species.aid.area_share=1.5"]);
+    assert!(
+        e.contains("hopper_aid_D.toml")
+            && e.contains("species[1].area_share")
+            && e.contains("[0, 1]"),
+        "{e}"
+    );
+    let e = refused(&["species.aid.area_share=-0.1"]);
+    assert!(
+        e.contains("species[1].area_share") && e.contains("[0, 1]"),
+        "{e}"
+    );
+    let e = refused(&["species.host.area_share=0.9"]);
+    assert!(e.contains("more than 1"), "{e}");
+    let e = refused(&["species.host.area_share=0.5"]);
+    assert!(e.contains("add up to 1"), "{e}");
+    let e = refused(&["species.host.share=1.0"]);
+    assert!(
+        e.contains("species[0].share") && e.contains("area_share"),
+        "{e}"
+    );
+    let e = refused(&["species.host.area_share=0", "species.aid.area_share=0"]);
+    assert!(e.contains("add up to 1"), "{e}");
+    // A key that no table has is refused by the scene's own check.
+    let e = refused(&["container.width=3"]);
+    assert!(e.contains("unknown") && e.contains("width"), "{e}");
+}

@@ -11,6 +11,9 @@ pub struct BondArgs {
     /// A scenario: its Bond numbers (eq. 3.1) and, with two species, host (species 0) and
     /// aid (species 1) numbers of Table 6.
     pub scenario: Option<PathBuf>,
+    /// Set a key of the scenario (as `kiln run --set`).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<kiln::scene::Override>,
     /// Density ratio α = ρa/ρ1 (without a scenario).
     #[arg(long)]
     pub alpha: Option<f64>,
@@ -39,7 +42,7 @@ fn positive(name: &str, v: f64) -> Result<f64, String> {
 pub fn bond(args: BondArgs) -> Result<(), Box<dyn std::error::Error>> {
     let system = match (&args.scenario, args.alpha, args.beta, args.phi) {
         (Some(path), None, None, None) => {
-            let scene = kiln::scene::load_scene(path)?;
+            let scene = kiln::scene::load_scene_with(path, &args.set)?;
             for (pair, bo) in kiln::analysis::bond::scene_bond_numbers(&scene) {
                 println!("Bo_vdw {pair}: {bo:.3} (eq. 3.1)");
             }

@@ -2,10 +2,13 @@
 
 use std::path::Path;
 
-use kiln::scene::load_scene;
+use kiln::scene::load_scene_with;
 
-pub fn check(scenario: &Path) -> Result<(), Box<dyn std::error::Error>> {
-    let scene = load_scene(scenario)?;
+pub fn check(
+    scenario: &Path,
+    set: &[kiln::scene::Override],
+) -> Result<(), Box<dyn std::error::Error>> {
+    let scene = load_scene_with(scenario, set)?;
     // Memory first: a scene too large for this machine is refused before anything is built.
     let ctx = kiln::gpu::GpuContext::new().ok();
     let estimate = kiln::gpu::memory::check_scene(&scene, ctx.as_ref().map(|c| &c.limits))?;

@@ -14,7 +14,7 @@ use kiln::run::{run_scene, seconds, Resume, RunOptions};
 
 /// Exit status of a run stopped by a signal (EX_TEMPFAIL: "try again later").
 pub const INTERRUPTED: u8 = 75;
-use kiln::scene::load_scene;
+use kiln::scene::load_scene_with;
 
 /// The options of `kiln run`.
 #[derive(clap::Args)]
@@ -32,6 +32,10 @@ pub struct RunArgs {
     /// Override the output folder.
     #[arg(long)]
     pub output: Option<PathBuf>,
+    /// Set a key of the scenario, e.g. `--set species.aid.area_share=0.25` (repeatable; arrays
+    /// of tables are entered by name or index). Give the variant its own `--output`.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<kiln::scene::Override>,
     /// Run even if the time step exceeds the stability limit (risks overlap runaway and NaN).
     #[arg(long)]
     pub unsafe_dt: bool,
@@ -46,10 +50,11 @@ pub fn run(args: RunArgs) -> Result<ExitCode, Box<dyn std::error::Error>> {
         resume,
         stop_at_step,
         output,
+        set,
         unsafe_dt,
         quiet,
     } = args;
-    let mut scene = load_scene(&scenario)?;
+    let mut scene = load_scene_with(&scenario, &set)?;
     let output_overridden = output.is_some();
     if let Some(out) = output {
         scene.output = out;
@@ -145,6 +150,12 @@ pub fn run(args: RunArgs) -> Result<ExitCode, Box<dyn std::error::Error>> {
             ),
             None => println!("            no heap surface to fit (too few columns of grains)"),
         }
+        if let Some(p) = &h.snapshot {
+            println!(
+                "            the heap and its fitted line -> {}",
+                p.display()
+            );
+        }
     }
     if let Some(r) = &s.repose {
         println!(
@@ -156,6 +167,12 @@ pub fn run(args: RunArgs) -> Result<ExitCode, Box<dyn std::error::Error>> {
             seconds(r.window.1),
             r.path.display()
         );
+        if let Some(p) = &r.snapshot {
+            println!(
+                "            the final surface fitted, drawn -> {}",
+                p.display()
+            );
+        }
     }
     if let Some(c) = &s.wall_contacts {
         println!(

@@ -33,20 +33,35 @@ pub fn shortest_contact_time(table: &PairTable, v: f64) -> f64 {
 }
 
 /// The largest step resolving every adhesive pair's neck, from touch to break
-/// (|δ_f| = 3 (πΓ/4E*)^{2/3} R*^{1/3}), in `NECK_STEPS` steps at speed `v` [s]; `None`
-/// without adhesion.
+/// (|δ_f| = 3 (πΓ/4E*)^{2/3} R*^{1/3}), in `NECK_STEPS` steps [s]; `None` without adhesion.
+///
+/// The neck is crossed at the speed `v`, or, when slower, at [`neck_speed`]: a pair separating
+/// faster carries more energy than the neck's whole work, so a coarsely stepped neck moves its
+/// outcome by less than that work's share of the energy. (At `v` alone, a weakly adhesive
+/// pair hit hard — aids of Γ ≈ 5 mJ/m² falling a few centimetres — would ask for 10⁻⁸ s.)
 pub fn neck_dt_limit(table: &PairTable, v: f64) -> Option<f64> {
     table
         .contact_kinds()
         .filter(|(pair, _, _)| pair.surface_energy > 0.0)
-        .map(|(pair, r_star, _)| {
-            let neck = 3.0
-                * (std::f64::consts::PI * pair.surface_energy / (4.0 * pair.e_star))
-                    .powf(2.0 / 3.0)
-                * r_star.cbrt();
-            neck / (NECK_STEPS * v)
+        .map(|(pair, r_star, m_star)| {
+            let neck = break_overlap_depth(pair.surface_energy, pair.e_star, r_star);
+            let speed = v.min(neck_speed(pair.surface_energy, pair.e_star, r_star, m_star));
+            neck / (NECK_STEPS * speed)
         })
         .reduce(f64::min)
+}
+
+/// |δ_f| = 3 (πΓ/4E*)^{2/3} R*^{1/3}: the depth of the JKR neck from touch to break [m].
+pub fn break_overlap_depth(surface_energy: f64, e_star: f64, r_star: f64) -> f64 {
+    3.0 * (std::f64::consts::PI * surface_energy / (4.0 * e_star)).powf(2.0 / 3.0) * r_star.cbrt()
+}
+
+/// The separation speed whose kinetic energy equals the neck's work, ½ m* v² = F_c |δ_f|
+/// (F_c the JKR pull-off force; the work is of that order) [m/s].
+pub fn neck_speed(surface_energy: f64, e_star: f64, r_star: f64, m_star: f64) -> f64 {
+    let work = super::adhesion::pull_off_force(surface_energy, r_star)
+        * break_overlap_depth(surface_energy, e_star, r_star);
+    (2.0 * work / m_star).sqrt()
 }
 
 /// Largest dt with dt·ΣHc/C ≤ `THERMAL_RATIO_LIMIT` (the run-time guard's ratio, eq. 2.35) when
@@ -55,10 +70,16 @@ pub fn neck_dt_limit(table: &PairTable, v: f64) -> Option<f64> {
 /// conducts.
 pub fn thermal_dt_limit(table: &PairTable, v: f64) -> f64 {
     let mut limit = f64::INFINITY;
-    for s in 0..table.wall() {
+    for s in (0..table.wall()).filter(|&s| table.present(s)) {
         let body = table.body(s);
         let capacity = body.heat_capacity.unwrap_or(f64::INFINITY);
-        for o in (0..table.len()).filter(|&o| o < table.wall() || table.has_walls()) {
+        for o in (0..table.len()).filter(|&o| {
+            if o < table.wall() {
+                table.present(o)
+            } else {
+                table.has_walls()
+            }
+        }) {
             let pair = table.pair(s, o);
             let other = table.body(o);
             let r_star = effective_radius(body.radius, other.radius);

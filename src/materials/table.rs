@@ -40,6 +40,8 @@ pub struct PairTable {
     /// Planar walls: one pair per species and plane, species-major.
     plane_pairs: Vec<Pair>,
     n_planes: usize,
+    /// Species the scene has none of (a share of zero): their pairs set no limits.
+    absent: Vec<bool>,
 }
 
 impl PairTable {
@@ -107,7 +109,21 @@ impl PairTable {
             pairs,
             plane_pairs: Vec::new(),
             n_planes: 0,
+            absent: vec![false; wall_index],
         }
+    }
+
+    /// The table noting the species the scene has no particles of (`absent[s]`), whose
+    /// contacts then set no time-step limits; their constants stay in the table.
+    pub fn with_absent(mut self, absent: Vec<bool>) -> Self {
+        debug_assert_eq!(absent.len(), self.wall());
+        self.absent = absent;
+        self
+    }
+
+    /// Whether the scene has particles of species `s` (the wall is always present).
+    pub fn present(&self, s: usize) -> bool {
+        !self.absent.get(s).copied().unwrap_or(false)
     }
 
     /// The table with the scene's planar walls, each given as (material, held at a
@@ -163,12 +179,14 @@ impl PairTable {
                 effective_mass(ba.mass, bb.mass),
             )
         });
-        let planes = (0..self.wall()).flat_map(move |s| {
-            (0..self.n_planes).map(move |k| {
-                let b = self.body(s);
-                (self.plane_pair(s, k), b.radius, b.mass)
-            })
-        });
+        let planes = (0..self.wall())
+            .filter(|&s| self.present(s))
+            .flat_map(move |s| {
+                (0..self.n_planes).map(move |k| {
+                    let b = self.body(s);
+                    (self.plane_pair(s, k), b.radius, b.mass)
+                })
+            });
         particles.chain(planes)
     }
 
@@ -217,13 +235,13 @@ impl PairTable {
         &self.pairs
     }
 
-    /// The pairs that can touch in this scene, each once as (a, b) with a ≤ b: every species
-    /// pair, and each species with the wall if the scene has walls (never wall with wall).
+    /// The pairs that can touch in this scene, each once as (a, b) with a ≤ b: every pair of
+    /// present species, and each with the wall if the scene has walls (never wall with wall).
     pub fn contact_pairs(&self) -> impl Iterator<Item = (usize, usize)> + '_ {
         let wall = self.wall();
-        (0..wall).flat_map(move |a| {
+        (0..wall).filter(|&a| self.present(a)).flat_map(move |a| {
             (a..=wall)
-                .filter(move |&b| b < wall || self.walls)
+                .filter(move |&b| (b < wall && self.present(b)) || (b == wall && self.walls))
                 .map(move |b| (a, b))
         })
     }

@@ -66,6 +66,16 @@ impl Camera {
         }
     }
 
+    /// Where world point `p` lands in the viewport (x, y, w, h) [px, y down].
+    pub fn project(&self, p: DVec3, viewport: (u32, u32, u32, u32)) -> (f64, f64) {
+        let v = self.rotation * p - self.center;
+        let (x, y, w, h) = viewport;
+        (
+            x as f64 + 0.5 * (1.0 + v.x / self.half_extent.0) * w as f64,
+            y as f64 + 0.5 * (1.0 - v.y / self.half_extent.1) * h as f64,
+        )
+    }
+
     pub fn uniform(&self) -> CameraUniform {
         let r = self.rotation.as_mat3();
         let t = -(self.rotation.transpose() * self.center); // camera position in world

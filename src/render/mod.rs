@@ -4,6 +4,7 @@
 mod camera;
 pub mod colors;
 pub mod field;
+mod overlay;
 pub mod phase;
 pub mod plot;
 pub mod text;
@@ -19,6 +20,7 @@ use crate::state::SimState;
 use camera::Camera;
 pub use camera::CameraUniform;
 use colors::{to_linear, viridis, JANUS_COLOURS, SPECIES_PALETTE, WALL_COLOUR};
+pub use overlay::Overlay;
 
 pub use crate::scene::output::{Coloring, RenderOptions, View, MAX_IMAGE_SIDE};
 
@@ -149,6 +151,18 @@ impl Renderer {
         state: &SimState,
         opts: &RenderOptions,
     ) -> Result<RgbaImage, GpuError> {
+        self.render_with(ctx, scene, state, opts, &[])
+    }
+
+    /// [`Renderer::render`] with lines drawn over the spheres (field maps leave them out).
+    pub fn render_with(
+        &self,
+        ctx: &GpuContext,
+        scene: &Scene,
+        state: &SimState,
+        opts: &RenderOptions,
+        overlays: &[Overlay],
+    ) -> Result<RgbaImage, GpuError> {
         let (width, height) = (opts.width, opts.height);
         let view_w = width.saturating_sub(legend_width(scene, opts)).max(16);
         let view_h = height.saturating_sub(TITLE_BAND).max(16);
@@ -173,8 +187,10 @@ impl Renderer {
                 (width, height),
                 (0, TITLE_BAND, view_w, view_h),
             )?;
-            RgbaImage::from_raw(width, height, pixels)
-                .ok_or_else(|| GpuError::Readback("image size mismatch".into()))?
+            let mut img = RgbaImage::from_raw(width, height, pixels)
+                .ok_or_else(|| GpuError::Readback("image size mismatch".into()))?;
+            overlay::draw(&mut img, &camera, (0, TITLE_BAND, view_w, view_h), overlays);
+            img
         };
         annotate(&mut img, scene, state, opts, view_w, speed_max);
         Ok(img)
@@ -465,7 +481,13 @@ fn annotate(
             y += 48 + h as i64 + 24;
         }
         Coloring::Species => {
-            for (s, sp) in scene.species.iter().enumerate() {
+            // A species the scene has none of (a share of zero) is left out.
+            for (s, sp) in scene
+                .species
+                .iter()
+                .enumerate()
+                .filter(|(_, sp)| sp.share > 0.0)
+            {
                 text::fill(
                     img,
                     x,

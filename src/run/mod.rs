@@ -427,8 +427,50 @@ pub fn run_scene(
         None
     };
     report::energy_plot(scene, &record.energies)?;
-    let repose = report::repose_summary(scene, &record.surface_angles)?;
-    let hopper = report::hopper_summary(scene, &record.discharge, &file.state, flow_stopped)?;
+    let mut repose = report::repose_summary(scene, &record.surface_angles)?;
+    let mut hopper = report::hopper_summary(scene, &record.discharge, &file.state, flow_stopped)?;
+    // The fitted surfaces drawn on the final state (the reference's auxiliary lines).
+    let heap_fit = hopper.as_ref().and_then(|h| h.surface.clone());
+    let drum_fit = match (&repose, &scene.container) {
+        (Some(_), crate::scene::Container::Tumbler { diameter, .. }) => {
+            let d = 2.0 * scene.max_radius();
+            crate::analysis::repose::dynamic_angle(&file.state.particles, *diameter, d)
+        }
+        _ => None,
+    };
+    if heap_fit.is_some() || drum_fit.is_some() {
+        let renderer = renderer.unwrap_or_else(|| crate::render::Renderer::new(ctx));
+        if let (Some(h), Some(fit)) = (hopper.as_mut(), &heap_fit) {
+            let label = format!("static angle of repose {:.1} deg", fit.angle_deg.abs());
+            h.snapshot = Some(report::surface_snapshot(
+                ctx,
+                &renderer,
+                scene,
+                &file.state,
+                fit,
+                label,
+                "heap",
+            )?);
+        }
+        if let (Some(r), Some(fit)) = (repose.as_mut(), &drum_fit) {
+            let label = format!(
+                "surface {:.1} deg; mean {:.1} deg over t = {} to {} s",
+                fit.angle_deg.abs(),
+                r.mean_deg,
+                seconds(r.window.0),
+                seconds(r.window.1)
+            );
+            r.snapshot = Some(report::surface_snapshot(
+                ctx,
+                &renderer,
+                scene,
+                &file.state,
+                fit,
+                label,
+                "surface",
+            )?);
+        }
+    }
     if let Some(recorder) = &record.collision {
         recorder.write(scene)?;
     }

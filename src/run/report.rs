@@ -43,9 +43,13 @@ pub struct ReposeSummary {
     pub window: (f64, f64),
     pub samples: usize,
     pub path: PathBuf,
+    /// The final state with its fitted surface drawn (surface.png).
+    pub snapshot: Option<PathBuf>,
 }
 
-/// Writes repose.csv and repose.png and averages the angle over the last revolution.
+/// Writes repose.csv and repose.png and averages the angle over the last revolution, or over
+/// the last half of the rotating part when that is shorter (the bed's surface needs the
+/// first part to tilt up from rest).
 pub(super) fn repose_summary(
     scene: &Scene,
     angles: &[(f64, f64)],
@@ -63,7 +67,12 @@ pub(super) fn repose_summary(
     }
     std::fs::write(&path, out).map_err(io_err(&path))?;
     let settle = scene.time.settle_steps as f64 * scene.time.dt;
-    let start = settle.max(end - std::f64::consts::TAU / omega);
+    let revolution = std::f64::consts::TAU / omega;
+    let start = if end - settle >= revolution {
+        end - revolution
+    } else {
+        0.5 * (settle + end)
+    };
     let window: Vec<f64> = angles
         .iter()
         .filter(|(t, _)| *t > start)
@@ -109,6 +118,7 @@ pub(super) fn repose_summary(
         window: (start, end),
         samples: window.len(),
         path,
+        snapshot: None,
     }))
 }
 
@@ -159,6 +169,8 @@ pub struct HopperSummary {
     /// of the orifice; its `angle_deg` is negative (the heap falls towards the orifice).
     pub surface: Option<crate::analysis::repose::SurfaceFit>,
     pub path: PathBuf,
+    /// The heap left, with the fitted line drawn (heap.png).
+    pub snapshot: Option<PathBuf>,
 }
 
 /// Writes discharge.csv and discharge.png and fits the heap's surface.
@@ -203,7 +215,42 @@ pub(super) fn hopper_summary(
         stopped_at: stopped.then_some(state.step as f64 * scene.time.dt),
         surface,
         path,
+        snapshot: None,
     }))
+}
+
+/// The final state drawn with a fitted free surface over it, as `name`.png in the output
+/// folder: the line spans the fit range, at the fit's height.
+pub(super) fn surface_snapshot(
+    ctx: &crate::gpu::GpuContext,
+    renderer: &crate::render::Renderer,
+    scene: &Scene,
+    state: &SimState,
+    fit: &crate::analysis::repose::SurfaceFit,
+    label: String,
+    name: &str,
+) -> Result<PathBuf, RunError> {
+    let at = |x: f64| glam::DVec3::new(x, fit.line.slope * x + fit.line.intercept, 0.0);
+    let overlay = crate::render::Overlay {
+        from: at(fit.range.0),
+        to: at(fit.range.1),
+        label,
+    };
+    let img = renderer
+        .render_with(
+            ctx,
+            scene,
+            state,
+            &crate::render::RenderOptions::default(),
+            &[overlay],
+        )
+        .map_err(crate::gpu::StepError::from)?;
+    let path = scene.output.join(format!("{name}.png"));
+    img.save(&path).map_err(|e| RunError::Io {
+        path: path.clone(),
+        source: std::io::Error::other(e),
+    })?;
+    Ok(path)
 }
 
 /// The apparent heat transfer coefficient of a heated tumbler run (eq. 6.3).

@@ -91,6 +91,9 @@ pub struct SpeciesFile {
     pub radius: f64,
     /// Share of the bed by volume (normalised over species); default equal shares.
     pub share: Option<f64>,
+    /// Share of the particles' cross-section area, in [0, 1] (the reference's "occupied area"
+    /// of an aid, ch. 5); instead of `share`. Species without one share the rest equally.
+    pub area_share: Option<f64>,
     /// Initial temperature of this species [K]; default `heat.initial_temperature`.
     pub initial_temperature: Option<f64>,
 }

@@ -5,6 +5,7 @@
 
 pub mod file;
 pub mod output;
+pub mod overrides;
 mod validate;
 
 use std::path::PathBuf;
@@ -12,7 +13,8 @@ use std::path::PathBuf;
 use glam::DVec3;
 
 pub use crate::materials::Material;
-pub use validate::{load_scene, parse_scene, SceneError};
+pub use overrides::Override;
+pub use validate::{load_scene, load_scene_with, parse_scene, SceneError};
 
 /// One particle species.
 #[derive(Clone, Debug, PartialEq)]

@@ -130,6 +130,63 @@ impl Checker<'_> {
                 },
             });
         }
+        self.area_shares(f, &mut species)?;
         Ok(species)
+    }
+
+    /// Shares by cross-section area (`area_share`) turned into volume shares: a species'
+    /// area goes as N r², its volume as N r³, so its volume share goes as area share × r.
+    fn area_shares(&self, f: &SceneFile, species: &mut [Species]) -> Result<(), SceneError> {
+        let given: Vec<(usize, f64)> = f
+            .species
+            .iter()
+            .enumerate()
+            .filter_map(|(i, s)| s.area_share.map(|a| (i, a)))
+            .collect();
+        if given.is_empty() {
+            return Ok(());
+        }
+        if let Some(i) = f.species.iter().position(|s| s.share.is_some()) {
+            return Err(self.bad(
+                format!("species[{i}].share"),
+                f.species[i].share.unwrap_or_default(),
+                "shares are given by area (area_share) in this scene; give every species an \
+                 area_share, or use share (by volume) throughout",
+            ));
+        }
+        let mut total = 0.0;
+        for &(i, a) in &given {
+            if !(a.is_finite() && (0.0..=1.0).contains(&a)) {
+                return Err(self.bad(
+                    format!("species[{i}].area_share"),
+                    a,
+                    "a share of the particle area in [0, 1]",
+                ));
+            }
+            total += a;
+        }
+        let missing = species.len() - given.len();
+        let rest = 1.0 - total;
+        let bad_sum = |why: &str| {
+            self.bad(
+                format!("species[{}].area_share", given[given.len() - 1].0),
+                format!("{total} in all"),
+                why.to_owned(),
+            )
+        };
+        if rest < -1e-9 {
+            return Err(bad_sum("the area shares add up to more than 1"));
+        }
+        if missing == 0 && rest.abs() > 1e-6 {
+            return Err(bad_sum(
+                "the area shares must add up to 1 (or leave a species without one to take the rest)",
+            ));
+        }
+        let fallback = rest.max(0.0) / missing.max(1) as f64;
+        for (i, s) in species.iter_mut().enumerate() {
+            let area = f.species[i].area_share.unwrap_or(fallback);
+            s.share = area * s.radius;
+        }
+        Ok(())
     }
 }

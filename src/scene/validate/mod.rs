@@ -18,6 +18,7 @@ use std::path::{Path, PathBuf};
 use glam::DVec3;
 
 use super::file::SceneFile;
+use super::overrides::Override;
 use super::{Container, Heat, Material, Scene};
 
 /// Why a scenario was refused.
@@ -48,11 +49,36 @@ pub fn load_scene(path: &Path) -> Result<Scene, SceneError> {
     parse_scene(&text, path)
 }
 
+/// Reads a scenario file, sets the keys given on the command line (`--set`), and validates
+/// the result.
+pub fn load_scene_with(path: &Path, overrides: &[Override]) -> Result<Scene, SceneError> {
+    if overrides.is_empty() {
+        return load_scene(path);
+    }
+    let text = std::fs::read_to_string(path).map_err(|source| SceneError::Io {
+        path: path.to_owned(),
+        source,
+    })?;
+    let text = super::overrides::apply(&text, overrides).map_err(|message| SceneError::Parse {
+        path: path.to_owned(),
+        message,
+    })?;
+    // Line numbers would point into the rewritten text, not the user's file.
+    parse(&text, path, false)
+}
+
 /// Parses and validates scenario text; `path` is used in messages and to resolve the output folder.
 pub fn parse_scene(text: &str, path: &Path) -> Result<Scene, SceneError> {
+    parse(text, path, true)
+}
+
+fn parse(text: &str, path: &Path, locate_lines: bool) -> Result<Scene, SceneError> {
     let file: SceneFile = toml::from_str(text).map_err(|e| SceneError::Parse {
         path: path.to_owned(),
-        message: locate_unknown_key(text, &e.to_string()).unwrap_or_else(|| e.to_string()),
+        message: locate_lines
+            .then(|| locate_unknown_key(text, &e.to_string()))
+            .flatten()
+            .unwrap_or_else(|| e.to_string()),
     })?;
     let mut scene = Checker {
         path,

@@ -161,4 +161,5 @@ pub(super) fn pair_table(
     };
     let bodies: Vec<(usize, f64)> = species.iter().map(|s| (s.material, s.radius)).collect();
     PairTable::new(materials, &bodies, wall, conduction)
+        .with_absent(species.iter().map(|s| s.share <= 0.0).collect())
 }
