@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Chapter 5's comparisons, short: the static angle of repose of the host powder alone and with
-# 25 % aids D in the hopper (the reference: 24 and 19 degrees), and the dynamic angle in the
+# Chapter 5's comparisons, short: the static angle of repose of the host powder without
+# adhesion, alone and with 25 % aids D in the hopper (the reference: host 24 degrees, with aids
+# D 19 degrees; kiln repose fits each heap's slope), and the dynamic angle in the
 # tumbler without and with 25 % aids D (49 and 34-35 degrees). Each run goes to its own folder
 # under OUT (default out/flow_aids); a summary is printed at the end and written to summary.txt.
 # Extra arguments are passed to every run (e.g. --set time.revolutions=2 for the full length).
@@ -29,6 +30,8 @@ run() { # name scenario [--set ...]
 }
 
 aids=scenarios/flow_aids
+run hopper_free "$aids/hopper_aid_D.toml" --set species.aid.area_share=0 \
+    --set material.host.surface_energy=0 "$@"
 run hopper_host "$aids/hopper_aid_D.toml" --set species.aid.area_share=0 "$@"
 run hopper_aid_D25 "$aids/hopper_aid_D.toml" "$@"
 run tumbler_host "$aids/tumbler_aid_D.toml" --set species.aid.area_share=0 "$@"
@@ -36,7 +39,10 @@ run tumbler_aid_D25 "$aids/tumbler_aid_D.toml" "$@"
 
 {
     echo "chapter 5 comparisons (reference: hopper 24 deg host, 19 deg aid D; tumbler 49 deg host, 34-35 deg with 25 % aids)"
-    for name in hopper_host hopper_aid_D25 tumbler_host tumbler_aid_D25; do
-        printf '%-16s %s\n' "$name" "$(grep -h -o 'static angle of repose [0-9.]* deg\|dynamic angle [0-9.]* deg (sd [0-9.]* deg over [0-9]* samples, t = [^)]*)' "$out/$name.log" | head -1)"
+    for name in hopper_free hopper_host hopper_aid_D25; do
+        printf '%-16s %s\n' "$name" "$("$kiln" repose "$out/$name/state.json" --out "$out/$name/heap.png" 2>/dev/null | head -1)"
+    done
+    for name in tumbler_host tumbler_aid_D25; do
+        printf '%-16s %s\n' "$name" "$(grep -h -o 'dynamic angle [0-9.]* deg (sd [0-9.]* deg over [0-9]* samples, t = [^)]*)' "$out/$name.log" | head -1)"
     done
 } | tee "$out/summary.txt"

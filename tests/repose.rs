@@ -114,3 +114,44 @@ fn a_synthetic_tumbler_bed_gives_its_dynamic_angle() {
         );
     }
 }
+
+#[test]
+fn a_heap_with_a_flat_top_gives_the_angle_of_its_slope() {
+    // A cohesive bed that stopped flowing: flat at 0.05 m up to x = 0.04, then falling at a
+    // known angle to a layer of grains on the floor, as in the hopper's heap.png.
+    // (Steeper and shorter slopes leave fewer columns: at 44° over 19 columns the grains'
+    // roughness moves the fit by about 0.6°.)
+    for (k, degrees) in [20.0f64, 24.0, 30.0, 38.0].into_iter().enumerate() {
+        let slope = degrees.to_radians().tan();
+        let surface = |x: f64| (0.05 - slope * (x - 0.04)).clamp(0.004, 0.05);
+        let p = bed(
+            (0.0, 0.12),
+            (0.0, 0.06),
+            |x, y| y < surface(x),
+            &[(0.02, 0.07)],
+            k as u64 + 11,
+        );
+        let fit = kiln::analysis::repose::heap_slope(&p, 2.0 * R, (0.01, 0.11)).expect("a slope");
+        assert!(
+            (fit.angle_deg + degrees).abs() < 0.5,
+            "heap of {degrees} deg fitted at {:.3} deg over {:?}",
+            fit.angle_deg,
+            fit.range
+        );
+        // The range kept lies on the slope: off the plateau and off the floor's layer.
+        let (a, b) = fit.range;
+        let foot = 0.04 + (0.05 - 0.004) / slope;
+        assert!(
+            a > 0.04 && b < foot,
+            "{:?} against the slope 0.04..{foot}",
+            fit.range
+        );
+        // A line through plateau and slope together would not be the heap's angle.
+        let naive = free_surface(&p, 2.0 * R, (0.01, 0.11)).unwrap();
+        assert!(
+            (naive.angle_deg + degrees).abs() > 3.0,
+            "{}",
+            naive.angle_deg
+        );
+    }
+}

@@ -34,6 +34,52 @@ pub struct SurfaceFit {
 
 /// The free surface of the free particles over `range` in x, in columns `column` wide.
 pub fn free_surface(p: &Particles, column: f64, range: (f64, f64)) -> Option<SurfaceFit> {
+    fit_surface(surface_heights(p, column, range)?, range)
+}
+
+/// Share of a heap's height (from its lowest column to its highest) trimmed off the bottom
+/// and the top before its slope is fitted: the toe and the rim of a plateau curve away.
+pub const HEAP_BAND: f64 = 0.1;
+
+/// The slope of a heap over `range`: the columns whose heights lie within the middle 80 % of
+/// the heap's height (the [`HEAP_BAND`] trimmed at either end), so a heap left with a flat top
+/// — a cohesive bed that stopped flowing before its slope reached the far wall — gives the
+/// angle of its slope, not of a line through plateau and slope together. The fitted `range`
+/// is that of the columns kept.
+pub fn heap_slope(p: &Particles, column: f64, range: (f64, f64)) -> Option<SurfaceFit> {
+    let points = surface_heights(p, column, range)?;
+    let low = points.iter().map(|q| q.1).fold(f64::INFINITY, f64::min);
+    let high = points.iter().map(|q| q.1).fold(f64::NEG_INFINITY, f64::max);
+    let band = (
+        low + HEAP_BAND * (high - low),
+        high - HEAP_BAND * (high - low),
+    );
+    let slope: Vec<(f64, f64)> = points
+        .into_iter()
+        .filter(|q| q.1 >= band.0 && q.1 <= band.1)
+        .collect();
+    let kept = (
+        slope.first()?.0 - 0.5 * column,
+        slope.last()?.0 + 0.5 * column,
+    );
+    fit_surface(slope, kept)
+}
+
+fn fit_surface(points: Vec<(f64, f64)>, range: (f64, f64)) -> Option<SurfaceFit> {
+    if points.len() < MIN_COLUMNS {
+        return None;
+    }
+    let line = fit_line(&points)?;
+    Some(SurfaceFit {
+        angle_deg: line.slope.atan().to_degrees(),
+        line,
+        range,
+        points,
+    })
+}
+
+/// (column centre x, surface height) of every column over `range` that holds grains.
+fn surface_heights(p: &Particles, column: f64, range: (f64, f64)) -> Option<Vec<(f64, f64)>> {
     let (lo, hi) = range;
     if !(column > 0.0 && hi > lo) {
         return None;
@@ -61,16 +107,7 @@ pub fn free_surface(p: &Particles, column: f64, range: (f64, f64)) -> Option<Sur
             Some((lo + (k as f64 + 0.5) * column, top.0 + top.1))
         })
         .collect();
-    if points.len() < MIN_COLUMNS {
-        return None;
-    }
-    let line = fit_line(&points)?;
-    Some(SurfaceFit {
-        angle_deg: line.slope.atan().to_degrees(),
-        line,
-        range,
-        points,
-    })
+    Some(points)
 }
 
 /// The fit range of a rolling bed in a drum of `diameter` centred on the axis: the middle

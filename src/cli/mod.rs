@@ -7,4 +7,5 @@ pub mod check;
 pub mod export;
 pub mod info;
 pub mod render;
+pub mod repose;
 pub mod run;

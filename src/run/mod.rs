@@ -34,8 +34,8 @@ pub use checkpoint::{checkpoint_path, latest_state, CHECKPOINT_FILE, STATE_FILE}
 pub use progress::{clock, seconds, PROGRESS_LINE_SECONDS};
 pub use record::RunRecord;
 pub use report::{
-    flow_stopped, CollisionRecorder, HeatingSummary, HopperSummary, MixingSummary, ReposeSummary,
-    FLOW_STOPPED, FLOW_WINDOW, MIXING_CELL_DIAMETERS,
+    fitted_surface, flow_stopped, surface_snapshot, CollisionRecorder, HeatingSummary,
+    HopperSummary, MixingSummary, ReposeSummary, FLOW_STOPPED, FLOW_WINDOW, MIXING_CELL_DIAMETERS,
 };
 pub use state_file::{check_belongs, read_state_file, write_state_file, StateFile, STATE_FORMAT};
 
@@ -431,13 +431,9 @@ pub fn run_scene(
     let mut hopper = report::hopper_summary(scene, &record.discharge, &file.state, flow_stopped)?;
     // The fitted surfaces drawn on the final state (the reference's auxiliary lines).
     let heap_fit = hopper.as_ref().and_then(|h| h.surface.clone());
-    let drum_fit = match (&repose, &scene.container) {
-        (Some(_), crate::scene::Container::Tumbler { diameter, .. }) => {
-            let d = 2.0 * scene.max_radius();
-            crate::analysis::repose::dynamic_angle(&file.state.particles, *diameter, d)
-        }
-        _ => None,
-    };
+    let drum_fit = repose
+        .as_ref()
+        .and_then(|_| report::fitted_surface(scene, &file.state));
     if heap_fit.is_some() || drum_fit.is_some() {
         let renderer = renderer.unwrap_or_else(|| crate::render::Renderer::new(ctx));
         if let (Some(h), Some(fit)) = (hopper.as_mut(), &heap_fit) {

@@ -165,8 +165,9 @@ pub struct HopperSummary {
     pub discharged: f64,
     /// When the flow was judged stopped [s] (`None`: the run ended first).
     pub stopped_at: Option<f64>,
-    /// The heap's free surface fitted from 5 diameters off the left wall to a diameter short
-    /// of the orifice; its `angle_deg` is negative (the heap falls towards the orifice).
+    /// The heap's slope (`analysis::repose::heap_slope`) between 5 diameters off the left wall
+    /// and a diameter short of the orifice; its `angle_deg` is negative (the heap falls
+    /// towards the orifice).
     pub surface: Option<crate::analysis::repose::SurfaceFit>,
     pub path: PathBuf,
     /// The heap left, with the fitted line drawn (heap.png).
@@ -180,7 +181,7 @@ pub(super) fn hopper_summary(
     state: &SimState,
     stopped: bool,
 ) -> Result<Option<HopperSummary>, RunError> {
-    let crate::scene::Container::Hopper { width, orifice, .. } = scene.container else {
+    let crate::scene::Container::Hopper { .. } = scene.container else {
         return Ok(None);
     };
     let path = scene.output.join("discharge.csv");
@@ -207,9 +208,7 @@ pub(super) fn hopper_summary(
             source: std::io::Error::other(e),
         })?;
     }
-    let d = 2.0 * scene.max_radius();
-    let surface =
-        crate::analysis::repose::free_surface(&state.particles, d, (5.0 * d, width - orifice - d));
+    let surface = fitted_surface(scene, state);
     Ok(Some(HopperSummary {
         discharged: discharged_fraction(scene, state),
         stopped_at: stopped.then_some(state.step as f64 * scene.time.dt),
@@ -219,9 +218,29 @@ pub(super) fn hopper_summary(
     }))
 }
 
+/// The free surface of a state, fitted as its container's angle of repose is: a hopper's heap
+/// slope between 5 diameters off the left wall and a diameter short of the orifice, or a
+/// tumbler's surface over the middle half of the drum; `None` for other containers or when too
+/// few columns hold grains.
+pub fn fitted_surface(
+    scene: &Scene,
+    state: &SimState,
+) -> Option<crate::analysis::repose::SurfaceFit> {
+    let d = 2.0 * scene.max_radius();
+    match scene.container {
+        crate::scene::Container::Hopper { width, orifice, .. } => {
+            crate::analysis::repose::heap_slope(&state.particles, d, (5.0 * d, width - orifice - d))
+        }
+        crate::scene::Container::Tumbler { diameter, .. } => {
+            crate::analysis::repose::dynamic_angle(&state.particles, diameter, d)
+        }
+        _ => None,
+    }
+}
+
 /// The final state drawn with a fitted free surface over it, as `name`.png in the output
 /// folder: the line spans the fit range, at the fit's height.
-pub(super) fn surface_snapshot(
+pub fn surface_snapshot(
     ctx: &crate::gpu::GpuContext,
     renderer: &crate::render::Renderer,
     scene: &Scene,

@@ -1,0 +1,63 @@
+//! `kiln repose`: the angle of repose of a state file — a hopper's heap slope or a tumbler's
+//! free surface, fitted as at the end of a run — printed and drawn on the state.
+
+use std::path::PathBuf;
+
+/// The options of `kiln repose`.
+#[derive(clap::Args)]
+pub struct ReposeArgs {
+    /// State file (state.json or checkpoint.json) of a hopper or tumbler run.
+    pub state: PathBuf,
+    /// Output PNG; default `surface.png` beside the state file.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+}
+
+pub fn repose(args: ReposeArgs) -> Result<(), Box<dyn std::error::Error>> {
+    let file = kiln::run::read_state_file(&args.state, None)?;
+    let mut scene = kiln::scene::parse_scene(&file.scenario, &args.state)?;
+    kiln::run::check_belongs(&args.state, &file, &scene)?;
+    let Some(fit) = kiln::run::fitted_surface(&scene, &file.state) else {
+        return Err(format!(
+            "{}: no surface to fit (a hopper or tumbler state with grains in at least {} columns is needed)",
+            args.state.display(),
+            kiln::analysis::repose::MIN_COLUMNS
+        )
+        .into());
+    };
+    let what = match scene.container {
+        kiln::scene::Container::Hopper { .. } => "static angle of repose",
+        _ => "free-surface angle",
+    };
+    println!(
+        "{what} {:.1} deg: the surface fitted over x = {:.4} to {:.4} m, {} columns, R2 = {:.3}",
+        fit.angle_deg.abs(),
+        fit.range.0,
+        fit.range.1,
+        fit.points.len(),
+        fit.line.r_squared
+    );
+    let out = args
+        .out
+        .unwrap_or_else(|| args.state.with_file_name("surface.png"));
+    let (Some(folder), Some(name)) = (out.parent(), out.file_stem().and_then(|n| n.to_str()))
+    else {
+        return Err(format!(
+            "--out {}: expected a file name ending in .png",
+            out.display()
+        )
+        .into());
+    };
+    scene.output = if folder.as_os_str().is_empty() {
+        ".".into()
+    } else {
+        folder.to_owned()
+    };
+    let ctx = kiln::gpu::GpuContext::new()?;
+    let renderer = kiln::render::Renderer::new(&ctx);
+    let label = format!("{what} {:.1} deg", fit.angle_deg.abs());
+    let path =
+        kiln::run::surface_snapshot(&ctx, &renderer, &scene, &file.state, &fit, label, name)?;
+    println!("wrote {}", path.display());
+    Ok(())
+}
