@@ -26,6 +26,8 @@ enum Command {
     Render(cli::render::RenderArgs),
     /// Write a state file's particles as packing CSV (read back by `fill.file`) or VTK.
     Export(cli::export::ExportArgs),
+    /// Poincaré section of Khakhar's continuum flow in a half-filled tumbler (eqs. 2.46-2.51).
+    Poincare(cli::poincare::PoincareArgs),
     /// The angle of repose of a hopper or tumbler state file, printed and drawn on it.
     Repose(cli::repose::ReposeArgs),
     /// Validate a scenario and print what it describes, without running it.
@@ -64,6 +66,7 @@ fn execute(command: Command) -> Result<ExitCode, Box<dyn std::error::Error>> {
         Command::Render(args) => cli::render::render(args)?,
         Command::Export(args) => cli::export::export(args)?,
         Command::Repose(args) => cli::repose::repose(args)?,
+        Command::Poincare(args) => cli::poincare::poincare(args)?,
         Command::Check { scenario, set } => cli::check::check(&scenario, &set)?,
         Command::Bond(args) => cli::bond::bond(args)?,
         Command::Info => cli::info::info()?,

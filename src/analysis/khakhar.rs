@@ -370,4 +370,57 @@ mod tests {
         let turned = DVec2::new(-0.6 * f64::sin(t), -0.6 * f64::cos(t));
         assert!((q - turned).length() < 1e-12, "{q} against {turned}");
     }
+
+    /// How far two tracers 1e-9 apart have drifted after `periods`.
+    fn separation(m: &FlowModel, seed: DVec2, periods: usize) -> f64 {
+        let other = seed + DVec2::new(1e-9, 0.0);
+        let s = poincare_section(*m, &[seed, other], periods, STEPS_PER_PERIOD);
+        (s.orbits[0][periods] - s.orbits[1][periods]).length()
+    }
+
+    #[test]
+    fn the_circles_flow_is_regular_and_the_squares_is_chaotic() {
+        // A steady flow is integrable: neighbours part only by shear, linearly in time.
+        // The square's time-periodic flow stretches and folds: neighbours in its chaotic sea
+        // part exponentially, to the size of the sea, within 60 periods.
+        let seed = DVec2::new(0.05, -0.1);
+        let circle = separation(&model(Shape::Circle), seed, 60);
+        let square = separation(&model(Shape::Rectangle { aspect: 1.0 }), seed, 60);
+        assert!(circle < 1e-5, "circle: {circle:e}");
+        assert!(square > 1e-2, "square: {square:e}");
+    }
+
+    #[test]
+    fn the_square_has_an_elliptic_period_one_point_at_the_centre_of_its_island() {
+        // Newton on P(p) − p from where the picture shows the island (kiln poincare --shape
+        // square): the fixed point exists, and the map's Jacobian there has |trace| < 2
+        // (elliptic: an island of regular orbits, the cold islands of Fig. 44).
+        let m = model(Shape::Rectangle { aspect: 1.0 });
+        let map = |p: DVec2| m.period_map(p, 0, STEPS_PER_PERIOD);
+        // Differences over 1e-4: the integrated map is exact to ~1e-7 (see the step test).
+        let e = 1e-4;
+        let jacobian = |p: DVec2| {
+            let dx = (map(p + DVec2::X * e) - map(p - DVec2::X * e)) / (2.0 * e);
+            let dy = (map(p + DVec2::Y * e) - map(p - DVec2::Y * e)) / (2.0 * e);
+            glam::DMat2::from_cols(dx, dy)
+        };
+        let mut p = DVec2::new(0.43, -0.48);
+        for _ in 0..12 {
+            let j = jacobian(p) - glam::DMat2::IDENTITY;
+            p -= j.inverse() * (map(p) - p);
+        }
+        assert!(
+            (map(p) - p).length() < 1e-8,
+            "no fixed point near the island: {p}"
+        );
+        let j = jacobian(p);
+        let trace = j.x_axis.x + j.y_axis.y;
+        assert!(trace.abs() < 2.0, "trace {trace} at {p}: not elliptic");
+        // Area-preserving to the model's O(κ²) flux mismatch at the layer's boundary.
+        assert!(
+            (j.determinant() - 1.0).abs() < 0.05,
+            "det {}",
+            j.determinant()
+        );
+    }
 }

@@ -6,6 +6,7 @@ pub mod bond;
 pub mod check;
 pub mod export;
 pub mod info;
+pub mod poincare;
 pub mod render;
 pub mod repose;
 pub mod run;

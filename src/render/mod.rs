@@ -7,6 +7,7 @@ pub mod field;
 mod overlay;
 pub mod phase;
 pub mod plot;
+pub mod poincare;
 pub mod text;
 
 use encase::ShaderType;

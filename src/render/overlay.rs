@@ -10,7 +10,7 @@ use super::text;
 /// Colour of overlay lines and their labels.
 const OVERLAY_COLOUR: [u8; 3] = [215, 25, 28];
 /// Half the line width [px].
-const HALF_WIDTH: i64 = 2;
+const HALF_WIDTH: u32 = 2;
 
 /// A straight line from `from` to `to` [m], labelled in the view's lower left corner.
 #[derive(Clone, Debug, PartialEq)]
@@ -30,20 +30,7 @@ pub(super) fn draw(
     for (k, o) in overlays.iter().enumerate() {
         let (x0, y0) = camera.project(o.from, viewport);
         let (x1, y1) = camera.project(o.to, viewport);
-        let steps = ((x1 - x0).hypot(y1 - y0) * 2.0).ceil().max(1.0) as usize;
-        for s in 0..=steps {
-            let f = s as f64 / steps as f64;
-            let (x, y) = (x0 + f * (x1 - x0), y0 + f * (y1 - y0));
-            let (w, pen) = (2 * HALF_WIDTH as u32 + 1, HALF_WIDTH);
-            text::fill(
-                img,
-                x.round() as i64 - pen,
-                y.round() as i64 - pen,
-                w,
-                w,
-                OVERLAY_COLOUR,
-            );
-        }
+        text::line(img, (x0, y0), (x1, y1), HALF_WIDTH, OVERLAY_COLOUR);
         let (vx, vy, _, vh) = viewport;
         let y = (vy + vh) as i64 - 26 * (overlays.len() - k) as i64;
         let width = text::text_width(&o.label, 2);

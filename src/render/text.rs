@@ -1,5 +1,5 @@
-//! Text and colour bars drawn into the image on the host, with the public-domain 8×8 bitmap
-//! font of the `font8x8` crate (no system fonts needed on a headless machine).
+//! Text, lines and colour bars drawn into the image on the host, with the public-domain 8×8
+//! bitmap font of the `font8x8` crate (no system fonts needed on a headless machine).
 
 use font8x8::UnicodeFonts;
 use image::{Rgba, RgbaImage};
@@ -57,6 +57,24 @@ pub fn fill(img: &mut RgbaImage, x: i64, y: i64, w: u32, h: u32, colour: [u8; 3]
                 Rgba([colour[0], colour[1], colour[2], 255]),
             );
         }
+    }
+}
+
+/// A straight line from `a` to `b` [px], `2 half_width + 1` pixels wide, clipped to the image.
+pub fn line(img: &mut RgbaImage, a: (f64, f64), b: (f64, f64), half_width: u32, colour: [u8; 3]) {
+    let steps = ((b.0 - a.0).hypot(b.1 - a.1) * 2.0).ceil().max(1.0) as usize;
+    let w = 2 * half_width + 1;
+    for s in 0..=steps {
+        let f = s as f64 / steps as f64;
+        let (x, y) = (a.0 + f * (b.0 - a.0), a.1 + f * (b.1 - a.1));
+        fill(
+            img,
+            x.round() as i64 - half_width as i64,
+            y.round() as i64 - half_width as i64,
+            w,
+            w,
+            colour,
+        );
     }
 }
 

@@ -1,0 +1,74 @@
+//! Poincaré sections as PNG: every tracer's stroboscopic positions as dots in its own colour,
+//! over the tumbler's outline and free surface at the sampling phase, in the frame of kiln's
+//! axial images (x right, y up; the surface tilted by the dynamic angle when one is given).
+
+use std::path::Path;
+
+use glam::DVec2;
+use image::{Rgba, RgbaImage};
+
+use super::colors::SPECIES_PALETTE;
+use super::text;
+use crate::analysis::khakhar::PoincareSection;
+
+/// Pixels of the title band.
+const TITLE_BAND: u32 = 28;
+
+/// Writes `section` as a `size` × `size` PNG (plus the title band), the model frame turned by
+/// `tilt` [rad] clockwise (kiln's rolling beds fall to the right: pass the dynamic angle).
+pub fn poincare_png(
+    path: &Path,
+    section: &PoincareSection,
+    tilt: f64,
+    size: u32,
+    title: &str,
+) -> Result<(), image::ImageError> {
+    let (w, h) = (size, size + TITLE_BAND);
+    let mut img = RgbaImage::from_pixel(w, h, Rgba([255, 255, 255, 255]));
+    let (c, s) = (tilt.cos(), tilt.sin());
+    // Model frame → pixels: turned clockwise by the tilt, the section's farthest point 5 %
+    // inside the square's half side.
+    let outline = section.model.outline(0.0, 720);
+    let reach = outline.iter().map(|p| p.length()).fold(0.0, f64::max);
+    let scale = 0.5 * size as f64 / (1.05 * reach);
+    let px = |p: DVec2| {
+        let q = DVec2::new(c * p.x + s * p.y, -s * p.x + c * p.y);
+        (
+            0.5 * size as f64 + scale * q.x,
+            TITLE_BAND as f64 + 0.5 * size as f64 - scale * q.y,
+        )
+    };
+    for k in 0..outline.len() {
+        let (a, b) = (outline[k], outline[(k + 1) % outline.len()]);
+        text::line(&mut img, px(a), px(b), 1, [60, 60, 60]);
+    }
+    let l = section.model.layer_length(0.0);
+    text::line(
+        &mut img,
+        px(DVec2::new(-l, 0.0)),
+        px(DVec2::new(l, 0.0)),
+        0,
+        [150, 150, 150],
+    );
+    for (i, orbit) in section.orbits.iter().enumerate() {
+        let colour = SPECIES_PALETTE[i % SPECIES_PALETTE.len()];
+        for &p in orbit {
+            let (x, y) = px(p);
+            text::fill(&mut img, x.round() as i64, y.round() as i64, 2, 2, colour);
+        }
+    }
+    text::draw_text(&mut img, 8, 6, 2, [0, 0, 0], title);
+    img.save(path)
+}
+
+/// Writes the section as CSV: tracer, period, x, y (model frame, lengths in the largest
+/// half-width).
+pub fn poincare_csv(path: &Path, section: &PoincareSection) -> std::io::Result<()> {
+    let mut out = String::from("tracer,period,x,y\n");
+    for (i, orbit) in section.orbits.iter().enumerate() {
+        for (k, p) in orbit.iter().enumerate() {
+            out.push_str(&format!("{i},{k},{:?},{:?}\n", p.x, p.y));
+        }
+    }
+    std::fs::write(path, out)
+}

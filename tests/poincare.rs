@@ -1,0 +1,48 @@
+//! `kiln poincare` as a user runs it: a section written as PNG and CSV (one row per tracer and
+//! period), and bad shapes refused with what is allowed.
+
+use std::process::Command;
+
+const KILN: &str = env!("CARGO_BIN_EXE_kiln");
+
+#[test]
+fn a_section_is_written_as_png_and_csv() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("ellipse.png");
+    let status = Command::new(KILN)
+        .args(["poincare", "--shape", "ellipse", "--aspect", "0.6"])
+        .args(["--tracers", "20", "--periods", "5", "--tilt", "35", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(
+        status.status.success(),
+        "{}",
+        String::from_utf8_lossy(&status.stderr)
+    );
+    let img = image::open(&out).unwrap();
+    assert_eq!((img.width(), img.height()), (900, 928));
+    let csv = std::fs::read_to_string(dir.path().join("ellipse.csv")).unwrap();
+    let rows: Vec<&str> = csv.lines().skip(1).collect();
+    let tracers: std::collections::BTreeSet<&str> =
+        rows.iter().map(|r| r.split(',').next().unwrap()).collect();
+    assert_eq!(rows.len(), tracers.len() * 6, "seed + 5 periods per tracer");
+    assert!(tracers.len() >= 10, "{} tracers", tracers.len());
+}
+
+#[test]
+fn bad_sections_are_refused() {
+    let refused = |args: &[&str]| {
+        let o = Command::new(KILN)
+            .arg("poincare")
+            .args(args)
+            .output()
+            .unwrap();
+        assert!(!o.status.success());
+        String::from_utf8_lossy(&o.stderr).into_owned()
+    };
+    assert!(refused(&["--shape", "blob"]).contains("circle, ellipse, square or rectangle"));
+    assert!(refused(&["--shape", "ellipse"]).contains("--aspect"));
+    assert!(refused(&["--shape", "ellipse", "--aspect", "1.5"]).contains("(0, 1]"));
+    assert!(refused(&["--kappa", "0"]).contains("--kappa"));
+}
