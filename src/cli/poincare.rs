@@ -94,7 +94,7 @@ pub fn poincare(args: PoincareArgs) -> Result<(), Box<dyn std::error::Error>> {
     let name = match shape {
         Shape::Circle => "circle".to_owned(),
         Shape::Ellipse { aspect } => format!("ellipse B = {aspect}"),
-        Shape::Rectangle { aspect } if aspect == 1.0 => "square".to_owned(),
+        Shape::Rectangle { aspect: 1.0 } => "square".to_owned(),
         Shape::Rectangle { aspect } => format!("rectangle B = {aspect}"),
     };
     let title = format!(
