@@ -240,6 +240,7 @@ pub fn bench_render(ctx: &GpuContext) -> Result<(), Box<dyn std::error::Error>> 
         show_walls: true,
         slice_thickness: None,
         field_map: false,
+        temperature_scale: crate::render::TemperatureScale::Bed,
     };
     let start = Instant::now();
     let renderer = crate::render::Renderer::new(ctx);

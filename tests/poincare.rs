@@ -44,5 +44,9 @@ fn bad_sections_are_refused() {
     assert!(refused(&["--shape", "blob"]).contains("circle, ellipse, square or rectangle"));
     assert!(refused(&["--shape", "ellipse"]).contains("--aspect"));
     assert!(refused(&["--shape", "ellipse", "--aspect", "1.5"]).contains("(0, 1]"));
-    assert!(refused(&["--kappa", "0"]).contains("--kappa"));
+    assert!(refused(&["--kappa", "0"]).contains("(0, 0.5]"));
+    assert!(refused(&["--kappa", "0.6"]).contains("(0, 0.5]"));
+    // A scenario filled to 0.4 (drum_small) is outside the model.
+    let e = refused(&["--scenario", "scenarios/drum_small.toml"]);
+    assert!(e.contains("fill.level") && e.contains("half-filled"), "{e}");
 }

@@ -53,6 +53,7 @@ fn render(state: &SimState, coloring: Coloring) -> RgbaImage {
         show_walls: true,
         slice_thickness: None,
         field_map: false,
+        temperature_scale: kiln::render::TemperatureScale::Bed,
     };
     Renderer::new(&ctx)
         .render(&ctx, &two_species_scene(), state, &opts)
@@ -187,6 +188,7 @@ fn hot_particle_on_a_cold_bed_shows_the_hot_end_of_the_colour_map() {
         show_walls: true,
         slice_thickness: None,
         field_map: false,
+        temperature_scale: kiln::render::TemperatureScale::Bed,
     };
     let img = Renderer::new(&ctx)
         .render(&ctx, &scene, &state, &opts)
@@ -218,6 +220,7 @@ fn field_map_shows_the_hot_particle_in_its_cell() {
         show_walls: true,
         slice_thickness: None,
         field_map: true,
+        temperature_scale: kiln::render::TemperatureScale::Bed,
     };
     let img = Renderer::new(&ctx)
         .render(&ctx, &scene, &state, &opts)
@@ -272,6 +275,7 @@ fn a_slice_keeps_only_the_particles_within_it() {
         show_walls: true,
         slice_thickness: None,
         field_map: false,
+        temperature_scale: kiln::render::TemperatureScale::Bed,
     };
     let all = renderer
         .render(&ctx, &two_species_scene(), &state, &opts)
@@ -362,4 +366,45 @@ fn an_overlay_line_lands_where_its_world_points_project() {
     // The plain render has no red at all.
     let plain = render(&state, Coloring::Species);
     assert!(!plain.pixels().any(|p| red([p[0], p[1], p[2]])));
+}
+
+#[test]
+fn the_walls_temperature_scale_spans_t0_to_tw_whatever_the_bed() {
+    // Two spheres at 310 K and 320 K in a scene heated from 300 K by walls at 400 K: on the
+    // walls' scale both are near its cold end (dark), where the bed's own scale would put the
+    // hotter one at its top (yellow).
+    let text = common::collision_text(0.5, 0.0, None, 0.35, "1.0e-9")
+        .replace(
+            "[container]",
+            "[[species]]\nname = \"q\"\nmaterial = \"quartz\"\nradius = 1.0e-4\n[container]",
+        )
+        .replace(
+            "friction = 0.35",
+            "friction = 0.35\nconductivity = 1.0\nheat_capacity = 700.0",
+        )
+        + "\n[heat]\ninitial_temperature = 300.0\n";
+    // A collision rig has no walls to heat; the scale reads only the two temperatures.
+    let mut scene = common::scene(&text);
+    scene.heat.as_mut().unwrap().wall_temperature = Some(400.0);
+    let mut state = pair_state([DQuat::IDENTITY; 2], [DVec3::ZERO; 2]);
+    state.particles.temperature = vec![310.0, 320.0];
+    let ctx = common::gpu();
+    let image = |scale| {
+        let opts = RenderOptions {
+            width: W,
+            height: H,
+            coloring: Coloring::Temperature,
+            temperature_scale: scale,
+            ..Default::default()
+        };
+        Renderer::new(&ctx)
+            .render(&ctx, &scene, &state, &opts)
+            .unwrap()
+    };
+    use kiln::render::TemperatureScale;
+    let bed = sphere_centre_pixel(&image(TemperatureScale::Bed), true, 0);
+    let walls = sphere_centre_pixel(&image(TemperatureScale::Walls), true, 0);
+    // Viridis: yellow (high red and green) at the top, dark purple-blue near the bottom.
+    assert!(bed[0] > 150 && bed[1] > 150, "bed scale: {bed:?}");
+    assert!(walls[0] < 120 && walls[1] < 120, "walls scale: {walls:?}");
 }

@@ -373,3 +373,20 @@ fn area_shares_outside_zero_to_one_or_mixed_with_volume_shares_are_refused() {
     let e = refused(&["container.width=3"]);
     assert!(e.contains("unknown") && e.contains("width"), "{e}");
 }
+
+#[test]
+fn a_walls_temperature_scale_needs_walls_held_at_a_temperature() {
+    let msg = refused_image(
+        "color = \"species\"",
+        "color = \"species\"\ntemperature_scale = \"walls\"",
+    );
+    assert!(
+        msg.contains("output.image[0].temperature_scale") && msg.contains("wall_temperature"),
+        "{msg}"
+    );
+    let msg = refused_image(
+        "color = \"species\"",
+        "color = \"species\"\ntemperature_scale = \"kelvin\"",
+    );
+    assert!(msg.contains("bed") && msg.contains("walls"), "{msg}");
+}

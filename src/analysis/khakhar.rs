@@ -371,6 +371,84 @@ mod tests {
         assert!((q - turned).length() < 1e-12, "{q} against {turned}");
     }
 
+    #[test]
+    fn a_circles_trajectories_close_after_one_circulation() {
+        // From (0, −r) below the layer the tracer turns left, rises, runs down the layer and
+        // comes back round; it crosses x = 0 below the layer again at (0, −r).
+        let m = model(Shape::Circle);
+        for r in [0.3, 0.5, 0.7, 0.9] {
+            let h = PI / STEPS_PER_PERIOD as f64;
+            let (mut p, mut t) = (DVec2::new(0.0, -r), 0.0);
+            let back = loop {
+                let q = m.step(p, t, h);
+                t += h;
+                if p.x > 0.0 && q.x <= 0.0 && q.y < -m.kappa {
+                    break p.y + (q.y - p.y) * p.x / (p.x - q.x);
+                }
+                p = q;
+                assert!(t < 20.0, "r {r}: no return");
+            };
+            assert!((back + r).abs() < 1e-5, "r {r}: returned at {back}");
+        }
+    }
+
+    #[test]
+    fn the_layer_carries_what_the_rising_bed_brings_it() {
+        // Khakhar's mass balance: the layer's flux at x is the solid body's flux across the
+        // surface line upstream of it, ∫ from −L to x of (−x') dx' = (L² − x²)/2 (eq. 2.46
+        // integrated over the layer's depth by Simpson's rule). The bed under the layer brings
+        // (L² − x² − ζ²)/2 through the layer's lower boundary instead: the model's O(κ²)
+        // mismatch, 2.25 % of the flux at κ = 0.15.
+        let m = model(Shape::Rectangle { aspect: 0.6 });
+        let t = 0.3;
+        let l = m.layer_length(t);
+        for x in [-0.8 * l, -0.3 * l, 0.0, 0.5 * l] {
+            let zeta = m.layer_thickness(x, t);
+            let n = 200;
+            let dy = zeta / n as f64;
+            let flux: f64 = (0..=n)
+                .map(|k| {
+                    let w = if k == 0 || k == n {
+                        1.0
+                    } else if k % 2 == 1 {
+                        4.0
+                    } else {
+                        2.0
+                    };
+                    // Just inside the layer at its lower edge.
+                    let y = -zeta + (k as f64 * dy).max(1e-12);
+                    w * m.velocity(DVec2::new(x, y.min(0.0)), t).x
+                })
+                .sum::<f64>()
+                * dy
+                / 3.0;
+            let expected = 0.5 * (l * l - x * x);
+            assert!(
+                (flux / expected - 1.0).abs() < 1e-9,
+                "x {x}: {flux} against {expected}"
+            );
+        }
+    }
+
+    #[test]
+    fn the_squares_island_stays_put_under_a_finer_step() {
+        let m = model(Shape::Rectangle { aspect: 1.0 });
+        let fixed = |steps: usize| {
+            let map = |p: DVec2| m.period_map(p, 0, steps);
+            let e = 1e-4;
+            let mut p = DVec2::new(0.43, -0.48);
+            for _ in 0..12 {
+                let dx = (map(p + DVec2::X * e) - map(p - DVec2::X * e)) / (2.0 * e);
+                let dy = (map(p + DVec2::Y * e) - map(p - DVec2::Y * e)) / (2.0 * e);
+                let j = glam::DMat2::from_cols(dx, dy) - glam::DMat2::IDENTITY;
+                p -= j.inverse() * (map(p) - p);
+            }
+            p
+        };
+        let (a, b) = (fixed(STEPS_PER_PERIOD), fixed(2 * STEPS_PER_PERIOD));
+        assert!((a - b).length() < 1e-5, "{a} against {b}");
+    }
+
     /// How far two tracers 1e-9 apart have drifted after `periods`.
     fn separation(m: &FlowModel, seed: DVec2, periods: usize) -> f64 {
         let other = seed + DVec2::new(1e-9, 0.0);

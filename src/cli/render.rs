@@ -30,6 +30,9 @@ pub struct RenderArgs {
     /// Draw the colouring's quantity averaged over depth in particle-sized cells.
     #[arg(long)]
     pub field_map: bool,
+    /// Temperature colour bar: bed (its own range) | walls (T0 to TW, dimensionless).
+    #[arg(long, default_value = "bed")]
+    pub temperature_scale: String,
 }
 
 pub fn render(args: RenderArgs) -> Result<(), Box<dyn std::error::Error>> {
@@ -42,6 +45,7 @@ pub fn render(args: RenderArgs) -> Result<(), Box<dyn std::error::Error>> {
         hide_walls,
         slice,
         field_map,
+        temperature_scale,
     } = args;
     let file = kiln::run::read_state_file(&state, None)?;
     if file.scenario.is_empty() {
@@ -70,7 +74,16 @@ pub fn render(args: RenderArgs) -> Result<(), Box<dyn std::error::Error>> {
         show_walls: !hide_walls,
         slice_thickness: slice.map(|s| s * 2.0 * scene.max_radius()),
         field_map,
+        temperature_scale: temperature_scale.parse()?,
     };
+    if opts.temperature_scale == kiln::render::TemperatureScale::Walls
+        && scene
+            .heat
+            .as_ref()
+            .is_none_or(|h| h.wall_temperature.is_none())
+    {
+        return Err("--temperature-scale walls: this run held no wall at a temperature (heat.wall_temperature); use bed".into());
+    }
     if opts.field_map && opts.view != kiln::render::View::Axial {
         return Err("--field-map draws a cross-section: use --view axial".into());
     }

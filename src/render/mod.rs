@@ -23,7 +23,7 @@ pub use camera::CameraUniform;
 use colors::{to_linear, viridis, JANUS_COLOURS, SPECIES_PALETTE, WALL_COLOUR};
 pub use overlay::Overlay;
 
-pub use crate::scene::output::{Coloring, RenderOptions, View, MAX_IMAGE_SIDE};
+pub use crate::scene::output::{Coloring, RenderOptions, TemperatureScale, View, MAX_IMAGE_SIDE};
 
 /// One sphere as the render shader reads it (`Sphere` in `shaders/render.wgsl`).
 #[derive(Clone, Copy, Debug, Default, PartialEq, ShaderType)]
@@ -336,7 +336,14 @@ impl Renderer {
 
 /// The temperature range of the colour bar: the bed's (free particles') coldest to hottest in
 /// this frame, so that early, slight heating still shows its pattern; walls are drawn grey.
-pub fn temperature_range(_scene: &Scene, state: &SimState) -> (f64, f64) {
+/// The temperatures the colour bar spans: the bed's own range, or T0 to TW.
+pub fn temperature_range(scene: &Scene, state: &SimState, opts: &RenderOptions) -> (f64, f64) {
+    if let (TemperatureScale::Walls, Some(h)) = (opts.temperature_scale, &scene.heat) {
+        if let Some(tw) = h.wall_temperature {
+            let t0 = h.initial_temperature;
+            return (t0.min(tw), t0.max(tw).max(t0.min(tw) + 1e-6));
+        }
+    }
     let p = &state.particles;
     let t = &p.temperature[..p.n_free.min(p.temperature.len())];
     let lo = t.iter().copied().fold(f64::INFINITY, f64::min);
@@ -378,7 +385,7 @@ fn field_map(
             let map = field::bin_field(p, cell, aspect, keep, |i| {
                 p.temperature.get(i).copied().unwrap_or(0.0)
             });
-            (map, temperature_range(scene, state))
+            (map, temperature_range(scene, state, opts))
         }
         Coloring::Speed => {
             let map = field::bin_field(p, cell, aspect, keep, |i| p.velocity[i].length());
@@ -406,7 +413,7 @@ fn spheres(scene: &Scene, state: &SimState, opts: &RenderOptions) -> (Vec<Sphere
         .map(|v| v.length())
         .fold(0.0, f64::max)
         .max(1e-12);
-    let range = temperature_range(scene, state);
+    let range = temperature_range(scene, state, opts);
     let n_species = scene.species.len() as u32;
     let mut out = Vec::with_capacity(p.len());
     for i in 0..p.len() {
@@ -510,7 +517,7 @@ fn annotate(
             y += 30 + h as i64 + 24;
         }
         Coloring::Temperature => {
-            let (lo, hi) = temperature_range(scene, state);
+            let (lo, hi) = temperature_range(scene, state, opts);
             let h = (img.height() as i64 - y - 90).clamp(40, 360) as u32;
             let digits = if hi - lo < 0.1 {
                 4
@@ -519,12 +526,22 @@ fn annotate(
             } else {
                 1
             };
-            let labels = [
-                format!("{lo:.digits$}"),
-                format!("{:.digits$}", 0.5 * (lo + hi)),
-                format!("{hi:.digits$}"),
-            ];
-            text::draw_text(img, x, y, 2, [0, 0, 0], "T [K]");
+            let walls = opts.temperature_scale == TemperatureScale::Walls;
+            let labels = if walls {
+                ["0".to_owned(), "0.5".to_owned(), "1".to_owned()]
+            } else {
+                [
+                    format!("{lo:.digits$}"),
+                    format!("{:.digits$}", 0.5 * (lo + hi)),
+                    format!("{hi:.digits$}"),
+                ]
+            };
+            if walls {
+                text::draw_text(img, x, y - 4, 2, [0, 0, 0], "T scaled");
+                text::draw_text(img, x, y + 14, 1, [0, 0, 0], "(T-T0)/(Tw-T0)");
+            } else {
+                text::draw_text(img, x, y, 2, [0, 0, 0], "T [K]");
+            }
             text::colour_bar(
                 img,
                 (x, y + 30, 24, h),

@@ -23,6 +23,11 @@ pub fn poincare_png(
     size: u32,
     title: &str,
 ) -> Result<(), image::ImageError> {
+    poincare_image(section, tilt, size, title).save(path)
+}
+
+/// The image of [`poincare_png`].
+pub fn poincare_image(section: &PoincareSection, tilt: f64, size: u32, title: &str) -> RgbaImage {
     let (w, h) = (size, size + TITLE_BAND);
     let mut img = RgbaImage::from_pixel(w, h, Rgba([255, 255, 255, 255]));
     let (c, s) = (tilt.cos(), tilt.sin());
@@ -58,7 +63,21 @@ pub fn poincare_png(
         }
     }
     text::draw_text(&mut img, 8, 6, 2, [0, 0, 0], title);
-    img.save(path)
+    img
+}
+
+/// Fig. 44's panel set: the Poincaré image beside the temperature snapshot and the
+/// depth-averaged temperature map, on one canvas, each panel `height` pixels tall.
+pub fn panel_set(panels: &[RgbaImage]) -> RgbaImage {
+    let width = panels.iter().map(RgbaImage::width).sum();
+    let height = panels.iter().map(RgbaImage::height).max().unwrap_or(1);
+    let mut out = RgbaImage::from_pixel(width, height, Rgba([255, 255, 255, 255]));
+    let mut x = 0i64;
+    for p in panels {
+        image::imageops::overlay(&mut out, p, x, 0);
+        x += i64::from(p.width());
+    }
+    out
 }
 
 /// Writes the section as CSV: tracer, period, x, y (model frame, lengths in the largest

@@ -261,4 +261,6 @@ pub struct ImageFile {
     pub slice_d: Option<f64>,
     /// Depth-averaged field map instead of spheres.
     pub field_map: Option<bool>,
+    /// bed (default: the frame's own range) | walls (T0 to TW, dimensionless).
+    pub temperature_scale: Option<String>,
 }

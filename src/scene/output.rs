@@ -29,6 +29,29 @@ impl std::str::FromStr for Coloring {
     }
 }
 
+/// The temperatures the colour bar spans.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum TemperatureScale {
+    /// The bed's coldest to hottest particle in the frame [K].
+    Bed,
+    /// The initial bed temperature to the wall temperature, labelled (T − T0)/(TW − T0) from 0
+    /// to 1, so that frames of a run, and runs of one study, compare.
+    Walls,
+}
+
+impl std::str::FromStr for TemperatureScale {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "bed" => Ok(TemperatureScale::Bed),
+            "walls" => Ok(TemperatureScale::Walls),
+            other => Err(format!(
+                "unknown temperature scale \"{other}\"; known: bed (its own range), walls (T0 to TW)"
+            )),
+        }
+    }
+}
+
 /// Where the camera looks from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum View {
@@ -68,6 +91,8 @@ pub struct RenderOptions {
     /// Draw the colouring's quantity averaged over the depth, binned in particle-sized cells,
     /// instead of spheres (axial view only). Species maps show the fraction of the first species.
     pub field_map: bool,
+    /// The temperature colouring's range.
+    pub temperature_scale: TemperatureScale,
 }
 
 impl Default for RenderOptions {
@@ -81,6 +106,7 @@ impl Default for RenderOptions {
             show_walls: true,
             slice_thickness: None,
             field_map: false,
+            temperature_scale: TemperatureScale::Bed,
         }
     }
 }

@@ -55,6 +55,12 @@ impl Checker<'_> {
                 None => None,
             },
             field_map: im.field_map.unwrap_or(false),
+            temperature_scale: match &im.temperature_scale {
+                Some(t) => t.parse().map_err(|e: String| {
+                    self.bad(key("temperature_scale"), format!("\"{t}\""), e)
+                })?,
+                None => defaults.temperature_scale,
+            },
         };
         if options.field_map && options.view != crate::scene::output::View::Axial {
             return Err(self.bad(
@@ -69,6 +75,19 @@ impl Checker<'_> {
                 key("color"),
                 "\"temperature\"",
                 "the scene has no [heat] table, so no temperatures",
+            ));
+        }
+        if options.temperature_scale == crate::scene::output::TemperatureScale::Walls
+            && self
+                .heated
+                .as_ref()
+                .is_none_or(|h| h.wall_temperature.is_none())
+        {
+            return Err(self.bad(
+                key("temperature_scale"),
+                "\"walls\"",
+                "the walls' scale runs from the bed's initial temperature to the wall \
+                 temperature; this scene holds no wall at a temperature (heat.wall_temperature)",
             ));
         }
         let steps = self.schedule(
