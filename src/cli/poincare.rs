@@ -49,22 +49,20 @@ pub struct PoincareArgs {
 
 /// The model's cross-section of a tumbler scene, refused outside the model's assumptions.
 fn scene_shape(scene: &kiln::scene::Scene, path: &std::path::Path) -> Result<Shape, String> {
-    {
-        if (scene.fill.level - 0.5).abs() > 1e-9 {
-            return Err(format!(
-                "{}: fill.level = {}: Khakhar's model is of a half-filled tumbler (its free surface through the centroid); set fill.level = 0.5",
-                path.display(),
-                scene.fill.level
-            ));
-        }
-        return match scene.container {
-            kiln::scene::Container::Tumbler { shape, .. } => Ok(match shape {
-                kiln::scene::Shape::Circle => Shape::Circle,
-                kiln::scene::Shape::Square => Shape::Rectangle { aspect: 1.0 },
-                kiln::scene::Shape::Ellipse { aspect } => Shape::Ellipse { aspect },
-            }),
-            _ => Err(format!("{}: not a tumbler", path.display())),
-        };
+    if (scene.fill.level - 0.5).abs() > 1e-9 {
+        return Err(format!(
+            "{}: fill.level = {}: Khakhar's model is of a half-filled tumbler (its free surface through the centroid); set fill.level = 0.5",
+            path.display(),
+            scene.fill.level
+        ));
+    }
+    match scene.container {
+        kiln::scene::Container::Tumbler { shape, .. } => Ok(match shape {
+            kiln::scene::Shape::Circle => Shape::Circle,
+            kiln::scene::Shape::Square => Shape::Rectangle { aspect: 1.0 },
+            kiln::scene::Shape::Ellipse { aspect } => Shape::Ellipse { aspect },
+        }),
+        _ => Err(format!("{}: not a tumbler", path.display())),
     }
 }
 
