@@ -32,6 +32,22 @@ pub struct SurfaceFit {
     pub points: Vec<(f64, f64)>,
 }
 
+impl std::fmt::Display for SurfaceFit {
+    /// "38.2 deg (fitted over x = 0.0200 to 0.0920 m, 18 columns, R2 = 0.406)": the angle's
+    /// magnitude and what it was fitted to.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{:.1} deg (fitted over x = {:.4} to {:.4} m, {} columns, R2 = {:.3})",
+            self.angle_deg.abs(),
+            self.range.0,
+            self.range.1,
+            self.points.len(),
+            self.line.r_squared
+        )
+    }
+}
+
 /// The free surface of the free particles over `range` in x, in columns `column` wide.
 pub fn free_surface(p: &Particles, column: f64, range: (f64, f64)) -> Option<SurfaceFit> {
     fit_surface(surface_heights(p, column, range)?, range)

@@ -29,14 +29,7 @@ pub fn repose(args: ReposeArgs) -> Result<(), Box<dyn std::error::Error>> {
         kiln::scene::Container::Hopper { .. } => "static angle of repose",
         _ => "free-surface angle",
     };
-    println!(
-        "{what} {:.1} deg: the surface fitted over x = {:.4} to {:.4} m, {} columns, R2 = {:.3}",
-        fit.angle_deg.abs(),
-        fit.range.0,
-        fit.range.1,
-        fit.points.len(),
-        fit.line.r_squared
-    );
+    println!("{what} {fit}");
     let out = args
         .out
         .unwrap_or_else(|| args.state.with_file_name("surface.png"));

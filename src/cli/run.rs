@@ -140,14 +140,7 @@ pub fn run(args: RunArgs) -> Result<ExitCode, Box<dyn std::error::Error>> {
             h.path.display()
         );
         match &h.surface {
-            Some(f) => println!(
-                "            static angle of repose {:.1} deg (the heap's surface fitted over x = {:.4} to {:.4} m, {} columns, R2 = {:.3})",
-                f.angle_deg.abs(),
-                f.range.0,
-                f.range.1,
-                f.points.len(),
-                f.line.r_squared
-            ),
+            Some(f) => println!("            static angle of repose {f}: the heap's slope"),
             None => println!("            no heap surface to fit (too few columns of grains)"),
         }
         if let Some(p) = &h.snapshot {

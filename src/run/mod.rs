@@ -436,17 +436,12 @@ pub fn run_scene(
         .and_then(|_| report::fitted_surface(scene, &file.state));
     if heap_fit.is_some() || drum_fit.is_some() {
         let renderer = renderer.unwrap_or_else(|| crate::render::Renderer::new(ctx));
+        let draw = |fit, label, name| {
+            report::surface_snapshot(ctx, &renderer, scene, &file.state, fit, label, name)
+        };
         if let (Some(h), Some(fit)) = (hopper.as_mut(), &heap_fit) {
             let label = format!("static angle of repose {:.1} deg", fit.angle_deg.abs());
-            h.snapshot = Some(report::surface_snapshot(
-                ctx,
-                &renderer,
-                scene,
-                &file.state,
-                fit,
-                label,
-                "heap",
-            )?);
+            h.snapshot = Some(draw(fit, label, "heap")?);
         }
         if let (Some(r), Some(fit)) = (repose.as_mut(), &drum_fit) {
             let label = format!(
@@ -456,15 +451,7 @@ pub fn run_scene(
                 seconds(r.window.0),
                 seconds(r.window.1)
             );
-            r.snapshot = Some(report::surface_snapshot(
-                ctx,
-                &renderer,
-                scene,
-                &file.state,
-                fit,
-                label,
-                "surface",
-            )?);
+            r.snapshot = Some(draw(fit, label, "surface")?);
         }
     }
     if let Some(recorder) = &record.collision {
