@@ -81,6 +81,21 @@ pub fn heap_slope(p: &Particles, column: f64, range: (f64, f64)) -> Option<Surfa
     fit_surface(slope, kept)
 }
 
+/// When a heap has no slope to fit (its face falls within fewer than [`MIN_COLUMNS`] columns):
+/// the steepest drop between neighbouring columns as an angle [degrees], a lower bound on the
+/// face's inclination; `None` without two columns of grains.
+pub fn steepest_face(p: &Particles, column: f64, range: (f64, f64)) -> Option<f64> {
+    let points = surface_heights(p, column, range)?;
+    points
+        .windows(2)
+        .map(|w| {
+            ((w[0].1 - w[1].1).abs() / (w[1].0 - w[0].0))
+                .atan()
+                .to_degrees()
+        })
+        .reduce(f64::max)
+}
+
 fn fit_surface(points: Vec<(f64, f64)>, range: (f64, f64)) -> Option<SurfaceFit> {
     if points.len() < MIN_COLUMNS {
         return None;

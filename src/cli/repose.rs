@@ -18,6 +18,20 @@ pub fn repose(args: ReposeArgs) -> Result<(), Box<dyn std::error::Error>> {
     let mut scene = kiln::scene::parse_scene(&file.scenario, &args.state)?;
     kiln::run::check_belongs(&args.state, &file, &scene)?;
     let Some(fit) = kiln::run::fitted_surface(&scene, &file.state) else {
+        if let Some(face) = kiln::run::heap_range(&scene).and_then(|range| {
+            kiln::analysis::repose::steepest_face(
+                &file.state.particles,
+                2.0 * scene.max_radius(),
+                range,
+            )
+        }) {
+            return Err(format!(
+                "{}: no slope to fit: the heap stands with a face of at least {face:.0} deg (it falls within fewer than {} columns)",
+                args.state.display(),
+                kiln::analysis::repose::MIN_COLUMNS
+            )
+            .into());
+        }
         return Err(format!(
             "{}: no surface to fit (a hopper or tumbler state with grains in at least {} columns is needed)",
             args.state.display(),

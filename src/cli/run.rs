@@ -141,7 +141,12 @@ pub fn run(args: RunArgs) -> Result<ExitCode, Box<dyn std::error::Error>> {
         );
         match &h.surface {
             Some(f) => println!("            static angle of repose {f}: the heap's slope"),
-            None => println!("            no heap surface to fit (too few columns of grains)"),
+            None => match h.steepest_face {
+                Some(face) => println!(
+                    "            no slope to fit: the heap stands with a face of at least {face:.0} deg"
+                ),
+                None => println!("            no heap to fit (too few columns of grains)"),
+            },
         }
         if let Some(p) = &h.snapshot {
             println!(

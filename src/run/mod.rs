@@ -34,7 +34,7 @@ pub use checkpoint::{checkpoint_path, latest_state, CHECKPOINT_FILE, STATE_FILE}
 pub use progress::{clock, seconds, PROGRESS_LINE_SECONDS};
 pub use record::RunRecord;
 pub use report::{
-    fitted_surface, flow_stopped, surface_snapshot, CollisionRecorder, HeatingSummary,
+    fitted_surface, flow_stopped, heap_range, surface_snapshot, CollisionRecorder, HeatingSummary,
     HopperSummary, MixingSummary, ReposeSummary, FLOW_STOPPED, FLOW_WINDOW, MIXING_CELL_DIAMETERS,
 };
 pub use state_file::{check_belongs, read_state_file, write_state_file, StateFile, STATE_FORMAT};

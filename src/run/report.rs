@@ -169,6 +169,9 @@ pub struct HopperSummary {
     /// and a diameter short of the orifice; its `angle_deg` is negative (the heap falls
     /// towards the orifice).
     pub surface: Option<crate::analysis::repose::SurfaceFit>,
+    /// Without a slope to fit: the steepest drop of the heap's face between two columns
+    /// [degrees] (`analysis::repose::steepest_face`).
+    pub steepest_face: Option<f64>,
     pub path: PathBuf,
     /// The heap left, with the fitted line drawn (heap.png).
     pub snapshot: Option<PathBuf>,
@@ -209,10 +212,19 @@ pub(super) fn hopper_summary(
         })?;
     }
     let surface = fitted_surface(scene, state);
+    let steepest_face = match (&surface, heap_range(scene)) {
+        (None, Some(range)) => crate::analysis::repose::steepest_face(
+            &state.particles,
+            2.0 * scene.max_radius(),
+            range,
+        ),
+        _ => None,
+    };
     Ok(Some(HopperSummary {
         discharged: discharged_fraction(scene, state),
         stopped_at: stopped.then_some(state.step as f64 * scene.time.dt),
         surface,
+        steepest_face,
         path,
         snapshot: None,
     }))
@@ -222,14 +234,26 @@ pub(super) fn hopper_summary(
 /// slope between 5 diameters off the left wall and a diameter short of the orifice, or a
 /// tumbler's surface over the middle half of the drum; `None` for other containers or when too
 /// few columns hold grains.
+/// The fit range of a hopper's heap: 5 diameters off the left wall to a diameter short of the
+/// orifice.
+pub fn heap_range(scene: &Scene) -> Option<(f64, f64)> {
+    let d = 2.0 * scene.max_radius();
+    match scene.container {
+        crate::scene::Container::Hopper { width, orifice, .. } => {
+            Some((5.0 * d, width - orifice - d))
+        }
+        _ => None,
+    }
+}
+
 pub fn fitted_surface(
     scene: &Scene,
     state: &SimState,
 ) -> Option<crate::analysis::repose::SurfaceFit> {
     let d = 2.0 * scene.max_radius();
     match scene.container {
-        crate::scene::Container::Hopper { width, orifice, .. } => {
-            crate::analysis::repose::heap_slope(&state.particles, d, (5.0 * d, width - orifice - d))
+        crate::scene::Container::Hopper { .. } => {
+            crate::analysis::repose::heap_slope(&state.particles, d, heap_range(scene)?)
         }
         crate::scene::Container::Tumbler { diameter, .. } => {
             crate::analysis::repose::dynamic_angle(&state.particles, diameter, d)
