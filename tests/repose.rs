@@ -131,7 +131,8 @@ fn a_heap_with_a_flat_top_gives_the_angle_of_its_slope() {
             &[(0.02, 0.07)],
             k as u64 + 11,
         );
-        let fit = kiln::analysis::repose::heap_slope(&p, 2.0 * R, (0.01, 0.11)).expect("a slope");
+        let fit =
+            kiln::analysis::repose::heap_slope(&p, 2.0 * R, (0.01, 0.11), 0.0).expect("a slope");
         assert!(
             (fit.angle_deg + degrees).abs() < 0.5,
             "heap of {degrees} deg fitted at {:.3} deg over {:?}",
@@ -154,4 +155,14 @@ fn a_heap_with_a_flat_top_gives_the_angle_of_its_slope() {
             naive.angle_deg
         );
     }
+}
+
+#[test]
+fn a_heap_standing_with_a_vertical_face_has_no_slope_but_a_steep_face() {
+    // A cohesive bed that stopped with a cliff at x = 0.06 (as aids D left it in heap.png).
+    let p = bed((0.0, 0.12), (0.0, 0.05), |x, _| x < 0.06, &[], 31);
+    let range = (0.01, 0.11);
+    assert!(kiln::analysis::repose::heap_slope(&p, 2.0 * R, range, 0.0).is_none());
+    let face = kiln::analysis::repose::steepest_face(&p, 2.0 * R, range, 0.0).unwrap();
+    assert!(face > 80.0, "face {face} deg");
 }

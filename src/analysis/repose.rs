@@ -50,7 +50,7 @@ impl std::fmt::Display for SurfaceFit {
 
 /// The free surface of the free particles over `range` in x, in columns `column` wide.
 pub fn free_surface(p: &Particles, column: f64, range: (f64, f64)) -> Option<SurfaceFit> {
-    fit_surface(surface_heights(p, column, range)?, range)
+    fit_surface(surface_heights(p, column, range, None)?, range)
 }
 
 /// Share of a heap's height (from its lowest column to its highest) trimmed off the bottom
@@ -61,9 +61,9 @@ pub const HEAP_BAND: f64 = 0.1;
 /// the heap's height (the [`HEAP_BAND`] trimmed at either end), so a heap left with a flat top
 /// — a cohesive bed that stopped flowing before its slope reached the far wall — gives the
 /// angle of its slope, not of a line through plateau and slope together. The fitted `range`
-/// is that of the columns kept.
-pub fn heap_slope(p: &Particles, column: f64, range: (f64, f64)) -> Option<SurfaceFit> {
-    let points = surface_heights(p, column, range)?;
+/// is that of the columns kept. Bare columns count at the `floor`'s height.
+pub fn heap_slope(p: &Particles, column: f64, range: (f64, f64), floor: f64) -> Option<SurfaceFit> {
+    let points = surface_heights(p, column, range, Some(floor))?;
     let low = points.iter().map(|q| q.1).fold(f64::INFINITY, f64::min);
     let high = points.iter().map(|q| q.1).fold(f64::NEG_INFINITY, f64::max);
     let band = (
@@ -83,9 +83,9 @@ pub fn heap_slope(p: &Particles, column: f64, range: (f64, f64)) -> Option<Surfa
 
 /// When a heap has no slope to fit (its face falls within fewer than [`MIN_COLUMNS`] columns):
 /// the steepest drop between neighbouring columns as an angle [degrees], a lower bound on the
-/// face's inclination; `None` without two columns of grains.
-pub fn steepest_face(p: &Particles, column: f64, range: (f64, f64)) -> Option<f64> {
-    let points = surface_heights(p, column, range)?;
+/// face's inclination (bare columns at the `floor`'s height); `None` without two columns.
+pub fn steepest_face(p: &Particles, column: f64, range: (f64, f64), floor: f64) -> Option<f64> {
+    let points = surface_heights(p, column, range, Some(floor))?;
     points
         .windows(2)
         .map(|w| {
@@ -110,7 +110,15 @@ fn fit_surface(points: Vec<(f64, f64)>, range: (f64, f64)) -> Option<SurfaceFit>
 }
 
 /// (column centre x, surface height) of every column over `range` that holds grains.
-fn surface_heights(p: &Particles, column: f64, range: (f64, f64)) -> Option<Vec<(f64, f64)>> {
+///
+/// With a `floor`, a column without grains (or with grains in flight only) is a bare stretch
+/// of floor at that height; without one it is left out (outside the bed).
+fn surface_heights(
+    p: &Particles,
+    column: f64,
+    range: (f64, f64),
+    floor: Option<f64>,
+) -> Option<Vec<(f64, f64)>> {
     let (lo, hi) = range;
     if !(column > 0.0 && hi > lo) {
         return None;
@@ -133,9 +141,10 @@ fn surface_heights(p: &Particles, column: f64, range: (f64, f64)) -> Option<Vec<
             let top = col
                 .windows(2)
                 .find(|w| w[0].0 - w[1].0 <= DETACHED_GAP * 2.0 * w[0].1)
-                .map(|w| w[0])
-                .or_else(|| (col.len() == 1).then(|| col[0]))?;
-            Some((lo + (k as f64 + 0.5) * column, top.0 + top.1))
+                .map(|w| w[0].0 + w[0].1)
+                .or_else(|| (col.len() == 1).then(|| col[0].0 + col[0].1))
+                .or(floor)?;
+            Some((lo + (k as f64 + 0.5) * column, top))
         })
         .collect();
     Some(points)

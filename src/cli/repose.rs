@@ -23,6 +23,7 @@ pub fn repose(args: ReposeArgs) -> Result<(), Box<dyn std::error::Error>> {
                 &file.state.particles,
                 2.0 * scene.max_radius(),
                 range,
+                0.0,
             )
         }) {
             return Err(format!(

@@ -217,6 +217,7 @@ pub(super) fn hopper_summary(
             &state.particles,
             2.0 * scene.max_radius(),
             range,
+            0.0,
         ),
         _ => None,
     };
@@ -235,7 +236,7 @@ pub(super) fn hopper_summary(
 /// tumbler's surface over the middle half of the drum; `None` for other containers or when too
 /// few columns hold grains.
 /// The fit range of a hopper's heap: 5 diameters off the left wall to a diameter short of the
-/// orifice.
+/// orifice (the floor, at y = 0, under bare columns).
 pub fn heap_range(scene: &Scene) -> Option<(f64, f64)> {
     let d = 2.0 * scene.max_radius();
     match scene.container {
@@ -253,7 +254,7 @@ pub fn fitted_surface(
     let d = 2.0 * scene.max_radius();
     match scene.container {
         crate::scene::Container::Hopper { .. } => {
-            crate::analysis::repose::heap_slope(&state.particles, d, heap_range(scene)?)
+            crate::analysis::repose::heap_slope(&state.particles, d, heap_range(scene)?, 0.0)
         }
         crate::scene::Container::Tumbler { diameter, .. } => {
             crate::analysis::repose::dynamic_angle(&state.particles, diameter, d)
