@@ -69,6 +69,15 @@ fn a_hopper_drains_once_its_gate_opens() {
         hopper.discharged
     );
     assert_eq!(hopper.discharged, rows.last().unwrap().1);
+    // The observables, for scripts: summary.json.
+    let json: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.path().join(kiln::run::SUMMARY_FILE)).unwrap(),
+    )
+    .unwrap();
+    assert_eq!(json["scene"], "hopper_test");
+    assert_eq!(json["discharged"].as_f64(), Some(hopper.discharged));
+    assert_eq!(json["steps"].as_u64(), Some(summary.steps));
+    assert!(json["h_t"].is_null(), "an unheated run has no h_T: {json}");
 }
 
 #[test]

@@ -23,6 +23,7 @@ use crate::state::SimState;
 use crate::stats::{Stats, CSV_HEADER};
 
 mod checkpoint;
+mod observables;
 mod progress;
 mod record;
 mod report;
@@ -31,6 +32,7 @@ mod stats_log;
 mod vtk_series;
 
 pub use checkpoint::{checkpoint_path, latest_state, CHECKPOINT_FILE, STATE_FILE};
+pub use observables::{Observables, SUMMARY_FILE};
 pub use progress::{clock, seconds, PROGRESS_LINE_SECONDS};
 pub use record::RunRecord;
 pub use report::{
@@ -457,7 +459,7 @@ pub fn run_scene(
     if let Some(recorder) = &record.collision {
         recorder.write(scene)?;
     }
-    Ok(RunSummary {
+    let summary = RunSummary {
         steps: sim.step(),
         complete,
         interrupted,
@@ -480,7 +482,16 @@ pub fn run_scene(
             .iter()
             .map(|v| scene.output.join(format!("{}.pvd", v.name)))
             .collect(),
-    })
+    };
+    let path = scene.output.join(SUMMARY_FILE);
+    let json = serde_json::to_string_pretty(&Observables::of(scene, &summary)).map_err(|e| {
+        RunError::Io {
+            path: path.clone(),
+            source: std::io::Error::other(e),
+        }
+    })?;
+    std::fs::write(&path, json + "\n").map_err(io_err(&path))?;
+    Ok(summary)
 }
 
 /// Adds a statistics row's energies and mean temperature to the record.

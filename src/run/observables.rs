@@ -1,0 +1,73 @@
+//! `summary.json`: the end-of-run observables of one run in one small file that scripts,
+//! spreadsheets and sweep collectors read (the reference's tables are made of these numbers).
+
+use serde::Serialize;
+
+use super::RunSummary;
+use crate::scene::Scene;
+
+/// File name of the observables in the output folder.
+pub const SUMMARY_FILE: &str = "summary.json";
+
+/// The numbers a run ends with; absent where the scene has no such analysis.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Observables {
+    pub scene: String,
+    pub complete: bool,
+    pub steps: u64,
+    /// Simulated time [s].
+    pub simulated_s: f64,
+    pub wall_s: f64,
+    pub particles: usize,
+    pub particle_steps_per_s: f64,
+    /// Apparent heat transfer coefficient h_T [W/(m² K)] (eq. 6.3) and its fit's R².
+    pub h_t: Option<f64>,
+    pub h_t_r_squared: Option<f64>,
+    /// Mixing rate k_mix [1/s] (eq. 6.1), the final and asymptotic IS (eq. 2.43).
+    pub k_mix: Option<f64>,
+    pub intensity_of_segregation: Option<f64>,
+    pub asymptotic_is: Option<f64>,
+    pub peclet: Option<f64>,
+    pub nusselt: Option<f64>,
+    /// Dynamic angle of repose [degrees]: mean and standard deviation over its window.
+    pub dynamic_angle_deg: Option<f64>,
+    pub dynamic_angle_sd_deg: Option<f64>,
+    /// Static angle of repose of a hopper's heap [degrees], or the steepness of a face that
+    /// had no slope to fit.
+    pub static_angle_deg: Option<f64>,
+    pub heap_face_deg: Option<f64>,
+    /// Discharged fraction of a hopper's mass, and when its flow stopped [s].
+    pub discharged: Option<f64>,
+    pub flow_stopped_s: Option<f64>,
+}
+
+impl Observables {
+    pub fn of(scene: &Scene, s: &RunSummary) -> Observables {
+        let mixing = s.mixing.as_ref();
+        Observables {
+            scene: scene.name.clone(),
+            complete: s.complete,
+            steps: s.steps,
+            simulated_s: s.steps as f64 * scene.time.dt,
+            wall_s: s.wall_seconds,
+            particles: s.particles,
+            particle_steps_per_s: s.particles as f64 * s.steps as f64 / s.wall_seconds.max(1e-9),
+            h_t: s.heating.as_ref().map(|h| h.h_t),
+            h_t_r_squared: s.heating.as_ref().map(|h| h.fit.r_squared),
+            k_mix: mixing.map(|m| m.k_mix),
+            intensity_of_segregation: mixing.map(|m| m.last.intensity_of_segregation),
+            asymptotic_is: mixing.and_then(|m| m.asymptotic_is.map(|a| a.0)),
+            peclet: mixing.and_then(|m| m.peclet),
+            nusselt: mixing.and_then(|m| m.nusselt),
+            dynamic_angle_deg: s.repose.as_ref().map(|r| r.mean_deg),
+            dynamic_angle_sd_deg: s.repose.as_ref().map(|r| r.std_deg),
+            static_angle_deg: s
+                .hopper
+                .as_ref()
+                .and_then(|h| h.surface.as_ref().map(|f| f.angle_deg.abs())),
+            heap_face_deg: s.hopper.as_ref().and_then(|h| h.steepest_face),
+            discharged: s.hopper.as_ref().map(|h| h.discharged),
+            flow_stopped_s: s.hopper.as_ref().and_then(|h| h.stopped_at),
+        }
+    }
+}
