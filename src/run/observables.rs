@@ -20,6 +20,8 @@ pub struct Observables {
     pub wall_s: f64,
     pub particles: usize,
     pub particle_steps_per_s: f64,
+    /// Rotating tumblers: revolutions turned after settling.
+    pub revolutions: Option<f64>,
     /// Apparent heat transfer coefficient h_T [W/(m² K)] (eq. 6.3) and its fit's R².
     pub h_t: Option<f64>,
     pub h_t_r_squared: Option<f64>,
@@ -52,6 +54,12 @@ impl Observables {
             wall_s: s.wall_seconds,
             particles: s.particles,
             particle_steps_per_s: s.particles as f64 * s.steps as f64 / s.wall_seconds.max(1e-9),
+            revolutions: match scene.container {
+                crate::scene::Container::Tumbler { omega, .. } if omega != 0.0 => {
+                    Some(scene.container_angle(s.steps) / std::f64::consts::TAU)
+                }
+                _ => None,
+            },
             h_t: s.heating.as_ref().map(|h| h.h_t),
             h_t_r_squared: s.heating.as_ref().map(|h| h.fit.r_squared),
             k_mix: mixing.map(|m| m.k_mix),
