@@ -50,3 +50,42 @@ fn bad_sections_are_refused() {
     let e = refused(&["--scenario", "scenarios/drum_small.toml"]);
     assert!(e.contains("fill.level") && e.contains("half-filled"), "{e}");
 }
+
+#[test]
+fn a_heated_half_full_state_gives_fig_44s_panel_set() {
+    // A small heated drum run briefly, then its panels: Poincaré section (572 px square plus
+    // its title band) | temperature snapshot | depth-averaged map (800 × 600 each).
+    let dir = tempfile::tempdir().unwrap();
+    let run = Command::new(KILN)
+        .args(["run", "scenarios/drum_heated.toml", "--quiet", "--output"])
+        .arg(dir.path())
+        .args([
+            "--set",
+            "container.diameter_d=10",
+            "--set",
+            "time.settle=0.01",
+        ])
+        .args(["--set", "time.revolutions=0.01"])
+        .output()
+        .unwrap();
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let out = dir.path().join("fig44.png");
+    let panels = Command::new(KILN)
+        .args(["poincare", "--tracers", "10", "--periods", "3", "--state"])
+        .arg(dir.path().join("state.json"))
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(
+        panels.status.success(),
+        "{}",
+        String::from_utf8_lossy(&panels.stderr)
+    );
+    let img = image::open(&out).unwrap();
+    assert_eq!((img.width(), img.height()), (572 + 800 + 800, 600));
+}
