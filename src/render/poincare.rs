@@ -31,13 +31,17 @@ pub fn poincare_image(section: &PoincareSection, tilt: f64, size: u32, title: &s
     let (w, h) = (size, size + TITLE_BAND);
     let mut img = RgbaImage::from_pixel(w, h, Rgba([255, 255, 255, 255]));
     let (c, s) = (tilt.cos(), tilt.sin());
-    // Model frame → pixels: turned clockwise by the tilt, the section's farthest point 5 %
-    // inside the square's half side.
+    // Model frame → pixels: turned clockwise by the tilt, the turned outline's widest extent
+    // 5 % inside the square's half side.
+    let turn = |p: DVec2| DVec2::new(c * p.x + s * p.y, -s * p.x + c * p.y);
     let outline = section.model.outline(0.0, 720);
-    let reach = outline.iter().map(|p| p.length()).fold(0.0, f64::max);
+    let reach = outline
+        .iter()
+        .map(|&p| turn(p).abs().max_element())
+        .fold(0.0, f64::max);
     let scale = 0.5 * size as f64 / (1.05 * reach);
     let px = |p: DVec2| {
-        let q = DVec2::new(c * p.x + s * p.y, -s * p.x + c * p.y);
+        let q = turn(p);
         (
             0.5 * size as f64 + scale * q.x,
             TITLE_BAND as f64 + 0.5 * size as f64 - scale * q.y,
