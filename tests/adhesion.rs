@@ -177,7 +177,9 @@ fn adhesive_collision_on_the_gpu_matches_the_cpu_reference() {
 #[test]
 fn time_step_too_coarse_for_the_neck_is_refused_with_the_bound() {
     let text = std::fs::read_to_string("scenarios/collision_adhesive.toml").unwrap();
-    let coarse = text.replacen("dt_fraction = 0.001", "dt_fraction = 0.005", 1);
+    // The neck is resolved at the speed whose kinetic energy is its work (a few mm/s here),
+    // so only a step near the stability limit is too coarse for it.
+    let coarse = text.replacen("dt_fraction = 0.001", "dt_fraction = 0.09", 1);
     assert_ne!(coarse, text);
     let scene = kiln::scene::parse_scene(&coarse, std::path::Path::new("coarse.toml")).unwrap();
     let limit = scene.time.neck_dt_limit.unwrap();
@@ -201,4 +203,42 @@ fn time_step_too_coarse_for_the_neck_is_refused_with_the_bound() {
         false,
     )
     .unwrap();
+}
+
+/// The relative speed after a head-on impact at `speed` stepped at `dt` (CPU reference).
+fn rebound_speed(speed: f64, dt: f64) -> f64 {
+    let mut scene = scene(speed, GAMMA, 0.0);
+    scene.time.dt = dt;
+    let state = common::initial_state(&scene);
+    let mut sim = CpuSimulation::new(&scene, &state);
+    let mut touched = false;
+    for _ in 0..5_000_000u64 {
+        let rec = sim.step();
+        touched |= rec.force != glam::DVec3::ZERO;
+        if touched && rec.force == glam::DVec3::ZERO {
+            let p = &sim.state().particles;
+            return (p.velocity[1] - p.velocity[0]).x;
+        }
+    }
+    panic!("no separation at {speed} m/s");
+}
+
+#[test]
+fn a_step_at_the_neck_limit_keeps_the_outcome_of_an_impact_near_sticking() {
+    // The neck limit resolves the neck in five steps at the speed whose kinetic energy is the
+    // neck's work: where the neck decides the outcome. Just above the sticking velocity the
+    // rebound at that step agrees with one 20 times finer.
+    let v_s = sticking_velocity();
+    for speed in [1.5 * v_s, 3.0 * v_s] {
+        let limit = scene(speed, GAMMA, 0.0).time.neck_dt_limit.unwrap();
+        let (coarse, fine) = (
+            rebound_speed(speed, limit),
+            rebound_speed(speed, limit / 20.0),
+        );
+        eprintln!("{speed:.3e} m/s: rebound {coarse:.4e} at the neck limit {limit:.2e} s, {fine:.4e} at a 20th");
+        assert!(
+            fine > 0.0 && (coarse / fine - 1.0).abs() < 0.05,
+            "{coarse} against {fine}"
+        );
+    }
 }
