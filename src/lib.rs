@@ -53,4 +53,5 @@ pub mod scene;
 pub mod setup;
 pub mod state;
 pub mod stats;
+pub mod sweep;
 pub mod vtk;

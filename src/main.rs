@@ -26,6 +26,9 @@ enum Command {
     Render(cli::render::RenderArgs),
     /// Write a state file's particles as packing CSV (read back by `fill.file`) or VTK.
     Export(cli::export::ExportArgs),
+    /// Variants of a scenario's [sweep] table: run one after another, split into jobs for a
+    /// scheduler (--split K), or gathered into one table (--collect DIR).
+    Sweep(cli::sweep::SweepArgs),
     /// Poincaré section of Khakhar's continuum flow in a half-filled tumbler (eqs. 2.46-2.51).
     Poincare(cli::poincare::PoincareArgs),
     /// The angle of repose of a hopper or tumbler state file, printed and drawn on it.
@@ -63,6 +66,7 @@ fn main() -> ExitCode {
 fn execute(command: Command) -> Result<ExitCode, Box<dyn std::error::Error>> {
     match command {
         Command::Run(args) => return cli::run::run(args),
+        Command::Sweep(args) => return cli::sweep::sweep(args),
         Command::Render(args) => cli::render::render(args)?,
         Command::Export(args) => cli::export::export(args)?,
         Command::Repose(args) => cli::repose::repose(args)?,

@@ -10,3 +10,4 @@ pub mod poincare;
 pub mod render;
 pub mod repose;
 pub mod run;
+pub mod sweep;

@@ -23,9 +23,13 @@ pub struct RunArgs {
     pub scenario: PathBuf,
     /// Continue an earlier run of the same scenario: from this state file, or without a value
     /// from the newest whole state.json or checkpoint.json of the run.
-    #[arg(long)]
+    #[arg(long, conflicts_with = "continue_run")]
     #[allow(clippy::option_option)]
     pub resume: Option<Option<PathBuf>>,
+    /// Resume from the run's newest state if its folder holds one, else start (for job
+    /// scripts that may be run again after a kill).
+    #[arg(long = "continue")]
+    pub continue_run: bool,
     /// Stop after this many steps in total (the state is written, and can be resumed).
     #[arg(long)]
     pub stop_at_step: Option<u64>,
@@ -48,6 +52,7 @@ pub fn run(args: RunArgs) -> Result<ExitCode, Box<dyn std::error::Error>> {
     let RunArgs {
         scenario,
         resume,
+        continue_run,
         stop_at_step,
         output,
         set,
@@ -60,6 +65,11 @@ pub fn run(args: RunArgs) -> Result<ExitCode, Box<dyn std::error::Error>> {
         scene.output = out;
     }
     kiln::run::check_time_step(&scene, unsafe_dt)?;
+    let resume = if continue_run && kiln::run::has_state(&scene) {
+        Some(None)
+    } else {
+        resume
+    };
     let ctx = GpuContext::new()?;
     let interrupt = Arc::new(AtomicBool::new(false));
     let flag = interrupt.clone();

@@ -62,6 +62,11 @@ impl CheckpointClock {
 
 /// The newest whole state of `scene`'s run: the end-of-run state file or the checkpoint,
 /// whichever has taken more steps. A damaged candidate is reported and passed over.
+/// Whether the scene's output (or checkpoint) folder holds a state to resume from.
+pub fn has_state(scene: &Scene) -> bool {
+    scene.output.join(STATE_FILE).exists() || checkpoint_path(scene).exists()
+}
+
 pub fn latest_state(scene: &Scene) -> Result<(PathBuf, StateFile), RunError> {
     let candidates = [scene.output.join(STATE_FILE), checkpoint_path(scene)];
     let mut best: Option<(PathBuf, StateFile)> = None;

@@ -31,7 +31,7 @@ mod state_file;
 mod stats_log;
 mod vtk_series;
 
-pub use checkpoint::{checkpoint_path, latest_state, CHECKPOINT_FILE, STATE_FILE};
+pub use checkpoint::{checkpoint_path, has_state, latest_state, CHECKPOINT_FILE, STATE_FILE};
 pub use observables::{Observables, SUMMARY_FILE};
 pub use progress::{clock, seconds, PROGRESS_LINE_SECONDS};
 pub use record::RunRecord;

@@ -75,10 +75,16 @@ pub fn parse_scene(text: &str, path: &Path) -> Result<Scene, SceneError> {
 fn parse(text: &str, path: &Path, locate_lines: bool) -> Result<Scene, SceneError> {
     let file: SceneFile = toml::from_str(text).map_err(|e| SceneError::Parse {
         path: path.to_owned(),
-        message: locate_lines
-            .then(|| locate_unknown_key(text, &e.to_string()))
-            .flatten()
-            .unwrap_or_else(|| e.to_string()),
+        message: if e.to_string().contains("unknown field `sweep`") {
+            "this scenario has a [sweep] table: run its variants with `kiln sweep` (kiln run \
+             takes a scenario without one)"
+                .to_owned()
+        } else {
+            locate_lines
+                .then(|| locate_unknown_key(text, &e.to_string()))
+                .flatten()
+                .unwrap_or_else(|| e.to_string())
+        },
     })?;
     let mut scene = Checker {
         path,

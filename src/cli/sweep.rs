@@ -1,0 +1,211 @@
+//! `kiln sweep`: a scenario's `[sweep]` variants run one after another here, or written as job
+//! files for a cluster scheduler (`--split K`), and gathered into one table (`--collect`).
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+
+use kiln::sweep::collect::{collect, SweepIndex};
+use kiln::sweep::SweepPlan;
+
+/// The options of `kiln sweep`.
+#[derive(clap::Args)]
+pub struct SweepArgs {
+    /// A scenario with a [sweep] table.
+    #[arg(required_unless_present = "collect")]
+    pub scenario: Option<PathBuf>,
+    /// The sweep's folder (a folder per variant, sweep.json, summary.csv, summary.png);
+    /// default out/<scenario name>_sweep.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Write the variants as self-contained scenario files and K jobs (jobs.txt for GNU
+    /// parallel, slurm.sh for a Slurm job array) instead of running them.
+    #[arg(long, value_name = "K")]
+    pub split: Option<usize>,
+    /// Gather the variants' summary.json in DIR into summary.csv and summary.png.
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["scenario", "split"])]
+    pub collect: Option<PathBuf>,
+    /// The observable charted (a key of summary.json); default the first the runs have of
+    /// asymptotic_is, dynamic_angle_deg, static_angle_deg, h_t, k_mix.
+    #[arg(long)]
+    pub observable: Option<String>,
+    /// No progress bars.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+pub fn sweep(args: SweepArgs) -> Result<ExitCode, Box<dyn std::error::Error>> {
+    if let Some(dir) = &args.collect {
+        report(dir, args.observable.as_deref())?;
+        return Ok(ExitCode::SUCCESS);
+    }
+    let scenario = args
+        .scenario
+        .as_deref()
+        .ok_or("give a scenario with a [sweep] table")?;
+    let plan = SweepPlan::load(scenario)?;
+    let name = plan
+        .base
+        .parse::<toml::Table>()
+        .ok()
+        .and_then(|t| t.get("name").and_then(|n| n.as_str()).map(str::to_owned))
+        .unwrap_or_else(|| "sweep".into());
+    let dir = args
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("out").join(format!("{name}_sweep")));
+    // Every variant is validated before anything runs or is written.
+    let scenes = plan.scenes(&dir)?;
+    for (_, scene, _) in &scenes {
+        kiln::run::check_time_step(scene, false)?;
+    }
+    std::fs::create_dir_all(&dir)?;
+    SweepIndex::of(&plan).write(&dir)?;
+    println!(
+        "{}: {} variants of {} ({}) -> {}",
+        scenario.display(),
+        scenes.len(),
+        plan.keys.len(),
+        plan.keys.join(", "),
+        dir.display()
+    );
+    if let Some(k) = args.split {
+        split(&plan, &dir, &scenes, k)?;
+        return Ok(ExitCode::SUCCESS);
+    }
+    let ctx = kiln::gpu::GpuContext::new()?;
+    let interrupt = Arc::new(AtomicBool::new(false));
+    let flag = interrupt.clone();
+    ctrlc::set_handler(move || flag.store(true, Ordering::Relaxed))?;
+    let start = std::time::Instant::now();
+    let mut particle_steps = 0.0;
+    for (k, (variant, scene, _)) in scenes.iter().enumerate() {
+        if finished(&scene.output) {
+            println!(
+                "[{}/{}] {}: done earlier",
+                k + 1,
+                scenes.len(),
+                variant.name
+            );
+            continue;
+        }
+        let opts = kiln::run::RunOptions {
+            resume: kiln::run::has_state(scene).then_some(kiln::run::Resume::Latest),
+            interrupt: Some(interrupt.clone()),
+            progress: !args.quiet,
+            ..Default::default()
+        };
+        match kiln::run::run_scene(&ctx, scene, &opts) {
+            Ok(s) => {
+                particle_steps += s.particles as f64 * s.steps as f64;
+                println!(
+                    "[{}/{}] {}: {} steps, {:.1} s wall",
+                    k + 1,
+                    scenes.len(),
+                    variant.name,
+                    s.steps,
+                    s.wall_seconds
+                );
+                if s.interrupted {
+                    eprintln!("kiln: sweep stopped; run the same command again to go on");
+                    return Ok(ExitCode::from(super::run::INTERRUPTED));
+                }
+            }
+            // One variant that fails is reported; the others go on.
+            Err(e) => eprintln!("[{}/{}] {}: failed: {e}", k + 1, scenes.len(), variant.name),
+        }
+    }
+    let wall = start.elapsed().as_secs_f64();
+    println!(
+        "sweep: {:.1} s wall, {:.3e} particle-steps/s over the variants run now",
+        wall,
+        particle_steps / wall.max(1e-9)
+    );
+    report(&dir, args.observable.as_deref())?;
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Whether a variant's folder holds the summary of a finished run.
+fn finished(folder: &Path) -> bool {
+    std::fs::read_to_string(folder.join(kiln::run::SUMMARY_FILE))
+        .ok()
+        .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+        .is_some_and(|j| j["complete"] == serde_json::Value::Bool(true))
+}
+
+/// Variants as scenario files, and `k` jobs over them: `jobs.txt` (a line per job, for GNU
+/// parallel) and `slurm.sh` (a job array over those lines).
+fn split(
+    plan: &SweepPlan,
+    dir: &Path,
+    scenes: &[(kiln::sweep::Variant, kiln::scene::Scene, String)],
+    k: usize,
+) -> Result<(), Box<dyn std::error::Error>> {
+    if k == 0 {
+        return Err("--split 0: expected at least one job".into());
+    }
+    let k = k.min(scenes.len());
+    let variants = dir.join("variants");
+    std::fs::create_dir_all(&variants)?;
+    let kiln = std::env::current_exe()?;
+    let mut jobs = vec![Vec::new(); k];
+    for (i, (v, _, _)) in scenes.iter().enumerate() {
+        // Self-contained: the scenario as set, writing to the variant's folder (the jobs run
+        // in the sweep's folder).
+        let text = plan.variant_text(v, Path::new(&v.name))?;
+        std::fs::write(variants.join(format!("{}.toml", v.name)), text)?;
+        jobs[i % k].push(format!(
+            "\"${{KILN:-{}}}\" run variants/{}.toml --output {} --continue --quiet",
+            kiln.display(),
+            v.name,
+            v.name
+        ));
+    }
+    let lines: Vec<String> = jobs.iter().map(|j| j.join("; ")).collect();
+    std::fs::write(dir.join("jobs.txt"), lines.join("\n") + "\n")?;
+    let abs = std::fs::canonicalize(dir)?;
+    std::fs::write(
+        dir.join("slurm.sh"),
+        format!(
+            "#!/usr/bin/env bash\n# A Slurm job array over jobs.txt: sbatch {}/slurm.sh\n\
+             #SBATCH --job-name=kiln-sweep\n#SBATCH --array=1-{k}\n#SBATCH --chdir={}\n\
+             #SBATCH --output=slurm-%a.log\nset -u\n\
+             eval \"$(sed -n \"${{SLURM_ARRAY_TASK_ID}}p\" jobs.txt)\"\n",
+            abs.display(),
+            abs.display()
+        ),
+    )?;
+    println!(
+        "wrote {} scenario files in {}, {k} jobs in {} (cd {} && parallel -j N < jobs.txt) and {}; then: kiln sweep --collect {}",
+        scenes.len(),
+        variants.display(),
+        dir.join("jobs.txt").display(),
+        dir.display(),
+        dir.join("slurm.sh").display(),
+        dir.display()
+    );
+    Ok(())
+}
+
+fn report(dir: &Path, observable: Option<&str>) -> Result<(), Box<dyn std::error::Error>> {
+    let c = collect(dir, observable)?;
+    println!(
+        "collected {} of {} variants -> {}{}",
+        c.done,
+        c.done + c.missing.len(),
+        c.csv.display(),
+        c.chart
+            .as_ref()
+            .map(|p| format!(
+                ", {} ({})",
+                p.display(),
+                c.observable.as_deref().unwrap_or("")
+            ))
+            .unwrap_or_default()
+    );
+    if !c.missing.is_empty() {
+        println!("not run yet (or failed): {}", c.missing.join(", "));
+    }
+    Ok(())
+}

@@ -1,0 +1,165 @@
+//! `kiln sweep` as a user runs it: the variants of a small drum's [sweep] table run one after
+//! another give the same statistics, bit for bit, as each variant run alone with `kiln run
+//! --set`; `--split` writes self-contained scenario files and jobs whose runs `--collect`
+//! gathers into the same table; bad sweeps are refused before anything runs.
+
+use std::path::Path;
+use std::process::Command;
+
+const KILN: &str = env!("CARGO_BIN_EXE_kiln");
+
+/// drum_small, shortened to a few hundred steps.
+fn base() -> String {
+    std::fs::read_to_string("scenarios/drum_small.toml")
+        .unwrap()
+        .replace("settle = 0.15", "settle = 0.01")
+        .replace("revolutions = 0.25", "revolutions = 0.01")
+        .replace("at = [0.15, 0.65]", "at = [0.01]")
+        .replace("every = 0.05", "every = 0.01")
+}
+
+const SWEEP: &str =
+    "\n[sweep.grid]\n\"container.rpm\" = [20, 40]\n\"material.bead.friction\" = [0.2, 0.5]\n";
+
+fn kiln(args: &[&str], dir: &Path) -> String {
+    let o = Command::new(KILN)
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .unwrap();
+    assert!(
+        o.status.success(),
+        "kiln {args:?}: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+#[test]
+fn a_swept_variant_equals_the_variant_run_alone_and_split_jobs_collect_the_same() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    // The fill reads nothing relative; run everything from the temporary folder.
+    std::fs::write(d.join("swept.toml"), base() + SWEEP).unwrap();
+    std::fs::write(d.join("alone.toml"), base()).unwrap();
+    kiln(&["sweep", "swept.toml", "--out", "here", "--quiet"], d);
+    let csv = std::fs::read_to_string(d.join("here/summary.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 1 + 4, "{csv}");
+    assert!(d.join("here/summary.png").exists(), "a two-key map");
+    // One variant alone.
+    let name = "drum_small_rpm=40_friction=0.5";
+    kiln(
+        &[
+            "run",
+            "alone.toml",
+            "--quiet",
+            "--output",
+            "alone",
+            "--set",
+            "container.rpm=40",
+            "--set",
+            "material.bead.friction=0.5",
+            "--set",
+            &format!("name={name}"),
+        ],
+        d,
+    );
+    let stats = |p: &str| std::fs::read_to_string(d.join(p).join("stats.csv")).unwrap();
+    assert_eq!(
+        stats(&format!("here/{name}")),
+        stats("alone"),
+        "bit for bit"
+    );
+    // The same sweep as two jobs, run by a shell as a scheduler would, then collected.
+    kiln(&["sweep", "swept.toml", "--out", "jobs", "--split", "2"], d);
+    let jobs = std::fs::read_to_string(d.join("jobs/jobs.txt")).unwrap();
+    assert_eq!(jobs.lines().count(), 2);
+    assert_eq!(
+        std::fs::read_dir(d.join("jobs/variants")).unwrap().count(),
+        4
+    );
+    assert!(std::fs::read_to_string(d.join("jobs/slurm.sh"))
+        .unwrap()
+        .contains("--array=1-2"));
+    for line in jobs.lines() {
+        let ok = Command::new("bash")
+            .args(["-c", line])
+            .current_dir(d.join("jobs"))
+            .output()
+            .unwrap();
+        assert!(
+            ok.status.success(),
+            "{line}: {}",
+            String::from_utf8_lossy(&ok.stderr)
+        );
+    }
+    kiln(&["sweep", "--collect", "jobs"], d);
+    for variant in std::fs::read_dir(d.join("here")).unwrap() {
+        let v = variant.unwrap();
+        if v.path().is_dir() {
+            let n = v.file_name().into_string().unwrap();
+            assert_eq!(
+                stats(&format!("here/{n}")),
+                stats(&format!("jobs/{n}")),
+                "{n}"
+            );
+        }
+    }
+    // The tables agree but for the wall times.
+    let strip = |t: String| -> Vec<String> {
+        let head: Vec<String> = t
+            .lines()
+            .next()
+            .unwrap()
+            .split(',')
+            .map(str::to_owned)
+            .collect();
+        let keep: Vec<usize> = (0..head.len())
+            .filter(|&i| head[i] != "wall_s" && head[i] != "particle_steps_per_s")
+            .collect();
+        t.lines()
+            .map(|l| {
+                let f: Vec<&str> = l.split(',').collect();
+                keep.iter().map(|&i| f[i]).collect::<Vec<_>>().join(",")
+            })
+            .collect()
+    };
+    assert_eq!(
+        strip(std::fs::read_to_string(d.join("here/summary.csv")).unwrap()),
+        strip(std::fs::read_to_string(d.join("jobs/summary.csv")).unwrap())
+    );
+}
+
+#[test]
+fn bad_sweeps_are_refused_before_anything_runs() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let refused = |sweep: &str| {
+        std::fs::write(d.join("s.toml"), base() + sweep).unwrap();
+        let o = Command::new(KILN)
+            .args(["sweep", "s.toml", "--out", "out"])
+            .current_dir(d)
+            .output()
+            .unwrap();
+        assert!(!o.status.success());
+        assert!(!d.join("out").exists(), "nothing written for {sweep:?}");
+        String::from_utf8_lossy(&o.stderr).into_owned()
+    };
+    let e = refused("\n[sweep.grid]\n\"container.rpmm\" = [20, 40]\n");
+    assert!(e.contains("rpmm") && e.contains("variant"), "{e}");
+    let e = refused("\n[sweep.grid]\n\"fill.level\" = [0.4, 1.5]\n");
+    assert!(
+        e.contains("variant drum_small_level=1.5") && e.contains("fill.level"),
+        "{e}"
+    );
+    let e = refused("\n[sweep.grid]\n\"container\" = [1, 2]\n");
+    assert!(e.contains("variant"), "{e}");
+    // kiln run points at kiln sweep.
+    std::fs::write(d.join("s.toml"), base() + SWEEP).unwrap();
+    let o = Command::new(KILN)
+        .args(["run", "s.toml"])
+        .current_dir(d)
+        .output()
+        .unwrap();
+    assert!(String::from_utf8_lossy(&o.stderr).contains("kiln sweep"));
+}
