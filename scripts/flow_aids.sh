@@ -40,12 +40,25 @@ run tumbler_host "$aids/tumbler_aid_E.toml" --set species.aid.area_share=0 \
     --set fill.placement=lattice "$@"
 run tumbler_aid_E25 "$aids/tumbler_aid_E.toml" "$@"
 
-{
-    echo "chapter 5 comparisons (reference: hopper 24 deg host, 19 deg aid D; tumbler 49 deg host, 34-35 deg with 25 % aids)"
-    for name in hopper_free hopper_host hopper_aid_D25; do
-        printf '%-16s %s\n' "$name" "$("$kiln" repose "$out/$name/state.json" --out "$out/$name/heap.png" 2>/dev/null | head -1)"
-    done
-    for name in tumbler_host tumbler_aid_E25; do
-        printf '%-16s %s\n' "$name" "$(grep -h -o 'dynamic angle [0-9.]* deg (sd [0-9.]* deg over [0-9]* samples, t = [^)]*)' "$out/$name.log" | head -1)"
-    done
-} | tee "$out/summary.txt"
+python3 - "$out" <<'EOF'
+import json, pathlib, sys
+out = pathlib.Path(sys.argv[1])
+lines = ["chapter 5 comparisons; the reference: hopper 24 deg host, 19 deg with aids D;",
+         "tumbler 49 deg host, 34-35 deg with 25 % aids", ""]
+for name in ["hopper_free", "hopper_host", "hopper_aid_D25", "tumbler_host", "tumbler_aid_E25"]:
+    f = out / name / "summary.json"
+    if not f.exists():
+        lines.append(f"{name:<16} not run"); continue
+    s = json.loads(f.read_text())
+    if s["discharged"] is not None:
+        angle = (f"static angle {s['static_angle_deg']:.1f} deg" if s["static_angle_deg"] is not None
+                 else f"no slope: a face of at least {s['heap_face_deg']:.0f} deg" if s["heap_face_deg"] is not None
+                 else "no heap")
+        what = f"{angle}; {100 * s['discharged']:.1f} % discharged"
+    else:
+        what = f"dynamic angle {s['dynamic_angle_deg']:.1f} deg (sd {s['dynamic_angle_sd_deg']:.1f}) over {s['revolutions']:.2f} revolutions"
+    lines.append(f"{name:<16} {what}; {s['simulated_s']:.2f} s simulated, {s['wall_s'] / 60:.0f} min wall")
+text = "\n".join(lines) + "\n"
+(out / "summary.txt").write_text(text)
+print(text, end="")
+EOF
