@@ -70,7 +70,7 @@ fn a_swept_variant_equals_the_variant_run_alone_and_split_jobs_collect_the_same(
         stats("alone"),
         "bit for bit"
     );
-    // The same sweep as two jobs, run by a shell as a scheduler would, then collected.
+    // The same sweep as two jobs, run by GNU parallel (or a shell loop), then collected.
     kiln(&["sweep", "swept.toml", "--out", "jobs", "--split", "2"], d);
     let jobs = std::fs::read_to_string(d.join("jobs/jobs.txt")).unwrap();
     assert_eq!(jobs.lines().count(), 2);
@@ -81,17 +81,38 @@ fn a_swept_variant_equals_the_variant_run_alone_and_split_jobs_collect_the_same(
     assert!(std::fs::read_to_string(d.join("jobs/slurm.sh"))
         .unwrap()
         .contains("--array=1-2"));
-    for line in jobs.lines() {
-        let ok = Command::new("bash")
-            .args(["-c", line])
+    let parallel = Command::new("parallel")
+        .arg("--version")
+        .output()
+        .is_ok_and(|o| o.status.success());
+    assert!(
+        parallel || std::env::var_os("KILN_REQUIRE_PARALLEL").is_none(),
+        "GNU parallel is required (KILN_REQUIRE_PARALLEL) but not installed"
+    );
+    if parallel {
+        let o = Command::new("bash")
+            .args(["-c", "parallel --will-cite -j 2 < jobs.txt"])
             .current_dir(d.join("jobs"))
             .output()
             .unwrap();
         assert!(
-            ok.status.success(),
-            "{line}: {}",
-            String::from_utf8_lossy(&ok.stderr)
+            o.status.success(),
+            "parallel: {}",
+            String::from_utf8_lossy(&o.stderr)
         );
+    } else {
+        for line in jobs.lines() {
+            let ok = Command::new("bash")
+                .args(["-c", line])
+                .current_dir(d.join("jobs"))
+                .output()
+                .unwrap();
+            assert!(
+                ok.status.success(),
+                "{line}: {}",
+                String::from_utf8_lossy(&ok.stderr)
+            );
+        }
     }
     kiln(&["sweep", "--collect", "jobs"], d);
     for variant in std::fs::read_dir(d.join("here")).unwrap() {
