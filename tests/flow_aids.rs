@@ -204,3 +204,39 @@ fn area_shares_fill_the_bed_by_particle_area() {
         with_aids.time.dt
     );
 }
+
+/// The aids-alone variant of a tumbler: the lattice is spaced for the aids (the host, absent,
+/// sets only the drum's size in its diameters).
+#[test]
+fn an_aids_alone_bed_is_laid_out_for_the_aids() {
+    let path = std::path::Path::new("scenarios/flow_aids/tumbler_aid_A.toml");
+    let set: Vec<kiln::scene::Override> = [
+        "species.aid.area_share=1",
+        "species.host.area_share=0",
+        "fill.placement=lattice",
+    ]
+    .iter()
+    .map(|s| s.parse().unwrap())
+    .collect();
+    let scene = kiln::scene::load_scene_with(path, &set).unwrap();
+    let host_alone = kiln::scene::load_scene_with(
+        path,
+        &[
+            "species.aid.area_share=0".parse().unwrap(),
+            "fill.placement=lattice".parse().unwrap(),
+        ],
+    )
+    .unwrap();
+    let p = kiln::setup::initial_particles(&scene).unwrap();
+    let q = kiln::setup::initial_particles(&host_alone).unwrap();
+    assert!((0..p.n_free).all(|i| p.body[i] == 1), "aids only");
+    // The count is planned from the bed's volume, eight times the host's for half the radius;
+    // a lattice spaced for the absent host had room for a fifth of it.
+    let ratio = p.n_free as f64 / q.n_free as f64;
+    assert!(
+        (ratio / 8.0 - 1.0).abs() < 0.2,
+        "{} aids, {} hosts",
+        p.n_free,
+        q.n_free
+    );
+}

@@ -168,9 +168,18 @@ pub fn planned_counts(scene: &Scene) -> (Option<usize>, usize) {
 }
 
 /// Builds the initial particles of a scene (free particles at rest, then wall particles).
+/// The diameter of the largest species with particles in the bed.
+fn present_diameter(scene: &Scene) -> f64 {
+    2.0 * scene
+        .species
+        .iter()
+        .filter(|s| s.share > 0.0)
+        .map(|s| s.radius)
+        .fold(0.0, f64::max)
+}
+
 pub fn initial_particles(scene: &Scene) -> Result<Particles, FillError> {
     let r_max = scene.max_radius();
-    let d = 2.0 * r_max;
     let wall_body = scene.species.len() as u32;
     let packed = match &scene.fill.file {
         Some(path) => Some(super::packing::read_packing(scene, path)?),
@@ -184,8 +193,9 @@ pub fn initial_particles(scene: &Scene) -> Result<Particles, FillError> {
         (None, &Container::Collision { speed, angle, gap }) => {
             return Ok(collision_pair(scene, speed, angle, gap))
         }
-        (None, c) if scene.fill.random => random_fill(scene, c, d)?,
-        (None, c) => lattice_fill(scene, c, d)?,
+        // Spaced for the largest species the bed has (a species with a share of zero has none).
+        (None, c) if scene.fill.random => random_fill(scene, c, present_diameter(scene))?,
+        (None, c) => lattice_fill(scene, c, present_diameter(scene))?,
     };
     let walls = match scene.container {
         Container::Tumbler {
