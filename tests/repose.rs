@@ -90,14 +90,20 @@ fn a_synthetic_heap_gives_its_angle() {
 #[test]
 fn a_synthetic_tumbler_bed_gives_its_dynamic_angle() {
     // Half-filled drums 50 d across, beds tilted up to the left (a drum turning clockwise),
-    // with grains in flight above the bed.
+    // with grains in flight above the bed, and a clump of aids stuck together to the drum's
+    // wall above it (as adhesive aids coat a drum's upper wall).
     let diameter = 0.1;
     for (k, degrees) in [20.0f64, 34.0, 49.0].into_iter().enumerate() {
         let t = degrees.to_radians();
         let normal = (t.sin(), t.cos()); // upward normal of a line rising to the left
         let below = |x: f64, y: f64| x * normal.0 + y * normal.1 < 0.0;
         let inside = |x: f64, y: f64| (x * x + y * y).sqrt() < diameter / 2.0 - R;
-        let flyers = [(0.0, 0.02), (-0.01, 0.03)];
+        let wall = diameter / 2.0 - 1.5 * R;
+        let mut flyers = vec![(0.0, 0.02), (-0.01, 0.03)];
+        for x in [-0.024, -0.021, -0.018, -0.015, -0.012] {
+            let top = (wall * wall - x * x).sqrt();
+            flyers.extend([(x, top), (x, top - 2.0 * R), (x, top - 4.0 * R)]);
+        }
         let p = bed(
             (-diameter / 2.0, diameter / 2.0),
             (-diameter / 2.0, diameter / 2.0),

@@ -3,18 +3,19 @@
 //! temperature profiles of chapter 6 read their surface from it too.
 //!
 //! The surface: the bed is cut into vertical columns `column` wide over the fit range; in each,
-//! the surface height is the top (y + r) of the highest particle still joined to the bed — a
-//! particle separated from the next one below by more than [`DETACHED_GAP`] diameters is a
-//! saltating grain in flight and is passed over. A least-squares line through the column
+//! the surface height is the top (y + r) of the stack of particles joined from the bottom up —
+//! the first gap of more than [`DETACHED_GAP`] diameters ends the bed, so saltating grains in
+//! flight and grains stuck to a drum's wall above the bed are passed over. A least-squares line through the column
 //! heights gives the slope; the angle is its inclination from the horizontal (x), positive
 //! when the surface rises towards +x.
 
 use crate::analysis::heating::{fit_line, LineFit};
 use crate::state::Particles;
 
-/// A grain whose centre lies more than this many diameters above the next one in its column
-/// is in flight, not part of the surface.
-pub const DETACHED_GAP: f64 = 1.5;
+/// A grain whose centre lies more than this many diameters above the one below it in its
+/// column is not part of the bed (in flight, or stuck to a wall above it). A dense bed's
+/// column one diameter wide can miss a grain of a layer: gaps of up to two diameters are bed.
+pub const DETACHED_GAP: f64 = 2.5;
 
 /// Columns needed for a fit.
 pub const MIN_COLUMNS: usize = 4;
@@ -136,13 +137,15 @@ fn surface_heights(
         .iter_mut()
         .enumerate()
         .filter_map(|(k, col)| {
-            col.sort_by(|a, b| b.0.total_cmp(&a.0));
-            // Walk down from the highest grain to the first joined to the one below it.
+            col.sort_by(|a, b| a.0.total_cmp(&b.0));
+            // Walk up from the lowest grain while each next one is joined to the stack below
+            // it: the bed's top. Grains in flight, and grains stuck to a drum's wall above
+            // the bed, lie beyond a gap.
             let top = col
                 .windows(2)
-                .find(|w| w[0].0 - w[1].0 <= DETACHED_GAP * 2.0 * w[0].1)
-                .map(|w| w[0].0 + w[0].1)
-                .or_else(|| (col.len() == 1).then(|| col[0].0 + col[0].1))
+                .position(|w| w[1].0 - w[0].0 > DETACHED_GAP * 2.0 * w[1].1)
+                .map_or(col.last(), |k| col.get(k))
+                .map(|g| g.0 + g.1)
                 .or(floor)?;
             Some((lo + (k as f64 + 0.5) * column, top))
         })
