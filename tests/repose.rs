@@ -130,11 +130,16 @@ fn a_heap_with_a_flat_top_gives_the_angle_of_its_slope() {
     for (k, degrees) in [20.0f64, 24.0, 30.0, 38.0].into_iter().enumerate() {
         let slope = degrees.to_radians().tan();
         let surface = |x: f64| (0.05 - slope * (x - 0.04)).clamp(0.004, 0.05);
+        // And a discharged pile in the catch basin below the floor, which is not the heap.
+        let mut others = vec![(0.02, 0.07)];
+        for x in [0.05, 0.06, 0.07, 0.08] {
+            others.extend((0..6).map(|j| (x, -0.1 + 2.0 * R * j as f64)));
+        }
         let p = bed(
             (0.0, 0.12),
             (0.0, 0.06),
             |x, y| y < surface(x),
-            &[(0.02, 0.07)],
+            &others,
             k as u64 + 11,
         );
         let fit =

@@ -112,8 +112,8 @@ fn fit_surface(points: Vec<(f64, f64)>, range: (f64, f64)) -> Option<SurfaceFit>
 
 /// (column centre x, surface height) of every column over `range` that holds grains.
 ///
-/// With a `floor`, a column without grains (or with grains in flight only) is a bare stretch
-/// of floor at that height; without one it is left out (outside the bed).
+/// With a `floor`, only grains above it count, and a column without any is a bare stretch of
+/// floor at that height; without one, an empty column is left out (outside the bed).
 fn surface_heights(
     p: &Particles,
     column: f64,
@@ -128,6 +128,10 @@ fn surface_heights(
     let mut columns: Vec<Vec<(f64, f64)>> = vec![Vec::new(); n_cols];
     for i in 0..p.n_free {
         let x = p.position[i];
+        // A heap is what stands on its floor (a hopper's discharged grains lie below it).
+        if floor.is_some_and(|f| x.y < f) {
+            continue;
+        }
         let k = ((x.x - lo) / column).floor();
         if k >= 0.0 && (k as usize) < n_cols {
             columns[k as usize].push((x.y, p.radius[i]));
