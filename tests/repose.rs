@@ -158,8 +158,15 @@ fn a_heap_with_a_flat_top_gives_the_angle_of_its_slope() {
             "{:?} against the slope 0.04..{foot}",
             fit.range
         );
-        // A line through plateau and slope together would not be the heap's angle.
-        let naive = free_surface(&p, 2.0 * R, (0.01, 0.11)).unwrap();
+        // A line through plateau and slope together (of the bed alone) is not the heap's angle.
+        let heap_only = bed(
+            (0.0, 0.12),
+            (0.0, 0.06),
+            |x, y| y < surface(x),
+            &[],
+            k as u64 + 11,
+        );
+        let naive = free_surface(&heap_only, 2.0 * R, (0.01, 0.11)).unwrap();
         assert!(
             (naive.angle_deg + degrees).abs() > 3.0,
             "{}",
