@@ -47,6 +47,15 @@ pub struct ReposeSummary {
     pub snapshot: Option<PathBuf>,
 }
 
+/// A two-column CSV of (time, value) rows, floats written to round-trip.
+fn write_series(path: &Path, header: &str, rows: &[(f64, f64)]) -> Result<(), RunError> {
+    let mut out = format!("{header}\n");
+    for (t, v) in rows {
+        out.push_str(&format!("{t:?},{v:?}\n"));
+    }
+    std::fs::write(path, out).map_err(io_err(path))
+}
+
 /// Writes repose.csv and repose.png and averages the angle over the last revolution, or over
 /// the last half of the rotating part when that is shorter (the bed's surface needs the
 /// first part to tilt up from rest).
@@ -61,11 +70,7 @@ pub(super) fn repose_summary(
         return Ok(None);
     };
     let path = scene.output.join("repose.csv");
-    let mut out = String::from("time_s,dynamic_angle_of_repose_deg\n");
-    for (t, a) in angles {
-        out.push_str(&format!("{t:?},{a:?}\n"));
-    }
-    std::fs::write(&path, out).map_err(io_err(&path))?;
+    write_series(&path, "time_s,dynamic_angle_of_repose_deg", angles)?;
     let settle = scene.time.settle_steps as f64 * scene.time.dt;
     let revolution = std::f64::consts::TAU / omega;
     let start = if end - settle >= revolution {
@@ -188,11 +193,7 @@ pub(super) fn hopper_summary(
         return Ok(None);
     };
     let path = scene.output.join("discharge.csv");
-    let mut out = String::from("time_s,discharged_mass_fraction\n");
-    for (t, f) in discharge {
-        out.push_str(&format!("{t:?},{f:?}\n"));
-    }
-    std::fs::write(&path, out).map_err(io_err(&path))?;
+    write_series(&path, "time_s,discharged_mass_fraction", discharge)?;
     if discharge.len() >= 2 {
         let plot = path.with_extension("png");
         line_plot(
