@@ -13,7 +13,7 @@ struct StepParams {
     periodic_z: u32,
     n_free: u32,               // integrated particles: 0..n_free
     n_total: u32,              // free + wall particles
-    n_body_types: u32,         // species + 1 (the wall)
+    n_faces: u32,              // species + 1 (the wall) + one face B per Janus species
     skin: f32,                 // neighbour-list skin [m]
 }
 
@@ -175,7 +175,7 @@ fn displace(voxel: vec3<i32>, offset: vec3<f32>, step: vec3<f32>) -> PositionPar
 }
 
 fn pair_index(a: u32, b: u32) -> u32 {
-    return a * params.n_body_types + b;
+    return a * params.n_faces + b;
 }
 
 // Contact slots are stored slot-major (slot s of every free particle, then slot s + 1), so that

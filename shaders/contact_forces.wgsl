@@ -96,8 +96,24 @@ fn contact_forces(@builtin(global_invocation_id) gid: vec3<u32>) {
         let u_j = vel[j].xyz + cross(omega[j].xyz, -lever_j * n);
         let geo = ContactGeometry(n, overlap, pi.w * pj.w / (pi.w + pj.w), u_i - u_j);
         let packed = load_history(slot);
-        let pair = pairs[pair_index(bi, body[j])];
-        let result = contact_force(geo, pair, unpack_history(packed), params.dt);
+        var history = unpack_history(packed);
+        let bj = body[j];
+        var face_i = bi;
+        var face_j = bj;
+        if (MODEL_JANUS) {
+            let face_b_i = body_faces[bi];
+            let face_b_j = body_faces[bj];
+            history.faces = contact_faces(
+                history_is_open(packed.b),
+                history.faces,
+                touching_face(face_b_i != 0u, face_axis(quat[i]), n),
+                touching_face(face_b_j != 0u, face_axis(quat[j]), -n),
+            );
+            face_i = face_of(bi, face_b_i, history.faces.x);
+            face_j = face_of(bj, face_b_j, history.faces.y);
+        }
+        let pair = pairs[pair_index(face_i, face_j)];
+        let result = contact_force(geo, pair, history, params.dt);
         if (!result.out.open) {
             clear_contact(slot, packed.b); // an adhesive neck that broke
             continue;

@@ -132,8 +132,20 @@ fn plane_contacts(@builtin(global_invocation_id) gid: vec3<u32>) {
             - plane_surface_velocity(plane, t, pose.lever + rel + g.normal * lever);
         let geo = ContactGeometry(g.normal, g.overlap, pi.w, u);
         let packed = load_plane_history(slot);
-        let pair = plane_pairs[bi * N_PLANES + k];
-        let result = contact_force(geo, pair, unpack_history(packed), params.dt);
+        var history = unpack_history(packed);
+        var face_i = bi;
+        if (MODEL_JANUS) {
+            let face_b_i = body_faces[bi];
+            history.faces = contact_faces(
+                history_is_open(packed.b),
+                history.faces,
+                touching_face(face_b_i != 0u, face_axis(quat[i]), g.normal),
+                0u,
+            );
+            face_i = face_of(bi, face_b_i, history.faces.x);
+        }
+        let pair = plane_pairs[face_i * N_PLANES + k];
+        let result = contact_force(geo, pair, history, params.dt);
         if (!result.out.open) {
             clear_plane_contact(slot, packed.b); // an adhesive neck that broke
             continue;

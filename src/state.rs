@@ -6,6 +6,7 @@ use glam::{DQuat, DVec3};
 use crate::laws::history::ContactHistory;
 use crate::laws::normal::NormalHistory;
 use crate::laws::tangential::TangentialState;
+use crate::materials::Face;
 use serde::{Deserialize, Serialize};
 
 /// All particles of a scene: free particles first (`0..n_free`), then kinematic wall particles.
@@ -165,6 +166,13 @@ pub struct PairHistory {
     /// Steps since the contact formed (the wall-contact durations count it).
     #[serde(default)]
     pub age: u32,
+    /// Janus contacts: the faces it formed with (owner's, partner's; `[A, A]` otherwise).
+    #[serde(default, skip_serializing_if = "plain_faces")]
+    pub faces: [Face; 2],
+}
+
+fn plain_faces(f: &[Face; 2]) -> bool {
+    *f == [Face::A; 2]
 }
 
 impl PairHistory {
@@ -184,6 +192,7 @@ impl PairHistory {
             yield_radius: n.yield_radius,
             peeled: h.peeled,
             age,
+            faces: h.faces,
         }
     }
 
@@ -203,6 +212,7 @@ impl PairHistory {
                 reversal: self.reversal,
                 increasing: self.increasing,
             },
+            faces: self.faces,
         }
     }
 }

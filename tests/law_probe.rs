@@ -357,6 +357,7 @@ fn wgsl_contact_law_matches_rust_on_every_branch() {
         heat: true,
         adhesion: true,
         orientation: false,
+        janus: false,
         planes: 0,
     };
     let gpu = run_probe(&ctx, all, &cases);
@@ -516,6 +517,7 @@ fn wgsl_contact_law_matches_rust_on_every_branch() {
         heat: false,
         adhesion: false,
         orientation: false,
+        janus: false,
         planes: 0,
     };
     let elastic: Vec<usize> = (0..states.len())
@@ -570,6 +572,7 @@ fn history_packing_is_its_own_inverse() {
             reversal: -0.75,
             increasing: true,
         },
+        faces: [kiln::materials::Face::B, kiln::materials::Face::A],
     };
     let packed = pack_history(&h, 7.0);
     assert_eq!(unpack_history(&packed), h);

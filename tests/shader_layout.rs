@@ -9,9 +9,9 @@ use kiln::gpu::params::{
     storage_bytes, uniform_bytes, PairParams, Plane, Reduced, StepClock, StepParams,
 };
 
-/// All 2^6 combinations of the `MODEL_*` switches (planar walls: none or two).
+/// All 2^7 combinations of the `MODEL_*` switches (planar walls: none or two).
 fn every_model() -> impl Iterator<Item = KernelConstants> {
-    (0..64u32).map(|bits| KernelConstants {
+    (0..128u32).map(|bits| KernelConstants {
         max_neighbors: 24,
         plastic: bits & 1 != 0,
         damping: bits & 2 != 0,
@@ -19,6 +19,7 @@ fn every_model() -> impl Iterator<Item = KernelConstants> {
         adhesion: bits & 8 != 0,
         orientation: bits & 16 != 0,
         planes: if bits & 32 != 0 { 2 } else { 0 },
+        janus: bits & 64 != 0,
     })
 }
 
@@ -120,7 +121,7 @@ fn rust_structs_mirror_wgsl_layouts() {
             periodic_z: 16,
             n_free: 17,
             n_total: 18,
-            n_body_types: 19,
+            n_faces: 19,
             skin: 20.0,
         }
     );

@@ -4,16 +4,19 @@
 
 const FLAG_INCREASING: u32 = 1u;   // b.y bit: the tangential force was last increasing
 const FLAG_PEELED: u32 = 2u;       // b.y bit: peeling has completed (eq. 2.25)
+const FLAG_OWNER_FACE_B: u32 = 4u;   // b.y bit: the owner touches with its face B (Janus)
+const FLAG_PARTNER_FACE_B: u32 = 8u; // b.y bit: the partner touches with its face B
 
 struct ContactHistory {
     normal: NormalHistory,        // largest overlap; adhesive radii and plastic state
     peeled: bool,                 // adhesive contacts: peeling has completed (eq. 2.25)
     tangential: TangentialState,
+    faces: vec2<u32>,             // the faces it formed with, owner's then partner's (0 A, 1 B)
 }
 
 // ContactHistory::default() in Rust.
 fn empty_history() -> ContactHistory {
-    return ContactHistory(NormalHistory(0.0, 0.0, 0.0, 0.0, 0.0), false, TangentialState(vec3<f32>(0.0), 0.0, false));
+    return ContactHistory(NormalHistory(0.0, 0.0, 0.0, 0.0, 0.0), false, TangentialState(vec3<f32>(0.0), 0.0, false), vec2<u32>(0u));
 }
 
 struct PackedHistory {
@@ -25,7 +28,8 @@ struct PackedHistory {
 fn pack_history(h: ContactHistory, age: f32) -> PackedHistory {
     let t = h.tangential;
     let n = h.normal;
-    let flags = select(0u, FLAG_INCREASING, t.increasing) + select(0u, FLAG_PEELED, h.peeled);
+    let flags = select(0u, FLAG_INCREASING, t.increasing) + select(0u, FLAG_PEELED, h.peeled)
+        + FLAG_OWNER_FACE_B * h.faces.x + FLAG_PARTNER_FACE_B * h.faces.y;
     return PackedHistory(
         vec4<f32>(t.force, t.reversal),
         vec4<f32>(n.eta_max, f32(flags), age, n.contact_radius),
@@ -39,6 +43,7 @@ fn unpack_history(p: PackedHistory) -> ContactHistory {
         NormalHistory(p.b.x, p.b.w, p.c.x, p.c.y, p.c.z),
         (flags & FLAG_PEELED) != 0u,
         TangentialState(p.a.xyz, p.a.w, (flags & FLAG_INCREASING) != 0u),
+        vec2<u32>(select(0u, 1u, (flags & FLAG_OWNER_FACE_B) != 0u), select(0u, 1u, (flags & FLAG_PARTNER_FACE_B) != 0u)),
     );
 }
 

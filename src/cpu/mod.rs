@@ -6,8 +6,10 @@ use std::collections::BTreeMap;
 
 use glam::{DQuat, DVec3};
 
+use crate::laws::janus::{contact_faces, face_axis, touching_face};
 use crate::laws::plane::plane_contact;
 use crate::laws::{contact_force, ContactGeometry, ContactHistory};
+use crate::materials::Face;
 use crate::model::Model;
 use crate::scene::Scene;
 use crate::state::{PairHistory, SimState};
@@ -114,8 +116,20 @@ impl CpuSimulation {
                     r_star,
                     relative_velocity: u_i - u_j,
                 };
-                let pair = self.model.pair(p.body[i], p.body[j]);
-                let (out, hist) = contact_force(&geo, pair, &old.unwrap_or_default(), dt);
+                let table = &self.model.pairs;
+                let (bi, bj) = (p.body[i] as usize, p.body[j] as usize);
+                let mut history = old.unwrap_or_default();
+                history.faces = contact_faces(
+                    old.is_some(),
+                    history.faces,
+                    touching_face(table.is_janus(bi), face_axis(p.orientation[i]), nrm),
+                    touching_face(table.is_janus(bj), face_axis(p.orientation[j]), -nrm),
+                );
+                let pair = table.face_pair(
+                    table.face(bi, history.faces[0]),
+                    table.face(bj, history.faces[1]),
+                );
+                let (out, hist) = contact_force(&geo, pair, &history, dt);
                 if out.open {
                     self.history.insert(key, hist);
                     contacts += 1;
@@ -174,8 +188,17 @@ impl CpuSimulation {
                     relative_velocity: p.velocity[i] + p.omega[i].cross(g.normal * lever)
                         - plane.surface_velocity(t, pose.point + rel + g.normal * lever),
                 };
-                let pair = self.model.pairs.plane_pair(p.body[i] as usize, k);
-                let (out, hist) = contact_force(&geo, pair, &old.unwrap_or_default(), dt);
+                let table = &self.model.pairs;
+                let bi = p.body[i] as usize;
+                let mut history = old.unwrap_or_default();
+                history.faces = contact_faces(
+                    old.is_some(),
+                    history.faces,
+                    touching_face(table.is_janus(bi), face_axis(p.orientation[i]), g.normal),
+                    Face::A,
+                );
+                let pair = table.plane_pair(table.face(bi, history.faces[0]), k);
+                let (out, hist) = contact_force(&geo, pair, &history, dt);
                 if out.open {
                     self.plane_history.insert(key, hist);
                     contacts += 1;

@@ -53,9 +53,10 @@ macro_rules! buffers {
 buffers! {
     Params "params" Constant "StepParams": "Run constants of the step (`StepParams`).",
     Body "body" Constant "array<u32>": "Body type per particle: species, or the wall.",
-    Pairs "pairs" Constant "array<PairParams>": "Pair constants, body types × body types.",
+    Pairs "pairs" Constant "array<PairParams>": "Pair constants, faces × faces (a face per body type, then the Janus faces B).",
+    BodyFaces "body_faces" Constant "array<u32>": "Per body type: the index of its face B (Janus species), else 0.",
     Planes "planes" Constant "array<Plane>": "Planar walls (scenes with planes; else one dummy).",
-    PlanePairs "plane_pairs" Constant "array<PairParams>": "Species × planar wall pair constants.",
+    PlanePairs "plane_pairs" Constant "array<PairParams>": "Face × planar wall pair constants.",
     WallRef "wall_ref" Constant "array<vec4<f32>>": "Wall particles at container angle 0.",
     Pos "pos" State "array<vec4<f32>>": "Offset xyz within the position cell [m], radius [m].",
     PosCell "pos_cell" State "array<vec4<i32>>": "Position cell xyz (see `separation` in common.wgsl).",

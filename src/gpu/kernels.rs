@@ -74,12 +74,13 @@ pub struct KernelSpec {
 
 const COMMON: &str = include_str!("../../shaders/common.wgsl");
 const GRID: &str = include_str!("../../shaders/grid.wgsl");
-const LAWS: [&str; 6] = [
+const LAWS: [&str; 7] = [
     include_str!("../../shaders/laws/normal.wgsl"),
     include_str!("../../shaders/laws/adhesion.wgsl"),
     include_str!("../../shaders/laws/tangential.wgsl"),
     include_str!("../../shaders/laws/tangential_adhesion.wgsl"),
     include_str!("../../shaders/laws/history.wgsl"),
+    include_str!("../../shaders/laws/janus.wgsl"),
     include_str!("../../shaders/laws/contact.wgsl"),
 ];
 const CONTACT_FORCES: &str = include_str!("../../shaders/contact_forces.wgsl");
@@ -109,6 +110,8 @@ pub static KERNELS: [KernelSpec; 10] = [
             (B::Omega, Read),
             (B::Body, Read),
             (B::Pairs, Read),
+            (B::BodyFaces, Read),
+            (B::Quat, Read),
             (B::Nbr, Read),
             (B::NbrCount, Read),
             (B::NbrFirstOwned, Read),
@@ -139,6 +142,8 @@ pub static KERNELS: [KernelSpec; 10] = [
             (B::Omega, Read),
             (B::Body, Read),
             (B::Temp, Read),
+            (B::BodyFaces, Read),
+            (B::Quat, Read),
             (B::Planes, Read),
             (B::PlanePairs, Read),
             (B::PlaneHistA, ReadWrite),
@@ -307,8 +312,11 @@ pub struct KernelConstants {
     pub heat: bool,
     /// Some pair adheres (Thornton–Ning normal, Thornton–Yin tangential, eqs. 2.14–2.31).
     pub adhesion: bool,
-    /// The scene reads particle orientations (an orientation image): quaternions are advanced.
+    /// The scene reads particle orientations (a Janus species or an orientation image):
+    /// quaternions are advanced.
     pub orientation: bool,
+    /// A Janus species: contacts read the face each particle touches (`laws/janus.wgsl`).
+    pub janus: bool,
     /// Planar walls (`N_PLANES`; 0 compiles the plane pass and its sums out).
     pub planes: u32,
 }
@@ -339,7 +347,8 @@ impl KernelConstants {
                 .iter()
                 .chain(pairs.plane_pairs())
                 .any(|p| p.surface_energy > 0.0),
-            orientation,
+            orientation: orientation || pairs.has_janus(),
+            janus: pairs.has_janus(),
             planes: pairs.n_planes() as u32,
         }
     }
@@ -373,6 +382,7 @@ fn prelude(entry: &str, c: KernelConstants) -> String {
          const MODEL_HEAT: bool = {};\n\
          const MODEL_ADHESION: bool = {};\n\
          const MODEL_ORIENTATION: bool = {};\n\
+         const MODEL_JANUS: bool = {};\n\
          const N_PLANES: u32 = {}u;\n\
          const MODEL_PLANES: bool = {};\n",
         c.max_neighbors,
@@ -381,6 +391,7 @@ fn prelude(entry: &str, c: KernelConstants) -> String {
         c.heat,
         c.adhesion,
         c.orientation,
+        c.janus,
         c.planes,
         c.planes > 0
     )

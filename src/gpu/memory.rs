@@ -15,6 +15,8 @@ pub struct Layout {
     pub max_neighbors: u64,
     pub n_cells: u64,
     pub n_body_types: u64,
+    /// Faces of the pair table: the body types and a face B per Janus species.
+    pub n_faces: u64,
     /// Planar walls.
     pub n_planes: u64,
     pub adhesive: bool,
@@ -57,6 +59,7 @@ impl Layout {
             max_neighbors: crate::model::neighbor_capacity(scene) as u64,
             n_cells: n_cells.min(u64::MAX as f64) as u64,
             n_body_types: scene.pairs.len() as u64,
+            n_faces: scene.pairs.n_faces() as u64,
             n_planes: scene.planes.len() as u64,
             adhesive: scene.pairs.pairs().iter().any(|p| p.surface_energy > 0.0),
             heated: scene.heat.is_some(),
@@ -85,9 +88,10 @@ impl Buffer {
         let bytes = match self {
             Buffer::Params => uniform_bytes(&StepParams::default()).len() as u64,
             Buffer::Body => 4 * n,
-            Buffer::Pairs => pair_stride * l.n_body_types * l.n_body_types,
+            Buffer::Pairs => pair_stride * l.n_faces * l.n_faces,
+            Buffer::BodyFaces => 4 * l.n_body_types,
             Buffer::Planes => plane_stride * l.n_planes,
-            Buffer::PlanePairs => pair_stride * (l.n_body_types - 1) * l.n_planes,
+            Buffer::PlanePairs => pair_stride * l.n_faces * l.n_planes,
             Buffer::PlaneHistA | Buffer::PlaneHistB => 16 * plane_slots,
             Buffer::PlaneHistC => {
                 if l.adhesive {

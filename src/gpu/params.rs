@@ -21,7 +21,7 @@ pub struct StepParams {
     pub periodic_z: u32,
     pub n_free: u32,
     pub n_total: u32,
-    pub n_body_types: u32,
+    pub n_faces: u32,
     pub skin: f32,
 }
 

@@ -181,6 +181,7 @@ impl GpuState {
                         .map(PairParams::from)
                         .collect::<Vec<_>>(),
                 ),
+                Buffer::BodyFaces => bytes(&model.pairs.face_b_indices()),
                 Buffer::Planes if n_planes > 0 => storage_bytes(&planes),
                 Buffer::PlanePairs if n_planes > 0 => storage_bytes(
                     &model

@@ -10,7 +10,7 @@
 //! | slot | x | y | z | w |
 //! |---|---|---|---|---|
 //! | `a` | tangential force x | y | z | reversal T* |
-//! | `b` | η_max | flags (1 increasing, 2 peeled) | age [steps] | contact radius |
+//! | `b` | η_max | flags (1 increasing, 2 peeled, 4 owner on face B, 8 partner on face B) | age [steps] | contact radius |
 //! | `c` | plastic force | plastic radius | yield radius | 0 |
 //!
 //! `c` exists only in adhesive scenes. An all-zero slot is an empty history (no contact): a
@@ -21,11 +21,16 @@ use glam::DVec3;
 
 use super::normal::NormalHistory;
 use super::tangential::TangentialState;
+use crate::materials::Face;
 
 /// Flag bit of `b.y`: the tangential force was last increasing.
 pub const FLAG_INCREASING: u32 = 1;
 /// Flag bit of `b.y`: peeling has completed (eq. 2.25).
 pub const FLAG_PEELED: u32 = 2;
+/// Flag bit of `b.y`: the owner touches with its face B (Janus particles).
+pub const FLAG_OWNER_FACE_B: u32 = 4;
+/// Flag bit of `b.y`: the partner touches with its face B.
+pub const FLAG_PARTNER_FACE_B: u32 = 8;
 
 /// Per-contact history carried from step to step.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -36,6 +41,9 @@ pub struct ContactHistory {
     pub peeled: bool,
     /// Tangential spring state.
     pub tangential: TangentialState,
+    /// The faces the contact formed with, owner's then partner's (`laws::janus`); A for
+    /// particles with one face.
+    pub faces: [Face; 2],
 }
 
 /// A history in its GPU slots (see the table above).
@@ -51,7 +59,10 @@ pub struct PackedHistory {
 pub fn pack_history(h: &ContactHistory, age: f32) -> PackedHistory {
     let t = &h.tangential;
     let n = &h.normal;
-    let flags = u32::from(t.increasing) * FLAG_INCREASING + u32::from(h.peeled) * FLAG_PEELED;
+    let flags = u32::from(t.increasing) * FLAG_INCREASING
+        + u32::from(h.peeled) * FLAG_PEELED
+        + u32::from(h.faces[0] == Face::B) * FLAG_OWNER_FACE_B
+        + u32::from(h.faces[1] == Face::B) * FLAG_PARTNER_FACE_B;
     let f = |x: f64| x as f32;
     PackedHistory {
         a: [f(t.force.x), f(t.force.y), f(t.force.z), f(t.reversal)],
@@ -83,6 +94,13 @@ pub fn unpack_history(p: &PackedHistory) -> ContactHistory {
             reversal: f(p.a[3]),
             increasing: flags & FLAG_INCREASING != 0,
         },
+        faces: [FLAG_OWNER_FACE_B, FLAG_PARTNER_FACE_B].map(|bit| {
+            if flags & bit != 0 {
+                Face::B
+            } else {
+                Face::A
+            }
+        }),
     }
 }
 

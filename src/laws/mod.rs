@@ -5,6 +5,7 @@
 pub mod adhesion;
 pub mod contact;
 pub mod history;
+pub mod janus;
 pub mod normal;
 pub mod plane;
 pub mod tangential;

@@ -2,8 +2,9 @@
 //!
 //! A [`Material`] holds what a scenario file gives; [`Pair`] holds the f64 constants a contact
 //! law reads (E*, G*, μ, p_y, damping, conductance, Γ), each from its mixing rule in
-//! [`pair`]; a [`PairTable`] holds one [`Pair`] per pair of body types (species, and the wall
-//! last) with the wall rules applied. The CPU reference reads the table as it is; the GPU's
+//! [`pair`]; a [`PairTable`] holds one [`Pair`] per pair of faces (a face per body type —
+//! species, and the wall last — and a second for each Janus species), with the wall rules
+//! applied. The CPU reference reads the table as it is; the GPU's
 //! `PairParams` converts from it. This module imports nothing else of kiln.
 
 mod pair;
@@ -13,7 +14,7 @@ pub use pair::{
     combined_surface_energy, effective_mass, effective_modulus, effective_radius,
     effective_shear_modulus, series_conductance, Pair,
 };
-pub use table::{BodyType, Conduction, PairTable};
+pub use table::{BodyType, Conduction, Face, FaceSurface, JanusFaces, PairTable};
 
 /// Mechanical and thermal properties of one material, SI units.
 #[derive(Clone, Debug, PartialEq)]

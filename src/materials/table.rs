@@ -1,6 +1,51 @@
-//! The pair table: one [`Pair`] per pair of body types, with the wall rules.
+//! The pair table: one [`Pair`] per pair of faces, with the wall rules.
+//!
+//! A face is a surface a contact can touch. Every body type (species, then the wall) has one,
+//! numbered as the body type itself; a Janus species has a second, its face B, numbered after
+//! the last body type. A contact reads the pair of the two faces it touches, so plain scenes
+//! index the table by body type exactly as before, and a Janus species' face A is its body
+//! type's own entry.
 
 use super::{sphere_mass, Material, Pair};
+
+/// One hemisphere of a Janus particle: A around its body z axis, B opposite.
+#[derive(
+    Clone, Copy, Debug, Default, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize,
+)]
+pub enum Face {
+    #[default]
+    A,
+    B,
+}
+
+impl Face {
+    /// The face whose hemisphere holds the direction `toward` (in the body's frame, through its
+    /// axis: A when the direction leans towards the axis, the equator counted as A).
+    pub fn toward(axis_dot_direction: f64) -> Face {
+        if axis_dot_direction >= 0.0 {
+            Face::A
+        } else {
+            Face::B
+        }
+    }
+}
+
+/// What a face of a Janus species has of its own: its surface energy and friction (the bulk —
+/// moduli, density, heat — is the species' material).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FaceSurface {
+    /// Surface energy Γ [J/m²].
+    pub surface_energy: f64,
+    /// Friction coefficient μ [-].
+    pub friction: f64,
+}
+
+/// The two faces of a Janus species.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct JanusFaces {
+    pub a: FaceSurface,
+    pub b: FaceSurface,
+}
 
 /// A kind of body that takes part in contacts: a species, or the wall.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -28,16 +73,22 @@ pub enum Conduction {
 }
 
 /// The pair constants of a scene: body types `0..n_species` are the species, the last one is
-/// the wall (whose material stands in for the first species' where the scene has no walls).
+/// the wall (whose material stands in for the first species' where the scene has no walls);
+/// faces `len()..n_faces()` are the Janus species' faces B.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PairTable {
     bodies: Vec<BodyType>,
+    /// Per face: its body type and its surface (the body's material, with a Janus face's Γ and
+    /// μ in place).
+    faces: Vec<(usize, Material)>,
+    /// Per body type: the index of its face B (Janus species).
+    face_b: Vec<Option<usize>>,
     /// Whether the scene has wall particles (a collision rig has none).
     walls: bool,
     conduction: Conduction,
-    /// `bodies.len()²` pairs, row-major.
+    /// `faces.len()²` pairs, row-major.
     pairs: Vec<Pair>,
-    /// Planar walls: one pair per species and plane, species-major.
+    /// Planar walls: one pair per face and plane, face-major (the wall's row is unused).
     plane_pairs: Vec<Pair>,
     n_planes: usize,
     /// Species the scene has none of (a share of zero): their pairs set no limits.
@@ -45,18 +96,18 @@ pub struct PairTable {
 }
 
 impl PairTable {
-    /// The table of `species` (material index, radius) against each other and against the wall
-    /// material `wall` (`None`: no walls in the scene).
+    /// The table of `species` (material index, radius, Janus faces) against each other and
+    /// against the wall material `wall` (`None`: no walls in the scene).
     pub fn new(
         materials: &[Material],
-        species: &[(usize, f64)],
+        species: &[(usize, f64, Option<JanusFaces>)],
         wall: Option<usize>,
         conduction: Conduction,
     ) -> Self {
         let heated = conduction != Conduction::None;
         let mut bodies: Vec<BodyType> = species
             .iter()
-            .map(|&(material, radius)| {
+            .map(|&(material, radius, _)| {
                 let m = &materials[material];
                 let mass = sphere_mass(m.density, radius);
                 BodyType {
@@ -76,17 +127,30 @@ impl PairTable {
             mass: f64::INFINITY,
             heat_capacity: None,
         });
-        let n = bodies.len();
-        let wall_index = n - 1;
-        let mut pairs = Vec::with_capacity(n * n);
-        for a in 0..n {
-            for b in 0..n {
-                let (ma, mb) = (
-                    &materials[bodies[a].material],
-                    &materials[bodies[b].material],
-                );
+        let wall_index = bodies.len() - 1;
+        let surface = |body: usize, face: Option<FaceSurface>| {
+            let mut m = materials[bodies[body].material].clone();
+            if let Some(f) = face {
+                m.surface_energy = f.surface_energy;
+                m.friction = f.friction;
+            }
+            (body, m)
+        };
+        let mut faces: Vec<(usize, Material)> = (0..bodies.len())
+            .map(|b| surface(b, species.get(b).and_then(|s| s.2).map(|j| j.a)))
+            .collect();
+        let mut face_b = vec![None; bodies.len()];
+        for (s, (_, _, janus)) in species.iter().enumerate() {
+            if let Some(j) = janus {
+                face_b[s] = Some(faces.len());
+                faces.push(surface(s, Some(j.b)));
+            }
+        }
+        let mut pairs = Vec::with_capacity(faces.len() * faces.len());
+        for (a, ma) in &faces {
+            for (b, mb) in &faces {
                 let mut pair = Pair::between(ma, mb);
-                let touches_wall = a == wall_index || b == wall_index;
+                let touches_wall = *a == wall_index || *b == wall_index;
                 if touches_wall {
                     // Adhesion: a wall pair takes the wall material's Γ (the combining rule
                     // is for two particle surfaces).
@@ -94,7 +158,7 @@ impl PairTable {
                 }
                 pair.conductance = match conduction {
                     Conduction::None => 0.0,
-                    _ if a == wall_index && b == wall_index => 0.0,
+                    _ if *a == wall_index && *b == wall_index => 0.0,
                     Conduction::InsulatedWalls if touches_wall => 0.0,
                     Conduction::Walls { ratio } if touches_wall => pair.conductance * ratio,
                     _ => pair.conductance,
@@ -104,6 +168,8 @@ impl PairTable {
         }
         PairTable {
             bodies,
+            faces,
+            face_b,
             walls: wall.is_some(),
             conduction,
             pairs,
@@ -131,13 +197,14 @@ impl PairTable {
     /// wall rules — the plane material's Γ, and conduction only with a plane held at a
     /// temperature (scaled by Hc_WP/Hc_PP when the scene sets it).
     pub fn with_planes(mut self, materials: &[Material], planes: &[(usize, bool)]) -> Self {
-        let species = self.wall();
         self.n_planes = planes.len();
-        self.plane_pairs = (0..species)
-            .flat_map(|s| planes.iter().map(move |&p| (s, p)))
-            .map(|(s, (material, held))| {
+        self.plane_pairs = self
+            .faces
+            .iter()
+            .flat_map(|(_, surface)| planes.iter().map(move |&p| (surface, p)))
+            .map(|(surface, (material, held))| {
                 let wall = &materials[material];
-                let mut pair = Pair::between(&materials[self.bodies[s].material], wall);
+                let mut pair = Pair::between(surface, wall);
                 pair.surface_energy = wall.surface_energy;
                 pair.conductance = match self.conduction {
                     Conduction::None => 0.0,
@@ -156,12 +223,12 @@ impl PairTable {
         self.n_planes
     }
 
-    /// The constants of species `s` against planar wall `k`.
-    pub fn plane_pair(&self, s: usize, k: usize) -> &Pair {
-        &self.plane_pairs[s * self.n_planes + k]
+    /// The constants of face `f` (a species' own, or a Janus face B) against planar wall `k`.
+    pub fn plane_pair(&self, f: usize, k: usize) -> &Pair {
+        &self.plane_pairs[f * self.n_planes + k]
     }
 
-    /// All species–plane pairs, species-major (`s * n_planes() + k`).
+    /// All face–plane pairs, face-major (`f * n_planes() + k`).
     pub fn plane_pairs(&self) -> &[Pair] {
         &self.plane_pairs
     }
@@ -171,20 +238,23 @@ impl PairTable {
     /// m* = m: a plane is a sphere of infinite radius and mass).
     pub fn contact_kinds(&self) -> impl Iterator<Item = (&Pair, f64, f64)> + '_ {
         use super::{effective_mass, effective_radius};
-        let particles = self.contact_pairs().map(move |(a, b)| {
+        let particles = self.contact_pairs().flat_map(move |(a, b)| {
             let (ba, bb) = (self.body(a), self.body(b));
-            (
-                self.pair(a, b),
+            let (r_star, m_star) = (
                 effective_radius(ba.radius, bb.radius),
                 effective_mass(ba.mass, bb.mass),
-            )
+            );
+            self.faces_of(a).flat_map(move |fa| {
+                self.faces_of(b)
+                    .map(move |fb| (self.face_pair(fa, fb), r_star, m_star))
+            })
         });
         let planes = (0..self.wall())
             .filter(|&s| self.present(s))
             .flat_map(move |s| {
-                (0..self.n_planes).map(move |k| {
-                    let b = self.body(s);
-                    (self.plane_pair(s, k), b.radius, b.mass)
+                let b = self.body(s);
+                self.faces_of(s).flat_map(move |f| {
+                    (0..self.n_planes).map(move |k| (self.plane_pair(f, k), b.radius, b.mass))
                 })
             });
         particles.chain(planes)
@@ -225,12 +295,56 @@ impl PairTable {
         &self.bodies
     }
 
-    /// The constants of body types a and b.
+    /// The constants of body types a and b (a Janus species by its face A).
     pub fn pair(&self, a: usize, b: usize) -> &Pair {
-        &self.pairs[a * self.bodies.len() + b]
+        self.face_pair(a, b)
     }
 
-    /// All pairs, row-major (`a * len() + b`).
+    /// The constants of faces a and b.
+    pub fn face_pair(&self, a: usize, b: usize) -> &Pair {
+        &self.pairs[a * self.faces.len() + b]
+    }
+
+    /// Number of faces: one per body type, and a face B per Janus species.
+    pub fn n_faces(&self) -> usize {
+        self.faces.len()
+    }
+
+    /// The face of body type `b` on side `face` (the body type itself unless it is Janus).
+    pub fn face(&self, b: usize, face: Face) -> usize {
+        match (face, self.face_b[b]) {
+            (Face::B, Some(f)) => f,
+            _ => b,
+        }
+    }
+
+    /// The faces of body type `b`: itself, and its face B if it is Janus.
+    pub fn faces_of(&self, b: usize) -> impl Iterator<Item = usize> + Clone + '_ {
+        std::iter::once(b).chain(self.face_b[b])
+    }
+
+    /// Whether body type `b` is a Janus species.
+    pub fn is_janus(&self, b: usize) -> bool {
+        self.face_b[b].is_some()
+    }
+
+    /// Whether the scene has a Janus species.
+    pub fn has_janus(&self) -> bool {
+        self.face_b.iter().any(Option::is_some)
+    }
+
+    /// The surface (material with the face's Γ and μ) of face `f`.
+    pub fn face_surface(&self, f: usize) -> &Material {
+        &self.faces[f].1
+    }
+
+    /// Per body type, the index of its face B, or 0 for a body with one face (face 0 is
+    /// always a body type's own, never a face B): the GPU's `body_faces`.
+    pub fn face_b_indices(&self) -> Vec<u32> {
+        self.face_b.iter().map(|f| f.unwrap_or(0) as u32).collect()
+    }
+
+    /// All pairs, row-major (`a * n_faces() + b`).
     pub fn pairs(&self) -> &[Pair] {
         &self.pairs
     }

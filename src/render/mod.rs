@@ -11,7 +11,7 @@ pub mod poincare;
 pub mod text;
 
 use encase::ShaderType;
-use glam::{DQuat, DVec3, Vec3, Vec4};
+use glam::{Vec3, Vec4};
 use image::RgbaImage;
 
 use crate::gpu::params::{storage_bytes, uniform_bytes};
@@ -455,10 +455,7 @@ fn spheres(scene: &Scene, state: &SimState, opts: &RenderOptions) -> (Vec<Sphere
     (out, speed_max)
 }
 
-/// The world direction of a particle's face axis (its body z axis).
-pub fn face_axis(q: DQuat) -> DVec3 {
-    q * DVec3::Z
-}
+pub use crate::laws::janus::face_axis;
 
 /// Title line (scene, time, revolutions) and legend.
 fn annotate(

@@ -96,6 +96,32 @@ pub struct SpeciesFile {
     pub area_share: Option<f64>,
     /// Initial temperature of this species [K]; default `heat.initial_temperature`.
     pub initial_temperature: Option<f64>,
+    /// Two faces (Janus particles, ch. 4), split by the plane normal to the body z axis.
+    pub janus: Option<JanusFile>,
+}
+
+/// `[species.janus]`: the faces of a Janus species and the initial orientation of its
+/// particles.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct JanusFile {
+    /// The hemisphere around the body z axis.
+    pub face_a: Option<FaceFile>,
+    /// The other hemisphere.
+    pub face_b: Option<FaceFile>,
+    /// World direction of every particle's face A at the start; default random orientations
+    /// (seeded by `fill.seed`).
+    pub axis: Option<[f64; 3]>,
+}
+
+/// What one face of a Janus species has of its own.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct FaceFile {
+    /// Surface energy Γ [J/m²] (required).
+    pub surface_energy: Option<f64>,
+    /// Friction coefficient μ; default the species' material's.
+    pub friction: Option<f64>,
 }
 
 #[derive(Clone, Debug, Deserialize, Serialize)]

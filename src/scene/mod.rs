@@ -28,6 +28,16 @@ pub struct Species {
     pub share: f64,
     /// Initial temperature [K] (heated scenes).
     pub initial_temperature: f64,
+    /// Two faces (Janus particles); `None` for a plain species.
+    pub janus: Option<JanusSpecies>,
+}
+
+/// A Janus species' faces and its particles' initial orientation.
+#[derive(Clone, Debug, PartialEq)]
+pub struct JanusSpecies {
+    pub faces: crate::materials::JanusFaces,
+    /// World direction of every particle's face A at the start (unit); `None` = random.
+    pub axis: Option<glam::DVec3>,
 }
 
 /// Heat conduction settings.
@@ -278,13 +288,16 @@ pub struct Scene {
 }
 
 impl Scene {
-    /// Whether the run must advance particle orientations: some image shows them (two-faced,
-    /// Janus particles). Spheres' contact laws do not depend on orientation, so other scenes
-    /// skip the quaternion update (the CPU reference always advances it).
+    /// Whether the run must advance particle orientations: a Janus species (its contacts read
+    /// which face touches) or an image that shows faces. Plain spheres' contact laws do not
+    /// depend on orientation, so other scenes skip the quaternion update (the CPU reference
+    /// always advances it).
     pub fn tracks_orientation(&self) -> bool {
-        self.images
-            .iter()
-            .any(|im| im.options.coloring == output::Coloring::Orientation)
+        self.pairs.has_janus()
+            || self
+                .images
+                .iter()
+                .any(|im| im.options.coloring == output::Coloring::Orientation)
     }
 
     /// Radius of the largest species [m].

@@ -191,7 +191,9 @@ pub fn initial_particles(scene: &Scene) -> Result<Particles, FillError> {
             packed.iter().map(|p| p.species).collect(),
         ),
         (None, &Container::Collision { speed, angle, gap }) => {
-            return Ok(collision_pair(scene, speed, angle, gap))
+            let mut pair = collision_pair(scene, speed, angle, gap);
+            initial_orientations(scene, &mut pair);
+            return Ok(pair);
         }
         // Spaced for the largest species the bed has (a species with a share of zero has none).
         (None, c) if scene.fill.random => random_fill(scene, c, present_diameter(scene))?,
@@ -248,10 +250,13 @@ pub fn initial_particles(scene: &Scene) -> Result<Particles, FillError> {
         temperature_pending: Vec::new(),
     };
     check_planes(scene, &particles)?;
+    initial_orientations(scene, &mut particles);
     for (i, p) in packed.iter().flatten().enumerate() {
         particles.velocity[i] = p.velocity;
         particles.omega[i] = p.omega;
-        particles.orientation[i] = p.orientation;
+        if let Some(q) = p.orientation {
+            particles.orientation[i] = q;
+        }
         if let (Some(t), false) = (p.temperature, particles.temperature.is_empty()) {
             particles.temperature[i] = t;
         }
@@ -287,6 +292,34 @@ fn fill_bounds(container: &Container) -> (DVec3, DVec3, f64) {
             ..
         } => (DVec3::ZERO, DVec3::new(width, height, 0.0), length),
         Container::Collision { .. } => unreachable!("collision rigs are not filled"),
+    }
+}
+
+/// Janus particles' orientations: face A towards the species' `axis`, or uniformly random
+/// (Shoemake's method, seeded by the fill's seed apart from the placement's stream). Plain
+/// particles keep the identity.
+fn initial_orientations(scene: &Scene, particles: &mut Particles) {
+    let mut rng = SplitMix(scene.fill.seed ^ 0x4A41_4E55_535F_5154);
+    let mut unit = || 0.5 * (rng.symmetric() + 1.0);
+    let tau = std::f64::consts::TAU;
+    for i in 0..particles.n_free {
+        let Some(janus) = &scene.species[particles.body[i] as usize].janus else {
+            continue;
+        };
+        let (u1, u2, u3) = (unit(), unit(), unit());
+        particles.orientation[i] = match janus.axis {
+            Some(axis) => DQuat::from_rotation_arc(DVec3::Z, axis),
+            None => {
+                let (a, b) = ((1.0 - u1).sqrt(), u1.sqrt());
+                DQuat::from_xyzw(
+                    a * (tau * u2).sin(),
+                    a * (tau * u2).cos(),
+                    b * (tau * u3).sin(),
+                    b * (tau * u3).cos(),
+                )
+                .normalize()
+            }
+        };
     }
 }
 

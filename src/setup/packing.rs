@@ -27,7 +27,9 @@ pub struct PackedParticle {
     pub species: u32,
     pub velocity: DVec3,
     pub omega: DVec3,
-    pub orientation: DQuat,
+    /// Absent: the species' initial orientation (Janus species: `[species.janus] axis`, or
+    /// random).
+    pub orientation: Option<DQuat>,
     /// Absent: the species' initial temperature.
     pub temperature: Option<f64>,
 }
@@ -223,8 +225,13 @@ fn read_csv(scene: &Scene, path: &Path) -> Result<(Vec<PackedParticle>, Rows), P
             velocity: vel.as_deref().map(v3).transpose()?.unwrap_or(DVec3::ZERO),
             omega: spin.as_deref().map(v3).transpose()?.unwrap_or(DVec3::ZERO),
             orientation: match &quat {
-                Some(q) => DQuat::from_xyzw(num(q[1])?, num(q[2])?, num(q[3])?, num(q[0])?),
-                None => DQuat::IDENTITY,
+                Some(q) => Some(DQuat::from_xyzw(
+                    num(q[1])?,
+                    num(q[2])?,
+                    num(q[3])?,
+                    num(q[0])?,
+                )),
+                None => None,
             },
             temperature: temp_col.map(num).transpose()?,
         });
@@ -281,7 +288,7 @@ fn read_state(scene: &Scene, path: &Path) -> Result<(Vec<PackedParticle>, Rows),
             species,
             velocity: p.velocity[i],
             omega: p.omega[i],
-            orientation: p.orientation[i],
+            orientation: Some(p.orientation[i]),
             temperature: p.temperature.get(i).copied(),
         });
     }
@@ -363,11 +370,8 @@ fn read_vtp(scene: &Scene, path: &Path) -> Result<(Vec<PackedParticle>, Rows), P
                 velocity: v3(&velocity, i),
                 omega: v3(&omega, i),
                 // A face direction fixes the orientation up to a spin about it.
-                orientation: if axis.is_some() && a.length() > 0.5 {
-                    DQuat::from_rotation_arc(DVec3::Z, a.normalize())
-                } else {
-                    DQuat::IDENTITY
-                },
+                orientation: (axis.is_some() && a.length() > 0.5)
+                    .then(|| DQuat::from_rotation_arc(DVec3::Z, a.normalize())),
                 temperature: temperature.as_ref().map(|t| t[i]),
             });
         }
@@ -408,7 +412,7 @@ fn check_packing(
         let finite = p.position.is_finite()
             && p.velocity.is_finite()
             && p.omega.is_finite()
-            && p.orientation.is_finite();
+            && p.orientation.is_none_or(|q| q.is_finite());
         if !finite {
             return Err(refuse(
                 path,
@@ -416,11 +420,11 @@ fn check_packing(
                 "a position, velocity, spin or orientation is not finite",
             ));
         }
-        if (p.orientation.length() - 1.0).abs() > 1e-6 {
+        if let Some(q) = p.orientation.filter(|q| (q.length() - 1.0).abs() > 1e-6) {
             return Err(refuse(
                 path,
                 at(),
-                format!("orientation {} is not a unit quaternion", p.orientation),
+                format!("orientation {q} is not a unit quaternion"),
             ));
         }
         match (p.temperature, &scene.heat) {

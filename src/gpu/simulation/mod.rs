@@ -94,7 +94,7 @@ impl<'a> GpuSimulation<'a> {
             periodic_z: model.period_z.is_some() as u32,
             n_free: state.particles.n_free as u32,
             n_total: state.particles.len() as u32,
-            n_body_types: model.n_body_types() as u32,
+            n_faces: model.pairs.n_faces() as u32,
             skin: model.skin as f32,
         };
         let device = &ctx.device;
@@ -210,6 +210,7 @@ impl<'a> GpuSimulation<'a> {
             max_neighbors: s.max_neighbors as u64,
             n_cells: s.n_cells as u64,
             n_body_types: self.model.n_body_types() as u64,
+            n_faces: self.model.pairs.n_faces() as u64,
             n_planes: self.model.pairs.n_planes() as u64,
             adhesive: self
                 .model

@@ -1,8 +1,9 @@
 //! `[[material]]` and `[[species]]` tables.
 
 use super::{Checker, SceneError};
-use crate::scene::file::SceneFile;
-use crate::scene::{Material, Species};
+use crate::materials::{FaceSurface, JanusFaces};
+use crate::scene::file::{FaceFile, JanusFile, SceneFile};
+use crate::scene::{JanusSpecies, Material, Species};
 
 impl Checker<'_> {
     /// Every material, each property in range.
@@ -90,9 +91,10 @@ impl Checker<'_> {
         let mut species = Vec::new();
         for (i, s) in f.species.iter().enumerate() {
             let k = |field: &str| format!("species[{i}].{field}");
+            let material = self.material_index(&k("material"), &s.material, materials)?;
             species.push(Species {
                 name: s.name.clone(),
-                material: self.material_index(&k("material"), &s.material, materials)?,
+                material,
                 radius: self.range(
                     &k("radius"),
                     s.radius,
@@ -128,10 +130,107 @@ impl Checker<'_> {
                     (None, Some(h)) => h.initial_temperature,
                     (None, None) => 0.0,
                 },
+                janus: match &s.janus {
+                    Some(j) => Some(self.janus(&k("janus"), j, &materials[material])?),
+                    None => None,
+                },
             });
         }
+        self.janus_scene(f, &species, materials)?;
         self.area_shares(f, &mut species)?;
         Ok(species)
+    }
+
+    /// `[species.janus]`: both faces with their surface energies, an optional face direction.
+    fn janus(&self, key: &str, j: &JanusFile, material: &Material) -> Result<JanusSpecies, SceneError> {
+        let face = |name: &str, f: &Option<FaceFile>| -> Result<FaceSurface, SceneError> {
+            let k = format!("{key}.{name}");
+            let Some(f) = f else {
+                return Err(self.bad(
+                    &k,
+                    "missing",
+                    format!("a Janus species needs both faces: add {name} = {{ surface_energy = ... }} (J/m2)"),
+                ));
+            };
+            let Some(g) = f.surface_energy else {
+                return Err(self.bad(
+                    format!("{k}.surface_energy"),
+                    "missing",
+                    "each Janus face needs its surface energy in J/m2 (>= 0)",
+                ));
+            };
+            Ok(FaceSurface {
+                surface_energy: self.range(
+                    &format!("{k}.surface_energy"),
+                    g,
+                    -1e-300,
+                    f64::INFINITY,
+                    ">= 0 J/m2",
+                )?,
+                friction: match f.friction {
+                    Some(mu) => self.range(&format!("{k}.friction"), mu, -1e-300, f64::INFINITY, ">= 0")?,
+                    None => material.friction,
+                },
+            })
+        };
+        let faces = JanusFaces {
+            a: face("face_a", &j.face_a)?,
+            b: face("face_b", &j.face_b)?,
+        };
+        let axis = match j.axis {
+            None => None,
+            Some(a) => {
+                let v = glam::DVec3::from(a);
+                if !(v.is_finite() && v.length() > 0.0) {
+                    return Err(self.bad(
+                        format!("{key}.axis"),
+                        format!("{a:?}"),
+                        "a non-zero direction [x, y, z] for face A (omit it for random orientations)",
+                    ));
+                }
+                Some(v.normalize())
+            }
+        };
+        Ok(JanusSpecies { faces, axis })
+    }
+
+    /// A scene with Janus species: its faces differ by adhesion, so something must adhere, and
+    /// the shares given are fractions of the bed (the reference's Janus fractions), so they
+    /// must add up to one.
+    fn janus_scene(&self, f: &SceneFile, species: &[Species], materials: &[Material]) -> Result<(), SceneError> {
+        let Some(first) = species.iter().position(|s| s.janus.is_some()) else {
+            return Ok(());
+        };
+        let adheres = species.iter().any(|s| match &s.janus {
+            Some(j) => j.faces.a.surface_energy > 0.0 || j.faces.b.surface_energy > 0.0,
+            None => materials[s.material].surface_energy > 0.0,
+        });
+        if !adheres {
+            return Err(self.bad(
+                format!("species[{first}].janus"),
+                "no surface energy anywhere",
+                "Janus faces act through adhesion, and nothing in this scene adheres: give the \
+                 faces (or the other species' materials) a surface_energy > 0",
+            ));
+        }
+        if f.species.iter().any(|s| s.share.is_some()) {
+            if let Some(i) = f.species.iter().position(|s| s.share.is_none()) {
+                return Err(self.bad(
+                    format!("species[{i}].share"),
+                    "missing",
+                    "with a Janus species, give every species its share of the bed (they must add up to 1)",
+                ));
+            }
+            let total: f64 = f.species.iter().filter_map(|s| s.share).sum();
+            if (total - 1.0).abs() > 1e-6 {
+                return Err(self.bad(
+                    format!("species[{}].share", f.species.len() - 1),
+                    format!("{total} in all"),
+                    "with a Janus species the shares are fractions of the bed and must add up to 1",
+                ));
+            }
+        }
+        Ok(())
     }
 
     /// Shares by cross-section area (`area_share`) turned into volume shares: a species'

@@ -159,7 +159,10 @@ pub(super) fn pair_table(
             ratio: h.wall_conductance_ratio,
         },
     };
-    let bodies: Vec<(usize, f64)> = species.iter().map(|s| (s.material, s.radius)).collect();
+    let bodies: Vec<_> = species
+        .iter()
+        .map(|s| (s.material, s.radius, s.janus.as_ref().map(|j| j.faces)))
+        .collect();
     PairTable::new(materials, &bodies, wall, conduction)
         .with_absent(species.iter().map(|s| s.share <= 0.0).collect())
 }
