@@ -4,6 +4,7 @@ pub mod bond;
 pub mod contacts;
 pub mod flow_aid;
 pub mod heating;
+pub mod janus;
 pub mod khakhar;
 pub mod mixing;
 pub mod profiles;
