@@ -173,6 +173,9 @@ fn janus_contacts_on_the_gpu_follow_the_cpu_step_by_step() {
             worst < 1e-3 * peak,
             "GPU departs from the CPU by {worst:e} F_c (peak {peak} F_c)"
         );
-        assert!((tensile_gpu / fc - 1.0).abs() < 5e-3, "GPU pull-off {tensile_gpu:e} vs {fc:e}");
+        assert!(
+            (tensile_gpu / fc - 1.0).abs() < 5e-3,
+            "GPU pull-off {tensile_gpu:e} vs {fc:e}"
+        );
     }
 }

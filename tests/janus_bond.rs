@@ -27,19 +27,85 @@ fn can_print(ratio: f64, scale: &str, printed: &str) -> bool {
 /// φ = 2; a, c, d, g: β = 0.5, c with φ = 2. The φ of b, f, i are read from ℜ1.
 const CHAPTER_3: [(&str, f64, f64, f64, [&str; 5]); 13] = [
     // case, α, β, φ, [Bo11, Bo22, Bo12, ℜ1, ℜ2] as printed
-    ("b", 1.00, 0.75, 0.85, ["11.3", "8.77", "15.2", "0.74", "0.58"]),
-    ("e", 1.92, 0.75, 2.0, ["26.6", "7.18", "15.2", "1.75", "0.47"]),
-    ("f", 1.92, 0.75, 0.5, ["6.65", "28.7", "15.2", "0.44", "1.89"]),
-    ("h", 0.52, 0.85, 2.0, ["28.04", "2.65", "15.1", "1.85", "0.17"]),
-    ("i", 0.52, 0.85, 0.75, ["10.6", "7.13", "15.3", "0.69", "0.47"]),
-    ("a", 1.00, 0.5, 1.0, ["11.34", "2.83", "15.1", "0.75", "0.19"]),
-    ("c", 1.00, 0.5, 2.0, ["22.75", "1.42", "15.2", "1.5", "0.09"]),
+    (
+        "b",
+        1.00,
+        0.75,
+        0.85,
+        ["11.3", "8.77", "15.2", "0.74", "0.58"],
+    ),
+    (
+        "e",
+        1.92,
+        0.75,
+        2.0,
+        ["26.6", "7.18", "15.2", "1.75", "0.47"],
+    ),
+    (
+        "f",
+        1.92,
+        0.75,
+        0.5,
+        ["6.65", "28.7", "15.2", "0.44", "1.89"],
+    ),
+    (
+        "h",
+        0.52,
+        0.85,
+        2.0,
+        ["28.04", "2.65", "15.1", "1.85", "0.17"],
+    ),
+    (
+        "i",
+        0.52,
+        0.85,
+        0.75,
+        ["10.6", "7.13", "15.3", "0.69", "0.47"],
+    ),
+    (
+        "a",
+        1.00,
+        0.5,
+        1.0,
+        ["11.34", "2.83", "15.1", "0.75", "0.19"],
+    ),
+    (
+        "c",
+        1.00,
+        0.5,
+        2.0,
+        ["22.75", "1.42", "15.2", "1.5", "0.09"],
+    ),
     ("d", 1.92, 0.5, 1.0, ["11.3", "5.4", "15.1", "0.75", "0.36"]),
     ("g", 0.52, 0.5, 1.0, ["11.3", "1.47", "15.1", "0.75", "0.1"]),
-    ("a more adhesive", 1.00, 0.5, 1.0, ["22.4", "5.6", "29.8", "0.75", "0.19"]),
-    ("c more adhesive", 1.00, 0.5, 2.0, ["44.8", "2.8", "29.8", "1.5", "0.09"]),
-    ("d more adhesive", 1.92, 0.5, 1.0, ["22.5", "10.8", "30.0", "0.75", "0.36"]),
-    ("g more adhesive", 0.52, 0.5, 1.0, ["22.9", "3.0", "30.6", "0.75", "0.1"]),
+    (
+        "a more adhesive",
+        1.00,
+        0.5,
+        1.0,
+        ["22.4", "5.6", "29.8", "0.75", "0.19"],
+    ),
+    (
+        "c more adhesive",
+        1.00,
+        0.5,
+        2.0,
+        ["44.8", "2.8", "29.8", "1.5", "0.09"],
+    ),
+    (
+        "d more adhesive",
+        1.92,
+        0.5,
+        1.0,
+        ["22.5", "10.8", "30.0", "0.75", "0.36"],
+    ),
+    (
+        "g more adhesive",
+        0.52,
+        0.5,
+        1.0,
+        ["22.9", "3.0", "30.6", "0.75", "0.1"],
+    ),
 ];
 
 #[test]
@@ -70,10 +136,15 @@ fn tables_1_and_2_follow_from_alpha_beta_phi() {
         for (k, ok) in checks.iter().enumerate() {
             let expected_fail = known.contains(&(case, k));
             if !ok && !expected_fail {
-                failed.push(format!("{case} entry {k} ({}): R1 {r1:.4}, R2 {r2:.4}", printed[k]));
+                failed.push(format!(
+                    "{case} entry {k} ({}): R1 {r1:.4}, R2 {r2:.4}",
+                    printed[k]
+                ));
             }
             if *ok && expected_fail {
-                failed.push(format!("{case} entry {k} now agrees: drop it from the known list"));
+                failed.push(format!(
+                    "{case} entry {k} now agrees: drop it from the known list"
+                ));
             }
         }
     }
@@ -156,11 +227,23 @@ fn table_5_classifies_a_to_c_as_extractants_and_d_to_f_as_surfactants() {
         } else {
             JanusRole::Surfactant
         };
-        assert_eq!(b.role(), expected, "system {label}: {b:?}, R_J = {}", b.ratio());
+        assert_eq!(
+            b.role(),
+            expected,
+            "system {label}: {b:?}, R_J = {}",
+            b.ratio()
+        );
         // System f's α_J = 0.2 lies on the edge of eq. 4.3's open domain.
-        assert!(system.feasible() || label == "f", "system {label} inside eq. 4.3");
+        assert!(
+            system.feasible() || label == "f",
+            "system {label} inside eq. 4.3"
+        );
         // Eq. 4.4: surfactants raise R_J above 1, extractants lower it below.
-        assert_eq!(b.ratio() > 1.0, expected == JanusRole::Surfactant, "{label}");
+        assert_eq!(
+            b.ratio() > 1.0,
+            expected == JanusRole::Surfactant,
+            "{label}"
+        );
     }
 }
 
@@ -169,7 +252,11 @@ fn janus_janus_rows_of_table_5_keep_their_face_ratios_but_not_eq_3_1s_scale() {
     // Bo_JAJA : Bo_JAJB : Bo_JBJB = φ_A² : φ_A φ_B : φ_B² (d, e, f print them so to 2 %), while
     // eq. 3.1 over the printed α_J, β_J gives another scale: system a's Bo_JAJA would be
     // φ_A²/(α_J β_J²)·Bo22 = 117.5, printed 11.7; system b's 3.63, printed 2.29.
-    let printed = [("d", 10.5, 1.6, 0.27), ("e", 0.29, 0.67, 1.55), ("f", 1.65, 1.21, 0.89)];
+    let printed = [
+        ("d", 10.5, 1.6, 0.27),
+        ("e", 0.29, 0.67, 1.55),
+        ("f", 1.65, 1.21, 0.89),
+    ];
     for (label, aa, ab, bb) in printed {
         let row = TABLE_5.iter().find(|r| r.0 == label).unwrap().1;
         let s = JanusSystem::from_row(row);
@@ -184,4 +271,68 @@ fn janus_janus_rows_of_table_5_keep_their_face_ratios_but_not_eq_3_1s_scale() {
     }
     let a = JanusSystem::from_row(TABLE_5[0].1).bond();
     assert!((a.bo_jaja - 117.5).abs() < 0.5, "{}", a.bo_jaja);
+}
+
+#[test]
+fn every_mixing_system_admits_an_extractant_and_only_some_segregating_ones_a_surfactant() {
+    // Section 4.1.2 on Fig. 22: "for every adhesive system predicted to mix it is possible to
+    // find Janus beads that would serve as extractant particles"; surfactants only "for a
+    // reduced space in the region where segregation is predicted".
+    use kiln::analysis::janus::best_janus;
+    let (mut mixing, mut segregating, mut surfactant) = (0, 0, 0);
+    for alpha in [0.52, 1.0, 1.92] {
+        for i in 1..=9 {
+            for j in 1..=12 {
+                let (beta, phi) = (0.1 * i as f64, 0.2 * j as f64);
+                let (r1, r2) = binary_ratios(alpha, beta, phi);
+                if r1 < 1.0 && r2 < 1.0 {
+                    mixing += 1;
+                    assert!(
+                        best_janus(alpha, beta, phi, JanusRole::Extractant, 7).is_some(),
+                        "no extractant for alpha {alpha}, beta {beta}, phi {phi}"
+                    );
+                } else {
+                    segregating += 1;
+                    surfactant += usize::from(
+                        best_janus(alpha, beta, phi, JanusRole::Surfactant, 7).is_some(),
+                    );
+                }
+            }
+        }
+    }
+    eprintln!("{mixing} mixing systems, {segregating} segregating, {surfactant} with a surfactant");
+    assert!(
+        surfactant > 0 && surfactant * 3 < segregating,
+        "{surfactant} of {segregating}"
+    );
+}
+
+#[test]
+fn surfactants_must_be_janus_while_extractants_may_be_symmetric() {
+    // Section 4.1.3 on Fig. 24: no functional surfactant lies on or near φ_A = φ_B; the
+    // extractants' region includes it.
+    for (label, row) in TABLE_5 {
+        let s = JanusSystem::from_row(row);
+        let role = if "abc".contains(label) {
+            JanusRole::Extractant
+        } else {
+            JanusRole::Surfactant
+        };
+        let symmetric_works = (1..200).any(|k| {
+            let phi = 0.05 * k as f64;
+            JanusSystem {
+                phi_a: phi,
+                phi_b: phi,
+                ..s
+            }
+            .bond()
+            .role()
+                == role
+        });
+        assert_eq!(
+            symmetric_works,
+            role == JanusRole::Extractant,
+            "system {label}"
+        );
+    }
 }

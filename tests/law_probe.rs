@@ -577,7 +577,7 @@ fn history_packing_is_its_own_inverse() {
     let packed = pack_history(&h, 7.0);
     assert_eq!(unpack_history(&packed), h);
     assert_eq!(packed.b[2], 7.0, "age");
-    assert_eq!(packed.b[1], 3.0, "both flags");
+    assert_eq!(packed.b[1], 7.0, "increasing, peeled, owner on face B");
     assert!(kiln::laws::history::history_is_open(packed.b));
     assert!(!kiln::laws::history::history_is_open(
         pack_history(&ContactHistory::default(), 0.0).b

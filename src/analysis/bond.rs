@@ -95,3 +95,18 @@ pub fn scene_binary_bond(scene: &Scene) -> Option<BinaryBond> {
         ratio_2: bo_22 / bo_12,
     })
 }
+
+/// Chapter 3's tumbler cases (Tables 1–2) as (label, α, β, φ): the points of Fig. 13 the text
+/// names (β and α from the text, φ from the printed ℜ1; `tests/janus_bond.rs` checks them
+/// against the printed numbers).
+pub const MIXING_CASES: [(&str, f64, f64, f64); 9] = [
+    ("a", 1.00, 0.5, 1.0),
+    ("b", 1.00, 0.75, 0.85),
+    ("c", 1.00, 0.5, 2.0),
+    ("d", 1.92, 0.5, 1.0),
+    ("e", 1.92, 0.75, 2.0),
+    ("f", 1.92, 0.75, 0.5),
+    ("g", 0.52, 0.5, 1.0),
+    ("h", 0.52, 0.85, 2.0),
+    ("i", 0.52, 0.85, 0.75),
+];

@@ -135,11 +135,7 @@ impl JanusBond {
     /// ℜ_J of eq. 4.4: the strongest mixing interaction over the strongest segregating one.
     pub fn ratio(&self) -> f64 {
         self.bo_12.max(self.bo_1j2).max(self.bo_2j1)
-            / self
-                .bo_11
-                .max(self.bo_22)
-                .max(self.bo_1j1)
-                .max(self.bo_2j2)
+            / self.bo_11.max(self.bo_22).max(self.bo_1j1).max(self.bo_2j2)
     }
 
     /// Eq. 4.2.
@@ -153,14 +149,17 @@ impl JanusBond {
             .max(self.bo_1j2)
             .max(self.bo_2j1);
         // Strictly strongest: a tie leaves the prediction undecided, as at ℜ = 1 (eq. 3.4).
-        let binary_mixes = self.bo_12 > self.bo_11.max(self.bo_22);
+        // Bridges often tie exactly with a pair (the same link limits both), so values within
+        // rounding of each other count as equal.
+        let stronger = |a: f64, b: f64| a > b * (1.0 + 1e-9);
+        let binary_mixes = stronger(self.bo_12, self.bo_11.max(self.bo_22));
         let segregating = self.bo_11.max(self.bo_22).max(self.bo_1j1).max(self.bo_2j2);
         let mixing = self.bo_12.max(self.bo_1j2).max(self.bo_2j1);
         let bridge_mixes = self.bo_1j2.max(self.bo_2j1);
         let bridge_segregates = self.bo_1j1.max(self.bo_2j2);
-        if !binary_mixes && bridge_mixes >= all && bridge_mixes > segregating {
+        if !binary_mixes && bridge_mixes >= all && stronger(bridge_mixes, segregating) {
             JanusRole::Surfactant
-        } else if binary_mixes && bridge_segregates >= all && bridge_segregates > mixing {
+        } else if binary_mixes && bridge_segregates >= all && stronger(bridge_segregates, mixing) {
             JanusRole::Extractant
         } else {
             JanusRole::Neither
@@ -247,4 +246,39 @@ pub fn best_janus(
         }
     }
     best.map(|(_, s)| s)
+}
+
+/// The binary + Janus system of a scene with two plain species and one Janus species: "2" is
+/// the larger plain species, the faces' φ are against its Γ, and Bo22 is eq. 3.1 over its
+/// pair. `None` for any other scene, or when species 2 does not adhere.
+pub fn scene_janus_system(scene: &crate::scene::Scene) -> Option<JanusSystem> {
+    if scene.species.len() != 3 {
+        return None;
+    }
+    let janus = scene.species.iter().position(|s| s.janus.is_some())?;
+    let mut plain: Vec<usize> = (0..3).filter(|&s| s != janus).collect();
+    if scene.species[plain[1]].janus.is_some() {
+        return None;
+    }
+    plain.sort_by(|&a, &b| scene.species[a].radius.total_cmp(&scene.species[b].radius));
+    let (one, two) = (plain[0], plain[1]);
+    let table = &scene.pairs;
+    let gamma = |s: usize| table.pair(s, s).surface_energy;
+    let g22 = gamma(two);
+    if g22 <= 0.0 {
+        return None;
+    }
+    let density = |s: usize| scene.materials[scene.species[s].material].density;
+    let radius = |s: usize| scene.species[s].radius;
+    let faces = scene.species[janus].janus.as_ref()?.faces;
+    Some(JanusSystem {
+        alpha: density(one) / density(two),
+        beta: radius(one) / radius(two),
+        phi: (gamma(one) / g22).sqrt(),
+        alpha_j: density(janus) / density(two),
+        beta_j: radius(janus) / radius(two),
+        phi_a: (faces.a.surface_energy / g22).sqrt(),
+        phi_b: (faces.b.surface_energy / g22).sqrt(),
+        bo_22: super::bond::table_bond_number(table, two, two, scene.gravity.length()),
+    })
 }

@@ -106,8 +106,9 @@ pub struct GpuBuffers {
 }
 
 impl GpuBuffers {
-    /// Creates every buffer from its initial contents (`contents(b)`; empty contents get a
-    /// 16-byte placeholder so that the binding stays valid).
+    /// Creates every buffer from its initial contents (`contents(b)`; contents shorter than
+    /// 16 bytes, empty ones included, are padded with zeros to 16, so every binding is valid
+    /// and every buffer holds at least 16 bytes).
     pub fn new(device: &wgpu::Device, mut contents: impl FnMut(Buffer) -> Vec<u8>) -> Self {
         use wgpu::util::DeviceExt;
         let usage = wgpu::BufferUsages::STORAGE
@@ -118,11 +119,10 @@ impl GpuBuffers {
             .iter()
             .map(|&b| {
                 let bytes = contents(b);
-                let bytes = if bytes.is_empty() {
-                    vec![0u8; 16]
-                } else {
-                    bytes
-                };
+                let mut bytes = bytes;
+                if bytes.len() < 16 {
+                    bytes.resize(16, 0);
+                }
                 device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
                     label: Some(b.name()),
                     contents: &bytes,

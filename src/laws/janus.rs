@@ -47,4 +47,3 @@ pub fn contact_faces(open: bool, formed: [Face; 2], owner: Face, partner: Face) 
         [owner, partner]
     }
 }
-

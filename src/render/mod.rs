@@ -4,6 +4,7 @@
 mod camera;
 pub mod colors;
 pub mod field;
+pub mod janus_phase;
 mod overlay;
 pub mod phase;
 pub mod plot;

@@ -1,6 +1,6 @@
-//! Phase diagrams as PNG (the reference's Figs. 13, 22, 31): panels side by side over the same
-//! two dimensionless axes, each shaded by the regions a prediction assigns, with dotted contour
-//! lines and labelled systems.
+//! Phase diagrams as PNG (the reference's Figs. 13, 22–24 in `janus_phase.rs`, Fig. 31 here):
+//! panels side by side over the same two dimensionless axes, each shaded by the regions a
+//! prediction assigns, with dotted contour lines, open or filled symbols and labelled systems.
 
 use std::path::Path;
 
@@ -15,6 +15,8 @@ pub struct Panel<'a> {
     pub shade: &'a dyn Fn(f64, f64) -> usize,
     pub contours: Vec<(String, Vec<(f64, f64)>)>,
     pub points: Vec<(String, f64, f64)>,
+    /// Unlabelled symbols (x, y, filled): open or filled circles.
+    pub symbols: Vec<(f64, f64, bool)>,
 }
 
 /// Axes and legend shared by the panels.
@@ -30,7 +32,7 @@ pub struct Axes<'a> {
 /// Shade cells per panel side.
 const CELLS: usize = 160;
 
-/// Writes `panels` side by side, 480 × 520 px each.
+/// Writes `panels` three to a row, 480 × 520 px each.
 pub fn phase_diagram(
     path: &Path,
     title: &str,
@@ -42,8 +44,11 @@ pub fn phase_diagram(
         reason: e.to_string(),
     };
     register_font();
-    let width = 480 * panels.len() as u32;
-    let root = BitMapBackend::new(path, (width, 560)).into_drawing_area();
+    // Three panels to a row.
+    let columns = panels.len().clamp(1, 3);
+    let rows = panels.len().div_ceil(columns).max(1);
+    let (width, height) = (480 * columns as u32, 40 + 520 * rows as u32);
+    let root = BitMapBackend::new(path, (width, height)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| fail(&e))?;
     let root = root
         .titled(title, ("sans-serif", 22))
@@ -54,7 +59,7 @@ pub fn phase_diagram(
     };
     let (x0, x1) = axes.x_range;
     let (y0, y1) = axes.y_range;
-    for (area, panel) in root.split_evenly((1, panels.len())).iter().zip(panels) {
+    for (area, panel) in root.split_evenly((rows, columns)).iter().zip(panels) {
         let mut chart = ChartBuilder::on(area)
             .caption(&panel.title, ("sans-serif", 18))
             .margin(14)
@@ -113,6 +118,16 @@ pub fn phase_diagram(
                     .map_err(|e| fail(&e))?;
             }
         }
+        chart
+            .draw_series(panel.symbols.iter().map(|&(x, y, filled)| {
+                let style = if filled {
+                    BLACK.filled()
+                } else {
+                    BLACK.stroke_width(1)
+                };
+                Circle::new((x, y), 4, style)
+            }))
+            .map_err(|e| fail(&e))?;
         for (label, x, y) in &panel.points {
             chart
                 .draw_series([EmptyElement::at((*x, *y))
@@ -203,6 +218,7 @@ pub fn flow_aid_diagram(path: &Path, marked: &[(String, f64, f64, f64)]) -> Resu
                 .filter(|m| (m.1 - alpha).abs() < 1e-9)
                 .map(|(label, _, beta, phi)| (label.clone(), *beta, *phi))
                 .collect(),
+            symbols: Vec::new(),
         })
         .collect();
     phase_diagram(

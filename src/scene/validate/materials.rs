@@ -142,7 +142,12 @@ impl Checker<'_> {
     }
 
     /// `[species.janus]`: both faces with their surface energies, an optional face direction.
-    fn janus(&self, key: &str, j: &JanusFile, material: &Material) -> Result<JanusSpecies, SceneError> {
+    fn janus(
+        &self,
+        key: &str,
+        j: &JanusFile,
+        material: &Material,
+    ) -> Result<JanusSpecies, SceneError> {
         let face = |name: &str, f: &Option<FaceFile>| -> Result<FaceSurface, SceneError> {
             let k = format!("{key}.{name}");
             let Some(f) = f else {
@@ -168,7 +173,9 @@ impl Checker<'_> {
                     ">= 0 J/m2",
                 )?,
                 friction: match f.friction {
-                    Some(mu) => self.range(&format!("{k}.friction"), mu, -1e-300, f64::INFINITY, ">= 0")?,
+                    Some(mu) => {
+                        self.range(&format!("{k}.friction"), mu, -1e-300, f64::INFINITY, ">= 0")?
+                    }
                     None => material.friction,
                 },
             })
@@ -197,7 +204,12 @@ impl Checker<'_> {
     /// A scene with Janus species: its faces differ by adhesion, so something must adhere, and
     /// the shares given are fractions of the bed (the reference's Janus fractions), so they
     /// must add up to one.
-    fn janus_scene(&self, f: &SceneFile, species: &[Species], materials: &[Material]) -> Result<(), SceneError> {
+    fn janus_scene(
+        &self,
+        f: &SceneFile,
+        species: &[Species],
+        materials: &[Material],
+    ) -> Result<(), SceneError> {
         let Some(first) = species.iter().position(|s| s.janus.is_some()) else {
             return Ok(());
         };
