@@ -349,6 +349,11 @@ fn heating_analysis_recovers_a_known_exponential_and_the_wetted_area() {
 #[test]
 fn mixing_measures_separate_segregated_from_mixed_beds() {
     use kiln::analysis::mixing::{mixing, mixing_rate};
+    use kiln::analysis::mixing::SampleScale;
+    let scale = SampleScale {
+        cell: 4.0,
+        min_particles: 5,
+    };
     // 40 × 40 particles on a unit grid: species by half (segregated) or alternating (mixed).
     let grid = |species: &dyn Fn(usize, usize) -> u32| {
         let mut p = Particles {
@@ -368,12 +373,25 @@ fn mixing_measures_separate_segregated_from_mixed_beds() {
                 p.position
                     .push(DVec3::new(i as f64 + 0.5, j as f64 + 0.5, 0.0));
                 p.body.push(species(i, j));
+                p.radius.push(0.5);
             }
         }
         p
     };
-    let segregated = mixing(&grid(&|i, _| (i >= 20) as u32), 0, 4.0).unwrap();
-    let mixed = mixing(&grid(&|i, j| ((i + j) % 2) as u32), 0, 4.0).unwrap();
+    let segregated = mixing(&grid(&|i, _| (i >= 20) as u32), (0, 1), &scale).unwrap();
+    let mixed = mixing(&grid(&|i, j| ((i + j) % 2) as u32), (0, 1), &scale).unwrap();
+    // A third species (Janus helpers) on every fourth site is not counted: the pair's
+    // alternating rest is still a perfect mixture.
+    let with_helpers = mixing(
+        &grid(&|i, j| if i % 4 == 0 { 2 } else { ((i + j) % 2) as u32 }),
+        (0, 1),
+        &scale,
+    )
+    .unwrap();
+    assert!(
+        with_helpers.intensity_of_segregation < 1e-12,
+        "{with_helpers:?}"
+    );
     // Segregated halves: every cell is pure, σ = 0.5; alternating: every cell holds 8 of 16.
     assert!(
         (segregated.intensity_of_segregation - 0.5 * (100f64 / 99.0).sqrt()).abs() < 1e-12,

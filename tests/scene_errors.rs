@@ -109,8 +109,16 @@ fn time_step_above_the_stability_limit_is_refused_with_the_limit() {
 #[test]
 fn every_shipped_scenario_loads_and_fills() {
     let mut seen = 0;
+    let mut paths = Vec::new();
     for entry in std::fs::read_dir("scenarios").unwrap() {
         let path = entry.unwrap().path();
+        if path.is_dir() {
+            paths.extend(std::fs::read_dir(&path).unwrap().map(|e| e.unwrap().path()));
+        } else {
+            paths.push(path);
+        }
+    }
+    for path in paths {
         if path.extension().is_some_and(|e| e == "toml") {
             let scene = kiln::scene::load_scene(&path).unwrap_or_else(|e| panic!("{e}"));
             kiln::run::check_time_step(&scene, false)
@@ -137,6 +145,47 @@ fn every_shipped_scenario_loads_and_fills() {
         }
     }
     assert!(seen >= 4);
+}
+
+const JANUS: &str = "[species.janus]\nface_a = { surface_energy = 0.5 }\nface_b = { surface_energy = 0.05 }\n[container]";
+
+#[test]
+fn bad_janus_species_are_refused_with_key_and_reason() {
+    // The good Janus scene loads.
+    let good = GOOD.replacen("[container]", JANUS, 1);
+    let scene = parse_scene(&good, Path::new("janus.toml")).unwrap();
+    assert!(scene.pairs.has_janus() && scene.tracks_orientation());
+    let msg = refused("[container]", "[species.janus]\nface_a = { surface_energy = 0.5 }\n[container]");
+    assert!(msg.contains("species[0].janus.face_b") && msg.contains("both faces"), "{msg}");
+    let msg = refused("[container]", &JANUS.replace("face_a = { surface_energy = 0.5 }", "face_a = { friction = 0.2 }"));
+    assert!(msg.contains("species[0].janus.face_a.surface_energy") && msg.contains("missing"), "{msg}");
+    let msg = refused("[container]", &JANUS.replace("0.05", "-0.05"));
+    assert!(msg.contains("species[0].janus.face_b.surface_energy") && msg.contains(">= 0"), "{msg}");
+    let msg = refused("[container]", &JANUS.replace("0.5 }", "0.0 }").replace("0.05", "0.0"));
+    assert!(msg.contains("species[0].janus") && msg.contains("adheres"), "{msg}");
+    let msg = refused("[container]", &format!("{}\naxis = [0, 0, 0]\n[container]", JANUS.trim_end_matches("[container]")));
+    assert!(msg.contains("species[0].janus.axis"), "{msg}");
+    // Janus fractions: the shares are fractions of the bed and must add up to 1.
+    let two = GOOD.replacen(
+        "radius = 0.001\n",
+        "radius = 0.001\nshare = 0.7\n[[species]]\nname = \"j\"\nmaterial = \"m\"\nradius = 0.001\nshare = 0.2\n",
+        1,
+    );
+    let two = two.replacen("[container]", JANUS, 1);
+    let msg = match parse_scene(&two, Path::new("scenarios/bad.toml")) {
+        Ok(_) => panic!("shares of 0.9 in all were accepted"),
+        Err(e) => e.to_string(),
+    };
+    assert!(msg.contains("share") && msg.contains("add up to 1"), "{msg}");
+    parse_scene(&two.replace("share = 0.2", "share = 0.3"), Path::new("ok.toml")).unwrap();
+}
+
+#[test]
+fn a_sampling_cell_smaller_than_a_particle_is_refused() {
+    let msg = refused("[time]", "[output]\nmixing_cell_d = 0.5\n[time]");
+    assert!(msg.contains("output.mixing_cell_d") && msg.contains("at least 1 diameter"), "{msg}");
+    let msg = refused("[time]", "[output]\nmixing_min_particles = 1\n[time]");
+    assert!(msg.contains("output.mixing_min_particles"), "{msg}");
 }
 
 const IMAGE: &str = "\n[[output.image]]\nevery = 0.005\ncolor = \"species\"\n";

@@ -35,7 +35,7 @@ fn drum_run(
     let mut sim = GpuSimulation::new(ctx, &scene, &state)?;
     let t = &scene.time;
     sim.advance_to(t.settle_steps)?;
-    let cell = 4.0 * scene.max_radius() * 2.0;
+    let scale = scene.mixing_scale;
     let (mut segregation, mut temperature, mut angles) = (Vec::new(), Vec::new(), Vec::new());
     let start = std::time::Instant::now();
     let span = t.total_steps - t.settle_steps;
@@ -44,7 +44,7 @@ fn drum_run(
         let stats = sim.stats();
         temperature.push(stats.mean_temperature.unwrap_or(f64::NAN));
         let p = sim.read_state()?.particles;
-        segregation.push(mixing(&p, 0, cell).map_or(f64::NAN, |m| m.intensity_of_segregation));
+        segregation.push(mixing(&p, (0, 1), &scale).map_or(f64::NAN, |m| m.intensity_of_segregation));
         // The dynamic angle of repose: the fitted free surface, averaged over the second half.
         if 2 * k > samples {
             angles.push(

@@ -37,7 +37,7 @@ pub use progress::{clock, seconds, PROGRESS_LINE_SECONDS};
 pub use record::RunRecord;
 pub use report::{
     fitted_surface, flow_stopped, heap_range, surface_snapshot, CollisionRecorder, HeatingSummary,
-    HopperSummary, MixingSummary, ReposeSummary, FLOW_STOPPED, FLOW_WINDOW, MIXING_CELL_DIAMETERS,
+    HopperSummary, MixingSummary, ReposeSummary, FLOW_STOPPED, FLOW_WINDOW,
 };
 pub use state_file::{check_belongs, read_state_file, write_state_file, StateFile, STATE_FORMAT};
 
@@ -251,10 +251,13 @@ pub fn run_scene(
     let start = std::time::Instant::now();
     // Wall contacts that ended before this session's GPU state was built.
     let mut last = Stats::default();
-    // Mixing of species 0 in tumblers with several species, sampled at no more than about 200
-    // statistics rows (each sample downloads the particles).
-    let track_mixing = scene.species.len() >= 2
-        && matches!(scene.container, crate::scene::Container::Tumbler { .. });
+    // Mixing of the binary pair (the first two plain species, Janus particles aside) in
+    // tumblers, sampled at no more than about 200 statistics rows (each sample downloads the
+    // particles).
+    let janus: Vec<bool> = scene.species.iter().map(|s| s.janus.is_some()).collect();
+    let mixing_pair = crate::analysis::mixing::binary_pair(&janus)
+        .filter(|_| matches!(scene.container, crate::scene::Container::Tumbler { .. }));
+    let track_mixing = mixing_pair.is_some();
     let mixing_every = (t.total_steps / t.stats_every / 200).max(1);
     // Rotating tumblers: the dynamic angle of repose at the same samples.
     let drum = match scene.container {
@@ -319,16 +322,9 @@ pub fn run_scene(
             {
                 let state = sim.read_state()?;
                 let d = 2.0 * scene.max_radius();
-                if let Some(m) = track_mixing
-                    .then(|| {
-                        crate::analysis::mixing::mixing(
-                            &state.particles,
-                            0,
-                            MIXING_CELL_DIAMETERS * d,
-                        )
-                    })
-                    .flatten()
-                {
+                if let Some(m) = mixing_pair.and_then(|pair| {
+                    crate::analysis::mixing::mixing(&state.particles, pair, &scene.mixing_scale)
+                }) {
                     record.mixing.push((last.time, m));
                 }
                 if let Some(fit) = drum.and_then(|diameter| {

@@ -9,9 +9,6 @@ use crate::render::plot::{line_plot, Series};
 use crate::scene::Scene;
 use crate::state::SimState;
 
-/// Edge of the mixing sampling cells, in particle diameters.
-pub const MIXING_CELL_DIAMETERS: f64 = 4.0;
-
 /// Mixing of species 0 over a run (eqs. 2.43–2.45, 6.1, 6.2).
 #[derive(Clone, Debug)]
 pub struct MixingSummary {

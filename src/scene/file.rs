@@ -252,6 +252,11 @@ pub struct OutputFile {
     pub checkpoint_every_minutes: Option<f64>,
     /// Where checkpoints go; default the output folder.
     pub checkpoint_folder: Option<String>,
+    /// Mixing measures' scale of scrutiny: sampling cell edge in diameters of the largest
+    /// species; default 4.
+    pub mixing_cell_d: Option<f64>,
+    /// Least particles of the pair in a sampled cell; default 5.
+    pub mixing_min_particles: Option<usize>,
 }
 
 /// One VTK series: give `every` [s], `every_revolutions`, or `at` [s].

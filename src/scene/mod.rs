@@ -282,6 +282,8 @@ pub struct Scene {
     pub vtk: Vec<output::VtkSeries>,
     /// When and where checkpoints are written.
     pub checkpoints: output::Checkpoints,
+    /// The mixing measures' scale of scrutiny (tumblers with two plain species).
+    pub mixing_scale: crate::analysis::mixing::SampleScale,
     /// The scenario text this scene was built from (state files carry it, so that a state can
     /// be rendered or inspected without the original file).
     pub source: String,

@@ -312,6 +312,7 @@ impl Checker<'_> {
             .collect::<Result<_, _>>()?;
         let vtk = self.vtk_series(&f.output, &time, &container)?;
         let checkpoints = self.checkpoints(&f.output, &time)?;
+        let mixing_scale = self.mixing_scale(&f.output, d)?;
         Ok(Scene {
             name: f.name,
             materials,
@@ -327,6 +328,7 @@ impl Checker<'_> {
             planes,
             vtk,
             checkpoints,
+            mixing_scale,
             source: String::new(),
         })
     }

@@ -133,6 +133,39 @@ impl Checker<'_> {
         Ok(series)
     }
 
+    /// `mixing_cell_d` and `mixing_min_particles`: the mixing measures' scale of scrutiny.
+    pub(super) fn mixing_scale(
+        &self,
+        out: &OutputFile,
+        d: f64,
+    ) -> Result<crate::analysis::mixing::SampleScale, SceneError> {
+        use crate::analysis::mixing::{SampleScale, CELL_DIAMETERS, MIN_PER_CELL};
+        let cells = match out.mixing_cell_d {
+            Some(c) if c.is_finite() && c >= 1.0 => c,
+            Some(c) => {
+                return Err(self.bad(
+                    "output.mixing_cell_d",
+                    c,
+                    "a sampling cell must hold a particle: at least 1 diameter (the reference's \
+                     scale of scrutiny is a few diameters; default 4)",
+                ))
+            }
+            None => CELL_DIAMETERS,
+        };
+        let least = match out.mixing_min_particles {
+            Some(0) | Some(1) => {
+                return Err(self.bad(
+                    "output.mixing_min_particles",
+                    out.mixing_min_particles.unwrap_or(0),
+                    "a concentration needs at least 2 particles per cell (default 5)",
+                ))
+            }
+            Some(n) => n,
+            None => MIN_PER_CELL,
+        };
+        Ok(SampleScale::of_diameters(cells, d, least))
+    }
+
     /// `checkpoint_every` [s simulated], `checkpoint_every_minutes` [wall] and
     /// `checkpoint_folder` (default: the output folder).
     pub(super) fn checkpoints(
