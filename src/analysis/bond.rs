@@ -61,22 +61,40 @@ pub fn table_bond_number(table: &PairTable, a: usize, b: usize, gravity: f64) ->
 }
 
 /// Bond numbers of every species pair of an adhesive scene, and of each species with the
-/// wall (wall particles of the largest species' size): `(label, Bo)`. Empty when nothing
-/// adheres.
+/// wall (wall particles of the largest species' size): `(label, Bo)`, a Janus species once
+/// per face (`janus.A`). Empty when nothing adheres.
 pub fn scene_bond_numbers(scene: &Scene) -> Vec<(String, f64)> {
     let g = scene.gravity.length();
     let table = &scene.pairs;
     let name = |b: usize| scene.species.get(b).map_or("wall", |s| s.name.as_str());
-    table
-        .contact_pairs()
-        .map(|(a, b)| {
-            (
-                format!("{}-{}", name(a), name(b)),
-                table_bond_number(table, a, b, g),
-            )
-        })
-        .filter(|(_, bo)| *bo > 0.0)
-        .collect()
+    let face_name = |b: usize, f: usize| {
+        if !table.is_janus(b) {
+            name(b).to_owned()
+        } else if f == b {
+            format!("{}.A", name(b))
+        } else {
+            format!("{}.B", name(b))
+        }
+    };
+    let mut out = Vec::new();
+    for (a, b) in table.contact_pairs() {
+        let (ba, bb) = (table.body(a), table.body(b));
+        let r_star = effective_radius(ba.radius, bb.radius);
+        for fa in table.faces_of(a) {
+            for fb in table.faces_of(b) {
+                if a == b && fb < fa {
+                    continue; // A-B and B-A of one species are the same pair
+                }
+                let bo = 2.0 * std::f64::consts::PI * table.face_pair(fa, fb).surface_energy
+                    * r_star
+                    / (g * ba.mass.min(bb.mass));
+                if bo > 0.0 {
+                    out.push((format!("{}-{}", face_name(a, fa), face_name(b, fb)), bo));
+                }
+            }
+        }
+    }
+    out
 }
 
 /// The binary prediction of a scene with exactly two species, species 0 as "1".

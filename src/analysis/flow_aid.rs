@@ -96,13 +96,17 @@ pub fn mixing_ratios(alpha: f64, beta: f64, phi: f64) -> (f64, f64) {
     (b.r1, b.r2)
 }
 
-/// The host–aid system of a scene: species 0 the host, species 1 the aid, Bo11 from the pair
-/// table (eq. 3.1 over the host pair). `None` without two species or host adhesion.
+/// The host–aid system of a scene: species 0 the host, species 1 the aid (the smaller: a
+/// binary mixture listed small first, as chapter 3's, is no host and aid), Bo11 from the pair
+/// table (eq. 3.1 over the host pair). `None` without two such species or host adhesion.
 pub fn scene_flow_aid(scene: &crate::scene::Scene) -> Option<FlowAidSystem> {
     if scene.species.len() != 2 {
         return None;
     }
     let (host, aid) = (scene.pairs.body(0), scene.pairs.body(1));
+    if aid.radius >= host.radius {
+        return None;
+    }
     let (g11, gaa) = (
         scene.pairs.pair(0, 0).surface_energy,
         scene.pairs.pair(1, 1).surface_energy,

@@ -428,20 +428,106 @@ fn planned_species_counts(scene: &Scene, container: &Container) -> Vec<usize> {
         .collect()
 }
 
+/// The lattice fill: a jittered hexagonal lattice of spacing 1.05 d, lowest sites first, its
+/// species handed out by the arrangement. A left/right start of species of different sizes
+/// lays each species on a lattice of its own size in its own band of x (species 0 leftmost,
+/// bands by cumulative volume share), so that a bed of many small particles beside few large
+/// ones is as dense as either alone (the reference's segregated starts, chapters 3–4).
 fn lattice_fill(
     scene: &Scene,
     container: &Container,
     d: f64,
 ) -> Result<(Vec<DVec3>, Vec<u32>), FillError> {
-    let (lo, hi, length) = fill_bounds(container);
+    let (lo, hi, _) = fill_bounds(container);
     let counts = planned_species_counts(scene, container);
     let wanted: usize = counts.iter().sum();
+    let sizes_differ = scene
+        .species
+        .iter()
+        .zip(&counts)
+        .filter(|(_, &n)| n > 0)
+        .any(|(s, _)| (2.0 * s.radius - d).abs() > 1e-9 * d);
+    if scene.fill.arrangement == Arrangement::LeftRight && sizes_differ {
+        // Band edges: x-quantiles, at the cumulative volume shares, of the bed the same volume
+        // would make on the largest species' lattice, so each band holds its share of the bed.
+        let r_max = 0.5 * d;
+        let bed: f64 = counts
+            .iter()
+            .zip(&scene.species)
+            .map(|(&n, s)| n as f64 * (s.radius / r_max).powi(3))
+            .sum();
+        let mut xs: Vec<f64> = lattice_sites(container, d)
+            .into_iter()
+            .take(bed.ceil() as usize)
+            .map(|p| p.x)
+            .collect();
+        xs.sort_by(f64::total_cmp);
+        let quantile = |q: f64| {
+            if q <= 0.0 || xs.is_empty() {
+                lo.x
+            } else if q >= 1.0 {
+                hi.x
+            } else {
+                xs[((q * xs.len() as f64) as usize).min(xs.len() - 1)]
+            }
+        };
+        let mut rng = SplitMix(scene.fill.seed);
+        let (mut sites, mut species) = (Vec::new(), Vec::new());
+        let mut from = 0.0;
+        for (s, &n) in counts.iter().enumerate() {
+            let share = scene.species[s].share;
+            let (x0, x1) = (quantile(from), quantile(from + share));
+            from += share;
+            if n == 0 {
+                continue;
+            }
+            let ds = 2.0 * scene.species[s].radius;
+            let mut band: Vec<DVec3> = lattice_sites(container, ds)
+                .into_iter()
+                // Half a diameter (and the jitter) clear of the band's edges: no particle
+                // reaches into the neighbouring band's lattice.
+                .filter(|p| p.x - 0.55 * ds >= x0 && p.x + 0.55 * ds < x1)
+                .collect();
+            if band.len() < n {
+                return Err(FillError::TooFull {
+                    sites: band.len(),
+                    wanted: n,
+                });
+            }
+            band.truncate(n);
+            for p in &mut band {
+                p.x += rng.symmetric() * scene.fill.jitter * ds;
+                p.y += rng.symmetric() * scene.fill.jitter * ds;
+            }
+            species.extend(std::iter::repeat_n(s as u32, n));
+            sites.extend(band);
+        }
+        return Ok((sites, species));
+    }
+    let mut sites = lattice_sites(container, d);
+    if sites.len() < wanted {
+        return Err(FillError::TooFull {
+            sites: sites.len(),
+            wanted,
+        });
+    }
+    sites.truncate(wanted);
+    let mut rng = SplitMix(scene.fill.seed);
+    for p in &mut sites {
+        p.x += rng.symmetric() * scene.fill.jitter * d;
+        p.y += rng.symmetric() * scene.fill.jitter * d;
+    }
+    let species = assign_species(scene, &sites, &counts, &mut rng);
+    Ok((sites, species))
+}
 
-    // Hexagonal lattice: triangular layers in the cross-section (rows a apart along x, a√3/2
-    // apart along y, odd rows shifted by a/2), stacked along z at least a√(2/3) apart, layer k
-    // shifted by (k mod p)·(a/2, a/(2√3)): AB (p = 2) or ABC (p = 3) stacking, whichever fits
-    // more layers into the period, so the periodic axis closes. Every nearest neighbour is at
-    // ≥ a = 1.05 d.
+/// Every site of a hexagonal lattice for spheres of diameter `d` inside the container, lowest
+/// first: triangular layers in the cross-section (rows a apart along x, a√3/2 apart along y,
+/// odd rows shifted by a/2), stacked along z at least a√(2/3) apart, layer k shifted by
+/// (k mod p)·(a/2, a/(2√3)): AB (p = 2) or ABC (p = 3) stacking, whichever fits more layers
+/// into the period, so the periodic axis closes. Every nearest neighbour is at ≥ a = 1.05 d.
+fn lattice_sites(container: &Container, d: f64) -> Vec<DVec3> {
+    let (lo, hi, length) = fill_bounds(container);
     let a = 1.05 * d;
     let dz_min = a * (2.0f64 / 3.0).sqrt();
     let (period, n_layers) = [2usize, 3]
@@ -475,25 +561,12 @@ fn lattice_fill(
             }
         }
     }
-    if sites.len() < wanted {
-        return Err(FillError::TooFull {
-            sites: sites.len(),
-            wanted,
-        });
-    }
     sites.sort_by(|p, q| {
         (p.y, p.x, p.z)
             .partial_cmp(&(q.y, q.x, q.z))
             .unwrap_or(std::cmp::Ordering::Equal)
     });
-    sites.truncate(wanted);
-    let mut rng = SplitMix(scene.fill.seed);
-    for p in &mut sites {
-        p.x += rng.symmetric() * scene.fill.jitter * d;
-        p.y += rng.symmetric() * scene.fill.jitter * d;
-    }
-    let species = assign_species(scene, &sites, &counts, &mut rng);
-    Ok((sites, species))
+    sites
 }
 
 /// Species per site: sites are ordered by the arrangement's key and handed out species by species.
