@@ -19,9 +19,11 @@ pub struct BenchArgs {
     /// Cases to run: d40 (40 d across, 4 d long), d80 (80 d, 4 d), d80l16 (80 d, 16 d), and
     /// d40heat (d40 with conduction: k = 1 W/(m K), c = 840 J/(kg K), walls at 400 K, bed at
     /// 300 K, the peers' heated run), d40adhesion (d40 with Thornton-Ning adhesion at Bo_vdw = 15, eq. 3.1),
-    /// d40orientation (d40 advancing orientations, as for Janus images). Each d40 variant's cost
-    /// is printed against d40's: what a scene pays for that optional model.
-    #[arg(long, value_delimiter = ',', default_values_t = vec!["d40".to_string(), "d40heat".to_string(), "d40adhesion".to_string(), "d40orientation".to_string(), "d80".to_string(), "d80l16".to_string()])]
+    /// d40orientation (d40 advancing orientations, as for Janus images), d40janus (d40adhesion's
+    /// beads as Janus particles, face B a quarter of face A's Γ). Each d40 variant's cost is
+    /// printed against d40's (d40janus also against d40adhesion): what a scene pays for that
+    /// optional model.
+    #[arg(long, value_delimiter = ',', default_values_t = vec!["d40".to_string(), "d40heat".to_string(), "d40adhesion".to_string(), "d40orientation".to_string(), "d40janus".to_string(), "d80".to_string(), "d80l16".to_string()])]
     pub cases: Vec<String>,
     /// Settling steps before timing (drum at rest).
     #[arg(long, default_value_t = 20000)]
@@ -49,8 +51,15 @@ pub fn drum_scene_text(
     let heat = physics == Physics::Heat;
     // Granular Bond number Bo_vdw = 2πΓR*/(m g) = 15 (eq. 3.1, the reference's base case): with
     // R* = 1 mm and m g = 3.29e-4 N, Γ = 0.785 J/m².
-    let adhesion = if physics == Physics::Adhesion {
+    let adhesion = if matches!(physics, Physics::Adhesion | Physics::Janus) {
         "surface_energy = 0.785"
+    } else {
+        ""
+    };
+    // Janus: the same adhesive beads, each face its own Γ (B a quarter of A), random
+    // orientations: what reading the face of every contact costs over plain adhesion.
+    let janus = if physics == Physics::Janus {
+        "[species.janus]\nface_a = { surface_energy = 0.785 }\nface_b = { surface_energy = 0.196 }"
     } else {
         ""
     };
@@ -84,6 +93,7 @@ damping = 1.3e-5
 name = "bead"
 material = "peer"
 radius = 0.002
+{janus}
 [container]
 kind = "tumbler"
 shape = "circle"
@@ -105,6 +115,7 @@ stats_interval = {duration:e}
             Physics::Heat => "_heat",
             Physics::Adhesion => "_adhesion",
             Physics::Orientation => "_orientation",
+            Physics::Janus => "_janus",
         },
         settle = settle_steps as f64 * dt,
         duration = steps as f64 * dt,
@@ -118,6 +129,7 @@ pub enum Physics {
     Heat,
     Adhesion,
     Orientation,
+    Janus,
 }
 
 /// (diameter, length, physics) of a named case.
@@ -127,6 +139,7 @@ fn case_geometry(name: &str) -> Option<(u32, u32, Physics)> {
         "d40heat" => Some((40, 4, Physics::Heat)),
         "d40adhesion" => Some((40, 4, Physics::Adhesion)),
         "d40orientation" => Some((40, 4, Physics::Orientation)),
+        "d40janus" => Some((40, 4, Physics::Janus)),
         "d80" => Some((80, 4, Physics::Plain)),
         "d80l16" => Some((80, 16, Physics::Plain)),
         _ => None,
@@ -278,7 +291,7 @@ pub fn run_bench(args: &BenchArgs) -> Result<(), Box<dyn std::error::Error>> {
     );
     let mut results: Vec<(&str, BenchResult)> = Vec::new();
     for case in &args.cases {
-        let (d, l, physics) = case_geometry(case).ok_or_else(|| format!("unknown bench case \"{case}\"; known: d40, d40heat, d40adhesion, d40orientation, d80, d80l16"))?;
+        let (d, l, physics) = case_geometry(case).ok_or_else(|| format!("unknown bench case \"{case}\"; known: d40, d40heat, d40adhesion, d40orientation, d40janus, d80, d80l16"))?;
         let text = drum_scene_text(d, l, physics, args.settle, args.steps);
         let scene = parse_scene(&text, Path::new(&format!("<bench {case}>")))?;
         let r = bench_case(&ctx, &scene, args.profile)?;
@@ -309,6 +322,17 @@ pub fn run_bench(args: &BenchArgs) -> Result<(), Box<dyn std::error::Error>> {
                 cost(r) * 1e6,
                 cost(base) * 1e6,
                 cost(r) / cost(base)
+            );
+        }
+        if let (Some((_, adhesive)), Some((_, janus))) = (
+            results.iter().find(|(c, _)| *c == "d40adhesion"),
+            results.iter().find(|(c, _)| *c == "d40janus"),
+        ) {
+            println!(
+                "cost of Janus faces over plain adhesion: {:.3} us per particle-step against {:.3} us, x{:.2}",
+                cost(janus) * 1e6,
+                cost(adhesive) * 1e6,
+                cost(janus) / cost(adhesive)
             );
         }
     } else if let (Some((_, first)), Some((_, last))) = (results.first(), results.last()) {

@@ -53,5 +53,6 @@ pub mod scene;
 pub mod setup;
 pub mod state;
 pub mod stats;
+pub mod study;
 pub mod sweep;
 pub mod vtk;

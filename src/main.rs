@@ -29,6 +29,9 @@ enum Command {
     /// Variants of a scenario's [sweep] table: run one after another, split into jobs for a
     /// scheduler (--split K), or gathered into one table (--collect DIR).
     Sweep(cli::sweep::SweepArgs),
+    /// Predict -> simulate -> compare for a mixing system: its free-flowing, adhesive and
+    /// Janus cases run, their predicted states beside the measured asymptotic IS.
+    Study(cli::study::StudyArgs),
     /// Poincaré section of Khakhar's continuum flow in a half-filled tumbler (eqs. 2.46-2.51).
     Poincare(cli::poincare::PoincareArgs),
     /// The angle of repose of a hopper or tumbler state file, printed and drawn on it.
@@ -40,8 +43,8 @@ enum Command {
         #[arg(long = "set", value_name = "KEY=VALUE")]
         set: Vec<kiln::scene::Override>,
     },
-    /// Granular Bond numbers of a scenario or of ratios α, β, φ; flow-aid design (chapter 5)
-    /// and its phase diagram (Fig. 31).
+    /// Granular Bond numbers of a scenario or of ratios α, β, φ: binary mixtures, Janus
+    /// systems (Table 3), flow aids (Table 6), and the phase diagrams (Figs. 13, 22-24, 31).
     Bond(cli::bond::BondArgs),
     /// Print the GPU adapter, its backend and limits.
     Info,
@@ -67,6 +70,7 @@ fn execute(command: Command) -> Result<ExitCode, Box<dyn std::error::Error>> {
     match command {
         Command::Run(args) => return cli::run::run(args),
         Command::Sweep(args) => return cli::sweep::sweep(args),
+        Command::Study(args) => return cli::study::study(args),
         Command::Render(args) => cli::render::render(args)?,
         Command::Export(args) => cli::export::export(args)?,
         Command::Repose(args) => cli::repose::repose(args)?,

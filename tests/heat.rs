@@ -348,8 +348,8 @@ fn heating_analysis_recovers_a_known_exponential_and_the_wetted_area() {
 
 #[test]
 fn mixing_measures_separate_segregated_from_mixed_beds() {
-    use kiln::analysis::mixing::{mixing, mixing_rate};
     use kiln::analysis::mixing::SampleScale;
+    use kiln::analysis::mixing::{mixing, mixing_rate};
     let scale = SampleScale {
         cell: 4.0,
         min_particles: 5,

@@ -179,3 +179,42 @@ fn janus_contacts_on_the_gpu_follow_the_cpu_step_by_step() {
         );
     }
 }
+
+#[test]
+fn a_faces_own_friction_sets_an_oblique_impacts_spin_on_the_gpu_as_on_the_cpu() {
+    // Oblique impact at 45°: where the contact slides (Thornton–Yin, eqs. 2.29 and 2.31: μ(P + 2P_c) near compression) the
+    // tangential force follows the friction of the faces that touched, and so does the spin
+    // each particle takes away.
+    let text = common::collision_text(0.05, 45.0, None, 0.35, "1.0e-9")
+        .replace(
+            "[container]",
+            &format!(
+                "[species.janus]\nface_a = {{ surface_energy = {GAMMA_A}, friction = 0.5 }}\nface_b = {{ surface_energy = {GAMMA_A}, friction = 0.05 }}\n[container]"
+            ),
+        )
+        .replace("gap = 0.0002", "gap = 1.0e-8")
+        .replace("duration = 2.0e-6", "duration = 4.0e-5");
+    let scene = common::scene(&text);
+    let ctx = common::gpu();
+    let mut spins = Vec::new();
+    for faces in [(Face::A, Face::A), (Face::B, Face::B)] {
+        let state = start(&scene, faces.0, faces.1);
+        let mut cpu = CpuSimulation::new(&scene, &state);
+        let mut gpu = GpuSimulation::new(&ctx, &scene, &state).unwrap();
+        let steps = 6_000;
+        cpu.advance_to(steps);
+        gpu.advance_to(steps).unwrap();
+        let (c, g) = (
+            cpu.state().particles.omega[0],
+            gpu.read_state().unwrap().particles.omega[0],
+        );
+        eprintln!("faces {faces:?}: spin of particle 0 CPU {c:?}, GPU {g:?} rad/s");
+        assert!(c.length() > 0.0, "an oblique impact spins the particles");
+        // As the oblique collisions of tests/gpu_vs_cpu.rs: f32 to a part in a thousand.
+        assert!((g - c).length() < 1e-3 * c.length(), "GPU {g} vs CPU {c}");
+        spins.push(c.length());
+    }
+    // Slipping faces (μ = 0.05) take less spin than gripping ones (μ = 0.5): measured 34.5
+    // against 46.9 rad/s (the contact slides only part of the time).
+    assert!(spins[1] < 0.85 * spins[0], "{spins:?}");
+}

@@ -155,15 +155,45 @@ fn bad_janus_species_are_refused_with_key_and_reason() {
     let good = GOOD.replacen("[container]", JANUS, 1);
     let scene = parse_scene(&good, Path::new("janus.toml")).unwrap();
     assert!(scene.pairs.has_janus() && scene.tracks_orientation());
-    let msg = refused("[container]", "[species.janus]\nface_a = { surface_energy = 0.5 }\n[container]");
-    assert!(msg.contains("species[0].janus.face_b") && msg.contains("both faces"), "{msg}");
-    let msg = refused("[container]", &JANUS.replace("face_a = { surface_energy = 0.5 }", "face_a = { friction = 0.2 }"));
-    assert!(msg.contains("species[0].janus.face_a.surface_energy") && msg.contains("missing"), "{msg}");
+    let msg = refused(
+        "[container]",
+        "[species.janus]\nface_a = { surface_energy = 0.5 }\n[container]",
+    );
+    assert!(
+        msg.contains("species[0].janus.face_b") && msg.contains("both faces"),
+        "{msg}"
+    );
+    let msg = refused(
+        "[container]",
+        &JANUS.replace(
+            "face_a = { surface_energy = 0.5 }",
+            "face_a = { friction = 0.2 }",
+        ),
+    );
+    assert!(
+        msg.contains("species[0].janus.face_a.surface_energy") && msg.contains("missing"),
+        "{msg}"
+    );
     let msg = refused("[container]", &JANUS.replace("0.05", "-0.05"));
-    assert!(msg.contains("species[0].janus.face_b.surface_energy") && msg.contains(">= 0"), "{msg}");
-    let msg = refused("[container]", &JANUS.replace("0.5 }", "0.0 }").replace("0.05", "0.0"));
-    assert!(msg.contains("species[0].janus") && msg.contains("adheres"), "{msg}");
-    let msg = refused("[container]", &format!("{}\naxis = [0, 0, 0]\n[container]", JANUS.trim_end_matches("[container]")));
+    assert!(
+        msg.contains("species[0].janus.face_b.surface_energy") && msg.contains(">= 0"),
+        "{msg}"
+    );
+    let msg = refused(
+        "[container]",
+        &JANUS.replace("0.5 }", "0.0 }").replace("0.05", "0.0"),
+    );
+    assert!(
+        msg.contains("species[0].janus") && msg.contains("adheres"),
+        "{msg}"
+    );
+    let msg = refused(
+        "[container]",
+        &format!(
+            "{}\naxis = [0, 0, 0]\n[container]",
+            JANUS.trim_end_matches("[container]")
+        ),
+    );
     assert!(msg.contains("species[0].janus.axis"), "{msg}");
     // Janus fractions: the shares are fractions of the bed and must add up to 1.
     let two = GOOD.replacen(
@@ -176,14 +206,24 @@ fn bad_janus_species_are_refused_with_key_and_reason() {
         Ok(_) => panic!("shares of 0.9 in all were accepted"),
         Err(e) => e.to_string(),
     };
-    assert!(msg.contains("share") && msg.contains("add up to 1"), "{msg}");
-    parse_scene(&two.replace("share = 0.2", "share = 0.3"), Path::new("ok.toml")).unwrap();
+    assert!(
+        msg.contains("share") && msg.contains("add up to 1"),
+        "{msg}"
+    );
+    parse_scene(
+        &two.replace("share = 0.2", "share = 0.3"),
+        Path::new("ok.toml"),
+    )
+    .unwrap();
 }
 
 #[test]
 fn a_sampling_cell_smaller_than_a_particle_is_refused() {
     let msg = refused("[time]", "[output]\nmixing_cell_d = 0.5\n[time]");
-    assert!(msg.contains("output.mixing_cell_d") && msg.contains("at least 1 diameter"), "{msg}");
+    assert!(
+        msg.contains("output.mixing_cell_d") && msg.contains("at least 1 diameter"),
+        "{msg}"
+    );
     let msg = refused("[time]", "[output]\nmixing_min_particles = 1\n[time]");
     assert!(msg.contains("output.mixing_min_particles"), "{msg}");
 }

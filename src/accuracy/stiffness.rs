@@ -44,7 +44,8 @@ fn drum_run(
         let stats = sim.stats();
         temperature.push(stats.mean_temperature.unwrap_or(f64::NAN));
         let p = sim.read_state()?.particles;
-        segregation.push(mixing(&p, (0, 1), &scale).map_or(f64::NAN, |m| m.intensity_of_segregation));
+        segregation
+            .push(mixing(&p, (0, 1), &scale).map_or(f64::NAN, |m| m.intensity_of_segregation));
         // The dynamic angle of repose: the fitted free surface, averaged over the second half.
         if 2 * k > samples {
             angles.push(

@@ -85,9 +85,9 @@ pub fn scene_bond_numbers(scene: &Scene) -> Vec<(String, f64)> {
                 if a == b && fb < fa {
                     continue; // A-B and B-A of one species are the same pair
                 }
-                let bo = 2.0 * std::f64::consts::PI * table.face_pair(fa, fb).surface_energy
-                    * r_star
-                    / (g * ba.mass.min(bb.mass));
+                let bo =
+                    2.0 * std::f64::consts::PI * table.face_pair(fa, fb).surface_energy * r_star
+                        / (g * ba.mass.min(bb.mass));
                 if bo > 0.0 {
                     out.push((format!("{}-{}", face_name(a, fa), face_name(b, fb)), bo));
                 }

@@ -10,4 +10,5 @@ pub mod poincare;
 pub mod render;
 pub mod repose;
 pub mod run;
+pub mod study;
 pub mod sweep;

@@ -140,18 +140,17 @@ impl Checker<'_> {
         d: f64,
     ) -> Result<crate::analysis::mixing::SampleScale, SceneError> {
         use crate::analysis::mixing::{SampleScale, CELL_DIAMETERS, MIN_PER_CELL};
-        let cells = match out.mixing_cell_d {
-            Some(c) if c.is_finite() && c >= 1.0 => c,
-            Some(c) => {
-                return Err(self.bad(
+        let cells =
+            match out.mixing_cell_d {
+                Some(c) if c.is_finite() && c >= 1.0 => c,
+                Some(c) => return Err(self.bad(
                     "output.mixing_cell_d",
                     c,
                     "a sampling cell must hold a particle: at least 1 diameter (the reference's \
                      scale of scrutiny is a few diameters; default 4)",
-                ))
-            }
-            None => CELL_DIAMETERS,
-        };
+                )),
+                None => CELL_DIAMETERS,
+            };
         let least = match out.mixing_min_particles {
             Some(0) | Some(1) => {
                 return Err(self.bad(

@@ -1,0 +1,166 @@
+//! `kiln study`: a mixing system's free-flowing, adhesive and Janus cases run one after
+//! another (resuming what was run before), their predicted states printed beside the measured
+//! asymptotic IS, the IS curves in one chart and the final snapshots side by side.
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+
+use kiln::render::plot::{line_plot, Series};
+use kiln::study::{measured, prediction, study_cases};
+
+/// The options of `kiln study`.
+#[derive(clap::Args)]
+pub struct StudyArgs {
+    /// A scenario of a binary mixture (two plain species), with or without a Janus species.
+    pub scenario: PathBuf,
+    /// Set a key of the scenario for every case (as `kiln run --set`).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<kiln::scene::Override>,
+    /// The study's folder (a folder per case, study.csv, is.png, snapshots.png); default
+    /// out/<scenario name>_study.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Only these cases (free-flowing, adhesive, janus), comma-separated.
+    #[arg(long, value_delimiter = ',')]
+    pub cases: Vec<String>,
+    /// No progress bars.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+pub fn study(args: StudyArgs) -> Result<ExitCode, Box<dyn std::error::Error>> {
+    let text = std::fs::read_to_string(&args.scenario)
+        .map_err(|e| format!("{}: {e}", args.scenario.display()))?;
+    let text = kiln::scene::overrides::apply(&text, &args.set)
+        .map_err(|e| format!("{}: {e}", args.scenario.display()))?;
+    let mut cases = study_cases(&text).map_err(|e| format!("{}: {e}", args.scenario.display()))?;
+    if let Some(bad) = args
+        .cases
+        .iter()
+        .find(|c| !["free-flowing", "adhesive", "janus"].contains(&c.as_str()))
+    {
+        return Err(format!("--cases {bad}: the cases are free-flowing, adhesive, janus").into());
+    }
+    if !args.cases.is_empty() {
+        cases.retain(|c| args.cases.iter().any(|a| a == c.name));
+    }
+    let name = text
+        .parse::<toml::Table>()
+        .ok()
+        .and_then(|t| t.get("name").and_then(|n| n.as_str()).map(str::to_owned))
+        .unwrap_or_else(|| "study".into());
+    let dir = args
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("out").join(format!("{name}_study")));
+    // Every case is validated before anything runs.
+    let mut scenes = Vec::new();
+    for case in &cases {
+        let mut scene = kiln::scene::parse_scene(&case.text, &args.scenario)
+            .map_err(|e| format!("the {} case: {e}", case.name))?;
+        scene.output = dir.join(case.name);
+        scene.source = case.text.clone();
+        kiln::run::check_time_step(&scene, false)?;
+        scenes.push((case.name, scene));
+    }
+    std::fs::create_dir_all(&dir)?;
+    let ctx = kiln::gpu::GpuContext::new()?;
+    let interrupt = Arc::new(AtomicBool::new(false));
+    let flag = interrupt.clone();
+    ctrlc::set_handler(move || flag.store(true, Ordering::Relaxed))?;
+    for (k, (case, scene)) in scenes.iter().enumerate() {
+        if measured(&scene.output).0.is_some() {
+            println!("[{}/{}] {case}: done earlier", k + 1, scenes.len());
+            continue;
+        }
+        let opts = kiln::run::RunOptions {
+            resume: kiln::run::has_state(scene).then_some(kiln::run::Resume::Latest),
+            interrupt: Some(interrupt.clone()),
+            progress: !args.quiet,
+            ..Default::default()
+        };
+        let s = kiln::run::run_scene(&ctx, scene, &opts)?;
+        println!(
+            "[{}/{}] {case}: {} steps, {} particles, {:.1} s wall",
+            k + 1,
+            scenes.len(),
+            s.steps,
+            s.particles,
+            s.wall_seconds
+        );
+        if s.interrupted {
+            eprintln!("kiln: study stopped; run the same command again to go on");
+            return Ok(ExitCode::from(super::run::INTERRUPTED));
+        }
+    }
+    report(&ctx, &dir, &scenes)?;
+    Ok(ExitCode::SUCCESS)
+}
+
+/// The table, study.csv, is.png and snapshots.png of the finished cases.
+fn report(
+    ctx: &kiln::gpu::GpuContext,
+    dir: &Path,
+    scenes: &[(&str, kiln::scene::Scene)],
+) -> Result<(), Box<dyn std::error::Error>> {
+    let mut csv = String::from("case,predicted,asymptotic_is,revolutions\n");
+    let mut curves = Vec::new();
+    let mut panels = Vec::new();
+    let renderer = kiln::render::Renderer::new(ctx);
+    println!(
+        "{:<13} {:<44} {:>15} {:>12}",
+        "case", "predicted (Bond numbers)", "asymptotic IS", "revolutions"
+    );
+    for (case, scene) in scenes {
+        let predicted = prediction(scene).unwrap_or_else(|| "- (no adhesion)".into());
+        let (asymptotic, curve) = measured(&scene.output);
+        let revolutions = curve.last().map_or(0.0, |c| c.0);
+        let is = asymptotic.map_or("-".to_owned(), |v| format!("{v:.3}"));
+        println!("{case:<13} {predicted:<44} {is:>15} {revolutions:>12.2}");
+        csv.push_str(&format!(
+            "{case},\"{predicted}\",{},{revolutions:?}\n",
+            asymptotic.map_or(String::new(), |v| format!("{v:?}"))
+        ));
+        curves.push((case.to_string(), curve));
+        let state_path = scene.output.join(kiln::run::STATE_FILE);
+        if let Ok(file) = kiln::run::read_state_file(&state_path, Some(scene)) {
+            let opts = kiln::scene::output::RenderOptions {
+                width: 560,
+                height: 420,
+                ..Default::default()
+            };
+            panels.push(renderer.render(ctx, scene, &file.state, &opts)?);
+        }
+    }
+    std::fs::write(dir.join("study.csv"), csv)?;
+    let series: Vec<Series<'_>> = curves
+        .iter()
+        .filter(|(_, c)| !c.is_empty())
+        .map(|(name, c)| Series {
+            name,
+            points: c,
+            markers: false,
+        })
+        .collect();
+    if !series.is_empty() {
+        line_plot(
+            &dir.join("is.png"),
+            "Intensity of Segregation of the binary pair (eq. 2.43)",
+            "revolutions",
+            "IS",
+            &series,
+        )?;
+    }
+    if !panels.is_empty() {
+        kiln::render::poincare::panel_set(&panels).save(dir.join("snapshots.png"))?;
+    }
+    println!(
+        "wrote {}, {} and {}",
+        dir.join("study.csv").display(),
+        dir.join("is.png").display(),
+        dir.join("snapshots.png").display()
+    );
+    Ok(())
+}
