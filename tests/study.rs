@@ -63,3 +63,37 @@ fn a_binary_scenario_yields_two_cases_and_a_single_species_is_refused() {
     let err = study_cases(&one).unwrap_err();
     assert!(err.contains("two plain species"), "{err}");
 }
+
+#[test]
+fn a_short_janus_drum_run_records_the_pair_and_every_species_pair() {
+    // System b in a small drum for a few hundred steps: the run follows the binary pair's IS
+    // (mixing.csv, its asymptotic value in summary.json) and each species pair's.
+    let dir = tempfile::tempdir().unwrap();
+    let path = Path::new("scenarios/janus/system_b.toml");
+    let sets: Vec<kiln::scene::Override> = [
+        "container.diameter_d=12",
+        "container.length_d=2",
+        "time.settle=0.002",
+        "time.revolutions=0.002",
+        "time.stats_interval=0.0005",
+    ]
+    .iter()
+    .map(|s| s.parse().unwrap())
+    .collect();
+    let mut scene = kiln::scene::load_scene_with(path, &sets).unwrap();
+    scene.output = dir.path().to_owned();
+    scene.images.clear();
+    let ctx = kiln::gpu::GpuContext::new().expect("GPU tests need an adapter");
+    kiln::run::run_scene(&ctx, &scene, &kiln::run::RunOptions::default()).unwrap();
+    let pairs = std::fs::read_to_string(dir.path().join("mixing_pairs.csv")).unwrap();
+    assert!(
+        pairs.starts_with("time_s,is_small_large,is_small_janus,is_large_janus\n"),
+        "{pairs}"
+    );
+    assert!(pairs.lines().count() > 3, "{pairs}");
+    let (asymptotic, curve) = kiln::study::measured(dir.path());
+    assert!(!curve.is_empty());
+    // Left/right start: the pair is still segregated (cells pure: IS near 0.5).
+    let is = asymptotic.expect("asymptotic IS in summary.json");
+    assert!(is > 0.4 && is < 0.6, "{is}");
+}

@@ -327,6 +327,19 @@ pub fn run_scene(
                 }) {
                     record.mixing.push((last.time, m));
                 }
+                if track_mixing && scene.species.len() >= 3 {
+                    let is = species_pairs(scene.species.len())
+                        .map(|pair| {
+                            crate::analysis::mixing::mixing(
+                                &state.particles,
+                                pair,
+                                &scene.mixing_scale,
+                            )
+                            .map_or(f64::NAN, |m| m.intensity_of_segregation)
+                        })
+                        .collect();
+                    record.pair_mixing.push((last.time, is));
+                }
                 if let Some(fit) = drum.and_then(|diameter| {
                     crate::analysis::repose::dynamic_angle(&state.particles, diameter, d)
                 }) {
@@ -419,6 +432,13 @@ pub fn run_scene(
         heating.as_ref(),
         &scene.output.join("mixing.csv"),
     )?;
+    if !record.pair_mixing.is_empty() {
+        report::pair_mixing_csv(
+            scene,
+            &record.pair_mixing,
+            &scene.output.join("mixing_pairs.csv"),
+        )?;
+    }
     let wall_contacts = if scene.heat.is_some() {
         report::wall_contacts(scene, &record.wall_contact_durations)?
     } else {
@@ -559,4 +579,9 @@ fn take_snapshots(
         written.push(path);
     }
     Ok(())
+}
+
+/// Every species pair (i, j), i < j, in order: the columns of `mixing_pairs.csv`.
+fn species_pairs(n: usize) -> impl Iterator<Item = (u32, u32)> {
+    (0..n as u32).flat_map(move |i| (i + 1..n as u32).map(move |j| (i, j)))
 }

@@ -14,8 +14,11 @@ pub struct RunRecord {
     pub temperatures: Vec<(f64, f64)>,
     /// (time [s], translational, rotational kinetic energy [J]) of every statistics row.
     pub energies: Vec<(f64, f64, f64)>,
-    /// (time [s], mixing of species 0) of the sampled statistics rows.
+    /// (time [s], mixing of the binary pair) of the sampled statistics rows.
     pub mixing: Vec<(f64, Mixing)>,
+    /// Scenes of three or more species: (time [s], IS of every species pair i < j in order)
+    /// at the same samples (`mixing_pairs.csv`).
+    pub pair_mixing: Vec<(f64, Vec<f64>)>,
     /// Rotating tumblers: (time [s], dynamic angle of repose [degrees]) of the sampled rows.
     pub surface_angles: Vec<(f64, f64)>,
     /// Hoppers: (time [s], discharged fraction of the bed's mass) of every statistics row.

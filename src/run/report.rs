@@ -442,6 +442,31 @@ pub(super) fn heating_summary(
     }))
 }
 
+/// `mixing_pairs.csv`: the IS of every species pair i < j (the tracer i among i and j) at the
+/// mixing samples.
+pub(super) fn pair_mixing_csv(
+    scene: &Scene,
+    rows: &[(f64, Vec<f64>)],
+    path: &Path,
+) -> Result<(), RunError> {
+    let names: Vec<&str> = scene.species.iter().map(|s| s.name.as_str()).collect();
+    let mut out = String::from("time_s");
+    for i in 0..names.len() {
+        for j in i + 1..names.len() {
+            out.push_str(&format!(",is_{}_{}", names[i], names[j]));
+        }
+    }
+    out.push('\n');
+    for (t, is) in rows {
+        out.push_str(&format!("{t:?}"));
+        for v in is {
+            out.push_str(&format!(",{v:?}"));
+        }
+        out.push('\n');
+    }
+    std::fs::write(path, out).map_err(io_err(path))
+}
+
 /// Fits the mixing rate, writes mixing.csv and mixing.png, and forms Pe and Nu when heated.
 pub(super) fn mixing_summary(
     scene: &Scene,
