@@ -71,8 +71,8 @@ fn a_short_janus_drum_run_records_the_pair_and_every_species_pair() {
     let dir = tempfile::tempdir().unwrap();
     let path = Path::new("scenarios/janus/system_b.toml");
     let sets: Vec<kiln::scene::Override> = [
-        "container.diameter_d=12",
-        "container.length_d=2",
+        "container.diameter_d=16",
+        "container.length_d=3",
         "time.settle=0.002",
         "time.revolutions=0.002",
         "time.stats_interval=0.0005",
