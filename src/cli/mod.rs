@@ -12,3 +12,50 @@ pub mod repose;
 pub mod run;
 pub mod study;
 pub mod sweep;
+
+/// A command's folder: `out` if given, else `out/<the scenario's name>_<suffix>`.
+pub fn default_folder(
+    text: &str,
+    suffix: &str,
+    out: Option<&std::path::Path>,
+) -> std::path::PathBuf {
+    out.map(std::path::Path::to_owned).unwrap_or_else(|| {
+        let name = text
+            .parse::<toml::Table>()
+            .ok()
+            .and_then(|t| t.get("name").and_then(|n| n.as_str()).map(str::to_owned))
+            .unwrap_or_else(|| suffix.into());
+        std::path::PathBuf::from("out").join(format!("{name}_{suffix}"))
+    })
+}
+
+/// A flag that Ctrl-C, SIGTERM or SIGHUP sets: runs stop at their next batch, writing state.
+pub fn interrupt_flag() -> Result<std::sync::Arc<std::sync::atomic::AtomicBool>, ctrlc::Error> {
+    let interrupt = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+    let flag = interrupt.clone();
+    ctrlc::set_handler(move || flag.store(true, std::sync::atomic::Ordering::Relaxed))?;
+    Ok(interrupt)
+}
+
+/// Options of one of several runs of a command: resumed from its folder's newest state if it
+/// has one, stopped by `interrupt`.
+pub fn continuing(
+    scene: &kiln::scene::Scene,
+    interrupt: &std::sync::Arc<std::sync::atomic::AtomicBool>,
+    quiet: bool,
+) -> kiln::run::RunOptions {
+    kiln::run::RunOptions {
+        resume: kiln::run::has_state(scene).then_some(kiln::run::Resume::Latest),
+        interrupt: Some(interrupt.clone()),
+        progress: !quiet,
+        ..Default::default()
+    }
+}
+
+/// Whether a run's folder holds the summary of a finished run.
+pub fn finished(folder: &std::path::Path) -> bool {
+    std::fs::read_to_string(folder.join(kiln::run::SUMMARY_FILE))
+        .ok()
+        .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+        .is_some_and(|j| j["complete"] == serde_json::Value::Bool(true))
+}

@@ -4,8 +4,6 @@
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::Arc;
 
 use kiln::render::plot::{line_plot, Series};
 use kiln::study::{measured, prediction, study_cases};
@@ -46,15 +44,7 @@ pub fn study(args: StudyArgs) -> Result<ExitCode, Box<dyn std::error::Error>> {
     if !args.cases.is_empty() {
         cases.retain(|c| args.cases.iter().any(|a| a == c.name));
     }
-    let name = text
-        .parse::<toml::Table>()
-        .ok()
-        .and_then(|t| t.get("name").and_then(|n| n.as_str()).map(str::to_owned))
-        .unwrap_or_else(|| "study".into());
-    let dir = args
-        .out
-        .clone()
-        .unwrap_or_else(|| PathBuf::from("out").join(format!("{name}_study")));
+    let dir = super::default_folder(&text, "study", args.out.as_deref());
     // Every case is validated before anything runs.
     let mut scenes = Vec::new();
     for case in &cases {
@@ -67,20 +57,13 @@ pub fn study(args: StudyArgs) -> Result<ExitCode, Box<dyn std::error::Error>> {
     }
     std::fs::create_dir_all(&dir)?;
     let ctx = kiln::gpu::GpuContext::new()?;
-    let interrupt = Arc::new(AtomicBool::new(false));
-    let flag = interrupt.clone();
-    ctrlc::set_handler(move || flag.store(true, Ordering::Relaxed))?;
+    let interrupt = super::interrupt_flag()?;
     for (k, (case, scene)) in scenes.iter().enumerate() {
-        if measured(&scene.output).0.is_some() {
+        if super::finished(&scene.output) {
             println!("[{}/{}] {case}: done earlier", k + 1, scenes.len());
             continue;
         }
-        let opts = kiln::run::RunOptions {
-            resume: kiln::run::has_state(scene).then_some(kiln::run::Resume::Latest),
-            interrupt: Some(interrupt.clone()),
-            progress: !args.quiet,
-            ..Default::default()
-        };
+        let opts = super::continuing(scene, &interrupt, args.quiet);
         let s = kiln::run::run_scene(&ctx, scene, &opts)?;
         println!(
             "[{}/{}] {case}: {} steps, {} particles, {:.1} s wall",

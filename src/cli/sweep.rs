@@ -3,8 +3,6 @@
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::Arc;
 
 use kiln::sweep::collect::{collect, SweepIndex};
 use kiln::sweep::SweepPlan;
@@ -45,16 +43,7 @@ pub fn sweep(args: SweepArgs) -> Result<ExitCode, Box<dyn std::error::Error>> {
         .as_deref()
         .ok_or("give a scenario with a [sweep] table")?;
     let plan = SweepPlan::load(scenario)?;
-    let name = plan
-        .base
-        .parse::<toml::Table>()
-        .ok()
-        .and_then(|t| t.get("name").and_then(|n| n.as_str()).map(str::to_owned))
-        .unwrap_or_else(|| "sweep".into());
-    let dir = args
-        .out
-        .clone()
-        .unwrap_or_else(|| PathBuf::from("out").join(format!("{name}_sweep")));
+    let dir = super::default_folder(&plan.base, "sweep", args.out.as_deref());
     // Every variant is validated before anything runs or is written.
     let scenes = plan.scenes(&dir)?;
     for (_, scene, _) in &scenes {
@@ -75,13 +64,11 @@ pub fn sweep(args: SweepArgs) -> Result<ExitCode, Box<dyn std::error::Error>> {
         return Ok(ExitCode::SUCCESS);
     }
     let ctx = kiln::gpu::GpuContext::new()?;
-    let interrupt = Arc::new(AtomicBool::new(false));
-    let flag = interrupt.clone();
-    ctrlc::set_handler(move || flag.store(true, Ordering::Relaxed))?;
+    let interrupt = super::interrupt_flag()?;
     let start = std::time::Instant::now();
     let mut particle_steps = 0.0;
     for (k, (variant, scene, _)) in scenes.iter().enumerate() {
-        if finished(&scene.output) {
+        if super::finished(&scene.output) {
             println!(
                 "[{}/{}] {}: done earlier",
                 k + 1,
@@ -90,12 +77,7 @@ pub fn sweep(args: SweepArgs) -> Result<ExitCode, Box<dyn std::error::Error>> {
             );
             continue;
         }
-        let opts = kiln::run::RunOptions {
-            resume: kiln::run::has_state(scene).then_some(kiln::run::Resume::Latest),
-            interrupt: Some(interrupt.clone()),
-            progress: !args.quiet,
-            ..Default::default()
-        };
+        let opts = super::continuing(scene, &interrupt, args.quiet);
         match kiln::run::run_scene(&ctx, scene, &opts) {
             Ok(s) => {
                 particle_steps += s.particles as f64 * s.steps as f64;
@@ -124,14 +106,6 @@ pub fn sweep(args: SweepArgs) -> Result<ExitCode, Box<dyn std::error::Error>> {
     );
     report(&dir, args.observable.as_deref())?;
     Ok(ExitCode::SUCCESS)
-}
-
-/// Whether a variant's folder holds the summary of a finished run.
-fn finished(folder: &Path) -> bool {
-    std::fs::read_to_string(folder.join(kiln::run::SUMMARY_FILE))
-        .ok()
-        .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
-        .is_some_and(|j| j["complete"] == serde_json::Value::Bool(true))
 }
 
 /// Variants as scenario files, and `k` jobs over them: `jobs.txt` (a line per job, for GNU

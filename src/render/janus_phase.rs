@@ -129,6 +129,13 @@ fn serves(mut s: JanusSystem, role: JanusRole, steps: usize) -> bool {
     })
 }
 
+fn table_5_systems() -> Vec<(String, JanusSystem)> {
+    TABLE_5
+        .iter()
+        .map(|(l, v)| (l.to_string(), JanusSystem::from_row(*v)))
+        .collect()
+}
+
 fn table_5_role(label: &str) -> JanusRole {
     if "abc".contains(label) {
         JanusRole::Extractant
@@ -140,10 +147,7 @@ fn table_5_role(label: &str) -> JanusRole {
 /// Fig. 23: per Table 5 system, the Janus density and size ratios (α_J, β_J) for which some
 /// face energies make it act (shaded), with the chosen particle marked.
 pub fn janus_density_size_diagram(path: &Path) -> Result<(), PlotError> {
-    let systems: Vec<(String, JanusSystem)> = TABLE_5
-        .iter()
-        .map(|(l, v)| (l.to_string(), JanusSystem::from_row(*v)))
-        .collect();
+    let systems = table_5_systems();
     let shades: Vec<_> = systems
         .iter()
         .map(|(l, s)| {
@@ -189,10 +193,7 @@ pub fn janus_density_size_diagram(path: &Path) -> Result<(), PlotError> {
 /// Fig. 24: per Table 5 system at its chosen α_J, β_J, the face energies (φ_A, φ_B) that make
 /// it act (shaded), with the chosen faces marked.
 pub fn janus_face_energy_diagram(path: &Path) -> Result<(), PlotError> {
-    let systems: Vec<(String, JanusSystem)> = TABLE_5
-        .iter()
-        .map(|(l, v)| (l.to_string(), JanusSystem::from_row(*v)))
-        .collect();
+    let systems = table_5_systems();
     let shades: Vec<_> = systems
         .iter()
         .map(|(l, s)| {

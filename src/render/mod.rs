@@ -550,7 +550,7 @@ fn annotate(
             y += 30 + h as i64 + 24;
         }
         Coloring::Orientation => {
-            for (k, name) in ["face +z", "face -z"].iter().enumerate() {
+            for (k, name) in ["face A (+z)", "face B (-z)"].iter().enumerate() {
                 text::fill(img, x, y, 18, 18, JANUS_COLOURS[k]);
                 text::draw_text(img, x + 26, y + 1, 2, [0, 0, 0], name);
                 y += 28;
