@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Runs one peer drum (LIGGGHTS, from ../shared/peers) and kiln's bench on the same drum, one
+# Runs one peer drum (LIGGGHTS, the inputs in bench/peers) and kiln's bench on the same drum, one
 # after the other on the same machine, and prints both throughputs and their ratio.
 #   bash scripts/peer_bench.sh [d40|d80] [nsettle] [nprod] [ranks]
 # Defaults follow the peers' protocol for D40 (30000 settling steps, 100000 timed) on 2 MPI
@@ -10,7 +10,7 @@ nsettle=${2:-30000}
 nprod=${3:-100000}
 ranks=${4:-2}
 here=$(cd "$(dirname "$0")/.." && pwd)
-peers=${PEERS:-$here/../shared/peers}
+peers=${PEERS:-$here/bench/peers}
 case $case_name in
     d40) dd=40; radius=0.08 ;;
     d80) dd=80; radius=0.16 ;;

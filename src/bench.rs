@@ -1,4 +1,4 @@
-//! `kiln bench`: throughput of the rotating drums the peer codes run (../shared/peers):
+//! `kiln bench`: throughput of the rotating drums the peer codes run (bench/peers):
 //! 4 mm spheres, ρ = 1000 kg/m³, E = 30 MPa, ν = 0.3, μ = 0.35, half full, 5 rpm, periodic
 //! along the axis, dt = 1e-5 s. Same protocol as the peers: settle with the drum at rest
 //! (untimed), then rotate and time the production steps. Like the peers' Hertz–Mindlin with
@@ -347,7 +347,7 @@ pub fn run_bench(args: &BenchArgs) -> Result<(), Box<dyn std::error::Error>> {
             );
         }
     }
-    println!("peers on this machine (../shared/peers/README.md, 2 MPI ranks): LIGGGHTS 5.7e6 (D40), 5.5e6 (D80); LAMMPS 3.7e6-5.7e6 (D40)");
+    println!("peers on this 2-core machine, measured side by side (2 MPI ranks): LIGGGHTS 7.0e6-8.8e6 particle-steps/s (D40, D80x16)");
     println!("to run a peer side by side: bash scripts/peer_bench.sh d40");
     Ok(())
 }
