@@ -34,6 +34,10 @@ pub struct BenchArgs {
     /// Also time each pass on its own after the production run.
     #[arg(long)]
     pub profile: bool,
+    /// naga's runtime checks in the kernels: on (as every run), off, or both (each case run
+    /// with and then without them, side by side: what the bounds checks cost).
+    #[arg(long, default_value = "on", value_parser = ["on", "off", "both"])]
+    pub shader_checks: String,
     /// Time rendering 100 000 particles at 1920×1080 instead of the drums.
     #[arg(long)]
     pub render: bool,
@@ -276,7 +280,7 @@ pub fn bench_render(ctx: &GpuContext) -> Result<(), Box<dyn std::error::Error>> 
 
 /// Runs the requested cases and prints a table.
 pub fn run_bench(args: &BenchArgs) -> Result<(), Box<dyn std::error::Error>> {
-    let ctx = GpuContext::new()?;
+    let mut ctx = GpuContext::new()?;
     println!("kiln bench on {}", ctx.describe());
     if args.render {
         return bench_render(&ctx);
@@ -290,11 +294,28 @@ pub fn run_bench(args: &BenchArgs) -> Result<(), Box<dyn std::error::Error>> {
         "case", "N", "walls", "steps", "dt [s]", "wall [s]", "p-steps/s", "rebuilds", "contacts/p"
     );
     let mut results: Vec<(&str, BenchResult)> = Vec::new();
-    for case in &args.cases {
+    let checks: &[bool] = match args.shader_checks.as_str() {
+        "off" => &[false],
+        "both" => &[true, false],
+        _ => &[true],
+    };
+    let runs = args
+        .cases
+        .iter()
+        .flat_map(|case| checks.iter().map(move |&c| (case, c)));
+    for (case, with_checks) in runs {
         let (d, l, physics) = case_geometry(case).ok_or_else(|| format!("unknown bench case \"{case}\"; known: d40, d40heat, d40adhesion, d40orientation, d40janus, d80, d80l16"))?;
         let text = drum_scene_text(d, l, physics, args.settle, args.steps);
         let scene = parse_scene(&text, Path::new(&format!("<bench {case}>")))?;
+        ctx.shader_checks = with_checks;
         let r = bench_case(&ctx, &scene, args.profile)?;
+        if !with_checks {
+            println!(
+                "{:<14} {:>7} {:>6} {:>7} {:>8.0e} {:>9.2} {:>14.3e}   (without shader runtime checks)",
+                case, r.particles, r.wall_particles, r.steps, r.dt, r.seconds, r.particle_steps_per_second()
+            );
+            continue;
+        }
         println!(
             "{:<14} {:>7} {:>6} {:>7} {:>8.0e} {:>9.2} {:>14.3e} {:>9} {:>10.2}",
             case,

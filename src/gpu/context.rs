@@ -17,6 +17,9 @@ pub struct GpuContext {
     pub queue: wgpu::Queue,
     pub info: wgpu::AdapterInfo,
     pub limits: wgpu::Limits,
+    /// Compile kernels with naga's runtime checks (bounds checks, loop bounds); off only for
+    /// `kiln bench --shader-checks` to measure what they cost.
+    pub shader_checks: bool,
 }
 
 impl GpuContext {
@@ -46,6 +49,7 @@ impl GpuContext {
             queue,
             info: adapter.get_info(),
             limits,
+            shader_checks: true,
         })
     }
 

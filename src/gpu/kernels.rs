@@ -460,7 +460,8 @@ impl Index<Kernel> for KernelBindGroups {
 }
 
 impl GpuKernels {
-    pub fn new(device: &wgpu::Device, constants: KernelConstants) -> Self {
+    /// The kernels of `constants`, with naga's runtime checks unless `checks` is false.
+    pub fn new(device: &wgpu::Device, constants: KernelConstants, checks: bool) -> Self {
         let clock_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("clock"),
             entries: &[wgpu::BindGroupLayoutEntry {
@@ -484,7 +485,20 @@ impl GpuKernels {
                     label: Some(spec.entry),
                     source: wgpu::ShaderSource::Wgsl(source.into()),
                 };
-                let module = device.create_shader_module(desc);
+                let module = if checks {
+                    device.create_shader_module(desc)
+                } else {
+                    // SAFETY: the kernels' indices are bounded by construction (slot and cell
+                    // indices from the counts they were built with) and the tests run with the
+                    // checks on, where an out-of-range access is clamped; only `kiln bench
+                    // --shader-checks off|both` compiles them without, to measure the checks.
+                    unsafe {
+                        device.create_shader_module_trusted(
+                            desc,
+                            wgpu::ShaderRuntimeChecks::unchecked(),
+                        )
+                    }
+                };
                 let entries: Vec<_> = file_bindings(spec)
                     .into_iter()
                     .enumerate()

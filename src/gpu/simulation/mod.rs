@@ -105,7 +105,7 @@ impl<'a> GpuSimulation<'a> {
             scene.tracks_orientation(),
         );
         let gpu_state = GpuState::new(device, &params, &model, state, constants.adhesion);
-        let kernels = GpuKernels::new(device, constants);
+        let kernels = GpuKernels::new(device, constants, ctx.shader_checks);
         let bind_groups = kernels.bind(device, &gpu_state.buffers);
         let clock_stride = StepClock::min_size()
             .get()
