@@ -218,3 +218,35 @@ fn a_faces_own_friction_sets_an_oblique_impacts_spin_on_the_gpu_as_on_the_cpu() 
     // against 46.9 rad/s (the contact slides only part of the time).
     assert!(spins[1] < 0.85 * spins[0], "{spins:?}");
 }
+
+#[test]
+fn a_segregated_start_disperses_the_janus_helpers_through_both_halves() {
+    // System b: small left, large right, Janus particles among both (a band of their own
+    // starts as one bonded cluster that rides the surface).
+    let scene =
+        kiln::scene::load_scene(std::path::Path::new("scenarios/janus/system_b.toml")).unwrap();
+    let p = kiln::setup::initial_particles(&scene).unwrap();
+    let janus = scene
+        .species
+        .iter()
+        .position(|s| s.janus.is_some())
+        .unwrap() as u32;
+    let side = |b: u32, left: bool| {
+        (0..p.n_free)
+            .filter(|&i| p.body[i] == b && (p.position[i].x < 0.0) == left)
+            .count()
+    };
+    let (j_left, j_right) = (side(janus, true), side(janus, false));
+    assert!(
+        side(0, true) > 10 * side(0, false),
+        "small particles start on the left"
+    );
+    assert!(
+        side(1, false) > 10 * side(1, true),
+        "large particles start on the right"
+    );
+    assert!(
+        j_left > 0 && j_right > 0 && j_left.min(j_right) * 4 > j_left.max(j_right),
+        "Janus {j_left} left, {j_right} right"
+    );
+}

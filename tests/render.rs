@@ -408,3 +408,22 @@ fn the_walls_temperature_scale_spans_t0_to_tw_whatever_the_bed() {
     assert!(bed[0] > 150 && bed[1] > 150, "bed scale: {bed:?}");
     assert!(walls[0] < 120 && walls[1] < 120, "walls scale: {walls:?}");
 }
+
+#[test]
+fn a_small_image_is_drawn_with_its_legend_clipped() {
+    // 64 px is the smallest side a scenario may ask for: the legend's own width (170 px) is
+    // more than a third of the image and must give way, not panic.
+    let ctx = common::gpu();
+    let state = pair_state([DQuat::IDENTITY; 2], [DVec3::ZERO; 2]);
+    for (w, h) in [(64, 64), (400, 300)] {
+        let opts = RenderOptions {
+            width: w,
+            height: h,
+            ..Default::default()
+        };
+        let img = Renderer::new(&ctx)
+            .render(&ctx, &two_species_scene(), &state, &opts)
+            .unwrap();
+        assert_eq!((img.width(), img.height()), (w, h));
+    }
+}

@@ -59,7 +59,12 @@ fn legend_width(scene: &Scene, opts: &RenderOptions) -> u32 {
             .saturating_sub(26),
         _ => 0,
     };
-    (12 + 26 + longest + 10).clamp(LEGEND_WIDTH, opts.width / 3)
+    // At least the legend's own width, at most a third of the image — unless the image is too
+    // narrow for even that, where the third wins (a small image's legend is clipped, not a
+    // panic).
+    (12 + 26 + longest + 10)
+        .max(LEGEND_WIDTH)
+        .min((opts.width / 3).max(1))
 }
 
 /// The compiled render pipeline, reused for every image.

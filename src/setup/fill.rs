@@ -430,9 +430,10 @@ fn planned_species_counts(scene: &Scene, container: &Container) -> Vec<usize> {
 
 /// The lattice fill: a jittered hexagonal lattice of spacing 1.05 d, lowest sites first, its
 /// species handed out by the arrangement. A left/right start of species of different sizes
-/// lays each species on a lattice of its own size in its own band of x (species 0 leftmost,
-/// bands by cumulative volume share), so that a bed of many small particles beside few large
-/// ones is as dense as either alone (the reference's segregated starts, chapters 3–4).
+/// lays each plain species on a lattice of its own size in its own band of x (species 0
+/// leftmost, bands by cumulative volume share), so that a bed of many small particles beside
+/// few large ones is as dense as either alone (the reference's segregated starts, chapters
+/// 3–4); Janus species are dispersed through the bands they fit.
 fn lattice_fill(
     scene: &Scene,
     container: &Container,
@@ -471,14 +472,54 @@ fn lattice_fill(
                 xs[((q * xs.len() as f64) as usize).min(xs.len() - 1)]
             }
         };
+        // Janus species are helpers, dispersed through the bands of the plain species (the
+        // reference segregates the binary pair left/right; a helper band would start as one
+        // bonded cluster): each band takes a share of the helpers on sites of its own lattice
+        // they fit (a helper no larger than the band's particles).
+        let helper = |s: usize| scene.species[s].janus.is_some();
+        let plain_share: f64 = (0..counts.len())
+            .filter(|&s| !helper(s))
+            .map(|s| scene.species[s].share)
+            .sum();
+        let mut extra = vec![Vec::new(); counts.len()];
+        for j in (0..counts.len()).filter(|&s| helper(s) && counts[s] > 0) {
+            let rj = scene.species[j].radius;
+            let hosts: Vec<usize> = (0..counts.len())
+                .filter(|&s| !helper(s) && counts[s] > 0)
+                .filter(|&s| scene.species[s].radius >= rj * (1.0 - 1e-9))
+                .collect();
+            let host_share: f64 = hosts.iter().map(|&s| scene.species[s].share).sum();
+            if hosts.is_empty() {
+                return Err(FillError::TooFull {
+                    sites: 0,
+                    wanted: counts[j],
+                });
+            }
+            let mut left = counts[j];
+            for (k, &s) in hosts.iter().enumerate() {
+                let take = if k + 1 == hosts.len() {
+                    left
+                } else {
+                    ((counts[j] as f64 * scene.species[s].share / host_share).round() as usize)
+                        .min(left)
+                };
+                left -= take;
+                extra[s].push((j as u32, take));
+            }
+        }
         let mut rng = SplitMix(scene.fill.seed);
         let (mut sites, mut species) = (Vec::new(), Vec::new());
         let mut from = 0.0;
         for (s, &n) in counts.iter().enumerate() {
-            let share = scene.species[s].share;
+            if helper(s) {
+                continue;
+            }
+            let share = scene.species[s].share / plain_share;
             let (x0, x1) = (quantile(from), quantile(from + share));
             from += share;
-            if n == 0 {
+            let helpers: usize = extra[s].iter().map(|e| e.1).sum();
+            let n_band = n + helpers;
+            if n_band == 0 {
                 continue;
             }
             let ds = 2.0 * scene.species[s].radius;
@@ -488,18 +529,30 @@ fn lattice_fill(
                 // reaches into the neighbouring band's lattice.
                 .filter(|p| p.x - 0.55 * ds >= x0 && p.x + 0.55 * ds < x1)
                 .collect();
-            if band.len() < n {
+            if band.len() < n_band {
                 return Err(FillError::TooFull {
                     sites: band.len(),
-                    wanted: n,
+                    wanted: n_band,
                 });
             }
-            band.truncate(n);
+            band.truncate(n_band);
             for p in &mut band {
                 p.x += rng.symmetric() * scene.fill.jitter * ds;
                 p.y += rng.symmetric() * scene.fill.jitter * ds;
             }
-            species.extend(std::iter::repeat_n(s as u32, n));
+            // The band's species, then its helpers, shuffled over its sites.
+            let mut kinds: Vec<u32> = std::iter::repeat_n(s as u32, n)
+                .chain(
+                    extra[s]
+                        .iter()
+                        .flat_map(|&(j, k)| std::iter::repeat_n(j, k)),
+                )
+                .collect();
+            for i in (1..kinds.len()).rev() {
+                let k = (rng.next_u64() % (i as u64 + 1)) as usize;
+                kinds.swap(i, k);
+            }
+            species.extend(kinds);
             sites.extend(band);
         }
         return Ok((sites, species));
