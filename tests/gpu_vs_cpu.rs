@@ -155,10 +155,27 @@ fn small_drum_settling_and_tumbling_matches_cpu_reference() {
         "positions differ by up to {worst:e} m after {window} steps"
     );
 
-    // Statistics after settling and tumbling: kinetic energy and bed height.
+    // Statistics after settling and tumbling: kinetic energy (averaged over the second half of
+    // the tumbling, every 100 steps) and bed height.
     let end = scene.time.total_steps;
-    cpu.advance_to(end);
-    gpu.advance_to(end).unwrap();
+    let from = end - (end - scene.time.settle_steps) / 2;
+    let (mut ke_gpu, mut ke_cpu, mut samples) = (0.0, 0.0, 0.0);
+    let (mut contacts_gpu, mut contacts_cpu) = (0.0, 0.0);
+    let mut at = window;
+    while at < end {
+        at = (at + 100).min(end);
+        cpu.advance_to(at);
+        gpu.advance_to(at).unwrap();
+        if at > from {
+            let (g, c) = (gpu.stats(), cpu.stats());
+            ke_gpu += g.kinetic_translational;
+            ke_cpu += c.kinetic_translational;
+            contacts_gpu += g.contacts as f64;
+            contacts_cpu += c.contacts as f64;
+            samples += 1.0;
+        }
+    }
+    let (ke_gpu, ke_cpu) = (ke_gpu / samples, ke_cpu / samples);
     let gs = gpu.stats();
     let cs = cpu.stats();
     assert_eq!(gs.step, cs.step);
@@ -179,15 +196,13 @@ fn small_drum_settling_and_tumbling_matches_cpu_reference() {
         cs.com_x
     );
     // Kinetic energy of the bed: by now the two runs have diverged chaotically (f32 against f64
-    // rounding, amplified in every avalanche), so it is compared as a bed statistic, within
-    // 10 % (measured 2.5 %; a bed of ~150 moving particles fluctuates by several %).
-    assert!(
-        rel(gs.kinetic_translational, cs.kinetic_translational) < 0.1,
-        "KE {} vs {}",
-        gs.kinetic_translational,
-        cs.kinetic_translational
-    );
-    let contacts = (gs.contacts as f64, cs.contacts as f64);
+    // rounding, amplified in every avalanche), so it is compared as a bed statistic — its mean
+    // over the second half of the tumbling — within 10 % (a single instant of a bed of ~150
+    // moving particles fluctuates by 10-25 % between the two).
+    eprintln!("mean KE over {samples} samples: GPU {ke_gpu:.4e}, CPU {ke_cpu:.4e} J");
+    assert!(rel(ke_gpu, ke_cpu) < 0.1, "mean KE {ke_gpu} vs {ke_cpu}");
+    // Open contacts, likewise their mean (an instant differs by up to 12 %).
+    let contacts = (contacts_gpu / samples, contacts_cpu / samples);
     eprintln!("drum at step {end}: GPU com ({:.5}, {:.5}) KE {:.3e} contacts {}; CPU com ({:.5}, {:.5}) KE {:.3e} contacts {}", gs.com_x, gs.com_y, gs.kinetic_translational, gs.contacts, cs.com_x, cs.com_y, cs.kinetic_translational, cs.contacts);
     assert!(rel(contacts.0, contacts.1) < 0.1, "contacts {contacts:?}");
 }

@@ -548,7 +548,7 @@ fn lattice_fill(
                         .flat_map(|&(j, k)| std::iter::repeat_n(j, k)),
                 )
                 .collect();
-            for i in (1..kinds.len()).rev() {
+            for i in (1..kinds.len()).rev().take_while(|_| helpers > 0) {
                 let k = (rng.next_u64() % (i as u64 + 1)) as usize;
                 kinds.swap(i, k);
             }
