@@ -54,9 +54,20 @@ pub fn binary_ratios(alpha: f64, beta: f64, phi: f64) -> (f64, f64) {
 /// Eq. 3.1 over a pair of body types of the table: Γ of the pair (its mixing or wall rule),
 /// R* of the two radii, and the lighter particle's mass (the wall is immovable).
 pub fn table_bond_number(table: &PairTable, a: usize, b: usize, gravity: f64) -> f64 {
+    face_bond_number(table, (a, a), (b, b), gravity)
+}
+
+/// [`table_bond_number`] between face `fa` of body type `a` and face `fb` of `b`, given as
+/// (body type, face): a Janus species' face B has its own Γ.
+pub fn face_bond_number(
+    table: &PairTable,
+    (a, fa): (usize, usize),
+    (b, fb): (usize, usize),
+    gravity: f64,
+) -> f64 {
     let (ba, bb) = (table.body(a), table.body(b));
     let r_star = effective_radius(ba.radius, bb.radius);
-    2.0 * std::f64::consts::PI * table.pair(a, b).surface_energy * r_star
+    2.0 * std::f64::consts::PI * table.face_pair(fa, fb).surface_energy * r_star
         / (gravity * ba.mass.min(bb.mass))
 }
 
@@ -78,16 +89,12 @@ pub fn scene_bond_numbers(scene: &Scene) -> Vec<(String, f64)> {
     };
     let mut out = Vec::new();
     for (a, b) in table.contact_pairs() {
-        let (ba, bb) = (table.body(a), table.body(b));
-        let r_star = effective_radius(ba.radius, bb.radius);
         for fa in table.faces_of(a) {
             for fb in table.faces_of(b) {
                 if a == b && fb < fa {
                     continue; // A-B and B-A of one species are the same pair
                 }
-                let bo =
-                    2.0 * std::f64::consts::PI * table.face_pair(fa, fb).surface_energy * r_star
-                        / (g * ba.mass.min(bb.mass));
+                let bo = face_bond_number(table, (a, fa), (b, fb), g);
                 if bo > 0.0 {
                     out.push((format!("{}-{}", face_name(a, fa), face_name(b, fb)), bo));
                 }
