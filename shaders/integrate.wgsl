@@ -1,5 +1,5 @@
-// Pass "integrate": each free particle sums its slots' forces and torques in slot order
-// (deterministic), then takes a leapfrog step of translation, rotation and orientation.
+// Pass "integrate": each free particle adds to its owned pairs' sum the shares of the pairs it
+// is partner of, by owner id (deterministic), then takes a leapfrog step of translation, rotation and orientation.
 // Wall particles are placed on the rotating container instead.
 
 // Kelvin collected in a temperature's small term before it joins the large one: increments
@@ -35,27 +35,31 @@ fn integrate(@builtin(global_invocation_id) gid: vec3<u32>) {
         omega[i] = vec4<f32>(0.0, 0.0, -clock.wall_omega, 0.0);
         return;
     }
-    var force = vec3<f32>(0.0);
-    var torque = vec3<f32>(0.0);
-    // Each listed slot of i holds its contact's effect on i (written by the contact's owner);
-    // summed in slot order, so the result is deterministic.
-    var contacts = 0.0;
-    var deepest = 0.0;
+    // The owned pairs' sum (contact_forces), then the shares of the pairs that list i as
+    // partner, in owner order: the same order every run.
+    let own_f = own_effect[3u * i];
+    let own_t = own_effect[3u * i + 1u];
+    var force = own_f.xyz;
+    var torque = own_t.xyz;
+    var contacts = own_t.w;
+    var deepest = own_f.w;
     var heat = vec2<f32>(0.0); // (sum Q, sum Hc)
-    let count = nbr_count[i];
-    for (var s = 0u; s < count; s = s + 1u) {
-        let f = slot_force[slot_index(i, s)];
-        let t = slot_torque[slot_index(i, s)];
-        force = force + f.xyz;
-        torque = torque + t.xyz;
-        contacts = contacts + t.w;
+    if (MODEL_HEAT) {
+        heat = own_effect[3u * i + 2u].xy;
+    }
+    for (var r = ref_start[i]; r < ref_start[i + 1u]; r = r + 1u) {
+        let p = ref_pair[r];
+        let f = pair_force[p];
+        force = force - f.xyz;
+        torque = torque + pair_torque[p].xyz;
         deepest = max(deepest, f.w);
         if (MODEL_HEAT) {
-            heat = heat + slot_heat[slot_index(i, s)];
+            let h = pair_heat[p];
+            heat = heat + vec2<f32>(-h.x, h.y);
         }
     }
     if (MODEL_PLANES) {
-        // The planar walls' effect (plane_contacts.wgsl), after the slots, as on the CPU.
+        // The planar walls' effect (plane_contacts.wgsl), after the pairs, as on the CPU.
         let f = plane_effect[3u * i];
         let t = plane_effect[3u * i + 1u];
         force = force + f.xyz;

@@ -1,19 +1,32 @@
-// Passes "build_neighbors" and "carry_history": Verlet lists with a skin, sorted by particle
-// id, and the per-contact history carried from the old lists to the new ones by pair.
+// Passes of a list rebuild, after the binning: "count_neighbors", "scan_neighbors",
+// "fill_neighbors", "link_partners" and "carry_history". Verlet pairs with a skin, stored once
+// per pair (pair-major): free particle i owns its pairs with every higher id (walls included),
+// sorted by partner, at pair_start[i] .. pair_start[i + 1]; and lists, at ref_start[i] ..
+// ref_start[i + 1], the pairs whose partner it is, by owner id. Each contact's history is
+// carried from the old pairs to the new ones by pair.
 
-@compute @workgroup_size(WORKGROUP_SIZE)
-fn build_neighbors(@builtin(global_invocation_id) gid: vec3<u32>) {
-    let i = gid.x;
-    if (i >= params.n_free) {
-        return;
-    }
+struct NeighborCounts {
+    owned: u32,   // higher ids within reach: pairs i owns
+    lower: u32,   // lower ids within reach (all free): pairs i gathers from
+}
+
+// Visits i's neighbours within reach (r_i + r_j + skin). With `fill`, writes the owned ones
+// into pair_partner_new from pair_start_new[i] and the lower ones (their ids, for
+// `link_partners` to replace by pair indices) into ref_pair from ref_start[i], each sorted by id
+// by insertion. The same positions give the same counts in both passes, and the host has made
+// room for them (`scan_neighbors` totals) before the filling pass runs.
+fn visit_neighbors(i: u32, fill: bool) -> NeighborCounts {
     let pi = pos[i];
     let ci = pos_cell[i].xyz;
     let home = cell_coords(ci);
     let dims = vec3<i32>(params.grid_dims);
-    var list: array<u32, MAX_NEIGHBORS>;
-    var count = 0u;
-    var found = 0u;
+    var counts = NeighborCounts(0u, 0u);
+    var owned_base = 0u;
+    var lower_base = 0u;
+    if (fill) {
+        owned_base = pair_start_new[i];
+        lower_base = ref_start[i];
+    }
     // A periodic axis of fewer than 3 cells would visit a cell twice: scan its distinct cells.
     var dz_lo = -1;
     var dz_hi = 1;
@@ -50,34 +63,119 @@ fn build_neighbors(@builtin(global_invocation_id) gid: vec3<u32>) {
                     if (dot(d, d) >= reach * reach) {
                         continue;
                     }
-                    found = found + 1u;
-                    if (count == MAX_NEIGHBORS) {
-                        continue;
+                    if (j > i) {
+                        if (fill) {
+                            var at = counts.owned;
+                            while (at > 0u && pair_partner_new[owned_base + at - 1u] > j) {
+                                pair_partner_new[owned_base + at] = pair_partner_new[owned_base + at - 1u];
+                                at = at - 1u;
+                            }
+                            pair_partner_new[owned_base + at] = j;
+                        }
+                        counts.owned = counts.owned + 1u;
+                    } else {
+                        if (fill) {
+                            var at = counts.lower;
+                            while (at > 0u && ref_pair[lower_base + at - 1u] > j) {
+                                ref_pair[lower_base + at] = ref_pair[lower_base + at - 1u];
+                                at = at - 1u;
+                            }
+                            ref_pair[lower_base + at] = j;
+                        }
+                        counts.lower = counts.lower + 1u;
                     }
-                    // Insertion keeps the list sorted by id.
-                    var at = count;
-                    while (at > 0u && list[at - 1u] > j) {
-                        list[at] = list[at - 1u];
-                        at = at - 1u;
-                    }
-                    list[at] = j;
-                    count = count + 1u;
                 }
             }
         }
     }
-    if (found > MAX_NEIGHBORS) {
-        atomicMax(&flags[0], found);
+    return counts;
+}
+
+@compute @workgroup_size(WORKGROUP_SIZE)
+fn count_neighbors(@builtin(global_invocation_id) gid: vec3<u32>) {
+    let i = gid.x;
+    if (i >= params.n_free) {
+        return;
     }
-    var first_owned = count;
-    for (var s = 0u; s < count; s = s + 1u) {
-        nbr_new[slot_index(i, s)] = list[s];
-        if (list[s] > i && first_owned == count) {
-            first_owned = s;
+    let counts = visit_neighbors(i, false);
+    pair_count[i] = counts.owned;
+    ref_count[i] = counts.lower;
+}
+
+const SCAN_THREADS: u32 = 256u;
+var<workgroup> scan_partial: array<vec2<u32>, 256>;
+
+// One workgroup: exclusive prefix sums of the owned and the lower counts into pair_start_new
+// and ref_start (each thread a contiguous chunk; chunk sums scanned in shared memory), and
+// their totals into flags[2] and flags[3], which the host reads to make room.
+@compute @workgroup_size(256)
+fn scan_neighbors(@builtin(local_invocation_id) lid: vec3<u32>) {
+    let t = lid.x;
+    let n = params.n_free;
+    let chunk = (n + SCAN_THREADS - 1u) / SCAN_THREADS;
+    let start = min(t * chunk, n);
+    let end = min(start + chunk, n);
+    var sum = vec2<u32>(0u);
+    for (var i = start; i < end; i = i + 1u) {
+        sum = sum + vec2<u32>(pair_count[i], ref_count[i]);
+    }
+    scan_partial[t] = sum;
+    workgroupBarrier();
+    for (var offset = 1u; offset < SCAN_THREADS; offset = offset * 2u) {
+        var add = vec2<u32>(0u);
+        if (t >= offset) {
+            add = scan_partial[t - offset];
         }
+        workgroupBarrier();
+        scan_partial[t] = scan_partial[t] + add;
+        workgroupBarrier();
     }
-    nbr_count_new[i] = count;
-    nbr_first_owned[i] = first_owned;
+    var running = scan_partial[t] - sum;
+    for (var i = start; i < end; i = i + 1u) {
+        pair_start_new[i] = running.x;
+        ref_start[i] = running.y;
+        running = running + vec2<u32>(pair_count[i], ref_count[i]);
+    }
+    if (t == SCAN_THREADS - 1u) {
+        pair_start_new[n] = scan_partial[t].x;
+        ref_start[n] = scan_partial[t].y;
+        atomicStore(&flags[2], scan_partial[t].x);
+        atomicStore(&flags[3], scan_partial[t].y);
+    }
+}
+
+@compute @workgroup_size(WORKGROUP_SIZE)
+fn fill_neighbors(@builtin(global_invocation_id) gid: vec3<u32>) {
+    let i = gid.x;
+    if (i >= params.n_free) {
+        return;
+    }
+    _ = visit_neighbors(i, true);
+}
+
+// Replaces each lower neighbour id in i's partner listings by the index of the pair (owner
+// that id, partner i): a binary search of the owner's sorted partners (the cut-off is
+// symmetric, so the owner lists i).
+@compute @workgroup_size(WORKGROUP_SIZE)
+fn link_partners(@builtin(global_invocation_id) gid: vec3<u32>) {
+    let i = gid.x;
+    if (i >= params.n_free) {
+        return;
+    }
+    for (var r = ref_start[i]; r < ref_start[i + 1u]; r = r + 1u) {
+        let owner = ref_pair[r];
+        var lo = pair_start_new[owner];
+        var hi = pair_start_new[owner + 1u];
+        while (lo < hi) {
+            let mid = (lo + hi) / 2u;
+            if (pair_partner_new[mid] < i) {
+                lo = mid + 1u;
+            } else {
+                hi = mid;
+            }
+        }
+        ref_pair[r] = lo;
+    }
 }
 
 @compute @workgroup_size(WORKGROUP_SIZE)
@@ -86,42 +184,26 @@ fn carry_history(@builtin(global_invocation_id) gid: vec3<u32>) {
     if (i >= params.n_free) {
         return;
     }
-    let old_count = nbr_count[i];
-    var old_s = 0u;
-    for (var s = 0u; s < nbr_count_new[i]; s = s + 1u) {
-        let j = nbr_new[slot_index(i, s)];
-        let slot = slot_index(i, s);
-        if (j < i) {
-            continue; // the owner j carries the history and knows this slot
+    let old_end = pair_start[i + 1u];
+    var old_p = pair_start[i];
+    for (var p = pair_start_new[i]; p < pair_start_new[i + 1u]; p = p + 1u) {
+        let j = pair_partner_new[p];
+        // Both lists are sorted: a merge walk finds the pair's old index.
+        while (old_p < old_end && pair_partner[old_p] < j) {
+            old_p = old_p + 1u;
         }
-        // Both lists are sorted: a merge walk finds the pair's old slot.
-        while (old_s < old_count && nbr[slot_index(i, old_s)] < j) {
-            old_s = old_s + 1u;
-        }
-        if (old_s < old_count && nbr[slot_index(i, old_s)] == j) {
-            hist_a_new[slot] = hist_a[slot_index(i, old_s)];
-            hist_b_new[slot] = hist_b[slot_index(i, old_s)];
+        if (old_p < old_end && pair_partner[old_p] == j) {
+            hist_a_new[p] = hist_a[old_p];
+            hist_b_new[p] = hist_b[old_p];
             if (MODEL_ADHESION) {
-                hist_c_new[slot] = hist_c[slot_index(i, old_s)];
+                hist_c_new[p] = hist_c[old_p];
             }
         } else {
-            hist_a_new[slot] = vec4<f32>(0.0);
-            hist_b_new[slot] = vec4<f32>(0.0);
+            hist_a_new[p] = vec4<f32>(0.0);
+            hist_b_new[p] = vec4<f32>(0.0);
             if (MODEL_ADHESION) {
-                hist_c_new[slot] = vec4<f32>(0.0);
+                hist_c_new[p] = vec4<f32>(0.0);
             }
         }
-        // The partner's slot that lists i (the cut-off is symmetric); walls have no lists and
-        // get the sink slot, which nothing reads.
-        var other = spare_slot();
-        if (j < params.n_free) {
-            for (var p = 0u; p < nbr_count_new[j]; p = p + 1u) {
-                if (nbr_new[slot_index(j, p)] == i) {
-                    other = slot_index(j, p);
-                    break;
-                }
-            }
-        }
-        partner[slot] = other;
     }
 }

@@ -36,7 +36,8 @@ pub struct Model {
     /// Per particle: 1 / (ρ c V) [K/J]; zero for walls (held at their temperature) and
     /// without heat.
     pub inverse_heat_capacity: Vec<f64>,
-    /// Neighbour-list capacity per particle.
+    /// Touching pairs a particle's contact queue holds (`contact_forces`; more take a slower
+    /// path, never a wrong one).
     pub max_neighbors: u32,
     /// The scene's planar walls.
     pub planes: Vec<crate::scene::Plane>,
@@ -117,9 +118,22 @@ impl Model {
     }
 }
 
-/// Neighbour-list capacity per free particle: within 1.25 d a dense random packing has about
-/// 10 neighbours, the initial lattice 12, plus wall particles; a large particle among small
-/// ones has up to (r_max/r_min)² more.
+/// Pairs allocated per free particle before a rebuild has counted them. Each pair is stored
+/// once, by its lower id: a dense bed lists about 10 neighbours within 1.25 d (the initial
+/// lattice 12), walls included, so about 5 pairs per particle; a bed that lists more grows the
+/// pair buffers at that rebuild (to [`PAIR_GROWTH`] times what it needs).
+pub const PAIRS_PER_PARTICLE: f64 = 6.0;
+/// Head room of the pair buffers when a rebuild grows them.
+pub const PAIR_GROWTH: f64 = 1.25;
+
+/// Pairs to allocate for `n_free` free particles and `contacts` open contacts to upload.
+pub fn initial_pair_capacity(n_free: u64, contacts: u64) -> u64 {
+    ((PAIRS_PER_PARTICLE * n_free as f64).ceil() as u64).max(contacts) + 1
+}
+
+/// Capacity of a particle's queue of touching pairs: within 1.25 d a dense random packing has
+/// about 10 neighbours, the initial lattice 12, plus wall particles; a large particle among
+/// small ones has up to (r_max/r_min)² more.
 pub fn neighbor_capacity(scene: &Scene) -> u32 {
     let r_min = scene
         .species

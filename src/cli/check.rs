@@ -83,10 +83,10 @@ pub fn check(
 fn print_memory(e: &kiln::gpu::memory::MemoryEstimate, ctx: Option<&kiln::gpu::GpuContext>) {
     use kiln::gpu::memory::{available_host_memory, human_bytes};
     println!(
-        "memory: device {} ({:.0} bytes per free particle; {} neighbour slots each), largest buffer {} {}; host peak about {}{}",
+        "memory: device {} ({:.0} bytes per free particle, with room for {:.1} pairs each; a denser bed grows them), largest buffer {} {}; host peak about {}{}",
         human_bytes(e.device),
         e.device_per_particle(),
-        e.layout.max_neighbors,
+        e.layout.pair_capacity as f64 / e.layout.n_free.max(1) as f64,
         e.largest.0.name(),
         human_bytes(e.largest.1),
         human_bytes(e.host),

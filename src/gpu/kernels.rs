@@ -28,7 +28,10 @@ pub enum Kernel {
     BinCount,
     BinScan,
     BinScatter,
-    BuildNeighbors,
+    CountNeighbors,
+    ScanNeighbors,
+    FillNeighbors,
+    LinkPartners,
     CarryHistory,
     ReducePartial,
     ReduceFinal,
@@ -36,14 +39,17 @@ pub enum Kernel {
 
 impl Kernel {
     /// All kernels, in [`KERNELS`] order.
-    pub const ALL: [Kernel; 10] = [
+    pub const ALL: [Kernel; 13] = [
         Kernel::ContactForces,
         Kernel::PlaneContacts,
         Kernel::Integrate,
         Kernel::BinCount,
         Kernel::BinScan,
         Kernel::BinScatter,
-        Kernel::BuildNeighbors,
+        Kernel::CountNeighbors,
+        Kernel::ScanNeighbors,
+        Kernel::FillNeighbors,
+        Kernel::LinkPartners,
         Kernel::CarryHistory,
         Kernel::ReducePartial,
         Kernel::ReduceFinal,
@@ -94,7 +100,7 @@ use Access::{Read, ReadWrite, Uniform};
 use Buffer as B;
 
 /// Every kernel of the step, indexed by [`Kernel`].
-pub static KERNELS: [KernelSpec; 10] = [
+pub static KERNELS: [KernelSpec; 13] = [
     KernelSpec {
         kernel: Kernel::ContactForces,
         entry: "contact_forces",
@@ -112,17 +118,16 @@ pub static KERNELS: [KernelSpec; 10] = [
             (B::Pairs, Read),
             (B::BodyFaces, Read),
             (B::Quat, Read),
-            (B::Nbr, Read),
-            (B::NbrCount, Read),
-            (B::NbrFirstOwned, Read),
-            (B::Partner, Read),
+            (B::PairStart, Read),
+            (B::PairPartner, Read),
             (B::HistA, ReadWrite),
             (B::HistB, ReadWrite),
             (B::HistC, ReadWrite),
-            (B::SlotForce, ReadWrite),
-            (B::SlotTorque, ReadWrite),
+            (B::PairForce, ReadWrite),
+            (B::PairTorque, ReadWrite),
             (B::Temp, Read),
-            (B::SlotHeat, ReadWrite),
+            (B::PairHeat, ReadWrite),
+            (B::OwnEffect, ReadWrite),
             (B::ContactTimes, ReadWrite),
             (B::Flags, ReadWrite),
         ],
@@ -168,12 +173,14 @@ pub static KERNELS: [KernelSpec; 10] = [
             (B::Omega, ReadWrite),
             (B::Quat, ReadWrite),
             (B::WallRef, Read),
-            (B::NbrCount, Read),
-            (B::SlotForce, Read),
-            (B::SlotTorque, Read),
+            (B::OwnEffect, Read),
+            (B::RefStart, Read),
+            (B::RefPair, Read),
+            (B::PairForce, Read),
+            (B::PairTorque, Read),
             (B::ContactStats, ReadWrite),
             (B::Temp, ReadWrite),
-            (B::SlotHeat, Read),
+            (B::PairHeat, Read),
             (B::PlaneEffect, Read),
         ],
     },
@@ -221,8 +228,8 @@ pub static KERNELS: [KernelSpec; 10] = [
         ],
     },
     KernelSpec {
-        kernel: Kernel::BuildNeighbors,
-        entry: "build_neighbors",
+        kernel: Kernel::CountNeighbors,
+        entry: "count_neighbors",
         source: NEIGHBORS,
         uses_grid: true,
         uses_laws: false,
@@ -233,10 +240,64 @@ pub static KERNELS: [KernelSpec; 10] = [
             (B::PosCell, Read),
             (B::CellStart, Read),
             (B::CellSorted, Read),
-            (B::NbrNew, ReadWrite),
-            (B::NbrCountNew, ReadWrite),
-            (B::NbrFirstOwned, ReadWrite),
+            (B::PairCount, ReadWrite),
+            (B::RefCount, ReadWrite),
+            (B::PairStartNew, ReadWrite),
+            (B::RefStart, ReadWrite),
+            (B::PairPartnerNew, ReadWrite),
+            (B::RefPair, ReadWrite),
+        ],
+    },
+    KernelSpec {
+        kernel: Kernel::ScanNeighbors,
+        entry: "scan_neighbors",
+        source: NEIGHBORS,
+        uses_grid: true,
+        uses_laws: false,
+        uses_clock: false,
+        bindings: &[
+            (B::Params, Uniform),
+            (B::PairCount, Read),
+            (B::RefCount, Read),
+            (B::PairStartNew, ReadWrite),
+            (B::RefStart, ReadWrite),
             (B::Flags, ReadWrite),
+        ],
+    },
+    KernelSpec {
+        kernel: Kernel::FillNeighbors,
+        entry: "fill_neighbors",
+        source: NEIGHBORS,
+        uses_grid: true,
+        uses_laws: false,
+        uses_clock: false,
+        bindings: &[
+            (B::Params, Uniform),
+            (B::Pos, Read),
+            (B::PosCell, Read),
+            (B::CellStart, Read),
+            (B::CellSorted, Read),
+            (B::PairCount, ReadWrite),
+            (B::RefCount, ReadWrite),
+            (B::PairStartNew, ReadWrite),
+            (B::RefStart, ReadWrite),
+            (B::PairPartnerNew, ReadWrite),
+            (B::RefPair, ReadWrite),
+        ],
+    },
+    KernelSpec {
+        kernel: Kernel::LinkPartners,
+        entry: "link_partners",
+        source: NEIGHBORS,
+        uses_grid: true,
+        uses_laws: false,
+        uses_clock: false,
+        bindings: &[
+            (B::Params, Uniform),
+            (B::PairStartNew, Read),
+            (B::PairPartnerNew, Read),
+            (B::RefStart, Read),
+            (B::RefPair, ReadWrite),
         ],
     },
     KernelSpec {
@@ -248,17 +309,16 @@ pub static KERNELS: [KernelSpec; 10] = [
         uses_clock: false,
         bindings: &[
             (B::Params, Uniform),
-            (B::Nbr, Read),
-            (B::NbrCount, Read),
-            (B::NbrNew, Read),
-            (B::NbrCountNew, Read),
+            (B::PairStart, Read),
+            (B::PairPartner, Read),
+            (B::PairStartNew, Read),
+            (B::PairPartnerNew, Read),
             (B::HistA, Read),
             (B::HistB, Read),
             (B::HistC, Read),
             (B::HistANew, ReadWrite),
             (B::HistBNew, ReadWrite),
             (B::HistCNew, ReadWrite),
-            (B::Partner, ReadWrite),
         ],
     },
     KernelSpec {
@@ -302,7 +362,8 @@ pub static KERNELS: [KernelSpec; 10] = [
 /// branch per contact.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct KernelConstants {
-    /// Neighbour-list capacity per particle.
+    /// Contacts a particle's queue of touching pairs holds (`contact_forces`; more take a
+    /// slower path).
     pub max_neighbors: u32,
     /// Some pair yields (elastic–plastic normal law, eqs. 2.7–2.9).
     pub plastic: bool,
@@ -488,7 +549,7 @@ impl GpuKernels {
                 let module = if checks {
                     device.create_shader_module(desc)
                 } else {
-                    // SAFETY: the kernels' indices are bounded by construction (slot and cell
+                    // SAFETY: the kernels' indices are bounded by construction (pair and cell
                     // indices from the counts they were built with) and the tests run with the
                     // checks on, where an out-of-range access is clamped; only `kiln bench
                     // --shader-checks off|both` compiles them without, to measure the checks.

@@ -12,7 +12,9 @@ use crate::scene::{Container, Scene};
 pub struct Layout {
     pub n_free: u64,
     pub n_total: u64,
-    pub max_neighbors: u64,
+    /// Pairs the pair buffers hold (see [`crate::model::initial_pair_capacity`]); they grow at a
+    /// rebuild that lists more.
+    pub pair_capacity: u64,
     pub n_cells: u64,
     pub n_body_types: u64,
     /// Faces of the pair table: the body types and a face B per Janus species.
@@ -24,9 +26,9 @@ pub struct Layout {
 }
 
 impl Layout {
-    /// Contact slots: `max_neighbors` per free particle, and one spare.
-    pub fn slots(&self) -> u64 {
-        self.n_free * self.max_neighbors + 1
+    /// Entries of the per-pair buffers.
+    pub fn pairs(&self) -> u64 {
+        self.pair_capacity.max(1)
     }
 
     /// The layout of a scene with `n_free` free and `n_walls` wall particles, its grid
@@ -56,7 +58,7 @@ impl Layout {
         Layout {
             n_free,
             n_total: n_free + n_walls,
-            max_neighbors: crate::model::neighbor_capacity(scene) as u64,
+            pair_capacity: crate::model::initial_pair_capacity(n_free, 0),
             n_cells: n_cells.min(u64::MAX as f64) as u64,
             n_body_types: scene.pairs.len() as u64,
             n_faces: scene.pairs.n_faces() as u64,
@@ -70,7 +72,7 @@ impl Layout {
 impl Buffer {
     /// Bytes of this buffer as allocated for `l` (every buffer holds at least 16).
     pub fn bytes(self, l: &Layout) -> u64 {
-        let (n, free, slots) = (l.n_total, l.n_free.max(1), l.slots());
+        let (n, free, pairs) = (l.n_total, l.n_free.max(1), l.pairs());
         let stride = |one: usize, two: usize| (two - one) as u64;
         let pair_stride = stride(
             storage_bytes(&vec![PairParams::default(); 1]).len(),
@@ -123,28 +125,31 @@ impl Buffer {
                     0
                 }
             }
-            Buffer::SlotHeat => {
+            Buffer::PairHeat => {
                 if l.heated {
-                    8 * slots
+                    8 * pairs
                 } else {
                     0
                 }
             }
-            Buffer::Nbr | Buffer::NbrNew | Buffer::Partner => 4 * slots,
-            Buffer::NbrCount | Buffer::NbrCountNew | Buffer::NbrFirstOwned => 4 * free,
+            Buffer::PairStart | Buffer::PairStartNew | Buffer::RefStart => 4 * (free + 1),
+            Buffer::PairCount | Buffer::RefCount => 4 * free,
+            Buffer::PairPartner | Buffer::PairPartnerNew | Buffer::RefPair => 4 * pairs,
             Buffer::HistA
             | Buffer::HistB
             | Buffer::HistANew
             | Buffer::HistBNew
-            | Buffer::SlotForce
-            | Buffer::SlotTorque => 16 * slots,
+            | Buffer::PairForce
+            | Buffer::PairTorque => 16 * pairs,
             Buffer::HistC | Buffer::HistCNew => {
                 if l.adhesive {
-                    16 * slots
+                    16 * pairs
                 } else {
                     16
                 }
             }
+            // Three vec4 per free particle.
+            Buffer::OwnEffect => 48 * free,
             Buffer::ContactStats => 16 * free,
             Buffer::CellCount => 4 * l.n_cells,
             Buffer::CellStart => 4 * (l.n_cells + 1),
@@ -184,7 +189,7 @@ impl MemoryEstimate {
         // Host f64 state: three vectors, a quaternion, radius, body, temperatures.
         let particle = 3 * 24 + 32 + 8 + 4 + if layout.heated { 16 } else { 0 };
         let n = layout.n_total;
-        let host = 2 * particle * n + 64 * n + 56 * layout.slots() + largest.1;
+        let host = 2 * particle * n + 64 * n + 56 * layout.pairs() + largest.1;
         MemoryEstimate {
             layout,
             device,

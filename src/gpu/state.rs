@@ -21,7 +21,8 @@ pub struct GpuState {
     pub buffers: GpuBuffers,
     pub n_free: u32,
     pub n_total: u32,
-    pub max_neighbors: u32,
+    /// Entries of the per-pair buffers.
+    pub pair_capacity: u32,
     pub n_cells: u32,
     /// Whether temperatures are kept (heated scenes).
     pub heated: bool,
@@ -64,55 +65,54 @@ impl PositionFrame {
     }
 }
 
-/// Slot s of free particle i, slot-major as `slot_index()` in `common.wgsl`.
-pub fn slot_index(n_free: usize, i: usize, s: usize) -> usize {
-    s * n_free + i
-}
-
 fn bytes<T: bytemuck::Pod>(items: &[T]) -> Vec<u8> {
     bytemuck::cast_slice(items).to_vec()
 }
 
 impl GpuState {
-    /// Uploads a state. The contacts' histories are laid out as "old" neighbour lists holding
-    /// only the open contacts, so that the first neighbour build carries them by pair.
-    /// `adhesive`: the kernels adhere (`KernelConstants::adhesion`), so the third history
-    /// buffer gets a slot per contact (one dummy element otherwise).
+    /// Uploads a state, with room for `pair_capacity` pairs (at least its open contacts). The
+    /// contacts' histories are laid out as "old" pairs holding only the open contacts, so that
+    /// the first neighbour build carries them by pair. `adhesive`: the kernels adhere
+    /// (`KernelConstants::adhesion`), so the third history buffer gets an entry per pair (one
+    /// dummy element otherwise).
     pub fn new(
         device: &wgpu::Device,
         params: &StepParams,
         model: &Model,
         state: &SimState,
         adhesive: bool,
+        pair_capacity: u64,
     ) -> Self {
         let p: &Particles = &state.particles;
-        let k = model.max_neighbors as usize;
-        // Every slot of every free particle, and the spare slot after them: the sink for the
-        // partner writes of wall contacts (walls have no lists); nothing reads it.
-        let slots = p.n_free * k + 1;
+        // (Contacts out of range are refused with a reason by the state file's checks.)
+        let mut open: Vec<&PairHistory> = state
+            .contacts
+            .iter()
+            .filter(|c| (c.i as usize) < p.n_free && c.j > c.i && (c.j as usize) < p.len())
+            .collect();
+        open.sort_by_key(|c| (c.i, c.j));
+        let pairs = (pair_capacity.max(open.len() as u64 + 1)) as usize;
         let heated = !p.temperature.is_empty();
         let f = |x: f64| x as f32;
         let inverse = |i: usize| (f(model.inverse[i].0), f(model.inverse[i].1));
 
-        // Open contacts as the old lists (sorted by j within each i).
-        let mut nbr = vec![0u32; slots];
-        let mut nbr_count = vec![0u32; p.n_free.max(1)];
-        let mut hist = [vec![Vec4::ZERO; slots], vec![Vec4::ZERO; slots]];
-        let mut hist_c = vec![Vec4::ZERO; if adhesive { slots } else { 1 }];
-        for c in &state.contacts {
-            let i = c.i as usize;
-            let s = nbr_count[i] as usize;
-            if s < k {
-                let slot = slot_index(p.n_free, i, s);
-                nbr[slot] = c.j;
-                let packed = pack_history(&c.history(), c.age as f32);
-                hist[0][slot] = Vec4::from_array(packed.a);
-                hist[1][slot] = Vec4::from_array(packed.b);
-                if adhesive {
-                    hist_c[slot] = Vec4::from_array(packed.c);
-                }
-                nbr_count[i] += 1;
+        // Open contacts as the old pairs (owner-major, sorted by partner).
+        let mut pair_start = vec![0u32; p.n_free + 1];
+        let mut partner = vec![0u32; pairs];
+        let mut hist = [vec![Vec4::ZERO; pairs], vec![Vec4::ZERO; pairs]];
+        let mut hist_c = vec![Vec4::ZERO; if adhesive { pairs } else { 1 }];
+        for (k, c) in open.iter().enumerate() {
+            pair_start[c.i as usize + 1] += 1;
+            partner[k] = c.j;
+            let packed = pack_history(&c.history(), c.age as f32);
+            hist[0][k] = Vec4::from_array(packed.a);
+            hist[1][k] = Vec4::from_array(packed.b);
+            if adhesive {
+                hist_c[k] = Vec4::from_array(packed.c);
             }
+        }
+        for i in 0..p.n_free {
+            pair_start[i + 1] += pair_start[i];
         }
         let frame = PositionFrame::of_grid(&model.grid);
         let split: Vec<(IVec3, DVec3)> = p.position.iter().map(|&x| frame.split(x)).collect();
@@ -164,8 +164,9 @@ impl GpuState {
                 plane_hist[2][slot] = Vec4::from_array(packed.c);
             }
         }
-        let zeros4 = vec![Vec4::ZERO; slots];
+        let zeros4 = vec![Vec4::ZERO; pairs];
         let per_free = vec![0u32; p.n_free.max(1)];
+        let starts = vec![0u32; p.n_free + 1];
         let per_particle = vec![0u32; p.len().max(1)];
         let n_cells = params.n_cells as usize;
         let n_partials = (p.len() as u32).div_ceil(REDUCE_THREADS).max(1) as usize;
@@ -234,18 +235,20 @@ impl GpuState {
                         })
                         .collect::<Vec<_>>(),
                 ),
-                Buffer::SlotHeat if heated => bytes(&vec![[0.0f32; 2]; slots]),
-                Buffer::Temp | Buffer::SlotHeat => Vec::new(),
-                Buffer::Nbr | Buffer::NbrNew => bytes(&nbr),
-                Buffer::NbrCount | Buffer::NbrCountNew => bytes(&nbr_count),
-                Buffer::NbrFirstOwned => bytes(&per_free),
-                Buffer::Partner => bytes(&vec![0u32; slots]),
+                Buffer::PairHeat if heated => bytes(&vec![[0.0f32; 2]; pairs]),
+                Buffer::Temp | Buffer::PairHeat => Vec::new(),
+                Buffer::PairStart => bytes(&pair_start),
+                Buffer::PairStartNew | Buffer::RefStart => bytes(&starts),
+                Buffer::PairPartner => bytes(&partner),
+                Buffer::PairPartnerNew | Buffer::RefPair => bytes(&vec![0u32; pairs]),
+                Buffer::PairCount | Buffer::RefCount => bytes(&per_free),
                 Buffer::HistA => bytes(&hist[0]),
                 Buffer::HistB => bytes(&hist[1]),
                 Buffer::HistC | Buffer::HistCNew => bytes(&hist_c),
-                Buffer::HistANew | Buffer::HistBNew | Buffer::SlotForce | Buffer::SlotTorque => {
+                Buffer::HistANew | Buffer::HistBNew | Buffer::PairForce | Buffer::PairTorque => {
                     bytes(&zeros4)
                 }
+                Buffer::OwnEffect => bytes(&vec![Vec4::ZERO; 3 * p.n_free.max(1)]),
                 Buffer::ContactStats => bytes(&vec![[0.0f32; 4]; p.n_free.max(1)]),
                 Buffer::CellCount => bytes(&vec![0u32; n_cells]),
                 Buffer::CellStart => bytes(&vec![0u32; n_cells + 1]),
@@ -260,7 +263,7 @@ impl GpuState {
             buffers: GpuBuffers::new(device, contents),
             n_free: p.n_free as u32,
             n_total: p.len() as u32,
-            max_neighbors: model.max_neighbors,
+            pair_capacity: pairs as u32,
             n_planes: model.planes.len() as u32,
             n_cells: params.n_cells,
             heated,
@@ -288,10 +291,10 @@ impl GpuState {
         Ok(bytemuck::cast_slice(&self.download(ctx, b)?).to_vec())
     }
 
-    /// The packed history of one slot, from downloaded history buffers (`c` may be the
+    /// The packed history of one pair, from downloaded history buffers (`c` may be the
     /// one-element placeholder of a scene without adhesion).
-    pub fn packed_history(hist: [&[Vec4]; 3], slot: usize) -> PackedHistory {
-        let at = |h: &[Vec4]| h.get(slot).copied().unwrap_or(Vec4::ZERO).to_array();
+    pub fn packed_history(hist: [&[Vec4]; 3], pair: usize) -> PackedHistory {
+        let at = |h: &[Vec4]| h.get(pair).copied().unwrap_or(Vec4::ZERO).to_array();
         PackedHistory {
             a: at(hist[0]),
             b: at(hist[1]),
@@ -341,22 +344,20 @@ impl GpuState {
                 .collect();
             particles.temperature_pending = temp[..n].iter().map(|t| t[1] as f64).collect();
         }
-        let (nbr, count) = (read_u32(Buffer::Nbr)?, read_u32(Buffer::NbrCount)?);
+        let (start, partner) = (read_u32(Buffer::PairStart)?, read_u32(Buffer::PairPartner)?);
         let hist = [
             read4(Buffer::HistA)?,
             read4(Buffer::HistB)?,
             read4(Buffer::HistC)?,
         ];
         let mut contacts = Vec::new();
-        for (i, &listed) in count.iter().enumerate().take(n_free) {
-            for s in 0..listed as usize {
-                let slot = slot_index(n_free, i, s);
-                let j = nbr[slot];
-                let packed = Self::packed_history([&hist[0], &hist[1], &hist[2]], slot);
-                if j as usize > i && history_is_open(packed.b) {
+        for i in 0..n_free {
+            for k in start[i] as usize..start[i + 1] as usize {
+                let packed = Self::packed_history([&hist[0], &hist[1], &hist[2]], k);
+                if history_is_open(packed.b) {
                     contacts.push(PairHistory::new(
                         i as u32,
-                        j,
+                        partner[k],
                         &unpack_history(&packed),
                         history_age(packed.b) as u32,
                     ));

@@ -1,9 +1,12 @@
 //! One batch: up to `MAX_BATCH` steps recorded into one submission, read back once.
 //!
 //! The stages, in recording order (each a debug group on the encoder):
-//! 1. `rebuild` (when due): bin the particles into cells (`bin_count`, `bin_scan`,
-//!    `bin_scatter`), build the Verlet lists (`build_neighbors`), carry each contact's history
-//!    to its new slot (`carry_history`), and make the new lists current;
+//! 1. `rebuild` (when due), in two halves: first bin the particles into cells (`bin_count`,
+//!    `bin_scan`, `bin_scatter`) and count each one's pairs (`count_neighbors`,
+//!    `scan_neighbors`), submitted on their own so that the host reads the total and grows the
+//!    pair buffers if they are too small; then, in the batch, list the pairs
+//!    (`fill_neighbors`), point each partner at them (`link_partners`), carry each contact's
+//!    history to its new pair (`carry_history`), and make the new pairs current;
 //! 2. `steps`: per step `contact_forces`, `plane_contacts` (scenes with planar walls), then
 //!    `integrate`;
 //! 3. `reduce`: `reduce_partial` and `reduce_final` into 64 bytes of statistics;
@@ -19,6 +22,7 @@ use crate::gpu::context::GpuError;
 use crate::gpu::kernels::{Kernel, REDUCE_THREADS, WORKGROUP_SIZE};
 use crate::gpu::params::{from_storage_bytes, uniform_bytes, StepClock};
 use crate::gpu::readback::read_buffer;
+use crate::model::PAIR_GROWTH;
 
 impl GpuSimulation<'_> {
     pub(super) fn dispatch(&self, pass: &mut wgpu::ComputePass<'_>, k: Kernel, threads: u32) {
@@ -32,13 +36,58 @@ impl GpuSimulation<'_> {
         pass.dispatch_workgroups(threads.div_ceil(per_group).max(1), 1, 1);
     }
 
-    /// Stage `rebuild`: new lists, histories carried by pair, contact slots zeroed.
-    pub(super) fn queue_rebuild(&self, encoder: &mut wgpu::CommandEncoder) {
-        encoder.push_debug_group("rebuild");
+    /// Stage `rebuild`, first half: the particles binned and their pairs counted; returns the
+    /// pairs and the partner listings the new lists need.
+    pub(super) fn count_pairs(&self) -> Result<(u64, u64), GpuError> {
+        let device = &self.ctx.device;
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("count pairs"),
+        });
+        encoder.push_debug_group("rebuild: count");
         encoder.clear_buffer(self.state.buffer(Buffer::CellCount), 0, None);
-        // New lists give slots new pairs: start them all from zero (contact_forces writes only
-        // the slots of open contacts, and zeros once when a contact ends).
-        for b in [Buffer::SlotForce, Buffer::SlotTorque, Buffer::SlotHeat] {
+        {
+            let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+                label: Some("count pairs"),
+                timestamp_writes: None,
+            });
+            let (n_free, n_total) = (self.state.n_free, self.state.n_total);
+            self.dispatch(&mut pass, Kernel::BinCount, n_total);
+            self.dispatch(&mut pass, Kernel::BinScan, 1);
+            self.dispatch(&mut pass, Kernel::BinScatter, n_total);
+            self.dispatch(&mut pass, Kernel::CountNeighbors, n_free);
+            self.dispatch(&mut pass, Kernel::ScanNeighbors, 1);
+        }
+        // flags[2] and flags[3]: the totals.
+        let flags = self.state.buffer(Buffer::Flags);
+        encoder.copy_buffer_to_buffer(flags, 8, &self.readback, 0, 8);
+        encoder.pop_debug_group();
+        self.ctx.queue.submit([encoder.finish()]);
+        let bytes = read_buffer(self.ctx, &self.readback, 0, 8)?;
+        let totals: [u32; 2] = *bytemuck::from_bytes(&bytes);
+        Ok((totals[0] as u64, totals[1] as u64))
+    }
+
+    /// Counts the new pairs and grows the pair buffers if they cannot hold them (to
+    /// [`PAIR_GROWTH`] times what they need); returns the count.
+    pub(super) fn make_room(&mut self) -> Result<u64, StepError> {
+        let (pairs, listings) = self.count_pairs()?;
+        let needed = pairs.max(listings);
+        if needed <= self.state.pair_capacity as u64 {
+            return Ok(pairs);
+        }
+        let capacity = ((needed as f64 * PAIR_GROWTH).ceil() as u64).max(needed + 1);
+        self.grow_pairs(capacity)?;
+        Ok(self.count_pairs()?.0)
+    }
+
+    /// Stage `rebuild`, second half (after [`Self::count_pairs`] made room): the new pairs
+    /// listed and linked, histories carried by pair, the pairs' effects zeroed, and the new
+    /// pairs made current. `pairs`: how many the count found.
+    pub(super) fn queue_rebuild(&self, encoder: &mut wgpu::CommandEncoder, pairs: u64) {
+        encoder.push_debug_group("rebuild");
+        // New pairs: start their effects from zero (contact_forces writes only the entries of
+        // open contacts, and zeros once when a contact ends).
+        for b in [Buffer::PairForce, Buffer::PairTorque, Buffer::PairHeat] {
             encoder.clear_buffer(self.state.buffer(b), 0, None);
         }
         {
@@ -46,24 +95,31 @@ impl GpuSimulation<'_> {
                 label: Some("rebuild"),
                 timestamp_writes: None,
             });
-            let (n_free, n_total) = (self.state.n_free, self.state.n_total);
-            self.dispatch(&mut pass, Kernel::BinCount, n_total);
-            self.dispatch(&mut pass, Kernel::BinScan, 1);
-            self.dispatch(&mut pass, Kernel::BinScatter, n_total);
-            self.dispatch(&mut pass, Kernel::BuildNeighbors, n_free);
+            let n_free = self.state.n_free;
+            self.dispatch(&mut pass, Kernel::FillNeighbors, n_free);
+            self.dispatch(&mut pass, Kernel::LinkPartners, n_free);
             self.dispatch(&mut pass, Kernel::CarryHistory, n_free);
         }
-        for (from, to) in [
-            (Buffer::NbrNew, Buffer::Nbr),
-            (Buffer::NbrCountNew, Buffer::NbrCount),
-            (Buffer::HistANew, Buffer::HistA),
-            (Buffer::HistBNew, Buffer::HistB),
-            (Buffer::HistCNew, Buffer::HistC),
-            (Buffer::Pos, Buffer::PosBuild),
-            (Buffer::PosCell, Buffer::PosCellBuild),
+        // Only the listed part of the pair buffers is copied.
+        for (from, to, stride) in [
+            (Buffer::PairStartNew, Buffer::PairStart, 0),
+            (Buffer::PairPartnerNew, Buffer::PairPartner, 4),
+            (Buffer::HistANew, Buffer::HistA, 16),
+            (Buffer::HistBNew, Buffer::HistB, 16),
+            (Buffer::HistCNew, Buffer::HistC, 16),
+            (Buffer::Pos, Buffer::PosBuild, 0),
+            (Buffer::PosCell, Buffer::PosCellBuild, 0),
         ] {
             let (a, b) = (self.state.buffer(from), self.state.buffer(to));
-            encoder.copy_buffer_to_buffer(a, 0, b, 0, a.size().min(b.size()));
+            let whole = a.size().min(b.size());
+            let size = if stride == 0 {
+                whole
+            } else {
+                (pairs * stride).min(whole)
+            };
+            if size > 0 {
+                encoder.copy_buffer_to_buffer(a, 0, b, 0, size);
+            }
         }
         encoder.pop_debug_group();
     }
@@ -148,15 +204,20 @@ impl GpuSimulation<'_> {
     pub(super) fn run_batch(&mut self, count: u64) -> Result<(), StepError> {
         debug_assert!((1..=MAX_BATCH).contains(&count));
         self.write_clock(count);
+        let rebuild = if self.rebuild_due {
+            Some(self.make_room()?)
+        } else {
+            None
+        };
         let device = &self.ctx.device;
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("batch"),
         });
-        let rebuilt = self.rebuild_due;
-        if rebuilt {
-            encoder.clear_buffer(self.state.buffer(Buffer::Flags), 0, None);
-            self.queue_rebuild(&mut encoder);
+        if let Some(pairs) = rebuild {
+            encoder.clear_buffer(self.state.buffer(Buffer::Flags), 0, Some(8));
+            self.queue_rebuild(&mut encoder, pairs);
             self.counters.rebuilds += 1;
+            self.counters.pairs = pairs;
         }
         self.queue_steps(&mut encoder, count);
         self.queue_reduction(&mut encoder);
@@ -166,11 +227,10 @@ impl GpuSimulation<'_> {
         self.last =
             from_storage_bytes(&bytes[..r]).map_err(|e| GpuError::Readback(e.to_string()))?;
         let flags = BatchFlags {
-            overflow: *bytemuck::from_bytes(&bytes[r..r + 4]),
             bad_contact: *bytemuck::from_bytes(&bytes[r + 4..r + 8]),
         };
         self.step += count;
-        self.check_batch(rebuilt, flags)?;
+        self.check_batch(flags)?;
         let half_skin = 0.5 * self.model.skin;
         let moved = self.last.max_displacement as f64;
         if moved > half_skin {

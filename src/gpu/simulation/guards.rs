@@ -1,5 +1,5 @@
 //! The guards of a run: adapter limits before anything is allocated, and after each batch the
-//! checks that stop a run whose integration failed (list overflow, a non-finite contact or
+//! checks that stop a run whose integration failed (a non-finite contact or
 //! particle, an overlap runaway, a heat step too coarse), naming what failed.
 
 use super::GpuSimulation;
@@ -9,7 +9,6 @@ use crate::gpu::kernels::WORKGROUP_SIZE;
 use crate::gpu::state::GpuState;
 use crate::laws::history::unpack_history;
 use crate::laws::timestep::THERMAL_RATIO_LIMIT;
-use crate::model::Model;
 use crate::state::SimState;
 
 /// Largest overlap, as a fraction of the smallest particle radius, before a run is stopped as
@@ -22,8 +21,6 @@ pub const OVERLAP_RUNAWAY_FRACTION: f64 = 0.25;
 pub enum StepError {
     #[error(transparent)]
     Gpu(#[from] GpuError),
-    #[error("a particle has {found} neighbours within the skin but lists hold {capacity}; the packing is denser than kiln sizes lists for (overlaps far too large?)")]
-    NeighborOverflow { found: u32, capacity: u32 },
     #[error("at step {step} a particle exchanges heat too fast for the time step: dt·ΣHc/C = {ratio:.3} > {limit} (eq. 2.35); the largest safe time step is {safe_dt:.3e} s")]
     ThermalStep {
         step: u64,
@@ -64,22 +61,14 @@ pub enum StepError {
 /// What the guards read back after a batch besides the reduced statistics.
 #[derive(Clone, Copy, Debug, Default)]
 pub(super) struct BatchFlags {
-    /// Largest neighbour count found by a rebuild in this batch (0 = none over capacity).
-    pub overflow: u32,
-    /// `u32::MAX − slot` of the smallest slot whose contact went non-finite (0 = none).
+    /// `u32::MAX − pair` of the smallest pair whose contact went non-finite (0 = none).
     pub bad_contact: u32,
 }
 
 impl GpuSimulation<'_> {
     /// Stops the run if the batch just taken failed one of the guards.
-    pub(super) fn check_batch(&self, rebuilt: bool, flags: BatchFlags) -> Result<(), StepError> {
+    pub(super) fn check_batch(&self, flags: BatchFlags) -> Result<(), StepError> {
         let last = &self.last;
-        if rebuilt && flags.overflow > 0 {
-            return Err(StepError::NeighborOverflow {
-                found: flags.overflow,
-                capacity: self.state.max_neighbors,
-            });
-        }
         if flags.bad_contact != 0 {
             return Err(self.non_finite_contact(u32::MAX - flags.bad_contact));
         }
@@ -116,22 +105,22 @@ impl GpuSimulation<'_> {
     }
 
     /// The error naming a contact whose force or history went non-finite, with its history.
-    fn non_finite_contact(&self, slot: u32) -> StepError {
+    fn non_finite_contact(&self, pair: u32) -> StepError {
         let (ctx, state) = (self.ctx, &self.state);
-        let n_free = state.n_free.max(1);
-        let nbr = state
-            .download_as::<u32>(ctx, Buffer::Nbr)
-            .unwrap_or_default();
-        let j = nbr.get(slot as usize).copied().unwrap_or(u32::MAX);
+        let u32s = |b: Buffer| state.download_as::<u32>(ctx, b).unwrap_or_default();
+        let (start, partner) = (u32s(Buffer::PairStart), u32s(Buffer::PairPartner));
+        // The owner: the last particle whose first pair is at or before `pair`.
+        let i = start.partition_point(|&s| s <= pair).saturating_sub(1);
+        let j = partner.get(pair as usize).copied().unwrap_or(u32::MAX);
         let read = |b: Buffer| state.download_as::<glam::Vec4>(ctx, b).unwrap_or_default();
         let (a, b, c) = (
             read(Buffer::HistA),
             read(Buffer::HistB),
             read(Buffer::HistC),
         );
-        let packed = GpuState::packed_history([&a, &b, &c], slot as usize);
+        let packed = GpuState::packed_history([&a, &b, &c], pair as usize);
         StepError::NonFiniteContact {
-            i: slot % n_free,
+            i: i as u32,
             j,
             step: self.step,
             state: format!("{:?}", unpack_history(&packed)),
@@ -142,16 +131,16 @@ impl GpuSimulation<'_> {
 /// Refuses scenes whose largest buffer or dispatch exceeds what the adapter allows.
 pub(super) fn check_limits(
     ctx: &GpuContext,
-    model: &Model,
+    pair_capacity: u64,
     state: &SimState,
 ) -> Result<(), StepError> {
     let l = &ctx.limits;
     let n = state.particles.len() as u64;
-    let slots = state.particles.n_free as u64 * model.max_neighbors as u64 + 1;
-    let largest = (slots * 16).max(n * 16);
+    let pairs = pair_capacity;
+    let largest = (pairs * 16).max(n * 16);
     if largest > l.max_storage_buffer_binding_size {
         return Err(StepError::TooLarge {
-            what: format!("the contact slot buffer ({slots} slots of 16 bytes)"),
+            what: format!("the pair buffers ({pairs} pairs of 16 bytes)"),
             needed: largest,
             limit: l.max_storage_buffer_binding_size,
         });

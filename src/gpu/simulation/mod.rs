@@ -56,6 +56,10 @@ pub struct ListCounters {
     /// Batch ends at which some particle had moved more than half the skin since the last
     /// rebuild, so a contact could have been missed (should stay 0).
     pub skin_violations: u64,
+    /// Pairs listed by the last rebuild.
+    pub pairs: u64,
+    /// Rebuilds that found more pairs than the pair buffers held, and grew them.
+    pub pair_growths: u64,
 }
 
 /// A scene running on the GPU.
@@ -63,6 +67,9 @@ pub struct GpuSimulation<'a> {
     ctx: &'a GpuContext,
     kernels: GpuKernels,
     state: GpuState,
+    params: StepParams,
+    /// The kernels adhere (`KernelConstants::adhesion`): the third history buffer is per pair.
+    adhesive: bool,
     scene: Scene,
     model: Model,
     bind_groups: KernelBindGroups,
@@ -80,8 +87,23 @@ impl<'a> GpuSimulation<'a> {
     /// Uploads `state` and compiles the kernels for `scene`. Refuses a scene whose buffers or
     /// dispatches exceed the adapter's limits.
     pub fn new(ctx: &'a GpuContext, scene: &Scene, state: &SimState) -> Result<Self, StepError> {
+        let pair_capacity = crate::model::initial_pair_capacity(
+            state.particles.n_free as u64,
+            state.contacts.len() as u64,
+        );
+        Self::with_pair_capacity(ctx, scene, state, pair_capacity)
+    }
+
+    /// [`Self::new`] with room for `pair_capacity` pairs at the start (the buffers grow at the
+    /// first rebuild that lists more; a bed's results do not depend on it).
+    pub fn with_pair_capacity(
+        ctx: &'a GpuContext,
+        scene: &Scene,
+        state: &SimState,
+        pair_capacity: u64,
+    ) -> Result<Self, StepError> {
         let model = Model::for_state(scene, state);
-        guards::check_limits(ctx, &model, state)?;
+        guards::check_limits(ctx, pair_capacity, state)?;
         let g = &model.grid;
         let params = StepParams {
             gravity: scene.gravity.as_vec3(),
@@ -104,7 +126,14 @@ impl<'a> GpuSimulation<'a> {
             scene.heat.is_some(),
             scene.tracks_orientation(),
         );
-        let gpu_state = GpuState::new(device, &params, &model, state, constants.adhesion);
+        let gpu_state = GpuState::new(
+            device,
+            &params,
+            &model,
+            state,
+            constants.adhesion,
+            pair_capacity,
+        );
         let kernels = GpuKernels::new(device, constants, ctx.shader_checks);
         let bind_groups = kernels.bind(device, &gpu_state.buffers);
         let clock_stride = StepClock::min_size()
@@ -138,6 +167,8 @@ impl<'a> GpuSimulation<'a> {
             ctx,
             kernels,
             state: gpu_state,
+            params,
+            adhesive: constants.adhesion,
             scene: scene.clone(),
             model,
             bind_groups,
@@ -207,7 +238,7 @@ impl<'a> GpuSimulation<'a> {
         crate::gpu::memory::Layout {
             n_free: s.n_free as u64,
             n_total: s.n_total as u64,
-            max_neighbors: s.max_neighbors as u64,
+            pair_capacity: s.pair_capacity as u64,
             n_cells: s.n_cells as u64,
             n_body_types: self.model.n_body_types() as u64,
             n_faces: self.model.pairs.n_faces() as u64,
@@ -274,8 +305,8 @@ impl<'a> GpuSimulation<'a> {
             let at = k as u64 * bytes;
             encoder.copy_buffer_to_buffer(self.state.buffer(b), 0, &staging, at, bytes);
         }
-        // Slot 0 is particle 0's first listed neighbour (slot-major layout).
-        let slots = self.state.buffer(Buffer::SlotForce);
+        // Pair 0 is particle 0's first owned pair (its lowest-id partner).
+        let slots = self.state.buffer(Buffer::PairForce);
         encoder.copy_buffer_to_buffer(slots, 0, &staging, 3 * bytes, 16);
         self.ctx.queue.submit([encoder.finish()]);
         let raw = read_buffer(self.ctx, &staging, 0, 3 * bytes + 16)?;
@@ -293,6 +324,30 @@ impl<'a> GpuSimulation<'a> {
             first_contact_force: slot.truncate().as_dvec3(),
             first_contact_overlap: slot.w as f64,
         })
+    }
+
+    /// Re-uploads the state with room for `capacity` pairs, keeping the wall-contact
+    /// histogram. Called between a rebuild's halves, while the old pairs and their histories
+    /// are intact: the state goes through the host as a resumed run's does, bit for bit.
+    fn grow_pairs(&mut self, capacity: u64) -> Result<(), StepError> {
+        let state = self.state.read_state(self.ctx, self.step)?;
+        guards::check_limits(self.ctx, capacity, &state)?;
+        let durations = self.state.download(self.ctx, Buffer::ContactTimes)?;
+        let grown = GpuState::new(
+            &self.ctx.device,
+            &self.params,
+            &self.model,
+            &state,
+            self.adhesive,
+            capacity,
+        );
+        self.ctx
+            .queue
+            .write_buffer(grown.buffer(Buffer::ContactTimes), 0, &durations);
+        self.bind_groups = self.kernels.bind(&self.ctx.device, &grown.buffers);
+        self.state = grown;
+        self.counters.pair_growths += 1;
+        Ok(())
     }
 
     /// Downloads one GPU buffer as raw bytes (diagnostics and tests).

@@ -27,7 +27,12 @@ impl GpuSimulation<'_> {
                 .map_err(|e| GpuError::Readback(e.to_string()))?;
             Ok((label, start.elapsed().as_secs_f64()))
         };
-        let mut out = vec![time(self, "rebuild", &|sim, enc| sim.queue_rebuild(enc))?];
+        let start = std::time::Instant::now();
+        let pairs = self.make_room()?;
+        let mut out = vec![("rebuild: count", start.elapsed().as_secs_f64())];
+        out.push(time(self, "rebuild: list", &|sim, enc| {
+            sim.queue_rebuild(enc, pairs)
+        })?);
         self.write_clock(1);
         for (kernel, threads) in [
             (Kernel::ContactForces, self.state.n_free),
