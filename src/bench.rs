@@ -161,6 +161,10 @@ pub struct BenchResult {
     pub seconds: f64,
     pub rebuilds: u64,
     pub contacts_per_particle: f64,
+    /// Pairs listed per free particle at the last rebuild.
+    pub pairs_per_particle: f64,
+    /// Device memory of all buffers per free particle [bytes].
+    pub bytes_per_particle: f64,
 }
 
 impl BenchResult {
@@ -200,6 +204,9 @@ pub fn bench_case(
         seconds,
         rebuilds: sim.counters().rebuilds - rebuilds_before,
         contacts_per_particle: 2.0 * sim.reduced().contacts as f64 / n_free as f64,
+        pairs_per_particle: sim.counters().pairs as f64 / n_free as f64,
+        bytes_per_particle: sim.buffer_bytes().iter().map(|(_, b)| b).sum::<u64>() as f64
+            / n_free as f64,
     };
     if profile {
         for (pass, secs) in sim.profile_passes(200)? {
@@ -290,8 +297,18 @@ pub fn run_bench(args: &BenchArgs) -> Result<(), Box<dyn std::error::Error>> {
         args.settle, args.steps
     );
     println!(
-        "{:<14} {:>7} {:>6} {:>7} {:>8} {:>9} {:>14} {:>9} {:>10}",
-        "case", "N", "walls", "steps", "dt [s]", "wall [s]", "p-steps/s", "rebuilds", "contacts/p"
+        "{:<14} {:>7} {:>6} {:>7} {:>8} {:>9} {:>14} {:>9} {:>10} {:>7} {:>7}",
+        "case",
+        "N",
+        "walls",
+        "steps",
+        "dt [s]",
+        "wall [s]",
+        "p-steps/s",
+        "rebuilds",
+        "contacts/p",
+        "pairs/p",
+        "bytes/p"
     );
     let mut results: Vec<(&str, BenchResult)> = Vec::new();
     let checks: &[bool] = match args.shader_checks.as_str() {
@@ -317,7 +334,7 @@ pub fn run_bench(args: &BenchArgs) -> Result<(), Box<dyn std::error::Error>> {
             continue;
         }
         println!(
-            "{:<14} {:>7} {:>6} {:>7} {:>8.0e} {:>9.2} {:>14.3e} {:>9} {:>10.2}",
+            "{:<14} {:>7} {:>6} {:>7} {:>8.0e} {:>9.2} {:>14.3e} {:>9} {:>10.2} {:>7.2} {:>7.0}",
             case,
             r.particles,
             r.wall_particles,
@@ -326,7 +343,9 @@ pub fn run_bench(args: &BenchArgs) -> Result<(), Box<dyn std::error::Error>> {
             r.seconds,
             r.particle_steps_per_second(),
             r.rebuilds,
-            r.contacts_per_particle
+            r.contacts_per_particle,
+            r.pairs_per_particle,
+            r.bytes_per_particle
         );
         results.push((case.as_str(), r));
     }

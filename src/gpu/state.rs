@@ -352,12 +352,13 @@ impl GpuState {
         ];
         let mut contacts = Vec::new();
         for i in 0..n_free {
-            for k in start[i] as usize..start[i + 1] as usize {
+            let (first, end) = (start[i] as usize, start[i + 1] as usize);
+            for (k, &j) in partner.iter().enumerate().take(end).skip(first) {
                 let packed = Self::packed_history([&hist[0], &hist[1], &hist[2]], k);
                 if history_is_open(packed.b) {
                     contacts.push(PairHistory::new(
                         i as u32,
-                        partner[k],
+                        j,
                         &unpack_history(&packed),
                         history_age(packed.b) as u32,
                     ));
