@@ -8,7 +8,7 @@
 // dropped (counted, if with a wall, in the duration histogram) and starts afresh if it
 // re-forms. Entries of pairs that were not open already hold zeros and are not written again:
 // most listed pairs are apart, and their writes were most of the pass's memory traffic.
-fn clear_contact(p: u32, hb: vec4<f32>) {
+fn clear_contact(p: u32, hb: vec4<u32>) {
     if (!history_is_open(hb)) {
         // Not open last step either: its entries already hold zeros (a rebuild clears them all).
         return;
@@ -20,14 +20,14 @@ fn clear_contact(p: u32, hb: vec4<f32>) {
     }
     if (MODEL_HEAT && pair_partner[p] >= params.n_free) {
         // Wall contact durations, in steps, binned by powers of two.
-        atomicAdd(&contact_times[min(firstLeadingBit(max(u32(history_age(hb)), 1u)), 31u)], 1u);
+        atomicAdd(&contact_times[min(firstLeadingBit(max(history_age(hb), 1u)), 31u)], 1u);
     }
-    store_history(p, PackedHistory(vec4<f32>(0.0), vec4<f32>(0.0), vec4<f32>(0.0)));
+    store_history(p, PackedHistory(vec4<f32>(0.0), vec4<u32>(0u), vec2<f32>(0.0)));
 }
 
 // The packed history of a pair; its third part exists only in adhesive scenes.
 fn load_history(p: u32) -> PackedHistory {
-    var c = vec4<f32>(0.0);
+    var c = vec2<f32>(0.0);
     if (MODEL_ADHESION) {
         c = hist_c[p];
     }
@@ -103,7 +103,7 @@ fn evaluate_pair(i: u32, p: u32, bi: u32, ci: vec3<i32>, pi: vec4<f32>, vi: vec3
         // smallest pair, so the report is the same however threads interleave.
         atomicMax(&flags[1], 0xffffffffu - p);
     }
-    store_history(p, pack_history(h, history_age(packed.b) + 1.0));
+    store_history(p, pack_history(h, history_age(packed.b) + 1u));
     let tpl = result.out.torque_per_lever;
     // The partner's share: the opposite force, its own lever's torque, the opposite heat flow.
     pair_force[p] = vec4<f32>(result.out.force, overlap);

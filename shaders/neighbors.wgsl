@@ -178,6 +178,9 @@ fn link_partners(@builtin(global_invocation_id) gid: vec3<u32>) {
     }
 }
 
+// The old histories wait in the pairs' effect buffers (the host copies them there: those
+// buffers are cleared after every rebuild anyway, so the carry needs no second set of history
+// buffers): `a` in pair_force, `b`'s bits in pair_torque, `c` in pair_heat.
 @compute @workgroup_size(WORKGROUP_SIZE)
 fn carry_history(@builtin(global_invocation_id) gid: vec3<u32>) {
     let i = gid.x;
@@ -193,16 +196,16 @@ fn carry_history(@builtin(global_invocation_id) gid: vec3<u32>) {
             old_p = old_p + 1u;
         }
         if (old_p < old_end && pair_partner[old_p] == j) {
-            hist_a_new[p] = hist_a[old_p];
-            hist_b_new[p] = hist_b[old_p];
+            hist_a[p] = pair_force[old_p];
+            hist_b[p] = bitcast<vec4<u32>>(pair_torque[old_p]);
             if (MODEL_ADHESION) {
-                hist_c_new[p] = hist_c[old_p];
+                hist_c[p] = pair_heat[old_p];
             }
         } else {
-            hist_a_new[p] = vec4<f32>(0.0);
-            hist_b_new[p] = vec4<f32>(0.0);
+            hist_a[p] = vec4<f32>(0.0);
+            hist_b[p] = vec4<u32>(0u);
             if (MODEL_ADHESION) {
-                hist_c_new[p] = vec4<f32>(0.0);
+                hist_c[p] = vec2<f32>(0.0);
             }
         }
     }

@@ -70,7 +70,7 @@ fn plane_surface_velocity(plane: Plane, t: f32, from_centre: vec3<f32>) -> vec3<
 }
 
 fn load_plane_history(slot: u32) -> PackedHistory {
-    var c = vec4<f32>(0.0);
+    var c = vec2<f32>(0.0);
     if (MODEL_ADHESION) {
         c = plane_hist_c[slot];
     }
@@ -87,14 +87,14 @@ fn store_plane_history(slot: u32, p: PackedHistory) {
 
 // A wall contact that has ended: its duration joins the wall-contact histogram (heated
 // scenes, as for wall particles) and its history is cleared.
-fn clear_plane_contact(slot: u32, hb: vec4<f32>) {
+fn clear_plane_contact(slot: u32, hb: vec4<u32>) {
     if (!history_is_open(hb)) {
         return;
     }
     if (MODEL_HEAT) {
-        atomicAdd(&contact_times[min(firstLeadingBit(max(u32(history_age(hb)), 1u)), 31u)], 1u);
+        atomicAdd(&contact_times[min(firstLeadingBit(max(history_age(hb), 1u)), 31u)], 1u);
     }
-    store_plane_history(slot, PackedHistory(vec4<f32>(0.0), vec4<f32>(0.0), vec4<f32>(0.0)));
+    store_plane_history(slot, PackedHistory(vec4<f32>(0.0), vec4<u32>(0u), vec2<f32>(0.0)));
 }
 
 @compute @workgroup_size(WORKGROUP_SIZE)
@@ -150,7 +150,7 @@ fn plane_contacts(@builtin(global_invocation_id) gid: vec3<u32>) {
             clear_plane_contact(slot, packed.b); // an adhesive neck that broke
             continue;
         }
-        store_plane_history(slot, pack_history(result.history, history_age(packed.b) + 1.0));
+        store_plane_history(slot, pack_history(result.history, history_age(packed.b) + 1u));
         force = force + result.out.force;
         torque = torque + lever * result.out.torque_per_lever;
         count = count + 1.0;

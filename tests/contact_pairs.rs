@@ -55,11 +55,9 @@ stats_interval = 0.005
             |b: Buffer| -> Vec<Vec4> { bytemuck::cast_slice(&sim.download(b).unwrap()).to_vec() };
         let (start, partner) = (u32s(Buffer::PairStart), u32s(Buffer::PairPartner));
         let (ref_start, ref_pair) = (u32s(Buffer::RefStart), u32s(Buffer::RefPair));
-        let (hist_b, force, torque) = (
-            vec4s(Buffer::HistB),
-            vec4s(Buffer::PairForce),
-            vec4s(Buffer::PairTorque),
-        );
+        let hist_b: Vec<[u32; 4]> =
+            bytemuck::cast_slice(&sim.download(Buffer::HistB).unwrap()).to_vec();
+        let (force, torque) = (vec4s(Buffer::PairForce), vec4s(Buffer::PairTorque));
         let heat: Vec<[f32; 2]> =
             bytemuck::cast_slice(&sim.download(Buffer::PairHeat).unwrap()).to_vec();
         let pairs = start[n_free] as usize;
@@ -77,7 +75,7 @@ stats_interval = 0.005
                 if p > a {
                     assert!(partner[p] > partner[p - 1], "partners of {i} not sorted");
                 }
-                if history_is_open(hist_b[p].to_array()) {
+                if history_is_open(hist_b[p]) {
                     open += 1;
                 } else {
                     apart += 1;

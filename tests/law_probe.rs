@@ -11,7 +11,7 @@
 mod common;
 
 use encase::ShaderType;
-use glam::{DVec3, Vec4};
+use glam::{DVec3, UVec4, Vec2, Vec4};
 use kiln::gpu::kernels::{compose_with_laws, KernelConstants, WORKGROUP_SIZE};
 use kiln::gpu::params::{from_storage_bytes, storage_bytes, PairParams, StepParams};
 use kiln::gpu::readback::read_buffer;
@@ -26,7 +26,7 @@ struct ProbeCase {
     normal_overlap: Vec4,
     velocity_r_star: Vec4,
     hist_a: Vec4,
-    hist_b: Vec4,
+    hist_b: UVec4,
     hist_c: Vec4,
     dt: Vec4,
     pair: PairParams,
@@ -38,7 +38,7 @@ struct ProbeResult {
     force_radius: Vec4,
     torque_open: Vec4,
     hist_a: Vec4,
-    hist_b: Vec4,
+    hist_b: UVec4,
     hist_c: Vec4,
     heat: Vec4,
 }
@@ -165,7 +165,7 @@ fn states() -> Vec<State> {
                 1.0
             };
             let velocity = n * approach + t * (sign * f.slip / DT);
-            let packed = pack_history(&history, k as f32);
+            let packed = pack_history(&history, k as u32);
             // Round to what the GPU holds, then let the f64 law evolve the contact.
             let v32 = velocity.as_vec3();
             let n32 = n.as_vec3();
@@ -173,8 +173,8 @@ fn states() -> Vec<State> {
                 normal_overlap: n32.extend(eta as f32),
                 velocity_r_star: v32.extend(R_STAR as f32),
                 hist_a: Vec4::from_array(packed.a),
-                hist_b: Vec4::from_array(packed.b),
-                hist_c: Vec4::from_array(packed.c),
+                hist_b: UVec4::from_array(packed.b),
+                hist_c: Vec2::from_array(packed.c).extend(0.0).extend(0.0),
                 dt: Vec4::new(DT as f32, 0.0, 0.0, 0.0),
                 pair: f.pair,
             };
@@ -449,34 +449,32 @@ fn wgsl_contact_law_matches_rust_on_every_branch() {
         }
         // The new history, packed alike: flags and age exactly, forces on the force scale,
         // lengths on the radius and overlap scales.
-        let want = pack_history(next, s.case.hist_b[2] + 1.0);
+        let want = pack_history(
+            next,
+            kiln::laws::history::history_age(s.case.hist_b.to_array()) + 1,
+        );
         let got = PackedHistory {
             a: g.hist_a.to_array(),
             b: g.hist_b.to_array(),
-            c: g.hist_c.to_array(),
+            c: g.hist_c.truncate().truncate().to_array(),
         };
         let c = if pair.surface_energy > 0.0 {
             want.c
         } else {
             got.c
         };
-        assert_eq!(
-            (got.b[1], got.b[2]),
-            (want.b[1], want.b[2]),
-            "flags or age differ; {}",
-            what()
-        );
+        assert_eq!(got.b[1], want.b[1], "flags or age differ; {}", what());
         let peak = fams[s.family].peak;
         let scaled = [
             (got.a[0], want.a[0], fs),
             (got.a[1], want.a[1], fs),
             (got.a[2], want.a[2], fs),
             (got.a[3], want.a[3], fs),
-            (got.b[0], want.b[0], peak),
-            (got.b[3], want.b[3], rs),
-            (got.c[0], c[0], fs),
+            (bits(got.b[0]), bits(want.b[0]), peak),
+            (bits(got.b[2]), bits(want.b[2]), rs),
+            (bits(got.b[3]), bits(want.b[3]), fs),
+            (got.c[0], c[0], rs),
             (got.c[1], c[1], rs),
-            (got.c[2], c[2], rs),
         ];
         for (i, (gv, wv, scale)) in scaled.into_iter().enumerate() {
             let e = (gv as f64 - wv as f64).abs() / scale;
@@ -574,13 +572,28 @@ fn history_packing_is_its_own_inverse() {
         },
         faces: [kiln::materials::Face::B, kiln::materials::Face::A],
     };
-    let packed = pack_history(&h, 7.0);
+    let packed = pack_history(&h, 7);
     assert_eq!(unpack_history(&packed), h);
-    assert_eq!(packed.b[2], 7.0, "age");
-    assert_eq!(packed.b[1], 7.0, "increasing, peeled, owner on face B");
+    assert_eq!(kiln::laws::history::history_age(packed.b), 7, "age");
+    assert_eq!(packed.b[1] & 15, 7, "increasing, peeled, owner on face B");
     assert!(kiln::laws::history::history_is_open(packed.b));
     assert!(!kiln::laws::history::history_is_open(
-        pack_history(&ContactHistory::default(), 0.0).b
+        pack_history(&ContactHistory::default(), 0).b
     ));
+    // Ages share the word with the flags exactly, past f32's 2^24, and stop at the limit.
+    let old = pack_history(&h, (1 << 24) + 1);
+    assert_eq!(kiln::laws::history::history_age(old.b), (1 << 24) + 1);
+    assert_eq!(unpack_history(&old), h);
+    let ancient = pack_history(&h, u32::MAX);
+    assert_eq!(
+        kiln::laws::history::history_age(ancient.b),
+        kiln::laws::history::AGE_LIMIT
+    );
+    assert_eq!(unpack_history(&ancient), h);
     let _ = StepParams::default();
+}
+
+/// The float a packed history's `b` word holds.
+fn bits(x: u32) -> f32 {
+    f32::from_bits(x)
 }

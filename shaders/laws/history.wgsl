@@ -1,7 +1,9 @@
-// A contact's history and its packing into three vec4<f32> slots per listed pair.
+// A contact's history and its packing into the 40 bytes kept per listed pair.
 // Mirror of src/laws/history.rs: same names, same order; see its header for the layout.
 // `tests/history_packing.rs` checks that both pack and unpack alike.
 
+const AGE_SHIFT: u32 = 4u;         // b.y: the age [steps] above the four flag bits
+const AGE_LIMIT: u32 = 0x0fffffffu; // largest age b.y holds
 const FLAG_INCREASING: u32 = 1u;   // b.y bit: the tangential force was last increasing
 const FLAG_PEELED: u32 = 2u;       // b.y bit: peeling has completed (eq. 2.25)
 const FLAG_OWNER_FACE_B: u32 = 4u;   // b.y bit: the owner touches with its face B (Janus)
@@ -21,42 +23,47 @@ fn empty_history() -> ContactHistory {
 
 struct PackedHistory {
     a: vec4<f32>,   // tangential force xyz, reversal T*
-    b: vec4<f32>,   // eta_max, flags, age [steps], contact radius
-    c: vec4<f32>,   // plastic force, plastic radius, yield radius, 0 (adhesive scenes)
+    b: vec4<u32>,   // bits of eta_max, flags + age << AGE_SHIFT, bits of contact radius, bits of plastic force
+    c: vec2<f32>,   // plastic radius, yield radius (adhesive scenes)
 }
 
-fn pack_history(h: ContactHistory, age: f32) -> PackedHistory {
+fn pack_history(h: ContactHistory, age: u32) -> PackedHistory {
     let t = h.tangential;
     let n = h.normal;
     let flags = select(0u, FLAG_INCREASING, t.increasing) + select(0u, FLAG_PEELED, h.peeled)
         + FLAG_OWNER_FACE_B * h.faces.x + FLAG_PARTNER_FACE_B * h.faces.y;
     return PackedHistory(
         vec4<f32>(t.force, t.reversal),
-        vec4<f32>(n.eta_max, f32(flags), age, n.contact_radius),
-        vec4<f32>(n.plastic_force, n.plastic_radius, n.yield_radius, 0.0),
+        vec4<u32>(
+            bitcast<u32>(n.eta_max),
+            flags | (min(age, AGE_LIMIT) << AGE_SHIFT),
+            bitcast<u32>(n.contact_radius),
+            bitcast<u32>(n.plastic_force),
+        ),
+        vec2<f32>(n.plastic_radius, n.yield_radius),
     );
 }
 
 fn unpack_history(p: PackedHistory) -> ContactHistory {
-    let flags = u32(p.b.y);
+    let flags = p.b.y;
     return ContactHistory(
-        NormalHistory(p.b.x, p.b.w, p.c.x, p.c.y, p.c.z),
+        NormalHistory(bitcast<f32>(p.b.x), bitcast<f32>(p.b.z), bitcast<f32>(p.b.w), p.c.x, p.c.y),
         (flags & FLAG_PEELED) != 0u,
         TangentialState(p.a.xyz, p.a.w, (flags & FLAG_INCREASING) != 0u),
         vec2<u32>(select(0u, 1u, (flags & FLAG_OWNER_FACE_B) != 0u), select(0u, 1u, (flags & FLAG_PARTNER_FACE_B) != 0u)),
     );
 }
 
-// Open: it touched (eta_max > 0) or holds an adhesive neck (contact radius > 0). Slots of
-// pairs that are not open hold zeros, and so do their force, torque and heat slots.
-fn history_is_open(b: vec4<f32>) -> bool {
-    return b.x != 0.0 || b.w != 0.0;
+// Open: it touched (eta_max > 0) or holds an adhesive neck (contact radius > 0). Pairs that
+// are not open hold zeros, and so do their force, torque and heat entries.
+fn history_is_open(b: vec4<u32>) -> bool {
+    return bitcast<f32>(b.x) != 0.0 || bitcast<f32>(b.z) != 0.0;
 }
 
-fn history_holds_neck(b: vec4<f32>) -> bool {
-    return b.w > 0.0;
+fn history_holds_neck(b: vec4<u32>) -> bool {
+    return bitcast<f32>(b.z) > 0.0;
 }
 
-fn history_age(b: vec4<f32>) -> f32 {
-    return b.z;
+fn history_age(b: vec4<u32>) -> u32 {
+    return b.y >> AGE_SHIFT;
 }

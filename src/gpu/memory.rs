@@ -97,7 +97,7 @@ impl Buffer {
             Buffer::PlaneHistA | Buffer::PlaneHistB => 16 * plane_slots,
             Buffer::PlaneHistC => {
                 if l.adhesive {
-                    16 * plane_slots
+                    8 * plane_slots
                 } else {
                     0
                 }
@@ -125,8 +125,9 @@ impl Buffer {
                     0
                 }
             }
+            // Heat flows, and a rebuild's stash of the histories' `c` (adhesive scenes).
             Buffer::PairHeat => {
-                if l.heated {
+                if l.heated || l.adhesive {
                     8 * pairs
                 } else {
                     0
@@ -135,15 +136,10 @@ impl Buffer {
             Buffer::PairStart | Buffer::PairStartNew | Buffer::RefStart => 4 * (free + 1),
             Buffer::PairCount | Buffer::RefCount => 4 * free,
             Buffer::PairPartner | Buffer::PairPartnerNew | Buffer::RefPair => 4 * pairs,
-            Buffer::HistA
-            | Buffer::HistB
-            | Buffer::HistANew
-            | Buffer::HistBNew
-            | Buffer::PairForce
-            | Buffer::PairTorque => 16 * pairs,
-            Buffer::HistC | Buffer::HistCNew => {
+            Buffer::HistA | Buffer::HistB | Buffer::PairForce | Buffer::PairTorque => 16 * pairs,
+            Buffer::HistC => {
                 if l.adhesive {
-                    16 * pairs
+                    8 * pairs
                 } else {
                     16
                 }

@@ -1,7 +1,7 @@
 //! The GPU state of a simulation: its buffers and sizes, uploaded from a host [`SimState`] and
 //! downloaded back into one. Contact histories go through `laws::history`'s packing.
 
-use glam::{DQuat, DVec3, IVec3, IVec4, Vec4};
+use glam::{DQuat, DVec3, IVec3, IVec4, Vec2, Vec4};
 
 use super::buffers::{Buffer, GpuBuffers, CONTACT_TIME_BINS};
 use super::context::{GpuContext, GpuError};
@@ -15,6 +15,41 @@ use crate::laws::history::{
 };
 use crate::model::Model;
 use crate::state::{PairHistory, Particles, SimState};
+
+/// Packed histories as their three GPU buffers hold them (`laws::history`'s layout); `c` is a
+/// placeholder in scenes without adhesion.
+pub struct PairHistories {
+    pub a: Vec<Vec4>,
+    pub b: Vec<[u32; 4]>,
+    pub c: Vec<Vec2>,
+}
+
+impl PairHistories {
+    fn zeros(n: usize, adhesive: bool) -> Self {
+        PairHistories {
+            a: vec![Vec4::ZERO; n],
+            b: vec![[0; 4]; n],
+            c: vec![Vec2::ZERO; if adhesive { n } else { 0 }],
+        }
+    }
+
+    fn set(&mut self, k: usize, p: &PackedHistory) {
+        self.a[k] = Vec4::from_array(p.a);
+        self.b[k] = p.b;
+        if let Some(c) = self.c.get_mut(k) {
+            *c = Vec2::from_array(p.c);
+        }
+    }
+
+    /// The packed history at `k` (its `c` zero where there is none).
+    pub fn get(&self, k: usize) -> PackedHistory {
+        PackedHistory {
+            a: self.a.get(k).copied().unwrap_or(Vec4::ZERO).to_array(),
+            b: self.b.get(k).copied().unwrap_or([0; 4]),
+            c: self.c.get(k).copied().unwrap_or(Vec2::ZERO).to_array(),
+        }
+    }
+}
 
 /// A simulation's buffers and the sizes the kernels were built for.
 pub struct GpuState {
@@ -99,17 +134,11 @@ impl GpuState {
         // Open contacts as the old pairs (owner-major, sorted by partner).
         let mut pair_start = vec![0u32; p.n_free + 1];
         let mut partner = vec![0u32; pairs];
-        let mut hist = [vec![Vec4::ZERO; pairs], vec![Vec4::ZERO; pairs]];
-        let mut hist_c = vec![Vec4::ZERO; if adhesive { pairs } else { 1 }];
+        let mut hist = PairHistories::zeros(pairs, adhesive);
         for (k, c) in open.iter().enumerate() {
             pair_start[c.i as usize + 1] += 1;
             partner[k] = c.j;
-            let packed = pack_history(&c.history(), c.age as f32);
-            hist[0][k] = Vec4::from_array(packed.a);
-            hist[1][k] = Vec4::from_array(packed.b);
-            if adhesive {
-                hist_c[k] = Vec4::from_array(packed.c);
-            }
+            hist.set(k, &pack_history(&c.history(), c.age));
         }
         for i in 0..p.n_free {
             pair_start[i + 1] += pair_start[i];
@@ -147,22 +176,13 @@ impl GpuState {
             })
             .collect();
         let plane_slots = n_planes * p.n_free;
-        let mut plane_hist = [
-            vec![Vec4::ZERO; plane_slots],
-            vec![Vec4::ZERO; plane_slots],
-            vec![Vec4::ZERO; if adhesive { plane_slots } else { 0 }],
-        ];
+        let mut plane_hist = PairHistories::zeros(plane_slots, adhesive);
         for c in &state.plane_contacts {
             if c.j as usize >= n_planes || c.i as usize >= p.n_free {
                 continue; // refused with a reason by the state file's checks
             }
             let slot = c.j as usize * p.n_free + c.i as usize;
-            let packed = pack_history(&c.history(), c.age as f32);
-            plane_hist[0][slot] = Vec4::from_array(packed.a);
-            plane_hist[1][slot] = Vec4::from_array(packed.b);
-            if adhesive {
-                plane_hist[2][slot] = Vec4::from_array(packed.c);
-            }
+            plane_hist.set(slot, &pack_history(&c.history(), c.age));
         }
         let zeros4 = vec![Vec4::ZERO; pairs];
         let per_free = vec![0u32; p.n_free.max(1)];
@@ -192,9 +212,9 @@ impl GpuState {
                         .map(PairParams::from)
                         .collect::<Vec<_>>(),
                 ),
-                Buffer::PlaneHistA => bytes(&plane_hist[0]),
-                Buffer::PlaneHistB => bytes(&plane_hist[1]),
-                Buffer::PlaneHistC => bytes(&plane_hist[2]),
+                Buffer::PlaneHistA => bytes(&plane_hist.a),
+                Buffer::PlaneHistB => bytes(&plane_hist.b),
+                Buffer::PlaneHistC => bytes(&plane_hist.c),
                 Buffer::PlaneEffect if n_planes > 0 => bytes(&vec![Vec4::ZERO; 3 * p.n_free]),
                 Buffer::PlaneEffect => Vec::new(),
                 Buffer::Planes | Buffer::PlanePairs => Vec::new(),
@@ -235,19 +255,17 @@ impl GpuState {
                         })
                         .collect::<Vec<_>>(),
                 ),
-                Buffer::PairHeat if heated => bytes(&vec![[0.0f32; 2]; pairs]),
+                Buffer::PairHeat if heated || adhesive => bytes(&vec![[0.0f32; 2]; pairs]),
                 Buffer::Temp | Buffer::PairHeat => Vec::new(),
                 Buffer::PairStart => bytes(&pair_start),
                 Buffer::PairStartNew | Buffer::RefStart => bytes(&starts),
                 Buffer::PairPartner => bytes(&partner),
                 Buffer::PairPartnerNew | Buffer::RefPair => bytes(&vec![0u32; pairs]),
                 Buffer::PairCount | Buffer::RefCount => bytes(&per_free),
-                Buffer::HistA => bytes(&hist[0]),
-                Buffer::HistB => bytes(&hist[1]),
-                Buffer::HistC | Buffer::HistCNew => bytes(&hist_c),
-                Buffer::HistANew | Buffer::HistBNew | Buffer::PairForce | Buffer::PairTorque => {
-                    bytes(&zeros4)
-                }
+                Buffer::HistA => bytes(&hist.a),
+                Buffer::HistB => bytes(&hist.b),
+                Buffer::HistC => bytes(&hist.c),
+                Buffer::PairForce | Buffer::PairTorque => bytes(&zeros4),
                 Buffer::OwnEffect => bytes(&vec![Vec4::ZERO; 3 * p.n_free.max(1)]),
                 Buffer::ContactStats => bytes(&vec![[0.0f32; 4]; p.n_free.max(1)]),
                 Buffer::CellCount => bytes(&vec![0u32; n_cells]),
@@ -291,15 +309,17 @@ impl GpuState {
         Ok(bytemuck::cast_slice(&self.download(ctx, b)?).to_vec())
     }
 
-    /// The packed history of one pair, from downloaded history buffers (`c` may be the
-    /// one-element placeholder of a scene without adhesion).
-    pub fn packed_history(hist: [&[Vec4]; 3], pair: usize) -> PackedHistory {
-        let at = |h: &[Vec4]| h.get(pair).copied().unwrap_or(Vec4::ZERO).to_array();
-        PackedHistory {
-            a: at(hist[0]),
-            b: at(hist[1]),
-            c: at(hist[2]),
-        }
+    /// Downloads the three parts of a set of histories (pairs' or planar walls').
+    pub fn read_histories(
+        &self,
+        ctx: &GpuContext,
+        parts: [Buffer; 3],
+    ) -> Result<PairHistories, GpuError> {
+        Ok(PairHistories {
+            a: self.download_as(ctx, parts[0])?,
+            b: self.download_as(ctx, parts[1])?,
+            c: self.download_as(ctx, parts[2])?,
+        })
     }
 
     /// Downloads the full state (particles and open contacts) at step `step`.
@@ -345,22 +365,18 @@ impl GpuState {
             particles.temperature_pending = temp[..n].iter().map(|t| t[1] as f64).collect();
         }
         let (start, partner) = (read_u32(Buffer::PairStart)?, read_u32(Buffer::PairPartner)?);
-        let hist = [
-            read4(Buffer::HistA)?,
-            read4(Buffer::HistB)?,
-            read4(Buffer::HistC)?,
-        ];
+        let hist = self.read_histories(ctx, [Buffer::HistA, Buffer::HistB, Buffer::HistC])?;
         let mut contacts = Vec::new();
         for i in 0..n_free {
             let (first, end) = (start[i] as usize, start[i + 1] as usize);
             for (k, &j) in partner.iter().enumerate().take(end).skip(first) {
-                let packed = Self::packed_history([&hist[0], &hist[1], &hist[2]], k);
+                let packed = hist.get(k);
                 if history_is_open(packed.b) {
                     contacts.push(PairHistory::new(
                         i as u32,
                         j,
                         &unpack_history(&packed),
-                        history_age(packed.b) as u32,
+                        history_age(packed.b),
                     ));
                 }
             }
@@ -368,24 +384,20 @@ impl GpuState {
         let mut plane_contacts = Vec::new();
         let n_planes = self.n_planes as usize;
         if n_planes > 0 {
-            let plane_hist = [
-                read4(Buffer::PlaneHistA)?,
-                read4(Buffer::PlaneHistB)?,
-                read4(Buffer::PlaneHistC)?,
-            ];
+            let plane_hist = self.read_histories(
+                ctx,
+                [Buffer::PlaneHistA, Buffer::PlaneHistB, Buffer::PlaneHistC],
+            )?;
             for i in 0..n_free {
                 for k in 0..n_planes {
                     let slot = k * n_free + i;
-                    let packed = Self::packed_history(
-                        [&plane_hist[0], &plane_hist[1], &plane_hist[2]],
-                        slot,
-                    );
+                    let packed = plane_hist.get(slot);
                     if history_is_open(packed.b) {
                         plane_contacts.push(PairHistory::new(
                             i as u32,
                             k as u32,
                             &unpack_history(&packed),
-                            history_age(packed.b) as u32,
+                            history_age(packed.b),
                         ));
                     }
                 }

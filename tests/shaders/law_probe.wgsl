@@ -6,8 +6,8 @@ struct ProbeCase {
     normal_overlap: vec4<f32>,     // unit normal i -> j, overlap [m]
     velocity_r_star: vec4<f32>,    // relative surface velocity [m/s], R* [m]
     hist_a: vec4<f32>,             // packed history (shaders/laws/history.wgsl)
-    hist_b: vec4<f32>,
-    hist_c: vec4<f32>,
+    hist_b: vec4<u32>,
+    hist_c: vec4<f32>,             // xy: the packed c
     dt: vec4<f32>,                 // x: time step [s]
     pair: PairParams,
 }
@@ -16,8 +16,8 @@ struct ProbeResult {
     force_radius: vec4<f32>,       // force on i [N], contact radius [m]
     torque_open: vec4<f32>,        // n x F_t [N], 1 when open
     hist_a: vec4<f32>,             // the new packed history (age + 1)
-    hist_b: vec4<f32>,
-    hist_c: vec4<f32>,
+    hist_b: vec4<u32>,
+    hist_c: vec4<f32>,             // xy: the packed c
     heat: vec4<f32>,               // x: contact conductance Hc [W/K] when open
 }
 
@@ -34,9 +34,9 @@ fn law_probe(@builtin(global_invocation_id) gid: vec3<u32>) {
     }
     let c = cases[k];
     let geo = ContactGeometry(c.normal_overlap.xyz, c.normal_overlap.w, c.velocity_r_star.w, c.velocity_r_star.xyz);
-    let packed = PackedHistory(c.hist_a, c.hist_b, c.hist_c);
+    let packed = PackedHistory(c.hist_a, c.hist_b, c.hist_c.xy);
     let r = contact_force(geo, c.pair, unpack_history(packed), c.dt.x);
-    let next = pack_history(r.history, history_age(packed.b) + 1.0);
+    let next = pack_history(r.history, history_age(packed.b) + 1u);
     var heat = 0.0;
     if (r.out.open) {
         heat = contact_conductance(c.pair, r.out.contact_radius);
@@ -46,7 +46,7 @@ fn law_probe(@builtin(global_invocation_id) gid: vec3<u32>) {
         vec4<f32>(r.out.torque_per_lever, select(0.0, 1.0, r.out.open)),
         next.a,
         next.b,
-        next.c,
+        vec4<f32>(next.c, 0.0, 0.0),
         vec4<f32>(heat, 0.0, 0.0, 0.0),
     );
 }

@@ -85,10 +85,15 @@ impl GpuSimulation<'_> {
     /// pairs made current. `pairs`: how many the count found.
     pub(super) fn queue_rebuild(&self, encoder: &mut wgpu::CommandEncoder, pairs: u64) {
         encoder.push_debug_group("rebuild");
-        // New pairs: start their effects from zero (contact_forces writes only the entries of
-        // open contacts, and zeros once when a contact ends).
-        for b in [Buffer::PairForce, Buffer::PairTorque, Buffer::PairHeat] {
-            encoder.clear_buffer(self.state.buffer(b), 0, None);
+        // The old histories wait in the effect buffers while the new pairs are listed (see
+        // `carry_history`).
+        for (from, to) in [
+            (Buffer::HistA, Buffer::PairForce),
+            (Buffer::HistB, Buffer::PairTorque),
+            (Buffer::HistC, Buffer::PairHeat),
+        ] {
+            let (a, b) = (self.state.buffer(from), self.state.buffer(to));
+            encoder.copy_buffer_to_buffer(a, 0, b, 0, a.size().min(b.size()));
         }
         {
             let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
@@ -100,23 +105,21 @@ impl GpuSimulation<'_> {
             self.dispatch(&mut pass, Kernel::LinkPartners, n_free);
             self.dispatch(&mut pass, Kernel::CarryHistory, n_free);
         }
-        // Only the listed part of the pair buffers is copied.
-        for (from, to, stride) in [
-            (Buffer::PairStartNew, Buffer::PairStart, 0),
-            (Buffer::PairPartnerNew, Buffer::PairPartner, 4),
-            (Buffer::HistANew, Buffer::HistA, 16),
-            (Buffer::HistBNew, Buffer::HistB, 16),
-            (Buffer::HistCNew, Buffer::HistC, 16),
-            (Buffer::Pos, Buffer::PosBuild, 0),
-            (Buffer::PosCell, Buffer::PosCellBuild, 0),
+        // New pairs: start their effects from zero (contact_forces writes only the entries of
+        // open contacts, and zeros once when a contact ends).
+        for b in [Buffer::PairForce, Buffer::PairTorque, Buffer::PairHeat] {
+            encoder.clear_buffer(self.state.buffer(b), 0, None);
+        }
+        // The new pairs made current (only their listed part).
+        for (from, to, size) in [
+            (Buffer::PairStartNew, Buffer::PairStart, None),
+            (Buffer::PairPartnerNew, Buffer::PairPartner, Some(4 * pairs)),
+            (Buffer::Pos, Buffer::PosBuild, None),
+            (Buffer::PosCell, Buffer::PosCellBuild, None),
         ] {
             let (a, b) = (self.state.buffer(from), self.state.buffer(to));
             let whole = a.size().min(b.size());
-            let size = if stride == 0 {
-                whole
-            } else {
-                (pairs * stride).min(whole)
-            };
+            let size = size.map_or(whole, |s: u64| s.min(whole));
             if size > 0 {
                 encoder.copy_buffer_to_buffer(a, 0, b, 0, size);
             }

@@ -6,7 +6,6 @@ use super::GpuSimulation;
 use crate::gpu::buffers::Buffer;
 use crate::gpu::context::{GpuContext, GpuError};
 use crate::gpu::kernels::WORKGROUP_SIZE;
-use crate::gpu::state::GpuState;
 use crate::laws::history::unpack_history;
 use crate::laws::timestep::THERMAL_RATIO_LIMIT;
 use crate::state::SimState;
@@ -112,13 +111,10 @@ impl GpuSimulation<'_> {
         // The owner: the last particle whose first pair is at or before `pair`.
         let i = start.partition_point(|&s| s <= pair).saturating_sub(1);
         let j = partner.get(pair as usize).copied().unwrap_or(u32::MAX);
-        let read = |b: Buffer| state.download_as::<glam::Vec4>(ctx, b).unwrap_or_default();
-        let (a, b, c) = (
-            read(Buffer::HistA),
-            read(Buffer::HistB),
-            read(Buffer::HistC),
-        );
-        let packed = GpuState::packed_history([&a, &b, &c], pair as usize);
+        let packed = state
+            .read_histories(ctx, [Buffer::HistA, Buffer::HistB, Buffer::HistC])
+            .map(|h| h.get(pair as usize))
+            .unwrap_or_default();
         StepError::NonFiniteContact {
             i: i as u32,
             j,
