@@ -9,6 +9,8 @@ fn bin_count(@builtin(global_invocation_id) gid: vec3<u32>) {
         return;
     }
     let cell = cell_index(cell_coords(pos_cell[i].xyz));
+    // Where the lists are built from, for the skin check (reduce.wgsl).
+    pos_build[i] = vec4<f32>(relative_position(pos_cell[i].xyz, pos[i].xyz), 0.0);
     cell_of[i] = cell;
     cell_rank[i] = atomicAdd(&cell_count[cell], 1u);
 }

@@ -146,7 +146,12 @@ fn pair_separation(ci: vec3<i32>, oi: vec3<f32>, ri: f32, cj: vec3<i32>, oj: vec
 
 // The absolute position (statistics only: it has the absolute coordinate's spacing).
 fn absolute_position(c: vec3<i32>, o: vec3<f32>) -> vec3<f32> {
-    return params.grid_origin + vec3<f32>(c) * voxel_size() + o;
+    return params.grid_origin + relative_position(c, o);
+}
+
+// The position relative to the grid origin (the skin check: the coordinate's spacing).
+fn relative_position(c: vec3<i32>, o: vec3<f32>) -> vec3<f32> {
+    return vec3<f32>(c) * voxel_size() + o;
 }
 
 struct PositionParts {

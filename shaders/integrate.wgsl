@@ -85,7 +85,10 @@ fn integrate(@builtin(global_invocation_id) gid: vec3<u32>) {
         temp[i] = vec4<f32>(base, delta, th.z, 0.0);
         thermal_ratio = params.dt * heat.y * th.z;
     }
-    contact_stats[i] = vec4<f32>(contacts, deepest, thermal_ratio, 0.0);
+    // The step's totals, for the statistics (reduce.wgsl); contact_forces rewrites the sums.
+    own_effect[3u * i].w = deepest;
+    own_effect[3u * i + 1u].w = contacts;
+    own_effect[3u * i + 2u].z = thermal_ratio;
     let v = vel[i];
     let w = omega[i];
     let dt = params.dt;

@@ -46,7 +46,7 @@ fn reduce_partial(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(local_
         let v = vel[i];
         let w = omega[i];
         let c = pos_cell[i].xyz;
-        r.max_displacement = length(separation(pos_cell_build[i].xyz, pos_build[i].xyz, c, p.xyz));
+        r.max_displacement = length(minimum_image(relative_position(c, p.xyz) - pos_build[i].xyz));
         r.max_speed = length(v.xyz);
         if (!is_finite_vec(p.xyz) || !is_finite_vec(v.xyz) || !is_finite_vec(w.xyz)) {
             r.non_finite = 1u;
@@ -60,14 +60,14 @@ fn reduce_partial(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(local_
             let x = absolute_position(c, p.xyz);
             r.com_x = m * x.x;
             r.com_y = m * x.y;
-            let cs = contact_stats[i];
-            r.contacts = u32(cs.x);
-            r.max_overlap = cs.y;
+            // The step's totals integrate left in own_effect.
+            r.contacts = u32(own_effect[3u * i + 1u].w);
+            r.max_overlap = own_effect[3u * i].w;
             if (MODEL_HEAT) {
                 let th = temp[i];
                 r.temperature_sum = th.x + th.y;
                 r.heat_content = (th.x + th.y) / th.z;
-                r.max_thermal_ratio = cs.z;
+                r.max_thermal_ratio = own_effect[3u * i + 2u].z;
             }
         }
     }

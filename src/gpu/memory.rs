@@ -114,7 +114,6 @@ impl Buffer {
             Buffer::Pos
             | Buffer::PosBuild
             | Buffer::PosCell
-            | Buffer::PosCellBuild
             | Buffer::Vel
             | Buffer::Omega
             | Buffer::Quat => 16 * n,
@@ -146,7 +145,6 @@ impl Buffer {
             }
             // Three vec4 per free particle.
             Buffer::OwnEffect => 48 * free,
-            Buffer::ContactStats => 16 * free,
             Buffer::CellCount => 4 * l.n_cells,
             Buffer::CellStart => 4 * (l.n_cells + 1),
             Buffer::CellOf | Buffer::CellRank | Buffer::CellSorted => 4 * n.max(1),

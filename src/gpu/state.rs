@@ -224,8 +224,14 @@ impl GpuState {
                         .map(|r| r.as_vec3().extend(0.0))
                         .collect::<Vec<_>>(),
                 ),
-                Buffer::Pos | Buffer::PosBuild => bytes(&offsets),
-                Buffer::PosCell | Buffer::PosCellBuild => bytes(&cells),
+                Buffer::Pos => bytes(&offsets),
+                Buffer::PosBuild => bytes(
+                    &p.position
+                        .iter()
+                        .map(|&x| (x - model.grid.origin).as_vec3().extend(0.0))
+                        .collect::<Vec<_>>(),
+                ),
+                Buffer::PosCell => bytes(&cells),
                 Buffer::Vel => bytes(
                     &(0..p.len())
                         .map(|i| p.velocity[i].as_vec3().extend(inverse(i).0))
@@ -267,7 +273,6 @@ impl GpuState {
                 Buffer::HistC => bytes(&hist.c),
                 Buffer::PairForce | Buffer::PairTorque => bytes(&zeros4),
                 Buffer::OwnEffect => bytes(&vec![Vec4::ZERO; 3 * p.n_free.max(1)]),
-                Buffer::ContactStats => bytes(&vec![[0.0f32; 4]; p.n_free.max(1)]),
                 Buffer::CellCount => bytes(&vec![0u32; n_cells]),
                 Buffer::CellStart => bytes(&vec![0u32; n_cells + 1]),
                 Buffer::CellOf | Buffer::CellRank | Buffer::CellSorted => bytes(&per_particle),

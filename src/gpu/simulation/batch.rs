@@ -114,8 +114,6 @@ impl GpuSimulation<'_> {
         for (from, to, size) in [
             (Buffer::PairStartNew, Buffer::PairStart, None),
             (Buffer::PairPartnerNew, Buffer::PairPartner, Some(4 * pairs)),
-            (Buffer::Pos, Buffer::PosBuild, None),
-            (Buffer::PosCell, Buffer::PosCellBuild, None),
         ] {
             let (a, b) = (self.state.buffer(from), self.state.buffer(to));
             let whole = a.size().min(b.size());
