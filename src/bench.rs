@@ -20,7 +20,9 @@ pub struct BenchArgs {
     /// d40heat (d40 with conduction: k = 1 W/(m K), c = 840 J/(kg K), walls at 400 K, bed at
     /// 300 K, the peers' heated run), d40adhesion (d40 with Thornton-Ning adhesion at Bo_vdw = 15, eq. 3.1),
     /// d40orientation (d40 advancing orientations, as for Janus images), d40janus (d40adhesion's
-    /// beads as Janus particles, face B a quarter of face A's Γ). Each d40 variant's cost is
+    /// beads as Janus particles, face B a quarter of face A's Γ), d40full (adhesion and heat);
+    /// large drums d240l40 (about 10⁶ free particles) and d520l80 (about 10⁷), each also with
+    /// the suffix "full" (adhesion and heat). Each d40 variant's cost is
     /// printed against d40's (d40janus also against d40adhesion): what a scene pays for that
     /// optional model.
     #[arg(long, value_delimiter = ',', default_values_t = vec!["d40".to_string(), "d40heat".to_string(), "d40adhesion".to_string(), "d40orientation".to_string(), "d40janus".to_string(), "d80".to_string(), "d80l16".to_string()])]
@@ -52,10 +54,10 @@ pub fn drum_scene_text(
     steps: u64,
 ) -> String {
     let dt = 1.0e-5;
-    let heat = physics == Physics::Heat;
+    let heat = matches!(physics, Physics::Heat | Physics::Full);
     // Granular Bond number Bo_vdw = 2πΓR*/(m g) = 15 (eq. 3.1, the reference's base case): with
     // R* = 1 mm and m g = 3.29e-4 N, Γ = 0.785 J/m².
-    let adhesion = if matches!(physics, Physics::Adhesion | Physics::Janus) {
+    let adhesion = if matches!(physics, Physics::Adhesion | Physics::Janus | Physics::Full) {
         "surface_energy = 0.785"
     } else {
         ""
@@ -120,6 +122,7 @@ stats_interval = {duration:e}
             Physics::Adhesion => "_adhesion",
             Physics::Orientation => "_orientation",
             Physics::Janus => "_janus",
+            Physics::Full => "_full",
         },
         settle = settle_steps as f64 * dt,
         duration = steps as f64 * dt,
@@ -134,6 +137,8 @@ pub enum Physics {
     Adhesion,
     Orientation,
     Janus,
+    /// Adhesion and heat: the full model.
+    Full,
 }
 
 /// (diameter, length, physics) of a named case.
@@ -146,6 +151,13 @@ fn case_geometry(name: &str) -> Option<(u32, u32, Physics)> {
         "d40janus" => Some((40, 4, Physics::Janus)),
         "d80" => Some((80, 4, Physics::Plain)),
         "d80l16" => Some((80, 16, Physics::Plain)),
+        "d40full" => Some((40, 4, Physics::Full)),
+        // About 10⁶ free particles (1 036 800), plain and full.
+        "d240l40" => Some((240, 40, Physics::Plain)),
+        "d240l40full" => Some((240, 40, Physics::Full)),
+        // About 10⁷ (9 734 400): real GPUs.
+        "d520l80" => Some((520, 80, Physics::Plain)),
+        "d520l80full" => Some((520, 80, Physics::Full)),
         _ => None,
     }
 }
@@ -321,7 +333,7 @@ pub fn run_bench(args: &BenchArgs) -> Result<(), Box<dyn std::error::Error>> {
         .iter()
         .flat_map(|case| checks.iter().map(move |&c| (case, c)));
     for (case, with_checks) in runs {
-        let (d, l, physics) = case_geometry(case).ok_or_else(|| format!("unknown bench case \"{case}\"; known: d40, d40heat, d40adhesion, d40orientation, d40janus, d80, d80l16"))?;
+        let (d, l, physics) = case_geometry(case).ok_or_else(|| format!("unknown bench case \"{case}\"; known: d40, d40heat, d40adhesion, d40orientation, d40janus, d40full, d80, d80l16, d240l40, d240l40full, d520l80, d520l80full"))?;
         let text = drum_scene_text(d, l, physics, args.settle, args.steps);
         let scene = parse_scene(&text, Path::new(&format!("<bench {case}>")))?;
         ctx.shader_checks = with_checks;
