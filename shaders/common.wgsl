@@ -182,14 +182,3 @@ fn displace(voxel: vec3<i32>, offset: vec3<f32>, step: vec3<f32>) -> PositionPar
 fn pair_index(a: u32, b: u32) -> u32 {
     return a * params.n_faces + b;
 }
-
-// Contact slots are stored slot-major (slot s of every free particle, then slot s + 1), so that
-// neighbouring threads touch neighbouring addresses. The slot after the last is a sink for
-// writes to wall particles, which have no lists; nothing reads it.
-fn slot_index(i: u32, s: u32) -> u32 {
-    return s * params.n_free + i;
-}
-
-fn spare_slot() -> u32 {
-    return MAX_NEIGHBORS * params.n_free;
-}

@@ -139,7 +139,7 @@ fn contact_forces(@builtin(global_invocation_id) gid: vec3<u32>) {
     // First pass: geometry of every owned pair; pairs out of contact get zero entries (and a
     // cleared history) right away, the touching ones are queued. On SIMD hardware the law then
     // runs as many times as the busiest lane has contacts, not neighbours.
-    var touching: array<u32, MAX_NEIGHBORS>;
+    var touching: array<u32, CONTACT_QUEUE>;
     var n_touching = 0u;
     var queued_all = true;
     for (var p = pair_start[i]; p < end; p = p + 1u) {
@@ -147,7 +147,7 @@ fn contact_forces(@builtin(global_invocation_id) gid: vec3<u32>) {
         if (!queue) {
             clear_contact(p, hist_b[p]);
         } else {
-            if (n_touching == MAX_NEIGHBORS) {
+            if (n_touching == CONTACT_QUEUE) {
                 queued_all = false; // more contacts than the queue holds: the slow path below
             } else {
                 touching[n_touching] = p;

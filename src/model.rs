@@ -38,7 +38,7 @@ pub struct Model {
     pub inverse_heat_capacity: Vec<f64>,
     /// Touching pairs a particle's contact queue holds (`contact_forces`; more take a slower
     /// path, never a wrong one).
-    pub max_neighbors: u32,
+    pub contact_queue: u32,
     /// The scene's planar walls.
     pub planes: Vec<crate::scene::Plane>,
 }
@@ -93,7 +93,7 @@ impl Model {
         // The period is a whole number of cells of f32 size (within 6e-8 of the container's
         // length): the GPU wraps cell indices, the CPU reference wraps by this period.
         let period_z = period_z.map(|_| grid.dims[2] as f64 * grid.cell_size.z);
-        let max_neighbors = neighbor_capacity(scene);
+        let contact_queue = contact_queue_capacity(scene);
         Model {
             pairs,
             period_z,
@@ -102,7 +102,7 @@ impl Model {
             grid,
             inverse,
             inverse_heat_capacity,
-            max_neighbors,
+            contact_queue,
             planes: scene.planes.clone(),
         }
     }
@@ -131,10 +131,11 @@ pub fn initial_pair_capacity(n_free: u64, contacts: u64) -> u64 {
     ((PAIRS_PER_PARTICLE * n_free as f64).ceil() as u64).max(contacts) + 1
 }
 
-/// Capacity of a particle's queue of touching pairs: within 1.25 d a dense random packing has
-/// about 10 neighbours, the initial lattice 12, plus wall particles; a large particle among
-/// small ones has up to (r_max/r_min)² more.
-pub fn neighbor_capacity(scene: &Scene) -> u32 {
+/// Capacity of a particle's queue of touching owned pairs (`contact_forces`; a particle with
+/// more takes a slower path, never a wrong one): equal spheres touch at most 12 others (the
+/// kissing number), walls included; a large particle among small ones up to (r_max/r_min)²
+/// times more.
+pub fn contact_queue_capacity(scene: &Scene) -> u32 {
     let r_min = scene
         .species
         .iter()

@@ -356,7 +356,7 @@ pub static KERNELS: [KernelSpec; 13] = [
     },
 ];
 
-/// Compile-time constants of a simulation's kernels: the list capacity, and which optional
+/// Compile-time constants of a simulation's kernels: the contact queue's capacity, and which optional
 /// sub-models any pair of the scene uses. A scene that does not use a sub-model gets kernels
 /// without it (the shader compiler removes the code behind a false constant), not a runtime
 /// branch per contact.
@@ -364,7 +364,7 @@ pub static KERNELS: [KernelSpec; 13] = [
 pub struct KernelConstants {
     /// Contacts a particle's queue of touching pairs holds (`contact_forces`; more take a
     /// slower path).
-    pub max_neighbors: u32,
+    pub contact_queue: u32,
     /// Some pair yields (elastic–plastic normal law, eqs. 2.7–2.9).
     pub plastic: bool,
     /// Some pair has contact damping (eq. 2.32).
@@ -385,13 +385,13 @@ pub struct KernelConstants {
 impl KernelConstants {
     /// The constants a pair table needs.
     pub fn for_pairs(
-        max_neighbors: u32,
+        contact_queue: u32,
         pairs: &crate::materials::PairTable,
         heat: bool,
         orientation: bool,
     ) -> Self {
         KernelConstants {
-            max_neighbors,
+            contact_queue,
             plastic: pairs
                 .pairs()
                 .iter()
@@ -432,12 +432,12 @@ pub fn file_bindings(spec: &KernelSpec) -> Vec<(Buffer, Access)> {
     out
 }
 
-/// The generated prelude: workgroup size, list capacity and the `MODEL_*` switches.
+/// The generated prelude: workgroup size, contact queue and the `MODEL_*` switches.
 fn prelude(entry: &str, c: KernelConstants) -> String {
     format!(
         "// Generated prelude for `{entry}`.\n\
          const WORKGROUP_SIZE: u32 = {WORKGROUP_SIZE}u;\n\
-         const MAX_NEIGHBORS: u32 = {}u;\n\
+         const CONTACT_QUEUE: u32 = {}u;\n\
          const MODEL_PLASTIC: bool = {};\n\
          const MODEL_DAMPING: bool = {};\n\
          const MODEL_HEAT: bool = {};\n\
@@ -446,7 +446,7 @@ fn prelude(entry: &str, c: KernelConstants) -> String {
          const MODEL_JANUS: bool = {};\n\
          const N_PLANES: u32 = {}u;\n\
          const MODEL_PLANES: bool = {};\n",
-        c.max_neighbors,
+        c.contact_queue,
         c.plastic,
         c.damping,
         c.heat,

@@ -121,7 +121,7 @@ impl<'a> GpuSimulation<'a> {
         };
         let device = &ctx.device;
         let constants = KernelConstants::for_pairs(
-            model.max_neighbors,
+            model.contact_queue,
             &model.pairs,
             scene.heat.is_some(),
             scene.tracks_orientation(),
