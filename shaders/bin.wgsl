@@ -15,11 +15,8 @@ fn bin_count(@builtin(global_invocation_id) gid: vec3<u32>) {
     cell_rank[i] = atomicAdd(&cell_count[cell], 1u);
 }
 
-const SCAN_THREADS: u32 = 256u;
-var<workgroup> scan_partial: array<u32, 256>;
-
 // One workgroup: each thread sums a contiguous chunk of cells, the chunk sums are scanned in
-// shared memory, then each thread writes its chunk's exclusive prefix.
+// shared memory (grid.wgsl), then each thread writes its chunk's exclusive prefix.
 @compute @workgroup_size(256)
 fn bin_scan(@builtin(local_invocation_id) lid: vec3<u32>) {
     let t = lid.x;
@@ -31,24 +28,14 @@ fn bin_scan(@builtin(local_invocation_id) lid: vec3<u32>) {
     for (var c = start; c < end; c = c + 1u) {
         sum = sum + atomicLoad(&cell_count[c]);
     }
-    scan_partial[t] = sum;
-    workgroupBarrier();
-    for (var offset = 1u; offset < SCAN_THREADS; offset = offset * 2u) {
-        var add = 0u;
-        if (t >= offset) {
-            add = scan_partial[t - offset];
-        }
-        workgroupBarrier();
-        scan_partial[t] = scan_partial[t] + add;
-        workgroupBarrier();
-    }
-    var running = scan_partial[t] - sum;
+    let inclusive = scan_chunk_sums(t, vec2<u32>(sum, 0u)).x;
+    var running = inclusive - sum;
     for (var c = start; c < end; c = c + 1u) {
         cell_start[c] = running;
         running = running + atomicLoad(&cell_count[c]);
     }
     if (t == SCAN_THREADS - 1u) {
-        cell_start[n] = scan_partial[t];
+        cell_start[n] = inclusive;
     }
 }
 

@@ -12,3 +12,24 @@ fn cell_index(c: vec3<i32>) -> u32 {
     let d = params.grid_dims;
     return (u32(c.z) * d.y + u32(c.y)) * d.x + u32(c.x);
 }
+
+// The scans of a rebuild (bin_scan, scan_neighbors) run as one workgroup of SCAN_THREADS:
+// each thread sums a contiguous chunk, and the chunk sums (two counts at once) are scanned
+// here in shared memory. Returns the inclusive prefix of thread t's chunk sums.
+const SCAN_THREADS: u32 = 256u;
+var<workgroup> scan_partial: array<vec2<u32>, 256>;
+
+fn scan_chunk_sums(t: u32, sum: vec2<u32>) -> vec2<u32> {
+    scan_partial[t] = sum;
+    workgroupBarrier();
+    for (var offset = 1u; offset < SCAN_THREADS; offset = offset * 2u) {
+        var add = vec2<u32>(0u);
+        if (t >= offset) {
+            add = scan_partial[t - offset];
+        }
+        workgroupBarrier();
+        scan_partial[t] = scan_partial[t] + add;
+        workgroupBarrier();
+    }
+    return scan_partial[t];
+}

@@ -102,12 +102,9 @@ fn count_neighbors(@builtin(global_invocation_id) gid: vec3<u32>) {
     ref_count[i] = counts.lower;
 }
 
-const SCAN_THREADS: u32 = 256u;
-var<workgroup> scan_partial: array<vec2<u32>, 256>;
-
 // One workgroup: exclusive prefix sums of the owned and the lower counts into pair_start_new
-// and ref_start (each thread a contiguous chunk; chunk sums scanned in shared memory), and
-// their totals into flags[2] and flags[3], which the host reads to make room.
+// and ref_start (each thread a contiguous chunk; chunk sums scanned in shared memory,
+// grid.wgsl), and their totals into flags[2] and flags[3], which the host reads to make room.
 @compute @workgroup_size(256)
 fn scan_neighbors(@builtin(local_invocation_id) lid: vec3<u32>) {
     let t = lid.x;
@@ -119,28 +116,18 @@ fn scan_neighbors(@builtin(local_invocation_id) lid: vec3<u32>) {
     for (var i = start; i < end; i = i + 1u) {
         sum = sum + vec2<u32>(pair_count[i], ref_count[i]);
     }
-    scan_partial[t] = sum;
-    workgroupBarrier();
-    for (var offset = 1u; offset < SCAN_THREADS; offset = offset * 2u) {
-        var add = vec2<u32>(0u);
-        if (t >= offset) {
-            add = scan_partial[t - offset];
-        }
-        workgroupBarrier();
-        scan_partial[t] = scan_partial[t] + add;
-        workgroupBarrier();
-    }
-    var running = scan_partial[t] - sum;
+    let inclusive = scan_chunk_sums(t, sum);
+    var running = inclusive - sum;
     for (var i = start; i < end; i = i + 1u) {
         pair_start_new[i] = running.x;
         ref_start[i] = running.y;
         running = running + vec2<u32>(pair_count[i], ref_count[i]);
     }
     if (t == SCAN_THREADS - 1u) {
-        pair_start_new[n] = scan_partial[t].x;
-        ref_start[n] = scan_partial[t].y;
-        atomicStore(&flags[2], scan_partial[t].x);
-        atomicStore(&flags[3], scan_partial[t].y);
+        pair_start_new[n] = inclusive.x;
+        ref_start[n] = inclusive.y;
+        atomicStore(&flags[2], inclusive.x);
+        atomicStore(&flags[3], inclusive.y);
     }
 }
 

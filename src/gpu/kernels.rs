@@ -99,6 +99,22 @@ const REDUCE: &str = include_str!("../../shaders/reduce.wgsl");
 use Access::{Read, ReadWrite, Uniform};
 use Buffer as B;
 
+/// The buffers of the two passes that visit each particle's neighbours (`visit_neighbors`
+/// counts, then fills).
+const NEIGHBOR_VISIT: &[(Buffer, Access)] = &[
+    (B::Params, Uniform),
+    (B::Pos, Read),
+    (B::PosCell, Read),
+    (B::CellStart, Read),
+    (B::CellSorted, Read),
+    (B::PairCount, ReadWrite),
+    (B::RefCount, ReadWrite),
+    (B::PairStartNew, ReadWrite),
+    (B::RefStart, ReadWrite),
+    (B::PairPartnerNew, ReadWrite),
+    (B::RefPair, ReadWrite),
+];
+
 /// Every kernel of the step, indexed by [`Kernel`].
 pub static KERNELS: [KernelSpec; 13] = [
     KernelSpec {
@@ -235,19 +251,7 @@ pub static KERNELS: [KernelSpec; 13] = [
         uses_grid: true,
         uses_laws: false,
         uses_clock: false,
-        bindings: &[
-            (B::Params, Uniform),
-            (B::Pos, Read),
-            (B::PosCell, Read),
-            (B::CellStart, Read),
-            (B::CellSorted, Read),
-            (B::PairCount, ReadWrite),
-            (B::RefCount, ReadWrite),
-            (B::PairStartNew, ReadWrite),
-            (B::RefStart, ReadWrite),
-            (B::PairPartnerNew, ReadWrite),
-            (B::RefPair, ReadWrite),
-        ],
+        bindings: NEIGHBOR_VISIT,
     },
     KernelSpec {
         kernel: Kernel::ScanNeighbors,
@@ -272,19 +276,7 @@ pub static KERNELS: [KernelSpec; 13] = [
         uses_grid: true,
         uses_laws: false,
         uses_clock: false,
-        bindings: &[
-            (B::Params, Uniform),
-            (B::Pos, Read),
-            (B::PosCell, Read),
-            (B::CellStart, Read),
-            (B::CellSorted, Read),
-            (B::PairCount, ReadWrite),
-            (B::RefCount, ReadWrite),
-            (B::PairStartNew, ReadWrite),
-            (B::RefStart, ReadWrite),
-            (B::PairPartnerNew, ReadWrite),
-            (B::RefPair, ReadWrite),
-        ],
+        bindings: NEIGHBOR_VISIT,
     },
     KernelSpec {
         kernel: Kernel::LinkPartners,
