@@ -399,7 +399,7 @@ pub fn run_bench(args: &BenchArgs) -> Result<(), Box<dyn std::error::Error>> {
             );
         }
     }
-    println!("peers on this 2-core machine, measured side by side (2 MPI ranks): LIGGGHTS 7.0e6-8.8e6 particle-steps/s (D40, D80x16)");
+    println!("the peers' figures depend on the host (LIGGGHTS 3.8 on 2 MPI ranks of CI-class 2-core machines: 3.3e6-8.8e6 particle-steps/s on D40 and D80x16); compare runs of one host, one after the other");
     println!("to run a peer side by side: bash scripts/peer_bench.sh d40");
     Ok(())
 }
