@@ -13,7 +13,7 @@ pub enum Role {
     /// The simulation's state: particles, neighbour lists and the contacts' histories. A state
     /// file is read from these.
     State,
-    /// Rewritten within a step or a rebuild before anything reads it (contact slots, cell
+    /// Rewritten within a step or a rebuild before anything reads it (the pairs' effects, cell
     /// sort, new lists, reduction partials).
     Scratch,
     /// Read back by the host: reduced statistics, guard flags, the contact duration histogram.

@@ -27,8 +27,8 @@ use crate::stats::Stats;
 use encase::ShaderType;
 
 /// Positions [m], radii [m] and velocities [m/s] of the first particles of a simulation, and
-/// what the first contact slot of particle 0 holds: the force of its first listed contact as
-/// the last step evaluated it [N] and the overlap it was evaluated at [m] (zeros when that
+/// what the first pair of particle 0 holds (`pair_force[0]`): the force of its first listed
+/// contact as the last step evaluated it [N] and the overlap it was evaluated at [m] (zeros when that
 /// contact is not open).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct LeadingParticles {
@@ -306,14 +306,14 @@ impl<'a> GpuSimulation<'a> {
             encoder.copy_buffer_to_buffer(self.state.buffer(b), 0, &staging, at, bytes);
         }
         // Pair 0 is particle 0's first owned pair (its lowest-id partner).
-        let slots = self.state.buffer(Buffer::PairForce);
-        encoder.copy_buffer_to_buffer(slots, 0, &staging, 3 * bytes, 16);
+        let first_pair = self.state.buffer(Buffer::PairForce);
+        encoder.copy_buffer_to_buffer(first_pair, 0, &staging, 3 * bytes, 16);
         self.ctx.queue.submit([encoder.finish()]);
         let raw = read_buffer(self.ctx, &staging, 0, 3 * bytes + 16)?;
         let pos: &[Vec4] = bytemuck::cast_slice(&raw[..n * 16]);
         let cell: &[glam::IVec4] = bytemuck::cast_slice(&raw[n * 16..2 * n * 16]);
         let vel: &[Vec4] = bytemuck::cast_slice(&raw[2 * n * 16..3 * n * 16]);
-        let slot: Vec4 = *bytemuck::from_bytes(&raw[3 * n * 16..]);
+        let first: Vec4 = *bytemuck::from_bytes(&raw[3 * n * 16..]);
         let frame = &self.state.frame;
         Ok(LeadingParticles {
             position: (0..n)
@@ -321,8 +321,8 @@ impl<'a> GpuSimulation<'a> {
                 .collect(),
             radius: pos.iter().map(|p| p.w as f64).collect(),
             velocity: vel.iter().map(|v| v.truncate().as_dvec3()).collect(),
-            first_contact_force: slot.truncate().as_dvec3(),
-            first_contact_overlap: slot.w as f64,
+            first_contact_force: first.truncate().as_dvec3(),
+            first_contact_overlap: first.w as f64,
         })
     }
 
