@@ -15,14 +15,29 @@ struct StepParams {
     n_total: u32,              // free + wall particles
     n_faces: u32,              // species + 1 (the wall) + one face B per Janus species
     skin: f32,                 // neighbour-list skin [m]
+    n_replicas: u32,           // independent scenes stepped together (a sweep); 1 for a run
+    replica_cells: u32,        // grid cells along x per replica (replica r's start at r times this)
 }
 
 // Per-step values (uniform, one 256-byte entry per step of a batch, dynamic offset).
 struct StepClock {
-    wall_cos: f32,             // cos of the container angle after this step
-    wall_sin: f32,             // sin of the same (the angle is clockwise positive)
-    wall_omega: f32,           // container angular velocity after this step [rad/s]
+    wall_clock: u32,           // this step's first entry of `wall_clock` (one per replica)
     plane_time: f32,           // simulated time at the start of this step (planar walls) [s]
+}
+
+// The particles of one replica: its free particles and its wall particles, each a contiguous
+// range of ids. A run is one replica; a sweep steps several scenes in one state, replica r's
+// cells r * replica_cells cells along x from the grid origin, so no two replicas touch.
+struct Replica {
+    free_start: u32,
+    free_count: u32,
+    wall_start: u32,
+    wall_count: u32,
+}
+
+// The position voxels by which replica `r` is displaced from the grid origin (exact: whole cells).
+fn replica_shift(r: u32) -> vec3<i32> {
+    return vec3<i32>(i32(r * params.replica_cells) * POSITION_SUBCELLS, 0, 0);
 }
 
 // A planar wall (see laws/plane.rs): its point at time 0 as a position voxel and offset, its

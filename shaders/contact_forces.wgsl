@@ -19,8 +19,10 @@ fn clear_contact(p: u32, hb: vec4<u32>) {
         pair_heat[p] = vec2<f32>(0.0);
     }
     if (MODEL_HEAT && pair_partner[p] >= params.n_free) {
-        // Wall contact durations, in steps, binned by powers of two.
-        atomicAdd(&contact_times[min(firstLeadingBit(max(history_age(hb), 1u)), 31u)], 1u);
+        // Wall contact durations, in steps, binned by powers of two, per replica (the wall's).
+        let replica = u32(wall_ref[pair_partner[p] - params.n_free].w);
+        let bin = min(firstLeadingBit(max(history_age(hb), 1u)), 31u);
+        atomicAdd(&contact_times[32u * replica + bin], 1u);
     }
     store_history(p, PackedHistory(vec4<f32>(0.0), vec4<u32>(0u), vec2<f32>(0.0)));
 }

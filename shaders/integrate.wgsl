@@ -21,18 +21,22 @@ fn integrate(@builtin(global_invocation_id) gid: vec3<u32>) {
         return;
     }
     if (i >= params.n_free) {
-        // Kinematic wall particle: rigid rotation of its reference position, clockwise.
-        let r = wall_ref[i - params.n_free].xyz;
-        let c = clock.wall_cos;
-        let s = clock.wall_sin;
+        // Kinematic wall particle: rigid rotation of its reference position, clockwise, by
+        // the angle of its replica's container (wall_ref.w).
+        let reference = wall_ref[i - params.n_free];
+        let r = reference.xyz;
+        let replica = u32(reference.w);
+        let pose = wall_clock[clock.wall_clock + replica]; // (cos, sin, angular velocity)
+        let c = pose.x;
+        let s = pose.y;
         let x = vec3<f32>(c * r.x + s * r.y, -s * r.x + c * r.y, r.z);
         // Walls are placed from their angle each step: they keep the absolute coordinate's
         // spacing (there is no slow motion of theirs to accumulate).
         let parts = split_position(x - params.grid_origin);
         pos[i] = vec4<f32>(parts.offset, pos[i].w);
-        pos_cell[i] = vec4<i32>(parts.voxel, 0);
-        vel[i] = vec4<f32>(clock.wall_omega * x.y, -clock.wall_omega * x.x, 0.0, 0.0);
-        omega[i] = vec4<f32>(0.0, 0.0, -clock.wall_omega, 0.0);
+        pos_cell[i] = vec4<i32>(parts.voxel + replica_shift(replica), 0);
+        vel[i] = vec4<f32>(pose.z * x.y, -pose.z * x.x, 0.0, 0.0);
+        omega[i] = vec4<f32>(0.0, 0.0, -pose.z, 0.0);
         return;
     }
     // The owned pairs' sum (contact_forces), then the shares of the pairs that list i as

@@ -1,5 +1,7 @@
-// Passes "reduce_partial" and "reduce_final": the batch statistics, reduced in a fixed tree
-// order (deterministic) so the host reads back one small struct.
+// Passes "reduce_partial" and "reduce_final": the batch statistics of each replica, reduced
+// in a fixed tree order (deterministic) so the host reads back one small struct per replica.
+// A replica's particles are visited as a run of that scene alone holds them (its free
+// particles, then its walls), so its sums are bit for bit those of the scene run alone.
 
 const REDUCE_THREADS: u32 = 256u;
 var<workgroup> scratch: array<Reduced, 256>;
@@ -37,11 +39,15 @@ fn tree_reduce(t: u32) {
     workgroupBarrier();
 }
 
+// Workgroup (x, y): the x-th block of 256 of replica y's particles.
 @compute @workgroup_size(256)
-fn reduce_partial(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(local_invocation_id) lid: vec3<u32>, @builtin(workgroup_id) wid: vec3<u32>) {
-    let i = gid.x;
+fn reduce_partial(@builtin(local_invocation_id) lid: vec3<u32>, @builtin(workgroup_id) wid: vec3<u32>) {
+    let replica = replicas[wid.y];
+    let k = wid.x * REDUCE_THREADS + lid.x; // the particle's place in its replica
     var r = empty_reduced();
-    if (i < params.n_total) {
+    if (k < replica.free_count + replica.wall_count) {
+        let free = k < replica.free_count;
+        let i = select(replica.wall_start + (k - replica.free_count), replica.free_start + k, free);
         let p = pos[i];
         let v = vel[i];
         let w = omega[i];
@@ -52,12 +58,13 @@ fn reduce_partial(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(local_
             r.non_finite = 1u;
             r.first_non_finite = i;
         }
-        if (i < params.n_free) {
+        if (free) {
             let m = 1.0 / v.w;
             r.kinetic_translational = 0.5 * m * dot(v.xyz, v.xyz);
             r.kinetic_rotational = 0.5 / w.w * dot(w.xyz, w.xyz);
             r.mass = m;
-            let x = absolute_position(c, p.xyz);
+            // In the replica's own frame (its cells shifted back: exact).
+            let x = absolute_position(c - replica_shift(wid.y), p.xyz);
             r.com_x = m * x.x;
             r.com_y = m * x.y;
             // The step's totals integrate left in own_effect.
@@ -74,21 +81,24 @@ fn reduce_partial(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(local_
     scratch[lid.x] = r;
     tree_reduce(lid.x);
     if (lid.x == 0u) {
-        partials[wid.x] = scratch[0];
+        partials[wid.y * (arrayLength(&partials) / params.n_replicas) + wid.x] = scratch[0];
     }
 }
 
+// Workgroup y: replica y's partials (blocks past its particles hold empty partials, which
+// combine exactly).
 @compute @workgroup_size(256)
-fn reduce_final(@builtin(local_invocation_id) lid: vec3<u32>) {
-    let n = arrayLength(&partials);
+fn reduce_final(@builtin(local_invocation_id) lid: vec3<u32>, @builtin(workgroup_id) wid: vec3<u32>) {
+    let n = arrayLength(&partials) / params.n_replicas;
+    let first = wid.y * n;
     var r = empty_reduced();
     // Fixed strided order per thread, then the fixed tree.
     for (var k = lid.x; k < n; k = k + REDUCE_THREADS) {
-        r = combine(r, partials[k]);
+        r = combine(r, partials[first + k]);
     }
     scratch[lid.x] = r;
     tree_reduce(lid.x);
     if (lid.x == 0u) {
-        reduced = scratch[0];
+        reduced[wid.y] = scratch[0];
     }
 }

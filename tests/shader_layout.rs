@@ -6,7 +6,7 @@ use encase::ShaderType;
 use glam::{IVec4, Mat4, UVec3, Vec2, Vec3, Vec4};
 use kiln::gpu::kernels::{compose, Kernel, KernelConstants, KERNELS};
 use kiln::gpu::params::{
-    storage_bytes, uniform_bytes, PairParams, Plane, Reduced, StepClock, StepParams,
+    storage_bytes, uniform_bytes, PairParams, Plane, Reduced, Replica, StepClock, StepParams,
 };
 
 /// All 2^7 combinations of the `MODEL_*` switches (planar walls: none or two).
@@ -123,16 +123,26 @@ fn rust_structs_mirror_wgsl_layouts() {
             n_total: 18,
             n_faces: 19,
             skin: 20.0,
+            n_replicas: 21,
+            replica_cells: 22,
         }
     );
     check_struct!(
         m,
         uniform_bytes,
         StepClock {
-            wall_cos: 1.0,
-            wall_sin: 2.0,
-            wall_omega: 3.0,
-            plane_time: 4.0
+            wall_clock: 1,
+            plane_time: 2.0
+        }
+    );
+    check_struct!(
+        m,
+        storage_bytes,
+        Replica {
+            free_start: 1,
+            free_count: 2,
+            wall_start: 3,
+            wall_count: 4
         }
     );
     check_struct!(

@@ -57,7 +57,9 @@ buffers! {
     BodyFaces "body_faces" Constant "array<u32>": "Per body type: the index of its face B (Janus species), else 0.",
     Planes "planes" Constant "array<Plane>": "Planar walls (scenes with planes; else one dummy).",
     PlanePairs "plane_pairs" Constant "array<PairParams>": "Face × planar wall pair constants.",
-    WallRef "wall_ref" Constant "array<vec4<f32>>": "Wall particles at container angle 0.",
+    WallRef "wall_ref" Constant "array<vec4<f32>>": "Wall particles at container angle 0 (xyz), their replica (w).",
+    Replicas "replicas" Constant "array<Replica>": "Per replica: its ranges of free and wall particles (one for a run).",
+    WallClock "wall_clock" Constant "array<vec4<f32>>": "Per step of a batch, per replica: its container's cos, sin (of the angle after the step) and angular velocity; written before each batch.",
     Pos "pos" State "array<vec4<f32>>": "Offset xyz within the position cell [m], radius [m].",
     PosCell "pos_cell" State "array<vec4<i32>>": "Position cell xyz (see `separation` in common.wgsl).",
     Vel "vel" State "array<vec4<f32>>": "Velocity xyz [m/s] (half step), 1/m [1/kg].",
@@ -89,10 +91,10 @@ buffers! {
     CellOf "cell_of" Scratch "array<u32>": "Cell of each particle.",
     CellRank "cell_rank" Scratch "array<u32>": "Rank of each particle within its cell.",
     CellSorted "cell_sorted" Scratch "array<u32>": "Particle ids sorted by cell.",
-    Partials "partials" Scratch "array<Reduced>": "Per-workgroup partial reductions.",
-    Reduced "reduced" Diagnostic "Reduced": "The batch's reduced statistics.",
+    Partials "partials" Scratch "array<Reduced>": "Per replica, per-workgroup partial reductions.",
+    Reduced "reduced" Diagnostic "array<Reduced>": "The batch's reduced statistics, per replica.",
     Flags "flags" Diagnostic "array<atomic<u32>>": "Guards: [1] first non-finite contact; [2] pairs and [3] partner listings counted by the last rebuild.",
-    ContactTimes "contact_times" Diagnostic "array<atomic<u32>>": "Wall-contact durations, power-of-two bins.",
+    ContactTimes "contact_times" Diagnostic "array<atomic<u32>>": "Wall-contact durations, power-of-two bins, per replica.",
 }
 
 /// Bins of the wall-contact duration histogram: bin b counts contacts of 2^b to 2^(b+1) − 1 steps.

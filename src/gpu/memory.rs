@@ -23,6 +23,8 @@ pub struct Layout {
     pub n_planes: u64,
     pub adhesive: bool,
     pub heated: bool,
+    /// Scenes stepped together in one state (`gpu::replicas`); 1 for a run.
+    pub n_replicas: u64,
 }
 
 impl Layout {
@@ -65,6 +67,7 @@ impl Layout {
             n_planes: scene.planes.len() as u64,
             adhesive: scene.pairs.pairs().iter().any(|p| p.surface_energy > 0.0),
             heated: scene.heat.is_some(),
+            n_replicas: 1,
         }
     }
 }
@@ -91,7 +94,9 @@ impl Buffer {
             Buffer::Params => uniform_bytes(&StepParams::default()).len() as u64,
             Buffer::Body => 4 * n,
             Buffer::Pairs => pair_stride * l.n_faces * l.n_faces,
-            Buffer::BodyFaces => 4 * l.n_body_types,
+            Buffer::BodyFaces => 4 * l.n_faces,
+            Buffer::Replicas => 16 * l.n_replicas,
+            Buffer::WallClock => 16 * crate::gpu::simulation::MAX_BATCH * l.n_replicas,
             Buffer::Planes => plane_stride * l.n_planes,
             Buffer::PlanePairs => pair_stride * l.n_faces * l.n_planes,
             Buffer::PlaneHistA | Buffer::PlaneHistB => 16 * plane_slots,
@@ -148,10 +153,13 @@ impl Buffer {
             Buffer::CellCount => 4 * l.n_cells,
             Buffer::CellStart => 4 * (l.n_cells + 1),
             Buffer::CellOf | Buffer::CellRank | Buffer::CellSorted => 4 * n.max(1),
-            Buffer::Partials => reduced_stride * n.div_ceil(REDUCE_THREADS as u64).max(1),
-            Buffer::Reduced => storage_bytes(&Reduced::default()).len() as u64,
+            // (An upper bound for several replicas: each gets as many as the largest needs.)
+            Buffer::Partials => {
+                reduced_stride * l.n_replicas * n.div_ceil(REDUCE_THREADS as u64).max(1)
+            }
+            Buffer::Reduced => reduced_stride * l.n_replicas,
             Buffer::Flags => 16,
-            Buffer::ContactTimes => 4 * CONTACT_TIME_BINS as u64,
+            Buffer::ContactTimes => 4 * CONTACT_TIME_BINS as u64 * l.n_replicas,
         };
         bytes.max(16)
     }

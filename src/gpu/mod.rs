@@ -11,6 +11,7 @@ pub mod kernels;
 pub mod memory;
 pub mod params;
 pub mod readback;
+pub mod replicas;
 pub mod simulation;
 pub mod state;
 

@@ -23,15 +23,24 @@ pub struct StepParams {
     pub n_total: u32,
     pub n_faces: u32,
     pub skin: f32,
+    pub n_replicas: u32,
+    pub replica_cells: u32,
 }
 
-/// Per-step values: the container's pose after the step.
+/// Per-step values: where the step's container poses start in the wall clock, and the time.
 #[derive(Clone, Copy, Debug, Default, PartialEq, ShaderType)]
 pub struct StepClock {
-    pub wall_cos: f32,
-    pub wall_sin: f32,
-    pub wall_omega: f32,
+    pub wall_clock: u32,
     pub plane_time: f32,
+}
+
+/// The particle ranges of one replica (`Replica` in common.wgsl).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, ShaderType)]
+pub struct Replica {
+    pub free_start: u32,
+    pub free_count: u32,
+    pub wall_start: u32,
+    pub wall_count: u32,
 }
 
 /// A planar wall as the kernels read it (`Plane` in common.wgsl).

@@ -5,11 +5,12 @@ use glam::{DQuat, DVec3, IVec3, IVec4, Vec2, Vec4};
 
 use super::buffers::{Buffer, GpuBuffers, CONTACT_TIME_BINS};
 use super::context::{GpuContext, GpuError};
-use super::kernels::REDUCE_THREADS;
 use super::params::{
     storage_bytes, uniform_bytes, PairParams, Plane as GpuPlane, Reduced, StepParams,
 };
 use super::readback::read_buffer;
+use super::replicas::ReplicaLayout;
+use super::simulation::MAX_BATCH;
 use crate::laws::history::{
     history_age, history_is_open, pack_history, unpack_history, PackedHistory,
 };
@@ -65,6 +66,8 @@ pub struct GpuState {
     pub n_planes: u32,
     /// How positions are split into cells and offsets.
     pub frame: PositionFrame,
+    /// The scenes it holds (one for a run).
+    pub replicas: ReplicaLayout,
 }
 
 /// Position voxels per grid cell edge (`POSITION_SUBCELLS` in `common.wgsl`).
@@ -115,6 +118,7 @@ impl GpuState {
         params: &StepParams,
         model: &Model,
         state: &SimState,
+        replicas: &ReplicaLayout,
         adhesive: bool,
         pair_capacity: u64,
     ) -> Self {
@@ -144,7 +148,17 @@ impl GpuState {
             pair_start[i + 1] += pair_start[i];
         }
         let frame = PositionFrame::of_grid(&model.grid);
-        let split: Vec<(IVec3, DVec3)> = p.position.iter().map(|&x| frame.split(x)).collect();
+        // Each position in its replica's own frame, then displaced by whole cells.
+        let replica_of = replicas.replica_per_particle(p.len());
+        let split: Vec<(IVec3, DVec3)> = p
+            .position
+            .iter()
+            .zip(&replica_of)
+            .map(|(&x, &r)| {
+                let (voxel, offset) = frame.split(x);
+                (voxel + replicas.voxel_shift(r as usize), offset)
+            })
+            .collect();
         let offsets: Vec<Vec4> = (0..p.len())
             .map(|i| split[i].1.as_vec3().extend(f(p.radius[i])))
             .collect();
@@ -189,20 +203,16 @@ impl GpuState {
         let starts = vec![0u32; p.n_free + 1];
         let per_particle = vec![0u32; p.len().max(1)];
         let n_cells = params.n_cells as usize;
-        let n_partials = (p.len() as u32).div_ceil(REDUCE_THREADS).max(1) as usize;
+        let n_replicas = replicas.len();
+        let n_partials = n_replicas * replicas.partials_per_replica();
         let contents = |b: Buffer| -> Vec<u8> {
             match b {
                 Buffer::Params => uniform_bytes(params),
                 Buffer::Body => bytes(&p.body),
-                Buffer::Pairs => storage_bytes(
-                    &model
-                        .pairs
-                        .pairs()
-                        .iter()
-                        .map(PairParams::from)
-                        .collect::<Vec<_>>(),
-                ),
-                Buffer::BodyFaces => bytes(&model.pairs.face_b_indices()),
+                Buffer::Pairs => storage_bytes(&replicas.pairs),
+                Buffer::BodyFaces => bytes(&replicas.body_faces),
+                Buffer::Replicas => storage_bytes(&replicas.ranges),
+                Buffer::WallClock => bytes(&vec![Vec4::ZERO; MAX_BATCH as usize * n_replicas]),
                 Buffer::Planes if n_planes > 0 => storage_bytes(&planes),
                 Buffer::PlanePairs if n_planes > 0 => storage_bytes(
                     &model
@@ -221,7 +231,8 @@ impl GpuState {
                 Buffer::WallRef => bytes(
                     &p.wall_reference
                         .iter()
-                        .map(|r| r.as_vec3().extend(0.0))
+                        .zip(&replica_of[p.n_free..])
+                        .map(|(r, &k)| r.as_vec3().extend(k as f32))
                         .collect::<Vec<_>>(),
                 ),
                 Buffer::Pos => bytes(&offsets),
@@ -277,9 +288,9 @@ impl GpuState {
                 Buffer::CellStart => bytes(&vec![0u32; n_cells + 1]),
                 Buffer::CellOf | Buffer::CellRank | Buffer::CellSorted => bytes(&per_particle),
                 Buffer::Partials => storage_bytes(&vec![Reduced::default(); n_partials]),
-                Buffer::Reduced => storage_bytes(&Reduced::default()),
+                Buffer::Reduced => storage_bytes(&vec![Reduced::default(); n_replicas]),
                 Buffer::Flags => bytes(&[0u32; 4]),
-                Buffer::ContactTimes => bytes(&[0u32; CONTACT_TIME_BINS]),
+                Buffer::ContactTimes => bytes(&vec![0u32; CONTACT_TIME_BINS * n_replicas]),
             }
         };
         GpuState {
@@ -291,6 +302,7 @@ impl GpuState {
             n_cells: params.n_cells,
             heated,
             frame,
+            replicas: replicas.clone(),
         }
     }
 
@@ -341,10 +353,16 @@ impl GpuState {
         );
         let v3 = |v: Vec4| v.truncate().as_dvec3();
         let cells = self.download_as::<IVec4>(ctx, Buffer::PosCell)?;
+        // Each replica's positions in its own frame.
+        let replica_of = self.replicas.replica_per_particle(n);
         let mut particles = Particles {
             n_free,
             position: (0..n)
-                .map(|i| self.frame.compose(cells[i].truncate(), pos[i].truncate()))
+                .map(|i| {
+                    let shift = self.replicas.voxel_shift(replica_of[i] as usize);
+                    self.frame
+                        .compose(cells[i].truncate() - shift, pos[i].truncate())
+                })
                 .collect(),
             velocity: vel[..n].iter().map(|&v| v3(v)).collect(),
             omega: omega[..n].iter().map(|&v| v3(v)).collect(),

@@ -19,16 +19,15 @@ use super::guards::{BatchFlags, StepError};
 use super::{reduced_bytes, GpuSimulation, MAX_BATCH, MIN_BATCH};
 use crate::gpu::buffers::Buffer;
 use crate::gpu::context::GpuError;
-use crate::gpu::kernels::{Kernel, REDUCE_THREADS, WORKGROUP_SIZE};
-use crate::gpu::params::{from_storage_bytes, uniform_bytes, StepClock};
+use crate::gpu::kernels::{Kernel, WORKGROUP_SIZE};
+use crate::gpu::params::{from_storage_bytes, uniform_bytes, Reduced, StepClock};
 use crate::gpu::readback::read_buffer;
 use crate::model::PAIR_GROWTH;
 
 impl GpuSimulation<'_> {
     pub(super) fn dispatch(&self, pass: &mut wgpu::ComputePass<'_>, k: Kernel, threads: u32) {
         let per_group = match k {
-            Kernel::BinScan | Kernel::ReduceFinal => 1,
-            Kernel::ReducePartial => REDUCE_THREADS,
+            Kernel::BinScan => 1,
             _ => WORKGROUP_SIZE,
         };
         pass.set_pipeline(&self.kernels.get(k).pipeline);
@@ -160,56 +159,83 @@ impl GpuSimulation<'_> {
         encoder.pop_debug_group();
     }
 
-    /// Stages `reduce` and `readback`: the batch's statistics and the guard flags, copied
-    /// into the mappable readback buffer.
+    /// Stages `reduce` and `readback`: the batch's statistics per replica and the guard
+    /// flags, copied into the mappable readback buffer.
     fn queue_reduction(&self, encoder: &mut wgpu::CommandEncoder) {
         encoder.push_debug_group("reduce");
+        let replicas = &self.state.replicas;
+        let n_replicas = replicas.len() as u32;
         {
             let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
                 label: Some("reduce"),
                 timestamp_writes: None,
             });
-            self.dispatch(&mut pass, Kernel::ReducePartial, self.state.n_total);
-            self.dispatch(&mut pass, Kernel::ReduceFinal, 1);
+            // One row of workgroups per replica (`reduce.wgsl`).
+            for (k, groups) in [
+                (
+                    Kernel::ReducePartial,
+                    replicas.partials_per_replica() as u32,
+                ),
+                (Kernel::ReduceFinal, 1),
+            ] {
+                pass.set_pipeline(&self.kernels.get(k).pipeline);
+                pass.set_bind_group(0, &self.bind_groups[k], &[]);
+                pass.dispatch_workgroups(groups, n_replicas, 1);
+            }
         }
         encoder.pop_debug_group();
         encoder.push_debug_group("readback");
+        let bytes = n_replicas as u64 * reduced_bytes();
         let reduced = self.state.buffer(Buffer::Reduced);
-        encoder.copy_buffer_to_buffer(reduced, 0, &self.readback, 0, reduced_bytes());
+        encoder.copy_buffer_to_buffer(reduced, 0, &self.readback, 0, bytes);
         let flags = self.state.buffer(Buffer::Flags);
-        encoder.copy_buffer_to_buffer(flags, 0, &self.readback, reduced_bytes(), 16);
+        encoder.copy_buffer_to_buffer(flags, 0, &self.readback, bytes, 16);
         encoder.pop_debug_group();
     }
 
-    /// Clock entries for steps `self.step+1 ..= self.step+count`.
+    /// Clock entries for steps `self.step+1 ..= self.step+count`: each step's time, and each
+    /// replica's container pose after it (`wall_clock`, step-major).
     pub(super) fn write_clock(&self, count: u64) {
         let stride = self.clock_stride as usize;
+        let n_replicas = self.scenes.len();
         let mut bytes = vec![0u8; stride * count as usize];
+        let mut poses = Vec::with_capacity(count as usize * n_replicas);
         for k in 0..count {
             let after = self.step + k + 1;
-            let angle = self.scene.container_angle(after);
             let c = StepClock {
-                wall_cos: angle.cos() as f32,
-                wall_sin: angle.sin() as f32,
-                wall_omega: self.scene.container_omega(after) as f32,
+                wall_clock: (k as usize * n_replicas) as u32,
                 plane_time: ((after - 1) as f64 * self.scene.time.dt) as f32,
             };
             let entry = uniform_bytes(&c);
             let at = k as usize * stride;
             bytes[at..at + entry.len()].copy_from_slice(&entry);
+            for scene in &self.scenes {
+                let angle = scene.container_angle(after);
+                poses.push([
+                    angle.cos() as f32,
+                    angle.sin() as f32,
+                    scene.container_omega(after) as f32,
+                    0.0,
+                ]);
+            }
         }
         self.ctx.queue.write_buffer(&self.clock, 0, &bytes);
+        let wall_clock = self.state.buffer(Buffer::WallClock);
+        self.ctx
+            .queue
+            .write_buffer(wall_clock, 0, bytemuck::cast_slice(&poses));
     }
 
     /// Runs one batch of `count` steps, reads back its statistics and applies the guards.
     pub(super) fn run_batch(&mut self, count: u64) -> Result<(), StepError> {
         debug_assert!((1..=MAX_BATCH).contains(&count));
-        self.write_clock(count);
         let rebuild = if self.rebuild_due {
             Some(self.make_room()?)
         } else {
             None
         };
+        // (After a growth, which replaces the buffers the clock is written to.)
+        self.write_clock(count);
         let device = &self.ctx.device;
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("batch"),
@@ -223,12 +249,25 @@ impl GpuSimulation<'_> {
         self.queue_steps(&mut encoder, count);
         self.queue_reduction(&mut encoder);
         self.ctx.queue.submit([encoder.finish()]);
-        let bytes = read_buffer(self.ctx, &self.readback, 0, reduced_bytes() + 16)?;
+        let n_replicas = self.scenes.len();
         let r = reduced_bytes() as usize;
-        self.last =
-            from_storage_bytes(&bytes[..r]).map_err(|e| GpuError::Readback(e.to_string()))?;
+        let bytes = read_buffer(self.ctx, &self.readback, 0, (n_replicas * r) as u64 + 16)?;
+        self.per_replica = (0..n_replicas)
+            .map(|k| from_storage_bytes(&bytes[k * r..(k + 1) * r]))
+            .collect::<Result<_, _>>()
+            .map_err(|e| GpuError::Readback(e.to_string()))?;
+        // The list policy reads the largest speed and displacement of any replica.
+        self.last = self
+            .per_replica
+            .iter()
+            .fold(self.per_replica[0], |a, b| Reduced {
+                max_speed: a.max_speed.max(b.max_speed),
+                max_displacement: a.max_displacement.max(b.max_displacement),
+                ..a
+            });
+        let flags_at = n_replicas * r;
         let flags = BatchFlags {
-            bad_contact: *bytemuck::from_bytes(&bytes[r + 4..r + 8]),
+            bad_contact: *bytemuck::from_bytes(&bytes[flags_at + 4..flags_at + 8]),
         };
         self.step += count;
         self.check_batch(flags)?;

@@ -46,6 +46,11 @@ pub enum StepError {
         count: u32,
         step: u64,
     },
+    #[error("replica {replica} (of a sweep's state): {source}")]
+    Replica {
+        replica: usize,
+        source: Box<StepError>,
+    },
     #[error("the integration went unstable by step {step}: an overlap of {overlap:.3e} m is {fraction:.2} of the smallest radius (the run stops above {limit}); dt = {dt:.3e} s against the scene's stability limit {dt_limit:.3e} s (a tenth of the shortest Hertz contact time): lower time.dt")]
     OverlapRunaway {
         step: u64,
@@ -65,12 +70,33 @@ pub(super) struct BatchFlags {
 }
 
 impl GpuSimulation<'_> {
-    /// Stops the run if the batch just taken failed one of the guards.
+    /// Stops the run if the batch just taken failed one of the guards; with several
+    /// replicas, the error names the replica that failed and its particles by their ids in
+    /// its own scene.
     pub(super) fn check_batch(&self, flags: BatchFlags) -> Result<(), StepError> {
-        let last = &self.last;
+        let replicas = &self.state.replicas;
+        let in_replica = |r: usize, e: StepError| {
+            if replicas.len() == 1 {
+                e
+            } else {
+                StepError::Replica {
+                    replica: r,
+                    source: Box::new(e),
+                }
+            }
+        };
         if flags.bad_contact != 0 {
-            return Err(self.non_finite_contact(u32::MAX - flags.bad_contact));
+            let (r, e) = self.non_finite_contact(u32::MAX - flags.bad_contact);
+            return Err(in_replica(r, e));
         }
+        for (r, last) in self.per_replica.iter().enumerate() {
+            self.check_replica(last).map_err(|e| in_replica(r, e))?;
+        }
+        Ok(())
+    }
+
+    /// The guards on one replica's statistics.
+    fn check_replica(&self, last: &crate::gpu::params::Reduced) -> Result<(), StepError> {
         let ratio = last.max_thermal_ratio as f64;
         if ratio > THERMAL_RATIO_LIMIT {
             let dt = self.scene.time.dt;
@@ -83,7 +109,7 @@ impl GpuSimulation<'_> {
         }
         if last.non_finite > 0 {
             return Err(StepError::NonFinite {
-                particle: last.first_non_finite,
+                particle: self.state.replicas.local_id(last.first_non_finite).1,
                 count: last.non_finite,
                 step: self.step,
             });
@@ -103,8 +129,9 @@ impl GpuSimulation<'_> {
         Ok(())
     }
 
-    /// The error naming a contact whose force or history went non-finite, with its history.
-    fn non_finite_contact(&self, pair: u32) -> StepError {
+    /// The error naming a contact whose force or history went non-finite, with its history,
+    /// and the replica it is in.
+    fn non_finite_contact(&self, pair: u32) -> (usize, StepError) {
         let (ctx, state) = (self.ctx, &self.state);
         let u32s = |b: Buffer| state.download_as::<u32>(ctx, b).unwrap_or_default();
         let (start, partner) = (u32s(Buffer::PairStart), u32s(Buffer::PairPartner));
@@ -115,12 +142,20 @@ impl GpuSimulation<'_> {
             .read_histories(ctx, [Buffer::HistA, Buffer::HistB, Buffer::HistC])
             .map(|h| h.get(pair as usize))
             .unwrap_or_default();
-        StepError::NonFiniteContact {
-            i: i as u32,
+        let replicas = &self.state.replicas;
+        let (r, i) = replicas.local_id(i as u32);
+        let j = if j == u32::MAX {
+            j
+        } else {
+            replicas.local_id(j).1
+        };
+        let error = StepError::NonFiniteContact {
+            i,
             j,
             step: self.step,
             state: format!("{:?}", unpack_history(&packed)),
-        }
+        };
+        (r, error)
     }
 }
 

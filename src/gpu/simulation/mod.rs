@@ -19,6 +19,7 @@ use super::context::GpuContext;
 use super::kernels::{GpuKernels, KernelBindGroups, KernelConstants};
 use super::params::{Reduced, StepClock, StepParams};
 use super::readback::read_buffer;
+use super::replicas::ReplicaLayout;
 use super::state::GpuState;
 use crate::model::Model;
 use crate::scene::Scene;
@@ -70,7 +71,10 @@ pub struct GpuSimulation<'a> {
     params: StepParams,
     /// The kernels adhere (`KernelConstants::adhesion`): the third history buffer is per pair.
     adhesive: bool,
+    /// The first replica's scene: what all replicas share (time step, gravity, sub-models).
     scene: Scene,
+    /// Every replica's scene (one for a run).
+    scenes: Vec<Scene>,
     model: Model,
     bind_groups: KernelBindGroups,
     clock: wgpu::Buffer,
@@ -79,7 +83,10 @@ pub struct GpuSimulation<'a> {
     readback: wgpu::Buffer,
     step: u64,
     rebuild_due: bool,
+    /// The batch's statistics over all replicas (the list policy's speeds and displacements).
     last: Reduced,
+    /// The batch's statistics per replica.
+    per_replica: Vec<Reduced>,
     counters: ListCounters,
 }
 
@@ -103,6 +110,48 @@ impl<'a> GpuSimulation<'a> {
         pair_capacity: u64,
     ) -> Result<Self, StepError> {
         let model = Model::for_state(scene, state);
+        let layout = ReplicaLayout::single(&model, &state.particles);
+        Self::build(
+            ctx,
+            vec![scene.clone()],
+            model,
+            layout,
+            state,
+            pair_capacity,
+        )
+    }
+
+    /// Several scenes stepped together as replicas of one state (`gpu::replicas`), each from
+    /// its state; all must have equal [`crate::gpu::replicas::replica_key`]s (checked by the
+    /// caller) and be at the same step.
+    pub fn with_replicas(
+        ctx: &'a GpuContext,
+        scenes: &[Scene],
+        states: &[SimState],
+    ) -> Result<Self, StepError> {
+        let models: Vec<Model> = scenes
+            .iter()
+            .zip(states)
+            .map(|(scene, state)| Model::for_state(scene, state))
+            .collect();
+        let (model, layout) = super::replicas::joint_model(&models, states);
+        let joint = layout.join(states);
+        let pair_capacity = crate::model::initial_pair_capacity(
+            joint.particles.n_free as u64,
+            joint.contacts.len() as u64,
+        );
+        Self::build(ctx, scenes.to_vec(), model, layout, &joint, pair_capacity)
+    }
+
+    fn build(
+        ctx: &'a GpuContext,
+        scenes: Vec<Scene>,
+        model: Model,
+        layout: ReplicaLayout,
+        state: &SimState,
+        pair_capacity: u64,
+    ) -> Result<Self, StepError> {
+        let scene = &scenes[0];
         guards::check_limits(ctx, pair_capacity, state)?;
         let g = &model.grid;
         let params = StepParams {
@@ -116,8 +165,10 @@ impl<'a> GpuSimulation<'a> {
             periodic_z: model.period_z.is_some() as u32,
             n_free: state.particles.n_free as u32,
             n_total: state.particles.len() as u32,
-            n_faces: model.pairs.n_faces() as u32,
+            n_faces: layout.n_faces(),
             skin: model.skin as f32,
+            n_replicas: layout.len() as u32,
+            replica_cells: layout.cells_x,
         };
         let device = &ctx.device;
         let constants = KernelConstants::for_pairs(
@@ -131,6 +182,7 @@ impl<'a> GpuSimulation<'a> {
             &params,
             &model,
             state,
+            &layout,
             constants.adhesion,
             pair_capacity,
         );
@@ -159,10 +211,11 @@ impl<'a> GpuSimulation<'a> {
         });
         let readback = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("readback"),
-            size: reduced_bytes() + 16,
+            size: layout.len() as u64 * reduced_bytes() + 16,
             usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
+        let n_replicas = layout.len();
         Ok(GpuSimulation {
             ctx,
             kernels,
@@ -170,6 +223,7 @@ impl<'a> GpuSimulation<'a> {
             params,
             adhesive: constants.adhesion,
             scene: scene.clone(),
+            scenes,
             model,
             bind_groups,
             clock,
@@ -188,6 +242,7 @@ impl<'a> GpuSimulation<'a> {
                     .fold(0.0, f64::max) as f32,
                 ..Default::default()
             },
+            per_replica: vec![Reduced::default(); n_replicas],
             counters: ListCounters::default(),
         })
     }
@@ -202,15 +257,31 @@ impl<'a> GpuSimulation<'a> {
         &self.last
     }
 
-    /// The statistics row of the current step (reduced at the end of the last batch).
+    /// The statistics row of the current step (reduced at the end of the last batch); of
+    /// the first replica when there are several.
     pub fn stats(&self) -> Stats {
-        let r = &self.last;
+        self.replica_stats(0)
+    }
+
+    /// Number of replicas (scenes stepped together; one for a run).
+    pub fn replicas(&self) -> usize {
+        self.scenes.len()
+    }
+
+    /// The statistics row of replica `r` at the current step.
+    pub fn replica_stats(&self, r: usize) -> Stats {
+        let reduced = &self.per_replica[r];
+        let range = &self.state.replicas.ranges[r];
+        Self::stats_row(&self.scenes[r], self.step, range.free_count, reduced)
+    }
+
+    fn stats_row(scene: &Scene, step: u64, n_free: u32, r: &Reduced) -> Stats {
         let mass = (r.mass as f64).max(f64::MIN_POSITIVE);
-        let heated = self.scene.heat.is_some();
-        let n_free = self.state.n_free.max(1) as f64;
+        let heated = scene.heat.is_some();
+        let n_free = n_free.max(1) as f64;
         Stats {
-            step: self.step,
-            time: self.step as f64 * self.scene.time.dt,
+            step,
+            time: step as f64 * scene.time.dt,
             kinetic_translational: r.kinetic_translational as f64,
             kinetic_rotational: r.kinetic_rotational as f64,
             contacts: r.contacts as u64,
@@ -241,7 +312,7 @@ impl<'a> GpuSimulation<'a> {
             pair_capacity: s.pair_capacity as u64,
             n_cells: s.n_cells as u64,
             n_body_types: self.model.n_body_types() as u64,
-            n_faces: self.model.pairs.n_faces() as u64,
+            n_faces: s.replicas.n_faces() as u64,
             n_planes: self.model.pairs.n_planes() as u64,
             adhesive: self
                 .model
@@ -250,6 +321,7 @@ impl<'a> GpuSimulation<'a> {
                 .iter()
                 .any(|p| p.surface_energy > 0.0),
             heated: s.heated,
+            n_replicas: s.replicas.len() as u64,
         }
     }
 
@@ -272,13 +344,22 @@ impl<'a> GpuSimulation<'a> {
         Ok(())
     }
 
-    /// Heated scenes: how many wall–particle contacts ended after 2^b to 2^(b+1) − 1 steps, per b.
+    /// Heated scenes: how many wall–particle contacts ended after 2^b to 2^(b+1) − 1 steps, per
+    /// b (of the first replica when there are several).
     pub fn wall_contact_durations(&self) -> Result<Vec<u32>, StepError> {
+        Ok(self.replica_wall_contact_durations()?.swap_remove(0))
+    }
+
+    /// [`Self::wall_contact_durations`] of every replica.
+    pub fn replica_wall_contact_durations(&self) -> Result<Vec<Vec<u32>>, StepError> {
         let bins = self
             .state
             .download_as::<u32>(self.ctx, Buffer::ContactTimes)?;
-        debug_assert_eq!(bins.len(), CONTACT_TIME_BINS);
-        Ok(bins)
+        debug_assert_eq!(bins.len(), CONTACT_TIME_BINS * self.replicas());
+        Ok(bins
+            .chunks(CONTACT_TIME_BINS)
+            .map(<[u32]>::to_vec)
+            .collect())
     }
 
     /// Positions, radii and velocities of the first `n` particles, in one download (what a
@@ -338,6 +419,7 @@ impl<'a> GpuSimulation<'a> {
             &self.params,
             &self.model,
             &state,
+            &self.state.replicas,
             self.adhesive,
             capacity,
         );
@@ -355,10 +437,27 @@ impl<'a> GpuSimulation<'a> {
         Ok(self.state.download(self.ctx, b)?)
     }
 
-    /// Downloads the full state (particles and open contacts).
+    /// Downloads the full state (particles and open contacts); with several replicas, their
+    /// joint state, each in its own frame (see [`Self::read_replica_states`]).
     pub fn read_state(&self) -> Result<SimState, StepError> {
         let mut state = self.state.read_state(self.ctx, self.step)?;
-        state.grid = Some(self.model.grid.clone());
+        state.grid = Some(self.replica_grid());
         Ok(state)
+    }
+
+    /// Every replica's state, as the scene run alone would hold it, in one download.
+    pub fn read_replica_states(&self) -> Result<Vec<SimState>, StepError> {
+        let joint = self.state.read_state(self.ctx, self.step)?;
+        Ok(self
+            .state
+            .replicas
+            .split(&joint, Some(&self.replica_grid())))
+    }
+
+    /// The grid of one replica (the scene's own).
+    fn replica_grid(&self) -> crate::model::Grid {
+        let mut grid = self.model.grid.clone();
+        grid.dims[0] = self.state.replicas.cells_x;
+        grid
     }
 }

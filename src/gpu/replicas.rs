@@ -1,0 +1,351 @@
+//! Replicas: several scenes stepped as one GPU state by the same dispatches (a sweep's
+//! variants). Each replica keeps its own particles, walls, container rotation, pair constants
+//! and statistics; none can touch another, because replica r's grid cells lie r × `cells_x`
+//! cells along x from the grid origin, beyond the empty margin every scene's grid keeps round
+//! its container.
+//!
+//! Each scene's results are those of the scene run alone, bit for bit: its particles are
+//! shifted by whole grid cells (an integer change of their position voxels, so every offset,
+//! separation and overlap is the same float), ids keep their order within a replica (pairs sum
+//! in the same order), its pair constants sit in their own block of the pair table, and the
+//! reduction visits its particles as the scene alone lays them out (`reduce.wgsl`).
+//! `tests/replicas.rs` checks it.
+//!
+//! What the replicas of one state must share (what the dispatches fix): the kernels (the same
+//! sub-models and contact queue), the time step and the number of steps, gravity, the grid's
+//! cells and the skin, and the pair table's shape. [`ReplicaKey`] names them; scenes that
+//! differ in any of them run as separate states.
+
+use glam::IVec3;
+
+use super::params::{PairParams, Replica};
+use crate::model::{Grid, Model};
+use crate::scene::{Container, Scene};
+use crate::state::{PairHistory, Particles, SimState};
+
+/// How the particles of one GPU state divide into replicas.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ReplicaLayout {
+    /// Per replica: its free and wall particle ranges.
+    pub ranges: Vec<Replica>,
+    /// Grid cells along x of one replica (replica r is displaced by r times this).
+    pub cells_x: u32,
+    /// Faces of one replica's pair table (replica r's faces are r × this + its own).
+    pub face_stride: u32,
+    /// The pair constants, faces × faces of all replicas, block-diagonal (pairs of two
+    /// replicas never meet; their entries are zero).
+    pub pairs: Vec<PairParams>,
+    /// Per face of all replicas: the index of its body's face B (Janus species), else 0.
+    pub body_faces: Vec<u32>,
+}
+
+impl ReplicaLayout {
+    /// One scene alone: a single replica.
+    pub fn single(model: &Model, particles: &Particles) -> Self {
+        let (n_free, n_total) = (particles.n_free as u32, particles.len() as u32);
+        let table = &model.pairs;
+        let mut body_faces = table.face_b_indices();
+        body_faces.resize(table.n_faces(), 0);
+        ReplicaLayout {
+            ranges: vec![Replica {
+                free_start: 0,
+                free_count: n_free,
+                wall_start: n_free,
+                wall_count: n_total - n_free,
+            }],
+            cells_x: model.grid.dims[0],
+            face_stride: table.n_faces() as u32,
+            pairs: table.pairs().iter().map(PairParams::from).collect(),
+            body_faces,
+        }
+    }
+
+    /// Number of replicas.
+    pub fn len(&self) -> usize {
+        self.ranges.len()
+    }
+
+    /// Never empty: a run is one replica.
+    pub fn is_empty(&self) -> bool {
+        self.ranges.is_empty()
+    }
+
+    /// Reduction workgroups per replica: enough for the largest (`reduce.wgsl`).
+    pub fn partials_per_replica(&self) -> usize {
+        let threads = super::kernels::REDUCE_THREADS;
+        self.ranges
+            .iter()
+            .map(|r| (r.free_count + r.wall_count).div_ceil(threads).max(1) as usize)
+            .max()
+            .unwrap_or(1)
+    }
+
+    /// Faces of the whole pair table.
+    pub fn n_faces(&self) -> u32 {
+        self.face_stride * self.ranges.len() as u32
+    }
+
+    /// The replica of particle `i` of the joint state.
+    pub fn replica_of(&self, i: usize) -> usize {
+        let i = i as u32;
+        self.ranges
+            .iter()
+            .position(|r| {
+                (r.free_start..r.free_start + r.free_count).contains(&i)
+                    || (r.wall_start..r.wall_start + r.wall_count).contains(&i)
+            })
+            .unwrap_or(0)
+    }
+
+    /// The replica of every particle of a joint state of `n` particles.
+    pub fn replica_per_particle(&self, n: usize) -> Vec<u32> {
+        let mut out = vec![0u32; n];
+        for (r, range) in self.ranges.iter().enumerate() {
+            for start_count in [
+                (range.free_start, range.free_count),
+                (range.wall_start, range.wall_count),
+            ] {
+                let (start, count) = (start_count.0 as usize, start_count.1 as usize);
+                out[start..start + count].fill(r as u32);
+            }
+        }
+        out
+    }
+
+    /// Replica r's position voxels relative to its own scene's (whole cells along x).
+    pub fn voxel_shift(&self, r: usize) -> IVec3 {
+        let cells = r as i32 * self.cells_x as i32;
+        IVec3::new(cells * super::state::POSITION_SUBCELLS as i32, 0, 0)
+    }
+
+    /// Particle `k` of replica r (its own scene's numbering) in the joint state.
+    fn joint_id(&self, r: usize, k: u32) -> u32 {
+        let range = &self.ranges[r];
+        if k < range.free_count {
+            range.free_start + k
+        } else {
+            range.wall_start + (k - range.free_count)
+        }
+    }
+
+    /// Particle `i` of the joint state in its replica's own numbering.
+    pub fn local_id(&self, i: u32) -> (usize, u32) {
+        let r = self.replica_of(i as usize);
+        let range = &self.ranges[r];
+        if i >= range.wall_start && i < range.wall_start + range.wall_count {
+            (r, range.free_count + (i - range.wall_start))
+        } else {
+            (r, i - range.free_start)
+        }
+    }
+
+    /// The joint state of several scenes' states (all at the same step), each in its own
+    /// scene's frame: free particles replica by replica, then wall particles replica by
+    /// replica, body types moved to the replica's block of faces, contacts renumbered.
+    pub fn join(&self, states: &[SimState]) -> SimState {
+        let mut p = Particles::default();
+        let heated = states.iter().any(|s| !s.particles.temperature.is_empty());
+        let pending = states
+            .iter()
+            .all(|s| !s.particles.temperature_pending.is_empty());
+        for walls in [false, true] {
+            for (r, s) in states.iter().enumerate() {
+                let q = &s.particles;
+                let ids = if walls {
+                    q.n_free..q.len()
+                } else {
+                    0..q.n_free
+                };
+                let offset = r as u32 * self.face_stride;
+                for i in ids {
+                    p.position.push(q.position[i]);
+                    p.velocity.push(q.velocity[i]);
+                    p.omega.push(q.omega[i]);
+                    p.orientation.push(q.orientation[i]);
+                    p.radius.push(q.radius[i]);
+                    p.body.push(q.body[i] + offset);
+                    if heated {
+                        p.temperature.push(q.temperature[i]);
+                        if pending {
+                            p.temperature_pending.push(q.temperature_pending[i]);
+                        }
+                    }
+                }
+                if walls {
+                    p.wall_reference.extend_from_slice(&q.wall_reference);
+                }
+            }
+            if !walls {
+                p.n_free = p.position.len();
+            }
+        }
+        let mut contacts = Vec::new();
+        for (r, s) in states.iter().enumerate() {
+            contacts.extend(s.contacts.iter().map(|c| PairHistory {
+                i: self.joint_id(r, c.i),
+                j: self.joint_id(r, c.j),
+                ..*c
+            }));
+        }
+        SimState {
+            step: states.first().map_or(0, |s| s.step),
+            particles: p,
+            contacts,
+            plane_contacts: Vec::new(),
+            grid: None,
+        }
+    }
+
+    /// Each replica's state, in its own scene's numbering and frame, from the joint state.
+    pub fn split(&self, joint: &SimState, grid: Option<&Grid>) -> Vec<SimState> {
+        let p = &joint.particles;
+        let mut out: Vec<SimState> = self
+            .ranges
+            .iter()
+            .enumerate()
+            .map(|(r, range)| {
+                let ids: Vec<usize> = (range.free_start..range.free_start + range.free_count)
+                    .chain(range.wall_start..range.wall_start + range.wall_count)
+                    .map(|i| i as usize)
+                    .collect();
+                let pick = |v: &Vec<glam::DVec3>| ids.iter().map(|&i| v[i]).collect();
+                let offset = r as u32 * self.face_stride;
+                let walls = (range.wall_start - p.n_free as u32) as usize;
+                let particles = Particles {
+                    n_free: range.free_count as usize,
+                    position: pick(&p.position),
+                    velocity: pick(&p.velocity),
+                    omega: pick(&p.omega),
+                    orientation: ids.iter().map(|&i| p.orientation[i]).collect(),
+                    radius: ids.iter().map(|&i| p.radius[i]).collect(),
+                    body: ids.iter().map(|&i| p.body[i] - offset).collect(),
+                    wall_reference: p.wall_reference[walls..walls + range.wall_count as usize]
+                        .to_vec(),
+                    temperature: if p.temperature.is_empty() {
+                        Vec::new()
+                    } else {
+                        ids.iter().map(|&i| p.temperature[i]).collect()
+                    },
+                    temperature_pending: if p.temperature_pending.is_empty() {
+                        Vec::new()
+                    } else {
+                        ids.iter().map(|&i| p.temperature_pending[i]).collect()
+                    },
+                };
+                SimState {
+                    step: joint.step,
+                    particles,
+                    contacts: Vec::new(),
+                    plane_contacts: Vec::new(),
+                    grid: grid.cloned(),
+                }
+            })
+            .collect();
+        for c in &joint.contacts {
+            let (r, i) = self.local_id(c.i);
+            let (_, j) = self.local_id(c.j);
+            out[r].contacts.push(PairHistory { i, j, ..*c });
+        }
+        out
+    }
+}
+
+/// What the replicas of one GPU state must share, as a comparable value: scenes with equal
+/// keys can be stepped together.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ReplicaKey(String);
+
+/// The key of a scene and its model, or why it must run on its own.
+pub fn replica_key(scene: &Scene, model: &Model) -> Result<ReplicaKey, String> {
+    match scene.container {
+        Container::Collision { .. } => {
+            return Err("a collision rig is recorded step by step".into())
+        }
+        Container::Hopper { .. } => return Err("a hopper has planar walls".into()),
+        _ => {}
+    }
+    if !model.planes.is_empty() {
+        return Err("scenes with planar walls run on their own".into());
+    }
+    let constants = super::kernels::KernelConstants::for_pairs(
+        model.contact_queue,
+        &model.pairs,
+        scene.heat.is_some(),
+        scene.tracks_orientation(),
+    );
+    let g = &model.grid;
+    let bits = |v: glam::DVec3| [v.x.to_bits(), v.y.to_bits(), v.z.to_bits()];
+    Ok(ReplicaKey(format!(
+        "{constants:?} dt={} steps={} gravity={:?} cells={:?} dims={:?} skin={} period={:?} faces={} bodies={}",
+        scene.time.dt.to_bits(),
+        scene.time.total_steps,
+        bits(scene.gravity),
+        bits(g.cell_size),
+        g.dims,
+        model.skin.to_bits(),
+        model.period_z.map(f64::to_bits),
+        model.pairs.n_faces(),
+        model.pairs.len(),
+    )))
+}
+
+/// The joint model and layout of scenes with equal [`replica_key`]s: the first scene's model
+/// with every replica's particle constants, and a grid `len` replicas wide.
+pub fn joint_model(models: &[Model], states: &[SimState]) -> (Model, ReplicaLayout) {
+    let first = &models[0];
+    let face_stride = first.pairs.n_faces() as u32;
+    let n_faces = face_stride as usize * models.len();
+    let mut pairs = vec![PairParams::default(); n_faces * n_faces];
+    let mut body_faces = vec![0u32; n_faces];
+    for (r, m) in models.iter().enumerate() {
+        let base = r * face_stride as usize;
+        let f = face_stride as usize;
+        for a in 0..f {
+            for b in 0..f {
+                pairs[(base + a) * n_faces + base + b] = PairParams::from(m.pairs.face_pair(a, b));
+            }
+        }
+        for (b, &fb) in m.pairs.face_b_indices().iter().enumerate() {
+            body_faces[base + b] = if fb == 0 { 0 } else { fb + base as u32 };
+        }
+    }
+    let n_free: u32 = states.iter().map(|s| s.particles.n_free as u32).sum();
+    let mut ranges = Vec::with_capacity(states.len());
+    let (mut free, mut wall) = (0u32, n_free);
+    for s in states {
+        let q = &s.particles;
+        let (nf, nw) = (q.n_free as u32, (q.len() - q.n_free) as u32);
+        ranges.push(Replica {
+            free_start: free,
+            free_count: nf,
+            wall_start: wall,
+            wall_count: nw,
+        });
+        free += nf;
+        wall += nw;
+    }
+    let mut model = first.clone();
+    let order = |walls: bool| {
+        models.iter().zip(states).flat_map(move |(m, s)| {
+            let n = s.particles.n_free;
+            let ids = if walls { n..s.particles.len() } else { 0..n };
+            ids.map(move |i| (m.inverse[i], m.inverse_heat_capacity[i]))
+        })
+    };
+    let joined: Vec<_> = order(false).chain(order(true)).collect();
+    model.inverse = joined.iter().map(|x| x.0).collect();
+    model.inverse_heat_capacity = joined.iter().map(|x| x.1).collect();
+    model.min_radius = models
+        .iter()
+        .map(|m| m.min_radius)
+        .fold(f64::INFINITY, f64::min);
+    model.grid.dims[0] = first.grid.dims[0] * models.len() as u32;
+    let layout = ReplicaLayout {
+        ranges,
+        cells_x: first.grid.dims[0],
+        face_stride,
+        pairs,
+        body_faces,
+    };
+    (model, layout)
+}

@@ -1,0 +1,165 @@
+//! Replicas (`gpu::replicas`): scenes stepped together in one GPU state give, each, the run of
+//! that scene alone bit for bit — every statistics row, and the final positions, velocities,
+//! spins, temperatures and contact histories — and a replica that fails is named.
+
+mod common;
+
+use kiln::gpu::replicas::replica_key;
+use kiln::gpu::{GpuSimulation, StepError};
+use kiln::model::Model;
+use kiln::scene::Scene;
+use kiln::stats::Stats;
+
+/// A small drum: heated and adhesive when `heated`, so that every optional sub-model and the
+/// per-replica wall-contact histogram are exercised.
+fn drum(rpm: f64, friction: f64, level: f64, heated: bool) -> Scene {
+    let heat_material = if heated {
+        "conductivity = 1.0\nheat_capacity = 800.0\nsurface_energy = 0.02\nyield_stress = 1.0e6\n"
+    } else {
+        ""
+    };
+    let heat = if heated {
+        "[heat]\nwall_temperature = 400.0\ninitial_temperature = 300.0\n"
+    } else {
+        ""
+    };
+    let bead = common::SOFT_BEAD.replace("friction = 0.35", &format!("friction = {friction}"));
+    common::scene(&format!(
+        r#"
+name = "replica"
+{bead}{heat_material}
+[[species]]
+name = "bead"
+material = "bead"
+radius = 0.001
+[container]
+kind = "tumbler"
+shape = "circle"
+diameter_d = 10
+length_d = 3
+rpm = {rpm}
+[fill]
+level = {level}
+{heat}
+[time]
+dt = 1.0e-5
+settle = 0.005
+duration = 0.015
+stats_interval = 0.0025
+"#
+    ))
+}
+
+/// The statistics rows at every interval and the final state of one run.
+fn rows_alone(scene: &Scene) -> (Vec<Stats>, kiln::state::SimState) {
+    let ctx = common::gpu();
+    let mut sim =
+        GpuSimulation::new(&ctx, scene, &common::initial_state(scene)).expect("simulation");
+    let mut rows = Vec::new();
+    let every = scene.time.stats_every;
+    while sim.step() < scene.time.total_steps {
+        sim.advance_to(sim.step() + every).expect("run");
+        rows.push(sim.stats());
+    }
+    (rows, sim.read_state().expect("state"))
+}
+
+fn check_replicas_match_alone(scenes: &[Scene]) {
+    let keys: Vec<_> = scenes
+        .iter()
+        .map(|s| {
+            let state = common::initial_state(s);
+            replica_key(s, &Model::for_state(s, &state)).expect("replicable")
+        })
+        .collect();
+    assert!(keys.windows(2).all(|k| k[0] == k[1]), "one group");
+    let ctx = common::gpu();
+    let states: Vec<_> = scenes.iter().map(common::initial_state).collect();
+    let mut sim = GpuSimulation::with_replicas(&ctx, scenes, &states).expect("replicas");
+    assert_eq!(sim.replicas(), scenes.len());
+    let every = scenes[0].time.stats_every;
+    let mut rows = vec![Vec::new(); scenes.len()];
+    while sim.step() < scenes[0].time.total_steps {
+        sim.advance_to(sim.step() + every).expect("run");
+        for (r, out) in rows.iter_mut().enumerate() {
+            out.push(sim.replica_stats(r));
+        }
+    }
+    let together = sim.read_replica_states().expect("states");
+    let durations = sim.replica_wall_contact_durations().expect("durations");
+    for (r, scene) in scenes.iter().enumerate() {
+        let (alone_rows, alone) = rows_alone(scene);
+        assert_eq!(rows[r], alone_rows, "replica {r}: statistics rows");
+        let (a, b) = (&alone.particles, &together[r].particles);
+        assert_eq!(a.n_free, b.n_free, "replica {r}: particles");
+        assert!(a.position == b.position, "replica {r}: positions");
+        assert!(a.velocity == b.velocity, "replica {r}: velocities");
+        assert!(a.omega == b.omega, "replica {r}: spins");
+        assert!(a.temperature == b.temperature, "replica {r}: temperatures");
+        assert!(a.body == b.body, "replica {r}: body types");
+        assert_eq!(
+            alone.contacts, together[r].contacts,
+            "replica {r}: histories"
+        );
+        assert!(!alone.contacts.is_empty(), "replica {r} must have contacts");
+        if scene.heat.is_some() {
+            let ctx = common::gpu();
+            let mut sim =
+                GpuSimulation::new(&ctx, scene, &common::initial_state(scene)).expect("simulation");
+            sim.advance_to(scene.time.total_steps).expect("run");
+            assert_eq!(
+                sim.wall_contact_durations().expect("durations"),
+                durations[r],
+                "replica {r}: wall contact durations"
+            );
+        }
+    }
+    // The variants differ: the check compares distinct runs.
+    assert_ne!(rows[0], rows[1]);
+}
+
+#[test]
+fn three_drums_stepped_together_match_each_run_alone_bit_for_bit() {
+    check_replicas_match_alone(&[
+        drum(20.0, 0.35, 0.4, false),
+        drum(45.0, 0.6, 0.35, false),
+        drum(30.0, 0.2, 0.45, false),
+    ]);
+}
+
+#[test]
+fn heated_adhesive_drums_stepped_together_match_each_run_alone() {
+    check_replicas_match_alone(&[drum(30.0, 0.35, 0.4, true), drum(60.0, 0.5, 0.3, true)]);
+}
+
+#[test]
+fn scenes_that_cannot_share_a_state_have_different_keys() {
+    let key = |s: &Scene| replica_key(s, &Model::for_state(s, &common::initial_state(s)));
+    let plain = drum(30.0, 0.35, 0.4, false);
+    let heated = drum(30.0, 0.35, 0.4, true);
+    assert_ne!(key(&plain).unwrap(), key(&heated).unwrap());
+    let mut longer = plain.clone();
+    longer.time.total_steps += 1;
+    assert_ne!(key(&plain).unwrap(), key(&longer).unwrap());
+}
+
+#[test]
+fn a_failing_replica_is_named_with_its_own_particle_ids() {
+    let good = drum(30.0, 0.35, 0.4, false);
+    let bad = drum(30.0, 0.35, 0.4, false);
+    let ctx = common::gpu();
+    let mut bad_state = common::initial_state(&bad);
+    bad_state.particles.velocity[5] = glam::DVec3::new(f64::NAN, 0.0, 0.0);
+    let states = vec![common::initial_state(&good), bad_state];
+    let mut sim = GpuSimulation::with_replicas(&ctx, &[good, bad], &states).expect("replicas");
+    match sim.advance_to(100) {
+        Err(StepError::Replica { replica, source }) => {
+            assert_eq!(replica, 1);
+            match *source {
+                StepError::NonFinite { particle, .. } => assert_eq!(particle, 5),
+                e => panic!("expected a non-finite particle, got {e}"),
+            }
+        }
+        other => panic!("expected replica 1 to fail, got {other:?}"),
+    }
+}
