@@ -1,14 +1,17 @@
 #!/usr/bin/env bash
-# The sweep baseline of issue 17: 16 variants of scenarios/drum_small.toml (4 rotation rates x
-# 4 friction coefficients, 0.05 revolutions after settling) run one after another by
-# `kiln sweep`; prints the wall time and the particle-steps/s over all of them.
-#   bash scripts/sweep_bench.sh [OUT]     (about 8 minutes on lavapipe, 2 cores)
+# Issue 17's throughput comparison: 16 variants of scenarios/drum_small.toml (4 rotation rates
+# x 4 friction coefficients, settled 0.15 s, then REVOLUTIONS turns) run by `kiln sweep` as
+# replicas of one GPU state, and the same 16 one after another (`--separately`), in the same
+# invocation; prints each mode's wall time and particle-steps/s, and checks that both gave the
+# same stats.csv for every variant.
+#   bash scripts/sweep_bench.sh [OUT]       REVOLUTIONS=0.05 by default (the issue's baseline)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out=${1:-out/sweep_bench}
+revolutions=${REVOLUTIONS:-0.05}
 cargo build --release --quiet
 mkdir -p "$out"
-sed -e 's/^revolutions = 0.25/revolutions = 0.05/' -e 's/^at = \[0.15, 0.65\]/at = [0.15]/' \
+sed -e "s/^revolutions = 0.25/revolutions = $revolutions/" -e 's/^at = \[0.15, 0.65\]/at = [0.15]/' \
     scenarios/drum_small.toml > "$out/drum_small_sweep.toml"
 cat >> "$out/drum_small_sweep.toml" <<'TOML'
 
@@ -16,6 +19,16 @@ cat >> "$out/drum_small_sweep.toml" <<'TOML'
 "container.rpm" = [20, 25, 30, 35]
 "material.bead.friction" = [0.2, 0.3, 0.4, 0.5]
 TOML
-rm -rf "$out/sweep"
-target/release/kiln sweep "$out/drum_small_sweep.toml" --out "$out/sweep" --quiet 2>/dev/null \
-    | grep -E '^(sweep|collected)'
+for mode in replicas separately; do
+    rm -rf "$out/$mode"
+    flag=$([ "$mode" = separately ] && echo --separately || true)
+    echo "== $mode"
+    target/release/kiln sweep "$out/drum_small_sweep.toml" --out "$out/$mode" $flag --quiet 2>/dev/null \
+        | grep -E '^(sweep|collected)'
+done
+same=0
+for d in "$out"/replicas/drum_small_*/; do
+    v=$(basename "$d")
+    if cmp -s "$d/stats.csv" "$out/separately/$v/stats.csv"; then same=$((same + 1)); else echo "differs: $v"; fi
+done
+echo "stats.csv identical in both modes: $same of 16 variants"

@@ -174,19 +174,35 @@ struct PositionParts {
     offset: vec3<f32>,
 }
 
+// A voxel and an offset within [-1, 2) voxels of it, as the voxel holding the point and an
+// offset in [0, voxel_size()): the one form the host's split of the composed position gives
+// back (state files), so a state read back and uploaded again is the same bits. The quotient's
+// rounding can leave an offset a hair below 0 or at a voxel's edge; a point that rounds onto
+// the edge moves onto it (by under one f32 spacing of the voxel size).
+fn canonical_position(voxel: vec3<i32>, offset: vec3<f32>) -> PositionParts {
+    let v = voxel_size();
+    let below = offset < vec3<f32>(0.0);
+    var c = select(voxel, voxel - vec3<i32>(1), below);
+    var o = select(offset, offset + v, below);
+    let beyond = o >= v;
+    c = select(c, c + vec3<i32>(1), beyond);
+    o = select(o, o - v, beyond);
+    return PositionParts(c, o);
+}
+
 // Splits a position given relative to the grid origin into its voxel and the offset in it.
 fn split_position(relative: vec3<f32>) -> PositionParts {
     let c = floor(relative / voxel_size());
-    return PositionParts(vec3<i32>(c), relative - c * voxel_size());
+    return canonical_position(vec3<i32>(c), relative - c * voxel_size());
 }
 
 // Adds a displacement to a position: into the offset, then whole voxels carried into the
 // index (the subtraction of one voxel is exact), wrapped along the periodic axis.
 fn displace(voxel: vec3<i32>, offset: vec3<f32>, step: vec3<f32>) -> PositionParts {
-    var o = offset + step;
-    let k = floor(o / voxel_size());
-    o = o - k * voxel_size();
-    var c = voxel + vec3<i32>(k);
+    let k = floor((offset + step) / voxel_size());
+    let parts = canonical_position(voxel + vec3<i32>(k), (offset + step) - k * voxel_size());
+    let o = parts.offset;
+    var c = parts.voxel;
     if (params.periodic_z == 1u) {
         let n = periodic_voxels();
         c.z = ((c.z % n) + n) % n;

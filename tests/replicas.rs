@@ -138,9 +138,13 @@ fn scenes_that_cannot_share_a_state_have_different_keys() {
     let plain = drum(30.0, 0.35, 0.4, false);
     let heated = drum(30.0, 0.35, 0.4, true);
     assert_ne!(key(&plain).unwrap(), key(&heated).unwrap());
+    let mut finer = plain.clone();
+    finer.time.dt *= 0.5;
+    assert_ne!(key(&plain).unwrap(), key(&finer).unwrap());
+    // Runs of different lengths share a state (a replica that has ended is dropped).
     let mut longer = plain.clone();
     longer.time.total_steps += 1;
-    assert_ne!(key(&plain).unwrap(), key(&longer).unwrap());
+    assert_eq!(key(&plain).unwrap(), key(&longer).unwrap());
 }
 
 #[test]
@@ -162,4 +166,85 @@ fn a_failing_replica_is_named_with_its_own_particle_ids() {
         }
         other => panic!("expected replica 1 to fail, got {other:?}"),
     }
+}
+
+/// drum_small (two sizes, yielding contacts), short: settled after 1407 steps, then turning.
+fn drum_small() -> Scene {
+    let text = std::fs::read_to_string("scenarios/drum_small.toml")
+        .expect("scenario")
+        .replace("settle = 0.15", "settle = 0.01")
+        .replace("revolutions = 0.25", "revolutions = 0.01")
+        .replace("at = [0.15, 0.65]", "at = [0.01]")
+        .replace("every = 0.05", "every = 0.01");
+    let mut scene = common::scene(&text);
+    scene.time.total_steps = 4000;
+    scene.images.clear();
+    scene.vtk.clear();
+    scene
+}
+
+/// What dropping a replica (and resuming a run) relies on: a state read back while the walls
+/// turn and uploaded again continues bit for bit. (The walls' positions are split into voxel
+/// and offset on the GPU each step; an offset whose quotient rounded below zero or onto the
+/// voxel's edge once came back from the host in the neighbouring voxel, a different
+/// separation's rounding.)
+#[test]
+fn a_state_read_back_while_the_walls_turn_continues_bit_for_bit() {
+    let scene = drum_small();
+    let ctx = common::gpu();
+    let mut straight =
+        GpuSimulation::new(&ctx, &scene, &common::initial_state(&scene)).expect("simulation");
+    straight.advance_to(scene.time.total_steps).expect("run");
+    let end = straight.read_state().expect("state");
+    for mid in [2000, 3000, 3517] {
+        let mut first =
+            GpuSimulation::new(&ctx, &scene, &common::initial_state(&scene)).expect("simulation");
+        first.advance_to(mid).expect("run");
+        let state = first.read_state().expect("state");
+        let mut second = GpuSimulation::new(&ctx, &scene, &state).expect("simulation");
+        second.advance_to(scene.time.total_steps).expect("run");
+        let resumed = second.read_state().expect("state");
+        assert!(
+            end.particles.position == resumed.particles.position,
+            "read back at step {mid}: positions"
+        );
+        assert!(end.particles.velocity == resumed.particles.velocity);
+        assert_eq!(end.contacts, resumed.contacts, "read back at step {mid}");
+    }
+}
+
+/// A replica taken out of a shared state mid-run (as a sweep drops the replicas whose runs have
+/// ended) continues as its run alone.
+#[test]
+fn a_replica_taken_out_mid_run_continues_as_its_run_alone() {
+    let slow = drum_small();
+    let mut fast = drum_small();
+    if let kiln::scene::Container::Tumbler { omega, .. } = &mut fast.container {
+        *omega *= 2.0;
+    }
+    let ctx = common::gpu();
+    let (alone_rows, alone) = rows_alone(&slow);
+    let states = vec![common::initial_state(&slow), common::initial_state(&fast)];
+    let mut shared =
+        GpuSimulation::with_replicas(&ctx, &[slow.clone(), fast], &states).expect("replicas");
+    let every = slow.time.stats_every;
+    let mut rows = Vec::new();
+    while shared.step() < 3 * every {
+        shared.advance_to(shared.step() + every).expect("run");
+        rows.push(shared.replica_stats(0));
+    }
+    let mid = shared.read_replica_states().expect("states");
+    let mut own = GpuSimulation::with_replicas(&ctx, &[slow.clone()], &mid[..1]).expect("alone");
+    while own.step() < slow.time.total_steps {
+        own.advance_to((own.step() + every).min(slow.time.total_steps))
+            .expect("run");
+        rows.push(own.stats());
+    }
+    let end = own.read_replica_states().expect("state").remove(0);
+    assert_eq!(rows[..alone_rows.len()], alone_rows[..], "statistics rows");
+    assert!(
+        end.particles.position == alone.particles.position,
+        "positions"
+    );
+    assert_eq!(end.contacts, alone.contacts);
 }

@@ -42,7 +42,11 @@ fn a_swept_variant_equals_the_variant_run_alone_and_split_jobs_collect_the_same(
     // The fill reads nothing relative; run everything from the temporary folder.
     std::fs::write(d.join("swept.toml"), base() + SWEEP).unwrap();
     std::fs::write(d.join("alone.toml"), base()).unwrap();
-    kiln(&["sweep", "swept.toml", "--out", "here", "--quiet"], d);
+    let out = kiln(&["sweep", "swept.toml", "--out", "here", "--quiet"], d);
+    assert!(
+        out.contains("4 variants in 1 GPU state(s) of 4 replica(s)"),
+        "the variants share one state: {out}"
+    );
     let csv = std::fs::read_to_string(d.join("here/summary.csv")).unwrap();
     assert_eq!(csv.lines().count(), 1 + 4, "{csv}");
     assert!(d.join("here/summary.png").exists(), "a two-key map");
@@ -68,7 +72,16 @@ fn a_swept_variant_equals_the_variant_run_alone_and_split_jobs_collect_the_same(
     assert_eq!(
         stats(&format!("here/{name}")),
         stats("alone"),
-        "bit for bit"
+        "a replica's statistics are its run alone's, bit for bit"
+    );
+    let state = |p: &str| {
+        let text = std::fs::read_to_string(d.join(p).join("state.json")).unwrap();
+        let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+        v["state"].clone()
+    };
+    assert!(
+        state(&format!("here/{name}")) == state("alone"),
+        "a replica's final state is its run alone's"
     );
     // The same sweep as two jobs, run by GNU parallel (or a shell loop), then collected.
     kiln(&["sweep", "swept.toml", "--out", "jobs", "--split", "2"], d);

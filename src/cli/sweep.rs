@@ -28,6 +28,10 @@ pub struct SweepArgs {
     /// asymptotic_is, dynamic_angle_deg, static_angle_deg, h_t, k_mix.
     #[arg(long)]
     pub observable: Option<String>,
+    /// Run the variants one after another, each in its own GPU state, instead of as replicas
+    /// of shared states (the same results; the comparison of throughput).
+    #[arg(long, conflicts_with = "split")]
+    pub separately: bool,
     /// No progress bars.
     #[arg(long)]
     pub quiet: bool,
@@ -66,37 +70,75 @@ pub fn sweep(args: SweepArgs) -> Result<ExitCode, Box<dyn std::error::Error>> {
     let ctx = kiln::gpu::GpuContext::new()?;
     let interrupt = super::interrupt_flag()?;
     let start = std::time::Instant::now();
-    let mut particle_steps = 0.0;
-    for (k, (variant, scene, _)) in scenes.iter().enumerate() {
-        if super::finished(&scene.output) {
-            println!(
-                "[{}/{}] {}: done earlier",
-                k + 1,
-                scenes.len(),
-                variant.name
-            );
-            continue;
-        }
-        let opts = super::continuing(scene, &interrupt, args.quiet);
-        match kiln::run::run_scene(&ctx, scene, &opts) {
-            Ok(s) => {
-                particle_steps += s.particles as f64 * s.steps as f64;
+    let pending: Vec<usize> = (0..scenes.len())
+        .filter(|&k| {
+            let done = super::finished(&scenes[k].1.output);
+            if done {
                 println!(
-                    "[{}/{}] {}: {} steps, {:.1} s wall",
+                    "[{}/{}] {}: done earlier",
                     k + 1,
                     scenes.len(),
-                    variant.name,
-                    s.steps,
-                    s.wall_seconds
+                    scenes[k].0.name
                 );
-                if s.interrupted {
-                    eprintln!("kiln: sweep stopped; run the same command again to go on");
-                    return Ok(ExitCode::from(super::run::INTERRUPTED));
-                }
             }
-            // One variant that fails is reported; the others go on.
-            Err(e) => eprintln!("[{}/{}] {}: failed: {e}", k + 1, scenes.len(), variant.name),
+            !done
+        })
+        .collect();
+    let label = |k: usize| format!("[{}/{}] {}", k + 1, scenes.len(), scenes[k].0.name);
+    let mut particle_steps = 0.0;
+    let mut tally = |k: usize, r: &Result<kiln::run::RunSummary, kiln::run::RunError>| match r {
+        Ok(s) => {
+            particle_steps += s.particles as f64 * s.steps as f64;
+            println!(
+                "{}: {} steps, {:.1} s wall",
+                label(k),
+                s.steps,
+                s.wall_seconds
+            );
         }
+        // One variant that fails is reported; the others go on.
+        Err(e) => eprintln!("{}: failed: {e}", label(k)),
+    };
+    let interrupted = if args.separately {
+        let mut stopped = false;
+        for &k in &pending {
+            let scene = &scenes[k].1;
+            let r = kiln::run::run_scene(
+                &ctx,
+                scene,
+                &super::continuing(scene, &interrupt, args.quiet),
+            );
+            tally(k, &r);
+            if r.is_ok_and(|s| s.interrupted) {
+                stopped = true;
+                break;
+            }
+        }
+        stopped
+    } else {
+        let pending_scenes: Vec<kiln::scene::Scene> =
+            pending.iter().map(|&k| scenes[k].1.clone()).collect();
+        let runs = kiln::run::run_replicas(&ctx, &pending_scenes, |scene| {
+            super::continuing(scene, &interrupt, args.quiet)
+        });
+        println!(
+            "sweep: {} variants in {} GPU state(s) of {} replica(s)",
+            pending.len(),
+            runs.groups.len(),
+            runs.groups
+                .iter()
+                .map(usize::to_string)
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+        for (&k, r) in pending.iter().zip(&runs.results) {
+            tally(k, r);
+        }
+        runs.interrupted
+    };
+    if interrupted {
+        eprintln!("kiln: sweep stopped; run the same command again to go on");
+        return Ok(ExitCode::from(super::run::INTERRUPTED));
     }
     let wall = start.elapsed().as_secs_f64();
     println!(

@@ -12,8 +12,9 @@
 //! `tests/replicas.rs` checks it.
 //!
 //! What the replicas of one state must share (what the dispatches fix): the kernels (the same
-//! sub-models and contact queue), the time step and the number of steps, gravity, the grid's
-//! cells and the skin, and the pair table's shape. [`ReplicaKey`] names them; scenes that
+//! sub-models and contact queue), the time step, gravity, the grid's cells and the skin, and
+//! the pair table's shape. Their lengths may differ: a replica whose run has ended is dropped
+//! (`run::replicas`). [`ReplicaKey`] names them; scenes that
 //! differ in any of them run as separate states.
 
 use glam::IVec3;
@@ -276,9 +277,8 @@ pub fn replica_key(scene: &Scene, model: &Model) -> Result<ReplicaKey, String> {
     let g = &model.grid;
     let bits = |v: glam::DVec3| [v.x.to_bits(), v.y.to_bits(), v.z.to_bits()];
     Ok(ReplicaKey(format!(
-        "{constants:?} dt={} steps={} gravity={:?} cells={:?} dims={:?} skin={} period={:?} faces={} bodies={}",
+        "{constants:?} dt={} gravity={:?} cells={:?} dims={:?} skin={} period={:?} faces={} bodies={}",
         scene.time.dt.to_bits(),
-        scene.time.total_steps,
         bits(scene.gravity),
         bits(g.cell_size),
         g.dims,

@@ -18,15 +18,15 @@ use std::sync::Arc;
 
 use crate::gpu::{GpuContext, GpuSimulation, StepError};
 use crate::scene::Scene;
-use crate::setup::initial_particles;
-use crate::state::SimState;
 use crate::stats::{Stats, CSV_HEADER};
 
 mod checkpoint;
 mod observables;
 mod progress;
 mod record;
+mod replicas;
 mod report;
+mod session;
 mod state_file;
 mod stats_log;
 mod vtk_series;
@@ -35,10 +35,13 @@ pub use checkpoint::{checkpoint_path, has_state, latest_state, CHECKPOINT_FILE, 
 pub use observables::{Observables, SUMMARY_FILE};
 pub use progress::{clock, seconds, PROGRESS_LINE_SECONDS};
 pub use record::RunRecord;
+pub use replicas::{run_replicas, ReplicaRuns};
 pub use report::{
     fitted_surface, flow_stopped, heap_range, surface_snapshot, CollisionRecorder, HeatingSummary,
     HopperSummary, MixingSummary, ReposeSummary, FLOW_STOPPED, FLOW_WINDOW,
 };
+pub use session::RunView;
+use session::SceneRun;
 pub use state_file::{check_belongs, read_state_file, write_state_file, StateFile, STATE_FORMAT};
 
 /// Why a run stopped early.
@@ -65,6 +68,10 @@ pub enum RunError {
     ThermalTimeStep { dt: f64, limit: f64 },
     #[error("the state went non-finite by step {step} although every batch passed its checks; state.json was not written")]
     NonFiniteState { step: u64 },
+    #[error("the sweep's shared GPU state failed: {reason}")]
+    SharedState { reason: String },
+    #[error("{scene}: not run, the sweep was interrupted before it")]
+    Interrupted { scene: String },
     #[error("time step {dt:.3e} s exceeds the stability limit {limit:.3e} s (a tenth of the shortest Hertz contact time of the scene's materials); lower time.dt, use dt = \"auto\", or pass --unsafe-dt to run anyway at the risk of overlap runaway and NaN")]
     UnstableTimeStep { dt: f64, limit: f64 },
 }
@@ -166,422 +173,47 @@ pub fn run_scene(
     scene: &Scene,
     opts: &RunOptions,
 ) -> Result<RunSummary, RunError> {
-    check_time_step(scene, opts.allow_unsafe_dt)?;
-    // Refuse unwritable folders now, not hours into the run.
-    checkpoint::check_writable(&scene.output)?;
-    checkpoint::check_writable(checkpoint::checkpoint_folder(scene))?;
-    let stats_path = scene.output.join("stats.csv");
-    let state_path = scene.output.join(STATE_FILE);
-    crate::gpu::memory::check_scene(scene, Some(&ctx.limits))?;
-    let (resumed_from, initial, mut record) = match &opts.resume {
-        Some(resume) => {
-            let (path, file) = match resume {
-                Resume::Latest => latest_state(scene)?,
-                Resume::File(path) => (path.clone(), read_state_file(path, Some(scene))?),
-            };
-            (Some(path), file.state, file.record)
-        }
-        None => (
-            None,
-            SimState {
-                step: 0,
-                particles: initial_particles(scene)?,
-                contacts: Vec::new(),
-                plane_contacts: Vec::new(),
-                grid: None,
-            },
-            RunRecord::default(),
-        ),
-    };
-    let header = format!(
-        "{CSV_HEADER}{}",
-        if scene.heat.is_some() {
-            crate::stats::CSV_HEAT_COLUMNS
-        } else {
-            ""
-        }
-    );
-    let mut stats_log = stats_log::StatsLog::create(
-        &stats_path,
-        &header,
-        resumed_from.as_ref().map(|_| initial.step),
-    )?;
-    let particles = initial.particles.n_free;
-    let renderer = (!scene.images.is_empty()).then(|| crate::render::Renderer::new(ctx));
-    let mut sim = GpuSimulation::new(ctx, scene, &initial)?;
-    let first_step = sim.step();
-    // Snapshot steps still ahead (images and VTK frames), across all series.
-    let due = |st: u64| st > first_step || (st == 0 && first_step == 0);
-    let mut shots: Vec<(u64, usize)> = scene
-        .images
-        .iter()
-        .enumerate()
-        .flat_map(|(k, s)| s.steps.iter().map(move |&st| (st, k)))
-        .filter(|&(st, _)| due(st))
-        .collect();
-    shots.sort_unstable();
-    let mut frames: Vec<(u64, usize)> = scene
-        .vtk
-        .iter()
-        .enumerate()
-        .flat_map(|(k, s)| s.steps.iter().map(move |&st| (st, k)))
-        .filter(|&(st, _)| due(st))
-        .collect();
-    frames.sort_unstable();
-    // Frames listed in the record after the resumed step were written by the run that was
-    // stopped; they are written again.
-    record.vtk_frames.retain(|(_, step, _)| !due(*step));
-    let mut images_written = Vec::new();
-    take_snapshots(
-        ctx,
-        scene,
-        renderer.as_ref(),
-        &sim,
-        &mut shots,
-        &mut images_written,
-    )?;
-    vtk_series::write_due(scene, &sim, &mut frames, &mut record)?;
-    let t = &scene.time;
-    let end = opts
-        .stop_at_step
-        .unwrap_or(t.total_steps)
-        .min(t.total_steps);
-    let mut progress = progress::Progress::new(opts.progress, t.total_steps, sim.step());
-    let mut checkpoints = checkpoint::CheckpointClock::new(scene, first_step);
+    let mut run = SceneRun::open(ctx, scene, opts)?;
+    let mut sim = GpuSimulation::new(ctx, scene, &run.initial)?;
+    run.begin(&sim)?;
+    let end = run.end();
+    let mut progress = progress::Progress::new(opts.progress, scene.time.total_steps, sim.step());
     let start = std::time::Instant::now();
-    // Wall contacts that ended before this session's GPU state was built.
-    let mut last = Stats::default();
-    // Mixing of the binary pair (the first two plain species, Janus particles aside) in
-    // tumblers, sampled at no more than about 200 statistics rows (each sample downloads the
-    // particles).
-    let janus: Vec<bool> = scene.species.iter().map(|s| s.janus.is_some()).collect();
-    let mixing_pair = crate::analysis::mixing::binary_pair(&janus)
-        .filter(|_| matches!(scene.container, crate::scene::Container::Tumbler { .. }));
-    let track_mixing = mixing_pair.is_some();
-    let mixing_every = (t.total_steps / t.stats_every / 200).max(1);
-    // Rotating tumblers: the dynamic angle of repose at the same samples.
-    let drum = match scene.container {
-        crate::scene::Container::Tumbler {
-            diameter, omega, ..
-        } if omega > 0.0 => Some(diameter),
-        _ => None,
-    };
-    if matches!(scene.container, crate::scene::Container::Collision { .. })
-        && initial.particles.n_free == 2
-        && record.collision.is_none()
-    {
-        record.collision = Some(CollisionRecorder::new(&initial, scene.time.dt));
-    }
-    let opens_at = match scene.container {
-        crate::scene::Container::Hopper { opens_at, .. } => Some(opens_at),
-        _ => None,
-    };
-    let mut flow_stopped = false;
     let mut interrupted = false;
     let mut result: Result<(), RunError> = Ok(());
-    while sim.step() < end {
-        let next = ((sim.step() / t.stats_every) + 1) * t.stats_every;
-        let next_shot = shots.first().map_or(u64::MAX, |&(st, _)| st);
-        let next_frame = frames.first().map_or(u64::MAX, |&(st, _)| st);
-        let target = next
-            .min(end)
-            .min(next_shot)
-            .min(next_frame)
-            .min(checkpoints.next_step(sim.step()));
+    while sim.step() < end && !run.flow_stopped {
         // Advance in slices so that an interrupt is noticed within a fraction of a second; a
         // collision rig goes step by step so that its contact force history is exact.
-        let slice = if record.collision.is_some() {
+        let slice = if run.step_by_step() {
             1
         } else {
             4 * crate::gpu::simulation::MAX_BATCH
         };
-        let slice_end = (sim.step() + slice).min(target);
+        let slice_end = (sim.step() + slice).min(run.next_stop(sim.step()));
         if let Err(e) = sim.advance_to(slice_end) {
             result = Err(e.into());
             break;
         }
-        if let Some(recorder) = record.collision.as_mut() {
+        if let Some(recorder) = run.record.collision.as_mut() {
             recorder.record(&sim.read_leading_particles(2)?);
         }
-        if sim.step() % t.stats_every == 0 {
-            last = sim.stats();
-            stats_log.write(&last)?;
-            record_row(&mut record, &last);
-            if let Some(opens_at) = opens_at {
-                let state = sim.read_state()?;
-                record
-                    .discharge
-                    .push((last.time, report::discharged_fraction(scene, &state)));
-                if report::flow_stopped(&record.discharge, opens_at) {
-                    flow_stopped = true;
-                    break;
-                }
-            }
-            if (track_mixing || drum.is_some())
-                && (sim.step() / t.stats_every).is_multiple_of(mixing_every)
-            {
-                let state = sim.read_state()?;
-                let d = 2.0 * scene.max_radius();
-                if let Some(m) = mixing_pair.and_then(|pair| {
-                    crate::analysis::mixing::mixing(&state.particles, pair, &scene.mixing_scale)
-                }) {
-                    record.mixing.push((last.time, m));
-                }
-                if track_mixing && scene.species.len() >= 3 {
-                    let is = species_pairs(scene.species.len())
-                        .map(|pair| {
-                            crate::analysis::mixing::mixing(
-                                &state.particles,
-                                pair,
-                                &scene.mixing_scale,
-                            )
-                            .map_or(f64::NAN, |m| m.intensity_of_segregation)
-                        })
-                        .collect();
-                    record.pair_mixing.push((last.time, is));
-                }
-                if let Some(fit) = drum.and_then(|diameter| {
-                    crate::analysis::repose::dynamic_angle(&state.particles, diameter, d)
-                }) {
-                    record.surface_angles.push((last.time, fit.angle_deg.abs()));
-                }
-            }
-        }
-        if let Err(e) = take_snapshots(
-            ctx,
-            scene,
-            renderer.as_ref(),
-            &sim,
-            &mut shots,
-            &mut images_written,
-        )
-        .and_then(|()| vtk_series::write_due(scene, &sim, &mut frames, &mut record))
-        {
+        if let Err(e) = run.at_stop(&sim) {
             result = Err(e);
             break;
         }
-        let session_steps = (sim.step() - first_step) as f64;
-        let wall = start.elapsed().as_secs_f64().max(1e-9);
-        progress.update(&progress::Position {
-            step: sim.step(),
-            total: t.total_steps,
-            dt: t.dt,
-            rate: particles as f64 * session_steps / wall,
-            steps_per_second: session_steps / wall,
-        });
-        if opts
-            .interrupt
-            .as_ref()
-            .is_some_and(|f| f.load(Ordering::Relaxed))
-        {
+        progress.update(&run.position(sim.step(), start.elapsed().as_secs_f64()));
+        if interrupt_requested(opts) {
             interrupted = true;
             break;
         }
-        if sim.step() < end && checkpoints.due(sim.step()) {
-            let file = state_file(
-                scene,
-                sim.read_state()?,
-                false,
-                session_record(&record, scene, &sim)?,
-            );
-            if file.state.particles.is_finite() {
-                write_state_file(&checkpoint_path(scene), &file)?;
-                checkpoints.written(sim.step());
-            }
-        }
     }
     progress.finish();
-    let wall_seconds = start.elapsed().as_secs_f64();
-    // The last, shorter statistics interval of a run whose length is not a multiple of it.
-    if result.is_ok()
-        && !interrupted
-        && sim.step() == t.total_steps
-        && stats_log.last_step.is_none_or(|s| s < sim.step())
-    {
-        last = sim.stats();
-        stats_log.write(&last)?;
-        record_row(&mut record, &last);
-    }
-    // Keep the state even when the step failed (it shows where), unless it went non-finite:
-    // no output holds NaN (statistics rows are written only after a batch passed its checks).
-    let state = sim.read_state()?;
-    let complete = (state.step >= t.total_steps || flow_stopped) && !interrupted;
-    if !state.particles.is_finite() {
-        eprintln!("{}: not written, the state holds non-finite values; stats.csv ends at the last good batch", state_path.display());
-        result?;
-        return Err(RunError::NonFiniteState { step: state.step });
-    }
-    if scene.heat.is_some() && matches!(scene.container, crate::scene::Container::Tumbler { .. }) {
-        report::write_profiles(scene, &state)?;
-    }
-    let record = session_record(&record, scene, &sim)?;
-    let file = state_file(scene, state, complete, record);
-    write_state_file(&state_path, &file)?;
-    result?;
-    let record = &file.record;
-    let counters = sim.counters();
-    let heating = report::heating_summary(
-        scene,
-        &initial,
-        &record.temperatures,
-        &scene.output.join("heating.csv"),
-    )?;
-    let mixing = report::mixing_summary(
-        scene,
-        &record.mixing,
-        heating.as_ref(),
-        &scene.output.join("mixing.csv"),
-    )?;
-    if !record.pair_mixing.is_empty() {
-        report::pair_mixing_csv(
-            scene,
-            &record.pair_mixing,
-            &scene.output.join("mixing_pairs.csv"),
-        )?;
-    }
-    let wall_contacts = if scene.heat.is_some() {
-        report::wall_contacts(scene, &record.wall_contact_durations)?
-    } else {
-        None
-    };
-    report::energy_plot(scene, &record.energies)?;
-    let mut repose = report::repose_summary(scene, &record.surface_angles)?;
-    let mut hopper = report::hopper_summary(scene, &record.discharge, &file.state, flow_stopped)?;
-    // The fitted surfaces drawn on the final state (the reference's auxiliary lines).
-    let heap_fit = hopper.as_ref().and_then(|h| h.surface.clone());
-    let drum_fit = repose
+    run.finish(&sim, result, interrupted, start.elapsed().as_secs_f64())
+}
+
+/// Whether a signal asked the run to stop.
+pub(crate) fn interrupt_requested(opts: &RunOptions) -> bool {
+    opts.interrupt
         .as_ref()
-        .and_then(|_| report::fitted_surface(scene, &file.state));
-    if heap_fit.is_some() || drum_fit.is_some() {
-        let renderer = renderer.unwrap_or_else(|| crate::render::Renderer::new(ctx));
-        let draw = |fit, label, name| {
-            report::surface_snapshot(ctx, &renderer, scene, &file.state, fit, label, name)
-        };
-        if let (Some(h), Some(fit)) = (hopper.as_mut(), &heap_fit) {
-            let label = format!("static angle of repose {:.1} deg", fit.angle_deg.abs());
-            h.snapshot = Some(draw(fit, label, "heap")?);
-        }
-        if let (Some(r), Some(fit)) = (repose.as_mut(), &drum_fit) {
-            let label = format!(
-                "surface {:.1} deg; mean {:.1} deg over t = {} to {} s",
-                fit.angle_deg.abs(),
-                r.mean_deg,
-                seconds(r.window.0),
-                seconds(r.window.1)
-            );
-            r.snapshot = Some(draw(fit, label, "surface")?);
-        }
-    }
-    if let Some(recorder) = &record.collision {
-        recorder.write(scene)?;
-    }
-    let summary = RunSummary {
-        steps: sim.step(),
-        complete,
-        interrupted,
-        resumed_from,
-        last,
-        wall_seconds,
-        particles,
-        rebuilds: counters.rebuilds,
-        skin_violations: counters.skin_violations,
-        state_path,
-        stats_path,
-        images: images_written,
-        heating,
-        mixing,
-        wall_contacts,
-        repose,
-        hopper,
-        vtk: scene
-            .vtk
-            .iter()
-            .map(|v| scene.output.join(format!("{}.pvd", v.name)))
-            .collect(),
-    };
-    let path = scene.output.join(SUMMARY_FILE);
-    let json = serde_json::to_string_pretty(&Observables::of(scene, &summary)).map_err(|e| {
-        RunError::Io {
-            path: path.clone(),
-            source: std::io::Error::other(e),
-        }
-    })?;
-    std::fs::write(&path, json + "\n").map_err(io_err(&path))?;
-    Ok(summary)
-}
-
-/// Adds a statistics row's energies and mean temperature to the record.
-fn record_row(record: &mut RunRecord, row: &Stats) {
-    record
-        .energies
-        .push((row.time, row.kinetic_translational, row.kinetic_rotational));
-    if let Some(mean) = row.mean_temperature {
-        record.temperatures.push((row.time, mean));
-    }
-}
-
-/// The record of the whole run at the simulation's current step: `record` with the wall
-/// contacts that ended on the GPU since it was built added.
-fn session_record(
-    record: &RunRecord,
-    scene: &Scene,
-    sim: &GpuSimulation,
-) -> Result<RunRecord, RunError> {
-    let mut r = record.clone();
-    if scene.heat.is_some() {
-        r.wall_contact_durations = record.wall_contacts_with(&sim.wall_contact_durations()?);
-    }
-    Ok(r)
-}
-
-fn state_file(scene: &Scene, state: SimState, complete: bool, record: RunRecord) -> StateFile {
-    StateFile {
-        format: STATE_FORMAT.into(),
-        scene: scene.name.clone(),
-        dt: scene.time.dt,
-        time: state.step as f64 * scene.time.dt,
-        complete,
-        scenario: scene.source.clone(),
-        state,
-        record,
-    }
-}
-
-/// Renders the snapshots due at the simulation's current step.
-fn take_snapshots(
-    ctx: &GpuContext,
-    scene: &Scene,
-    renderer: Option<&crate::render::Renderer>,
-    sim: &GpuSimulation,
-    shots: &mut Vec<(u64, usize)>,
-    written: &mut Vec<PathBuf>,
-) -> Result<(), RunError> {
-    let Some(renderer) = renderer else {
-        return Ok(());
-    };
-    while let Some(&(step, k)) = shots.first() {
-        if step != sim.step() {
-            break;
-        }
-        shots.remove(0);
-        let series = &scene.images[k];
-        let state = sim.read_state()?;
-        let img = renderer
-            .render(ctx, scene, &state, &series.options)
-            .map_err(StepError::from)?;
-        let path = scene
-            .output
-            .join(format!("{}_{:08}.png", series.name, step));
-        img.save(&path).map_err(|e| RunError::Io {
-            path: path.clone(),
-            source: std::io::Error::other(e),
-        })?;
-        written.push(path);
-    }
-    Ok(())
-}
-
-/// Every species pair (i, j), i < j, in order: the columns of `mixing_pairs.csv`.
-fn species_pairs(n: usize) -> impl Iterator<Item = (u32, u32)> {
-    (0..n as u32).flat_map(move |i| (i + 1..n as u32).map(move |j| (i, j)))
+        .is_some_and(|f| f.load(Ordering::Relaxed))
 }

@@ -4,15 +4,15 @@
 //! steps, each series indexed by its `.pvd`, rewritten after every frame so that a stopped run
 //! leaves collections that open.
 
+use super::session::RunView;
 use super::{RunError, RunRecord};
-use crate::gpu::GpuSimulation;
 use crate::scene::Scene;
 use crate::vtk::{write_collection, write_contacts, write_particles, write_planes, Part};
 
 /// Writes the frames due at the simulation's current step.
 pub(super) fn write_due(
     scene: &Scene,
-    sim: &GpuSimulation,
+    sim: &dyn RunView,
     frames: &mut Vec<(u64, usize)>,
     record: &mut RunRecord,
 ) -> Result<(), RunError> {

@@ -1,0 +1,337 @@
+//! Several scenes run as replicas of one GPU state (`gpu::replicas`): a sweep's variants
+//! stepped by the same dispatches, each writing the outputs its own run would (stats, state
+//! and checkpoints, images, VTK, analyses, `summary.json` in its folder), bit for bit.
+//!
+//! The scenes are grouped: those with equal replica keys (kernels, time step and length, grid,
+//! gravity; see [`crate::gpu::replicas::replica_key`]) starting from the same step share a
+//! state; the others, and scenes that cannot be replicas (collision rigs, planar walls), run on
+//! their own. A group that does not fit one storage binding of the adapter is run in chunks of
+//! the most replicas that fit. A replica that fails (a guard) is finished as its run alone would
+//! be and dropped; the others continue from their states at that step, as a resumed run would.
+
+use std::time::Instant;
+
+use super::session::{ReplicaStates, ReplicaView, SceneRun};
+use super::{interrupt_requested, progress, run_scene, RunError, RunOptions, RunSummary};
+use crate::gpu::memory::{human_bytes, MemoryEstimate};
+use crate::gpu::replicas::{replica_key, ReplicaKey};
+use crate::gpu::{GpuContext, GpuSimulation, StepError};
+use crate::model::Model;
+use crate::scene::Scene;
+
+/// How each scene of a set run as replicas ended, in the scenes' order, and how the set ran.
+pub struct ReplicaRuns {
+    pub results: Vec<Result<RunSummary, RunError>>,
+    /// Per shared state: how many scenes it held (1: run on its own).
+    pub groups: Vec<usize>,
+    /// Stopped by the interrupt flag.
+    pub interrupted: bool,
+}
+
+/// Runs `scenes` as replicas wherever they can share a state, each with `opts(scene)`.
+pub fn run_replicas(
+    ctx: &GpuContext,
+    scenes: &[Scene],
+    opts: impl Fn(&Scene) -> RunOptions,
+) -> ReplicaRuns {
+    let mut results: Vec<Option<Result<RunSummary, RunError>>> =
+        (0..scenes.len()).map(|_| None).collect();
+    let mut runs: Vec<(usize, SceneRun, ReplicaKey)> = Vec::new();
+    let mut alone = Vec::new();
+    for (k, scene) in scenes.iter().enumerate() {
+        let o = opts(scene);
+        match SceneRun::open(ctx, scene, &o) {
+            Err(e) => results[k] = Some(Err(e)),
+            Ok(run) => {
+                let model = Model::for_state(scene, &run.initial);
+                match replica_key(scene, &model) {
+                    Ok(key) => runs.push((k, run, key)),
+                    Err(_) => alone.push(k),
+                }
+            }
+        }
+    }
+    // Groups: equal keys, same starting step, in the scenes' order.
+    let mut groups: Vec<Vec<(usize, SceneRun)>> = Vec::new();
+    let mut keys: Vec<(ReplicaKey, u64)> = Vec::new();
+    for (k, run, key) in runs {
+        let at = (key, run.initial.step);
+        match keys.iter().position(|g| *g == at) {
+            Some(g) => groups[g].push((k, run)),
+            None => {
+                keys.push(at);
+                groups.push(vec![(k, run)]);
+            }
+        }
+    }
+    let mut sizes = Vec::new();
+    let mut interrupted = false;
+    for group in groups {
+        for chunk in fitting_chunks(ctx, group) {
+            if interrupted {
+                for (k, run) in chunk {
+                    results[k] = Some(Err(RunError::Interrupted {
+                        scene: run.scene.name.clone(),
+                    }));
+                }
+                continue;
+            }
+            sizes.push(chunk.len());
+            let (ids, runs): (Vec<usize>, Vec<SceneRun>) = chunk.into_iter().unzip();
+            let stopped = run_group(ctx, runs);
+            for (k, r) in ids.into_iter().zip(stopped.results) {
+                results[k] = Some(r);
+            }
+            interrupted |= stopped.interrupted;
+        }
+    }
+    for k in alone {
+        if interrupted {
+            results[k] = Some(Err(RunError::Interrupted {
+                scene: scenes[k].name.clone(),
+            }));
+            continue;
+        }
+        sizes.push(1);
+        let r = run_scene(ctx, &scenes[k], &opts(&scenes[k]));
+        interrupted |= r.as_ref().is_ok_and(|s| s.interrupted);
+        results[k] = Some(r);
+    }
+    ReplicaRuns {
+        results: results
+            .into_iter()
+            .map(|r| r.expect("every scene has a result"))
+            .collect(),
+        groups: sizes,
+        interrupted,
+    }
+}
+
+/// The group in chunks whose joint state fits one storage binding of the adapter (the pair
+/// and particle buffers grow with the replicas' particles together).
+fn fitting_chunks<'c>(
+    ctx: &GpuContext,
+    group: Vec<(usize, SceneRun<'c>)>,
+) -> Vec<Vec<(usize, SceneRun<'c>)>> {
+    let limit = ctx
+        .limits
+        .max_storage_buffer_binding_size
+        .min(ctx.limits.max_buffer_size);
+    let largest = |run: &SceneRun| {
+        let p = &run.initial.particles;
+        let layout = crate::gpu::memory::Layout::of_scene(
+            &run.scene,
+            p.n_free as u64,
+            (p.len() - p.n_free) as u64,
+        );
+        MemoryEstimate::new(layout).largest.1
+    };
+    let need: u64 = group.iter().map(|(_, r)| largest(r)).sum();
+    if need <= limit || group.len() == 1 {
+        return vec![group];
+    }
+    let per = largest(&group[0].1).max(1);
+    let fit = (limit / per).max(1) as usize;
+    eprintln!(
+        "kiln: {} replicas need {} in one buffer and this adapter allows {}: at most {fit} fit in one state; running them {fit} at a time",
+        group.len(),
+        human_bytes(need),
+        human_bytes(limit)
+    );
+    let mut chunks = Vec::new();
+    let mut rest = group.into_iter().peekable();
+    while rest.peek().is_some() {
+        chunks.push(rest.by_ref().take(fit).collect());
+    }
+    chunks
+}
+
+/// How one shared state's runs ended.
+struct GroupResults {
+    results: Vec<Result<RunSummary, RunError>>,
+    interrupted: bool,
+}
+
+/// Runs scenes with equal keys from the same step as replicas of one state. A run that ends
+/// (its last step, or a failed guard) is finished and its replica dropped: the others go on
+/// in a state without it, from their states at that step.
+fn run_group(ctx: &GpuContext, runs: Vec<SceneRun>) -> GroupResults {
+    let n = runs.len();
+    let mut results: Vec<Option<Result<RunSummary, RunError>>> = (0..n).map(|_| None).collect();
+    let scenes: Vec<Scene> = runs.iter().map(|r| r.scene.clone()).collect();
+    let states: Vec<_> = runs.iter().map(|r| r.initial.clone()).collect();
+    let mut sim = match GpuSimulation::with_replicas(ctx, &scenes, &states) {
+        Ok(sim) => sim,
+        Err(e) => {
+            return GroupResults {
+                results: runs.iter().map(|_| Err(shared_failure(&e))).collect(),
+                interrupted: false,
+            }
+        }
+    };
+    let opts = runs[0].options().clone();
+    let particles: usize = runs.iter().map(SceneRun::particles).sum();
+    let total = runs.iter().map(SceneRun::end).max().unwrap_or(0);
+    // The replicas of `sim`: which run each is.
+    let mut members: Vec<usize> = (0..n).collect();
+    let mut runs: Vec<Option<SceneRun>> = runs.into_iter().map(Some).collect();
+    let cache = ReplicaStates::default();
+    let start = Instant::now();
+    let first = sim.step();
+    let wall = || start.elapsed().as_secs_f64();
+    // Ends run m (replica r of `sim`) with `result`.
+    let end_run = |runs: &mut [Option<SceneRun>],
+                   results: &mut [Option<Result<RunSummary, RunError>>],
+                   sim: &GpuSimulation,
+                   r: usize,
+                   m: usize,
+                   result: Result<(), RunError>,
+                   interrupted: bool| {
+        if let Some(run) = runs[m].take() {
+            let v = ReplicaView {
+                sim,
+                replica: r,
+                states: &cache,
+            };
+            results[m] = Some(run.finish(&v, result, interrupted, wall()));
+        }
+    };
+    for (r, &m) in members.iter().enumerate() {
+        let v = ReplicaView {
+            sim: &sim,
+            replica: r,
+            states: &cache,
+        };
+        if let Some(Err(e)) = runs[m].as_mut().map(|run| run.begin(&v)) {
+            end_run(&mut runs, &mut results, &sim, r, m, Err(e), false);
+        }
+    }
+    let mut progress = progress::Progress::new(opts.progress, total, sim.step());
+    let mut interrupted = false;
+    loop {
+        // Drop the replicas whose runs have ended.
+        if members.iter().any(|&m| runs[m].is_none()) {
+            match without_ended(ctx, &sim, &cache, &mut members, &mut runs) {
+                Ok(Some(next)) => sim = next,
+                Ok(None) => break,
+                Err(e) => {
+                    for &m in &members {
+                        runs[m] = None;
+                        results[m] = Some(Err(shared_failure(&e)));
+                    }
+                    break;
+                }
+            }
+        }
+        let target = members
+            .iter()
+            .filter_map(|&m| runs[m].as_ref())
+            .map(|run| run.next_stop(sim.step()))
+            .min()
+            .unwrap_or(total);
+        let slice_end = (sim.step() + 4 * crate::gpu::simulation::MAX_BATCH).min(target);
+        match sim.advance_to(slice_end) {
+            Ok(()) => {}
+            Err(StepError::Replica { replica, source }) => {
+                // That scene ends as its run alone would; the others go on without it.
+                let m = members[replica];
+                let e = Err(RunError::Step(*source));
+                end_run(&mut runs, &mut results, &sim, replica, m, e, false);
+                continue;
+            }
+            Err(e) => {
+                // Not one replica's failure (the device): every run ends with it.
+                for (r, &m) in members.iter().enumerate() {
+                    let e = Err(shared_failure(&e));
+                    end_run(&mut runs, &mut results, &sim, r, m, e, false);
+                }
+                break;
+            }
+        }
+        for (r, &m) in members.iter().enumerate() {
+            let v = ReplicaView {
+                sim: &sim,
+                replica: r,
+                states: &cache,
+            };
+            let Some(run) = runs[m].as_mut() else {
+                continue;
+            };
+            let stop = run.at_stop(&v);
+            let ended = sim.step() >= run.end();
+            match stop {
+                Err(e) => end_run(&mut runs, &mut results, &sim, r, m, Err(e), false),
+                Ok(()) if ended => end_run(&mut runs, &mut results, &sim, r, m, Ok(()), false),
+                Ok(()) => {}
+            }
+        }
+        let steps = (sim.step() - first) as f64;
+        let seconds = wall().max(1e-9);
+        progress.update(&progress::Position {
+            step: sim.step(),
+            total,
+            dt: scenes[0].time.dt,
+            rate: particles as f64 * steps / seconds,
+            steps_per_second: steps / seconds,
+        });
+        if interrupt_requested(&opts) {
+            interrupted = true;
+            break;
+        }
+    }
+    progress.finish();
+    for (r, &m) in members.iter().enumerate() {
+        end_run(&mut runs, &mut results, &sim, r, m, Ok(()), interrupted);
+    }
+    GroupResults {
+        results: results
+            .into_iter()
+            .map(|r| r.expect("every replica has a result"))
+            .collect(),
+        interrupted,
+    }
+}
+
+/// The error a run takes when the state it shares fails as a whole.
+fn shared_failure(e: &dyn std::fmt::Display) -> RunError {
+    RunError::SharedState {
+        reason: e.to_string(),
+    }
+}
+
+/// A state of the replicas of `sim` whose runs go on, at the same step (`None` if none do):
+/// each first keeps the wall contacts counted so far (the new state counts from zero), then
+/// the states go through the host as a resumed run's do, bit for bit.
+fn without_ended<'a>(
+    ctx: &'a GpuContext,
+    sim: &GpuSimulation<'a>,
+    cache: &ReplicaStates,
+    members: &mut Vec<usize>,
+    runs: &mut [Option<SceneRun>],
+) -> Result<Option<GpuSimulation<'a>>, RunError> {
+    let mut states = sim.read_replica_states()?;
+    for (r, &m) in members.iter().enumerate() {
+        if let Some(run) = runs[m].as_mut() {
+            let v = ReplicaView {
+                sim,
+                replica: r,
+                states: cache,
+            };
+            run.keep_wall_contacts(&v)?;
+        }
+    }
+    cache.clear();
+    let going_on: Vec<bool> = members.iter().map(|&m| runs[m].is_some()).collect();
+    let mut keep = going_on.iter();
+    states.retain(|_| *keep.next().expect("a state per replica"));
+    let mut keep = going_on.iter();
+    members.retain(|_| *keep.next().expect("a flag per replica"));
+    if members.is_empty() {
+        return Ok(None);
+    }
+    let scenes: Vec<Scene> = members
+        .iter()
+        .filter_map(|&m| runs[m].as_ref().map(|r| r.scene.clone()))
+        .collect();
+    Ok(Some(GpuSimulation::with_replicas(ctx, &scenes, &states)?))
+}
