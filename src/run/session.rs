@@ -468,7 +468,7 @@ impl<'c> SceneRun<'c> {
             complete,
             interrupted,
             resumed_from: self.resumed_from.clone(),
-            last: self.last.clone(),
+            last: self.last,
             wall_seconds,
             particles: self.particles(),
             rebuilds: counters.rebuilds,
