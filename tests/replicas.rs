@@ -234,7 +234,8 @@ fn a_replica_taken_out_mid_run_continues_as_its_run_alone() {
         rows.push(shared.replica_stats(0));
     }
     let mid = shared.read_replica_states().expect("states");
-    let mut own = GpuSimulation::with_replicas(&ctx, &[slow.clone()], &mid[..1]).expect("alone");
+    let mut own =
+        GpuSimulation::with_replicas(&ctx, std::slice::from_ref(&slow), &mid[..1]).expect("alone");
     while own.step() < slow.time.total_steps {
         own.advance_to((own.step() + every).min(slow.time.total_steps))
             .expect("run");
