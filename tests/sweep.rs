@@ -165,6 +165,43 @@ fn a_swept_variant_equals_the_variant_run_alone_and_split_jobs_collect_the_same(
 }
 
 #[test]
+fn a_stopped_sweep_goes_on_from_its_states_as_replicas_again() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    std::fs::write(d.join("swept.toml"), base() + SWEEP).unwrap();
+    kiln(&["sweep", "swept.toml", "--out", "straight", "--quiet"], d);
+    // Stopped mid-way (as a killed job leaves its checkpoints), then the same command again.
+    kiln(
+        &[
+            "sweep",
+            "swept.toml",
+            "--out",
+            "stopped",
+            "--quiet",
+            "--stop-at-step",
+            "2000",
+        ],
+        d,
+    );
+    let out = kiln(&["sweep", "swept.toml", "--out", "stopped", "--quiet"], d);
+    assert!(
+        out.contains("4 variants in 1 GPU state(s) of 4 replica(s)"),
+        "the resumed variants share one state again: {out}"
+    );
+    let stats = |p: &str| std::fs::read_to_string(d.join(p).join("stats.csv")).unwrap();
+    for rpm in [20, 40] {
+        for friction in [0.2, 0.5] {
+            let v = format!("drum_small_rpm={rpm}_friction={friction}");
+            assert_eq!(
+                stats(&format!("straight/{v}")),
+                stats(&format!("stopped/{v}")),
+                "{v}: stopped and resumed as replicas, bit for bit"
+            );
+        }
+    }
+}
+
+#[test]
 fn bad_sweeps_are_refused_before_anything_runs() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();

@@ -32,6 +32,10 @@ pub struct SweepArgs {
     /// of shared states (the same results; the comparison of throughput).
     #[arg(long, conflicts_with = "split")]
     pub separately: bool,
+    /// Stop every variant after this many steps in total (their states are written; the
+    /// same command without it goes on from them).
+    #[arg(long, conflicts_with = "split")]
+    pub stop_at_step: Option<u64>,
     /// No progress bars.
     #[arg(long)]
     pub quiet: bool,
@@ -85,6 +89,10 @@ pub fn sweep(args: SweepArgs) -> Result<ExitCode, Box<dyn std::error::Error>> {
         })
         .collect();
     let label = |k: usize| format!("[{}/{}] {}", k + 1, scenes.len(), scenes[k].0.name);
+    let options = |scene: &kiln::scene::Scene| kiln::run::RunOptions {
+        stop_at_step: args.stop_at_step,
+        ..super::continuing(scene, &interrupt, args.quiet)
+    };
     let mut particle_steps = 0.0;
     let mut tally = |k: usize, r: &Result<kiln::run::RunSummary, kiln::run::RunError>| match r {
         Ok(s) => {
@@ -118,9 +126,7 @@ pub fn sweep(args: SweepArgs) -> Result<ExitCode, Box<dyn std::error::Error>> {
     } else {
         let pending_scenes: Vec<kiln::scene::Scene> =
             pending.iter().map(|&k| scenes[k].1.clone()).collect();
-        let runs = kiln::run::run_replicas(&ctx, &pending_scenes, |scene| {
-            super::continuing(scene, &interrupt, args.quiet)
-        });
+        let runs = kiln::run::run_replicas(&ctx, &pending_scenes, options);
         println!(
             "sweep: {} variants in {} GPU state(s) of {} replica(s)",
             pending.len(),

@@ -41,11 +41,17 @@ pub struct Observables {
     /// Discharged fraction of a hopper's mass, and when its flow stopped [s].
     pub discharged: Option<f64>,
     pub flow_stopped_s: Option<f64>,
+    /// Adhesive binary mixtures: the Bond-number ratios ℜ1, ℜ2 (eqs. 3.2–3.3, what `kiln bond`
+    /// prints) and the asymptotic state they predict, "mixed" or "segregated".
+    pub bond_ratio_1: Option<f64>,
+    pub bond_ratio_2: Option<f64>,
+    pub predicted_state: Option<String>,
 }
 
 impl Observables {
     pub fn of(scene: &Scene, s: &RunSummary) -> Observables {
         let mixing = s.mixing.as_ref();
+        let bond = crate::analysis::bond::scene_binary_bond(scene);
         Observables {
             scene: scene.name.clone(),
             complete: s.complete,
@@ -76,6 +82,15 @@ impl Observables {
             heap_face_deg: s.hopper.as_ref().and_then(|h| h.steepest_face),
             discharged: s.hopper.as_ref().map(|h| h.discharged),
             flow_stopped_s: s.hopper.as_ref().and_then(|h| h.stopped_at),
+            bond_ratio_1: bond.map(|b| b.ratio_1),
+            bond_ratio_2: bond.map(|b| b.ratio_2),
+            predicted_state: bond.map(|b| {
+                if b.predicts_mixing() {
+                    "mixed".to_owned()
+                } else {
+                    "segregated".to_owned()
+                }
+            }),
         }
     }
 }

@@ -181,9 +181,20 @@ pub fn collect(dir: &Path, observable: Option<&str>) -> Result<Collected, String
                 }
             }
             2 => {
-                let cells: Vec<(String, String, Option<f64>)> = rows
+                let predicted = |s: &Option<serde_json::Map<String, serde_json::Value>>| {
+                    s.as_ref()
+                        .and_then(|s| s.get("predicted_state"))
+                        .and_then(|v| v.as_str())
+                        .map(str::to_owned)
+                };
+                let cells: Vec<MapCell> = rows
                     .iter()
-                    .map(|(v, s)| (cell(&v.values[0]), cell(&v.values[1]), value(s, obs)))
+                    .map(|(v, s)| MapCell {
+                        row: cell(&v.values[0]),
+                        column: cell(&v.values[1]),
+                        value: value(s, obs),
+                        predicted: predicted(s),
+                    })
                     .collect();
                 map_png(&path, &index.keys, obs, &cells).map_err(|e| e.to_string())?;
                 chart = Some(path);
@@ -200,17 +211,35 @@ pub fn collect(dir: &Path, observable: Option<&str>) -> Result<Collected, String
     })
 }
 
+/// One variant of a two-key map.
+struct MapCell {
+    row: String,
+    column: String,
+    value: Option<f64>,
+    /// The asymptotic state `kiln bond` predicts for the variant ("mixed", "segregated").
+    predicted: Option<String>,
+}
+
+/// Frame colours of the predicted regions: mixed, segregated.
+const PREDICTED_MIXED: [u8; 3] = [40, 110, 220];
+const PREDICTED_SEGREGATED: [u8; 3] = [230, 120, 20];
+
 /// A two-key map: the first key's values up the side, the second's along the bottom, each
-/// cell coloured by the observable (viridis over its range) and labelled with its value.
+/// cell coloured by the observable (viridis over its range) and labelled with its value; where
+/// the variants are adhesive binary mixtures, each cell framed by the region `kiln bond`
+/// predicts for it (the simulated outcome drawn on the predicted phase diagram).
 fn map_png(
     path: &Path,
     keys: &[String],
     observable: &str,
-    cells: &[(String, String, Option<f64>)],
+    cells: &[MapCell],
 ) -> Result<(), image::ImageError> {
     let mut rows: Vec<&str> = Vec::new();
     let mut cols: Vec<&str> = Vec::new();
-    for (r, c, _) in cells {
+    for MapCell {
+        row: r, column: c, ..
+    } in cells
+    {
         if !rows.contains(&r.as_str()) {
             rows.push(r);
         }
@@ -223,13 +252,21 @@ fn map_png(
     let title = format!("sweep: {observable}");
     let w = (left + cw * cols.len() as u32 + 20)
         .max(text::text_width(&footer, 1) + 16)
-        .max(text::text_width(&title, 2) + 16);
+        .max(text::text_width(&title, 2) + 16)
+        .max(text::text_width("predicted mixed (kiln bond)predicted segregated", 1) + 60);
     let h = top + ch * rows.len() as u32 + 70;
     let mut img = RgbaImage::from_pixel(w, h, Rgba([255, 255, 255, 255]));
-    let values: Vec<f64> = cells.iter().filter_map(|c| c.2).collect();
+    let values: Vec<f64> = cells.iter().filter_map(|c| c.value).collect();
     let lo = values.iter().copied().fold(f64::INFINITY, f64::min);
     let hi = values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    for (r, c, v) in cells {
+    let framed = cells.iter().any(|c| c.predicted.is_some());
+    for MapCell {
+        row: r,
+        column: c,
+        value: v,
+        predicted,
+    } in cells
+    {
         let i = rows.iter().position(|x| x == r).unwrap_or(0) as u32;
         let j = cols.iter().position(|x| x == c).unwrap_or(0) as u32;
         // The first key's first value at the bottom, as on the axes of a phase diagram.
@@ -238,7 +275,34 @@ fn map_png(
             Some(v) => viridis(if hi > lo { (v - lo) / (hi - lo) } else { 0.5 }),
             None => [220, 220, 220],
         };
-        text::fill(&mut img, x as i64, y as i64, cw - 2, ch - 2, colour);
+        let frame = match predicted.as_deref() {
+            Some("mixed") => Some(PREDICTED_MIXED),
+            Some(_) => Some(PREDICTED_SEGREGATED),
+            None => None,
+        };
+        let inset = if let Some(f) = frame {
+            text::fill(&mut img, x as i64, y as i64, cw - 2, ch - 2, f);
+            6
+        } else {
+            0
+        };
+        text::fill(
+            &mut img,
+            (x + inset) as i64,
+            (y + inset) as i64,
+            cw - 2 - 2 * inset,
+            ch - 2 - 2 * inset,
+            colour,
+        );
+        if let Some(p) = predicted {
+            let ink = if colour.iter().map(|&c| c as u32).sum::<u32>() > 380 {
+                [0, 0, 0]
+            } else {
+                [255, 255, 255]
+            };
+            let mark = if p == "mixed" { "pred. M" } else { "pred. S" };
+            text::draw_text(&mut img, (x + 12) as i64, (y + 10) as i64, 1, ink, mark);
+        }
         let label = v.map_or("-".to_owned(), |v| format!("{v:.4}"));
         let ink = if colour.iter().map(|&c| c as u32).sum::<u32>() > 380 {
             [0, 0, 0]
@@ -270,6 +334,15 @@ fn map_png(
         );
     }
     text::draw_text(&mut img, 8, (h - 28) as i64, 1, [0, 0, 0], &footer);
+    if framed {
+        // The legend of the frames: kiln bond's prediction (eqs. 3.2-3.3).
+        let y = (h - 14) as i64;
+        text::fill(&mut img, 8, y, 10, 10, PREDICTED_MIXED);
+        text::draw_text(&mut img, 22, y, 1, [0, 0, 0], "predicted mixed (kiln bond)");
+        let x = 22 + text::text_width("predicted mixed (kiln bond)", 1) as i64 + 14;
+        text::fill(&mut img, x, y, 10, 10, PREDICTED_SEGREGATED);
+        text::draw_text(&mut img, x + 14, y, 1, [0, 0, 0], "predicted segregated");
+    }
     text::draw_text(&mut img, 8, 10, 2, [0, 0, 0], &title);
     img.save(path)
 }
