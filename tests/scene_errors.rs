@@ -118,30 +118,43 @@ fn every_shipped_scenario_loads_and_fills() {
             paths.push(path);
         }
     }
+    // A scenario with a [sweep] table: each of its variants.
+    let scenes = |path: &std::path::Path| -> Vec<kiln::scene::Scene> {
+        let text = std::fs::read_to_string(path).unwrap();
+        if text.contains("[sweep") {
+            let plan = kiln::sweep::SweepPlan::load(path).unwrap_or_else(|e| panic!("{e}"));
+            let root = std::env::temp_dir();
+            let variants = plan.scenes(&root).unwrap_or_else(|e| panic!("{e}"));
+            variants.into_iter().map(|(_, scene, _)| scene).collect()
+        } else {
+            vec![kiln::scene::load_scene(path).unwrap_or_else(|e| panic!("{e}"))]
+        }
+    };
     for path in paths {
         if path.extension().is_some_and(|e| e == "toml") {
-            let scene = kiln::scene::load_scene(&path).unwrap_or_else(|e| panic!("{e}"));
-            kiln::run::check_time_step(&scene, false)
-                .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-            let p = kiln::setup::initial_particles(&scene)
-                .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-            assert!(p.n_free >= 2, "{}", path.display());
-            // The fill starts without overlaps (free–free and free–wall; z periodic).
-            let period = scene.container.periodic_length();
-            for i in 0..p.n_free {
-                for j in i + 1..p.len() {
-                    let mut d = p.position[j] - p.position[i];
-                    if let Some(l) = period {
-                        d.z -= l * (d.z / l).round();
+            for scene in scenes(&path) {
+                kiln::run::check_time_step(&scene, false)
+                    .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+                let p = kiln::setup::initial_particles(&scene)
+                    .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+                assert!(p.n_free >= 2, "{}", path.display());
+                // The fill starts without overlaps (free–free and free–wall; z periodic).
+                let period = scene.container.periodic_length();
+                for i in 0..p.n_free {
+                    for j in i + 1..p.len() {
+                        let mut d = p.position[j] - p.position[i];
+                        if let Some(l) = period {
+                            d.z -= l * (d.z / l).round();
+                        }
+                        assert!(
+                            d.length() >= p.radius[i] + p.radius[j],
+                            "{}: particles {i} and {j} overlap at the start",
+                            path.display()
+                        );
                     }
-                    assert!(
-                        d.length() >= p.radius[i] + p.radius[j],
-                        "{}: particles {i} and {j} overlap at the start",
-                        path.display()
-                    );
                 }
+                seen += 1;
             }
-            seen += 1;
         }
     }
     assert!(seen >= 4);
