@@ -64,7 +64,9 @@ fn rows_alone(scene: &Scene) -> (Vec<Stats>, kiln::state::SimState) {
     (rows, sim.read_state().expect("state"))
 }
 
-fn check_replicas_match_alone(scenes: &[Scene]) {
+/// Steps `scenes` together (with room for `room` pairs at the start, if given: the joint
+/// state then grows its pair buffers) and checks each replica against its run alone.
+fn check_replicas_match_alone(scenes: &[Scene], room: Option<u64>) {
     let keys: Vec<_> = scenes
         .iter()
         .map(|s| {
@@ -75,7 +77,8 @@ fn check_replicas_match_alone(scenes: &[Scene]) {
     assert!(keys.windows(2).all(|k| k[0] == k[1]), "one group");
     let ctx = common::gpu();
     let states: Vec<_> = scenes.iter().map(common::initial_state).collect();
-    let mut sim = GpuSimulation::with_replicas(&ctx, scenes, &states).expect("replicas");
+    let mut sim =
+        GpuSimulation::with_replicas_pair_capacity(&ctx, scenes, &states, room).expect("replicas");
     assert_eq!(sim.replicas(), scenes.len());
     let every = scenes[0].time.stats_every;
     let mut rows = vec![Vec::new(); scenes.len()];
@@ -84,6 +87,12 @@ fn check_replicas_match_alone(scenes: &[Scene]) {
         for (r, out) in rows.iter_mut().enumerate() {
             out.push(sim.replica_stats(r));
         }
+    }
+    if let Some(room) = room {
+        assert!(
+            sim.counters().pair_growths > 0,
+            "room for {room} pairs must grow"
+        );
     }
     let together = sim.read_replica_states().expect("states");
     let durations = sim.replica_wall_contact_durations().expect("durations");
@@ -120,16 +129,30 @@ fn check_replicas_match_alone(scenes: &[Scene]) {
 
 #[test]
 fn three_drums_stepped_together_match_each_run_alone_bit_for_bit() {
-    check_replicas_match_alone(&[
-        drum(20.0, 0.35, 0.4, false),
-        drum(45.0, 0.6, 0.35, false),
-        drum(30.0, 0.2, 0.45, false),
-    ]);
+    check_replicas_match_alone(
+        &[
+            drum(20.0, 0.35, 0.4, false),
+            drum(45.0, 0.6, 0.35, false),
+            drum(30.0, 0.2, 0.45, false),
+        ],
+        None,
+    );
 }
 
 #[test]
 fn heated_adhesive_drums_stepped_together_match_each_run_alone() {
-    check_replicas_match_alone(&[drum(30.0, 0.35, 0.4, true), drum(60.0, 0.5, 0.3, true)]);
+    check_replicas_match_alone(
+        &[drum(30.0, 0.35, 0.4, true), drum(60.0, 0.5, 0.3, true)],
+        None,
+    );
+}
+
+#[test]
+fn replicas_that_outgrow_their_pair_buffers_still_match_each_run_alone() {
+    check_replicas_match_alone(
+        &[drum(30.0, 0.35, 0.4, true), drum(45.0, 0.5, 0.45, true)],
+        Some(8),
+    );
 }
 
 #[test]

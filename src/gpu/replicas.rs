@@ -146,9 +146,17 @@ impl ReplicaLayout {
     pub fn join(&self, states: &[SimState]) -> SimState {
         let mut p = Particles::default();
         let heated = states.iter().any(|s| !s.particles.temperature.is_empty());
+        // The small parts of the temperatures the GPU held (resumed states); a state without
+        // them gets the split its own upload would make (T's f32, and the rest).
         let pending = states
             .iter()
-            .all(|s| !s.particles.temperature_pending.is_empty());
+            .any(|s| !s.particles.temperature_pending.is_empty());
+        let pending_of = |q: &Particles, i: usize| {
+            q.temperature_pending.get(i).copied().unwrap_or_else(|| {
+                let t = q.temperature[i];
+                (t - t as f32 as f64) as f32 as f64
+            })
+        };
         for walls in [false, true] {
             for (r, s) in states.iter().enumerate() {
                 let q = &s.particles;
@@ -168,7 +176,7 @@ impl ReplicaLayout {
                     if heated {
                         p.temperature.push(q.temperature[i]);
                         if pending {
-                            p.temperature_pending.push(q.temperature_pending[i]);
+                            p.temperature_pending.push(pending_of(q, i));
                         }
                     }
                 }

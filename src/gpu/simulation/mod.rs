@@ -129,6 +129,17 @@ impl<'a> GpuSimulation<'a> {
         scenes: &[Scene],
         states: &[SimState],
     ) -> Result<Self, StepError> {
+        Self::with_replicas_pair_capacity(ctx, scenes, states, None)
+    }
+
+    /// [`Self::with_replicas`] with room for `pair_capacity` pairs at the start (default: as
+    /// [`Self::new`] sizes them for the joint state).
+    pub fn with_replicas_pair_capacity(
+        ctx: &'a GpuContext,
+        scenes: &[Scene],
+        states: &[SimState],
+        pair_capacity: Option<u64>,
+    ) -> Result<Self, StepError> {
         let models: Vec<Model> = scenes
             .iter()
             .zip(states)
@@ -136,10 +147,12 @@ impl<'a> GpuSimulation<'a> {
             .collect();
         let (model, layout) = super::replicas::joint_model(&models, states);
         let joint = layout.join(states);
-        let pair_capacity = crate::model::initial_pair_capacity(
-            joint.particles.n_free as u64,
-            joint.contacts.len() as u64,
-        );
+        let pair_capacity = pair_capacity.unwrap_or_else(|| {
+            crate::model::initial_pair_capacity(
+                joint.particles.n_free as u64,
+                joint.contacts.len() as u64,
+            )
+        });
         Self::build(ctx, scenes.to_vec(), model, layout, &joint, pair_capacity)
     }
 
