@@ -5,13 +5,17 @@
 # invocation; prints each mode's wall time and particle-steps/s, and checks that both gave the
 # same stats.csv for every variant.
 #   bash scripts/sweep_bench.sh [OUT]       REVOLUTIONS=0.05 by default (the issue's baseline)
+#   DIAMETER_D=8 LENGTH_D=3 REVOLUTIONS=0.02 bash scripts/sweep_bench.sh    (95-particle drums)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out=${1:-out/sweep_bench}
 revolutions=${REVOLUTIONS:-0.05}
+diameter=${DIAMETER_D:-20}
+length=${LENGTH_D:-4}
 cargo build --release --quiet
 mkdir -p "$out"
 sed -e "s/^revolutions = 0.25/revolutions = $revolutions/" -e 's/^at = \[0.15, 0.65\]/at = [0.15]/' \
+    -e "s/^diameter_d = 20 /diameter_d = $diameter /" -e "s/^length_d = 4/length_d = $length/" \
     scenarios/drum_small.toml > "$out/drum_small_sweep.toml"
 cat >> "$out/drum_small_sweep.toml" <<'TOML'
 
