@@ -169,6 +169,9 @@ fn a_stopped_sweep_goes_on_from_its_states_as_replicas_again() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
     std::fs::write(d.join("swept.toml"), base() + SWEEP).unwrap();
+    let plan = kiln(&["sweep", "swept.toml", "--out", "straight", "--plan"], d);
+    assert!(plan.contains("state 1: 4 replica(s) from step 0"), "{plan}");
+    assert!(!d.join("straight").exists(), "--plan writes nothing");
     kiln(&["sweep", "swept.toml", "--out", "straight", "--quiet"], d);
     // Stopped mid-way (as a killed job leaves its checkpoints), then the same command again.
     kiln(
@@ -182,6 +185,12 @@ fn a_stopped_sweep_goes_on_from_its_states_as_replicas_again() {
             "2000",
         ],
         d,
+    );
+    // --plan says so before anything runs, and writes nothing.
+    let plan = kiln(&["sweep", "swept.toml", "--out", "stopped", "--plan"], d);
+    assert!(
+        plan.contains("state 1: 4 replica(s) from step 2000") && !plan.contains("state 2"),
+        "{plan}"
     );
     let out = kiln(&["sweep", "swept.toml", "--out", "stopped", "--quiet"], d);
     assert!(

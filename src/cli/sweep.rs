@@ -32,6 +32,10 @@ pub struct SweepArgs {
     /// of shared states (the same results; the comparison of throughput).
     #[arg(long, conflicts_with = "split")]
     pub separately: bool,
+    /// Print how the variants divide into shared GPU states (and which run alone, and why),
+    /// without running them.
+    #[arg(long, conflicts_with_all = ["split", "separately"])]
+    pub plan: bool,
     /// Stop every variant after this many steps in total (their states are written; the
     /// same command without it goes on from them).
     #[arg(long, conflicts_with = "split")]
@@ -57,6 +61,10 @@ pub fn sweep(args: SweepArgs) -> Result<ExitCode, Box<dyn std::error::Error>> {
     for (_, scene, _) in &scenes {
         kiln::run::check_time_step(scene, false)?;
     }
+    if args.plan {
+        print_plan(&scenes)?;
+        return Ok(ExitCode::SUCCESS);
+    }
     std::fs::create_dir_all(&dir)?;
     SweepIndex::of(&plan).write(&dir)?;
     println!(
@@ -71,6 +79,7 @@ pub fn sweep(args: SweepArgs) -> Result<ExitCode, Box<dyn std::error::Error>> {
         split(&plan, &dir, &scenes, k)?;
         return Ok(ExitCode::SUCCESS);
     }
+
     let ctx = kiln::gpu::GpuContext::new()?;
     let interrupt = super::interrupt_flag()?;
     let start = std::time::Instant::now();
@@ -154,6 +163,55 @@ pub fn sweep(args: SweepArgs) -> Result<ExitCode, Box<dyn std::error::Error>> {
     );
     report(&dir, args.observable.as_deref())?;
     Ok(ExitCode::SUCCESS)
+}
+
+/// How the variants would share GPU states: each from the state it would resume, or its fill.
+fn print_plan(
+    scenes: &[(kiln::sweep::Variant, kiln::scene::Scene, String)],
+) -> Result<(), Box<dyn std::error::Error>> {
+    let mut states = Vec::with_capacity(scenes.len());
+    for (_, scene, _) in scenes {
+        let state = if kiln::run::has_state(scene) {
+            kiln::run::latest_state(scene)?.1.state
+        } else {
+            kiln::state::SimState {
+                step: 0,
+                particles: kiln::setup::initial_particles(scene)?,
+                contacts: Vec::new(),
+                plane_contacts: Vec::new(),
+                grid: None,
+            }
+        };
+        states.push(state);
+    }
+    let plan = kiln::run::plan_states(
+        scenes
+            .iter()
+            .zip(&states)
+            .enumerate()
+            .map(|(k, ((_, scene, _), state))| (k, scene, state)),
+    );
+    for (g, group) in plan.groups.iter().enumerate() {
+        let first = &scenes[group[0]].1;
+        let particles: usize = group.iter().map(|&k| states[k].particles.n_free).sum();
+        println!(
+            "state {}: {} replica(s) from step {}, dt = {:.4e} s, {particles} free particles",
+            g + 1,
+            group.len(),
+            states[group[0]].step,
+            first.time.dt
+        );
+        for &k in group {
+            println!(
+                "  {} ({} free particles, {} steps)",
+                scenes[k].0.name, states[k].particles.n_free, scenes[k].1.time.total_steps
+            );
+        }
+    }
+    for (k, why) in &plan.alone {
+        println!("alone: {} ({why})", scenes[*k].0.name);
+    }
+    Ok(())
 }
 
 /// Variants as scenario files, and `k` jobs over them: `jobs.txt` (a line per job, for GNU

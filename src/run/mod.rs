@@ -35,7 +35,7 @@ pub use checkpoint::{checkpoint_path, has_state, latest_state, CHECKPOINT_FILE, 
 pub use observables::{Observables, SUMMARY_FILE};
 pub use progress::{clock, seconds, PROGRESS_LINE_SECONDS};
 pub use record::RunRecord;
-pub use replicas::{run_replicas, ReplicaRuns};
+pub use replicas::{plan_states, run_replicas, ReplicaRuns, StatePlan};
 pub use report::{
     fitted_surface, flow_stopped, heap_range, surface_snapshot, CollisionRecorder, HeatingSummary,
     HopperSummary, MixingSummary, ReposeSummary, FLOW_STOPPED, FLOW_WINDOW,

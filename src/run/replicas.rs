@@ -18,6 +18,7 @@ use crate::gpu::replicas::{replica_key, ReplicaKey};
 use crate::gpu::{GpuContext, GpuSimulation, StepError};
 use crate::model::Model;
 use crate::scene::Scene;
+use crate::state::SimState;
 
 /// How each scene of a set run as replicas ended, in the scenes' order, and how the set ran.
 pub struct ReplicaRuns {
@@ -28,6 +29,40 @@ pub struct ReplicaRuns {
     pub interrupted: bool,
 }
 
+/// How scenes divide into shared states.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct StatePlan {
+    /// Scenes (their indices) stepped together: equal keys and starting step, in order.
+    pub groups: Vec<Vec<usize>>,
+    /// Scenes that run on their own, and why.
+    pub alone: Vec<(usize, String)>,
+}
+
+/// The shared states of scenes starting from `states` (each the scene's initial fill or the
+/// state it resumes).
+pub fn plan_states<'s>(
+    items: impl IntoIterator<Item = (usize, &'s Scene, &'s SimState)>,
+) -> StatePlan {
+    let mut plan = StatePlan::default();
+    let mut keys: Vec<(ReplicaKey, u64)> = Vec::new();
+    for (k, scene, state) in items {
+        match replica_key(scene, &Model::for_state(scene, state)) {
+            Err(why) => plan.alone.push((k, why)),
+            Ok(key) => {
+                let at = (key, state.step);
+                match keys.iter().position(|g| *g == at) {
+                    Some(g) => plan.groups[g].push(k),
+                    None => {
+                        keys.push(at);
+                        plan.groups.push(vec![k]);
+                    }
+                }
+            }
+        }
+    }
+    plan
+}
+
 /// Runs `scenes` as replicas wherever they can share a state, each with `opts(scene)`.
 pub fn run_replicas(
     ctx: &GpuContext,
@@ -36,34 +71,32 @@ pub fn run_replicas(
 ) -> ReplicaRuns {
     let mut results: Vec<Option<Result<RunSummary, RunError>>> =
         (0..scenes.len()).map(|_| None).collect();
-    let mut runs: Vec<(usize, SceneRun, ReplicaKey)> = Vec::new();
-    let mut alone = Vec::new();
+    let mut opened: Vec<Option<SceneRun>> = Vec::with_capacity(scenes.len());
     for (k, scene) in scenes.iter().enumerate() {
-        let o = opts(scene);
-        match SceneRun::open(ctx, scene, &o) {
-            Err(e) => results[k] = Some(Err(e)),
-            Ok(run) => {
-                let model = Model::for_state(scene, &run.initial);
-                match replica_key(scene, &model) {
-                    Ok(key) => runs.push((k, run, key)),
-                    Err(_) => alone.push(k),
-                }
+        match SceneRun::open(ctx, scene, &opts(scene)) {
+            Err(e) => {
+                results[k] = Some(Err(e));
+                opened.push(None);
             }
+            Ok(run) => opened.push(Some(run)),
         }
     }
-    // Groups: equal keys, same starting step, in the scenes' order.
-    let mut groups: Vec<Vec<(usize, SceneRun)>> = Vec::new();
-    let mut keys: Vec<(ReplicaKey, u64)> = Vec::new();
-    for (k, run, key) in runs {
-        let at = (key, run.initial.step);
-        match keys.iter().position(|g| *g == at) {
-            Some(g) => groups[g].push((k, run)),
-            None => {
-                keys.push(at);
-                groups.push(vec![(k, run)]);
-            }
-        }
-    }
+    let plan = plan_states(
+        opened
+            .iter()
+            .enumerate()
+            .filter_map(|(k, run)| run.as_ref().map(|r| (k, &r.scene, &r.initial))),
+    );
+    let groups: Vec<Vec<(usize, SceneRun)>> = plan
+        .groups
+        .iter()
+        .map(|g| {
+            g.iter()
+                .map(|&k| (k, opened[k].take().expect("planned once")))
+                .collect()
+        })
+        .collect();
+    let alone: Vec<usize> = plan.alone.iter().map(|(k, _)| *k).collect();
     let mut sizes = Vec::new();
     let mut interrupted = false;
     for group in groups {
