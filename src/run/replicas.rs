@@ -185,12 +185,61 @@ struct GroupResults {
     interrupted: bool,
 }
 
+/// The runs of one shared state: each still going (`runs[m]`) or ended (`results[m]`), and
+/// which run each replica of the current state is (`members[r]`).
+struct Group<'c> {
+    runs: Vec<Option<SceneRun<'c>>>,
+    results: Vec<Option<Result<RunSummary, RunError>>>,
+    members: Vec<usize>,
+    states: ReplicaStates,
+    start: Instant,
+}
+
+impl<'c> Group<'c> {
+    /// Replica r of `sim`, seen as its scene's own simulation.
+    fn view<'s, 'a>(&'s self, sim: &'s GpuSimulation<'a>, r: usize) -> ReplicaView<'s, 'a> {
+        ReplicaView {
+            sim,
+            replica: r,
+            states: &self.states,
+        }
+    }
+
+    /// Ends replica r's run with `result` (its outputs written as its run alone would).
+    fn end(
+        &mut self,
+        sim: &GpuSimulation,
+        r: usize,
+        result: Result<(), RunError>,
+        interrupted: bool,
+    ) {
+        let m = self.members[r];
+        if let Some(run) = self.runs[m].take() {
+            let wall = self.start.elapsed().as_secs_f64();
+            let summary = run.finish(&self.view(sim, r), result, interrupted, wall);
+            self.results[m] = Some(summary);
+        }
+    }
+
+    /// Whether some replica's run has ended.
+    fn has_ended(&self) -> bool {
+        self.members.iter().any(|&m| self.runs[m].is_none())
+    }
+
+    /// The next step any run must stop at.
+    fn next_stop(&self, step: u64) -> Option<u64> {
+        self.members
+            .iter()
+            .filter_map(|&m| self.runs[m].as_ref())
+            .map(|run| run.next_stop(step))
+            .min()
+    }
+}
+
 /// Runs scenes with equal keys from the same step as replicas of one state. A run that ends
 /// (its last step, or a failed guard) is finished and its replica dropped: the others go on
 /// in a state without it, from their states at that step.
 fn run_group(ctx: &GpuContext, runs: Vec<SceneRun>) -> GroupResults {
-    let n = runs.len();
-    let mut results: Vec<Option<Result<RunSummary, RunError>>> = (0..n).map(|_| None).collect();
     let scenes: Vec<Scene> = runs.iter().map(|r| r.scene.clone()).collect();
     let states: Vec<_> = runs.iter().map(|r| r.initial.clone()).collect();
     let mut sim = match GpuSimulation::with_replicas(ctx, &scenes, &states) {
@@ -205,101 +254,75 @@ fn run_group(ctx: &GpuContext, runs: Vec<SceneRun>) -> GroupResults {
     let opts = runs[0].options().clone();
     let particles: usize = runs.iter().map(SceneRun::particles).sum();
     let total = runs.iter().map(SceneRun::end).max().unwrap_or(0);
-    // The replicas of `sim`: which run each is.
-    let mut members: Vec<usize> = (0..n).collect();
-    let mut runs: Vec<Option<SceneRun>> = runs.into_iter().map(Some).collect();
-    let cache = ReplicaStates::default();
-    let start = Instant::now();
-    let first = sim.step();
-    let wall = || start.elapsed().as_secs_f64();
-    // Ends run m (replica r of `sim`) with `result`.
-    let end_run = |runs: &mut [Option<SceneRun>],
-                   results: &mut [Option<Result<RunSummary, RunError>>],
-                   sim: &GpuSimulation,
-                   r: usize,
-                   m: usize,
-                   result: Result<(), RunError>,
-                   interrupted: bool| {
-        if let Some(run) = runs[m].take() {
-            let v = ReplicaView {
-                sim,
-                replica: r,
-                states: &cache,
-            };
-            results[m] = Some(run.finish(&v, result, interrupted, wall()));
-        }
+    let n = runs.len();
+    let mut g = Group {
+        runs: runs.into_iter().map(Some).collect(),
+        results: (0..n).map(|_| None).collect(),
+        members: (0..n).collect(),
+        states: ReplicaStates::default(),
+        start: Instant::now(),
     };
-    for (r, &m) in members.iter().enumerate() {
-        let v = ReplicaView {
-            sim: &sim,
-            replica: r,
-            states: &cache,
+    for r in 0..n {
+        let Some(mut run) = g.runs[r].take() else {
+            continue;
         };
-        if let Some(Err(e)) = runs[m].as_mut().map(|run| run.begin(&v)) {
-            end_run(&mut runs, &mut results, &sim, r, m, Err(e), false);
+        let begun = run.begin(&g.view(&sim, r));
+        g.runs[r] = Some(run);
+        if let Err(e) = begun {
+            g.end(&sim, r, Err(e), false);
         }
     }
-    let mut progress = progress::Progress::new(opts.progress, total, sim.step());
+    let first = sim.step();
+    let mut progress = progress::Progress::new(opts.progress, total, first);
     let mut interrupted = false;
     loop {
         // Drop the replicas whose runs have ended.
-        if members.iter().any(|&m| runs[m].is_none()) {
-            match without_ended(ctx, &sim, &cache, &mut members, &mut runs) {
+        if g.has_ended() {
+            match without_ended(ctx, &sim, &mut g) {
                 Ok(Some(next)) => sim = next,
                 Ok(None) => break,
                 Err(e) => {
-                    for &m in &members {
-                        runs[m] = None;
-                        results[m] = Some(Err(shared_failure(&e)));
+                    for m in std::mem::take(&mut g.members) {
+                        g.runs[m] = None;
+                        g.results[m] = Some(Err(shared_failure(&e)));
                     }
                     break;
                 }
             }
         }
-        let target = members
-            .iter()
-            .filter_map(|&m| runs[m].as_ref())
-            .map(|run| run.next_stop(sim.step()))
-            .min()
-            .unwrap_or(total);
+        let target = g.next_stop(sim.step()).unwrap_or(total);
         let slice_end = (sim.step() + 4 * crate::gpu::simulation::MAX_BATCH).min(target);
         match sim.advance_to(slice_end) {
             Ok(()) => {}
             Err(StepError::Replica { replica, source }) => {
                 // That scene ends as its run alone would; the others go on without it.
-                let m = members[replica];
-                let e = Err(RunError::Step(*source));
-                end_run(&mut runs, &mut results, &sim, replica, m, e, false);
+                g.end(&sim, replica, Err(RunError::Step(*source)), false);
                 continue;
             }
             Err(e) => {
                 // Not one replica's failure (the device): every run ends with it.
-                for (r, &m) in members.iter().enumerate() {
-                    let e = Err(shared_failure(&e));
-                    end_run(&mut runs, &mut results, &sim, r, m, e, false);
+                for r in 0..g.members.len() {
+                    g.end(&sim, r, Err(shared_failure(&e)), false);
                 }
                 break;
             }
         }
-        for (r, &m) in members.iter().enumerate() {
-            let v = ReplicaView {
-                sim: &sim,
-                replica: r,
-                states: &cache,
-            };
-            let Some(run) = runs[m].as_mut() else {
+        for r in 0..g.members.len() {
+            let m = g.members[r];
+            let Some(mut run) = g.runs[m].take() else {
                 continue;
             };
-            let stop = run.at_stop(&v);
+            let stop = run.at_stop(&g.view(&sim, r));
             let ended = sim.step() >= run.end();
+            g.runs[m] = Some(run);
             match stop {
-                Err(e) => end_run(&mut runs, &mut results, &sim, r, m, Err(e), false),
-                Ok(()) if ended => end_run(&mut runs, &mut results, &sim, r, m, Ok(()), false),
+                Err(e) => g.end(&sim, r, Err(e), false),
+                Ok(()) if ended => g.end(&sim, r, Ok(()), false),
                 Ok(()) => {}
             }
         }
         let steps = (sim.step() - first) as f64;
-        let seconds = wall().max(1e-9);
+        let seconds = g.start.elapsed().as_secs_f64().max(1e-9);
         progress.update(&progress::Position {
             step: sim.step(),
             total,
@@ -313,11 +336,12 @@ fn run_group(ctx: &GpuContext, runs: Vec<SceneRun>) -> GroupResults {
         }
     }
     progress.finish();
-    for (r, &m) in members.iter().enumerate() {
-        end_run(&mut runs, &mut results, &sim, r, m, Ok(()), interrupted);
+    for r in 0..g.members.len() {
+        g.end(&sim, r, Ok(()), interrupted);
     }
     GroupResults {
-        results: results
+        results: g
+            .results
             .into_iter()
             .map(|r| r.expect("every replica has a result"))
             .collect(),
@@ -338,33 +362,31 @@ fn shared_failure(e: &dyn std::fmt::Display) -> RunError {
 fn without_ended<'a>(
     ctx: &'a GpuContext,
     sim: &GpuSimulation<'a>,
-    cache: &ReplicaStates,
-    members: &mut Vec<usize>,
-    runs: &mut [Option<SceneRun>],
+    g: &mut Group,
 ) -> Result<Option<GpuSimulation<'a>>, RunError> {
     let mut states = sim.read_replica_states()?;
-    for (r, &m) in members.iter().enumerate() {
-        if let Some(run) = runs[m].as_mut() {
-            let v = ReplicaView {
-                sim,
-                replica: r,
-                states: cache,
-            };
-            run.keep_wall_contacts(&v)?;
+    for r in 0..g.members.len() {
+        let m = g.members[r];
+        if let Some(mut run) = g.runs[m].take() {
+            let kept = run.keep_wall_contacts(&g.view(sim, r));
+            g.runs[m] = Some(run);
+            kept?;
         }
     }
-    cache.clear();
-    let going_on: Vec<bool> = members.iter().map(|&m| runs[m].is_some()).collect();
+    g.states.clear();
+    let going_on: Vec<bool> = g.members.iter().map(|&m| g.runs[m].is_some()).collect();
     let mut keep = going_on.iter();
     states.retain(|_| *keep.next().expect("a state per replica"));
     let mut keep = going_on.iter();
-    members.retain(|_| *keep.next().expect("a flag per replica"));
-    if members.is_empty() {
+    g.members
+        .retain(|_| *keep.next().expect("a flag per replica"));
+    if g.members.is_empty() {
         return Ok(None);
     }
-    let scenes: Vec<Scene> = members
+    let scenes: Vec<Scene> = g
+        .members
         .iter()
-        .filter_map(|&m| runs[m].as_ref().map(|r| r.scene.clone()))
+        .filter_map(|&m| g.runs[m].as_ref().map(|r| r.scene.clone()))
         .collect();
     Ok(Some(GpuSimulation::with_replicas(ctx, &scenes, &states)?))
 }
