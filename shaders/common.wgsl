@@ -199,15 +199,15 @@ fn split_position(relative: vec3<f32>) -> PositionParts {
 // Adds a displacement to a position: into the offset, then whole voxels carried into the
 // index (the subtraction of one voxel is exact), wrapped along the periodic axis.
 fn displace(voxel: vec3<i32>, offset: vec3<f32>, step: vec3<f32>) -> PositionParts {
-    let k = floor((offset + step) / voxel_size());
-    let parts = canonical_position(voxel + vec3<i32>(k), (offset + step) - k * voxel_size());
-    let o = parts.offset;
+    let o = offset + step;
+    let k = floor(o / voxel_size());
+    let parts = canonical_position(voxel + vec3<i32>(k), o - k * voxel_size());
     var c = parts.voxel;
     if (params.periodic_z == 1u) {
         let n = periodic_voxels();
         c.z = ((c.z % n) + n) % n;
     }
-    return PositionParts(c, o);
+    return PositionParts(c, parts.offset);
 }
 
 fn pair_index(a: u32, b: u32) -> u32 {

@@ -41,26 +41,6 @@ pub struct ReplicaLayout {
 }
 
 impl ReplicaLayout {
-    /// One scene alone: a single replica.
-    pub fn single(model: &Model, particles: &Particles) -> Self {
-        let (n_free, n_total) = (particles.n_free as u32, particles.len() as u32);
-        let table = &model.pairs;
-        let mut body_faces = table.face_b_indices();
-        body_faces.resize(table.n_faces(), 0);
-        ReplicaLayout {
-            ranges: vec![Replica {
-                free_start: 0,
-                free_count: n_free,
-                wall_start: n_free,
-                wall_count: n_total - n_free,
-            }],
-            cells_x: model.grid.dims[0],
-            face_stride: table.n_faces() as u32,
-            pairs: table.pairs().iter().map(PairParams::from).collect(),
-            body_faces,
-        }
-    }
-
     /// Number of replicas.
     pub fn len(&self) -> usize {
         self.ranges.len()
@@ -113,8 +93,9 @@ impl ReplicaLayout {
         out
     }
 
-    /// Replica r's position voxels relative to its own scene's (whole cells along x).
-    pub fn voxel_shift(&self, r: usize) -> IVec3 {
+    /// Replica r's position voxels relative to its own scene's (whole cells along x;
+    /// `replica_shift` in common.wgsl).
+    pub fn replica_shift(&self, r: usize) -> IVec3 {
         let cells = r as i32 * self.cells_x as i32;
         IVec3::new(cells * super::state::POSITION_SUBCELLS as i32, 0, 0)
     }
@@ -157,37 +138,25 @@ impl ReplicaLayout {
                 (t - t as f32 as f64) as f32 as f64
             })
         };
-        for walls in [false, true] {
-            for (r, s) in states.iter().enumerate() {
-                let q = &s.particles;
-                let ids = if walls {
-                    q.n_free..q.len()
-                } else {
-                    0..q.n_free
-                };
-                let offset = r as u32 * self.face_stride;
-                for i in ids {
-                    p.position.push(q.position[i]);
-                    p.velocity.push(q.velocity[i]);
-                    p.omega.push(q.omega[i]);
-                    p.orientation.push(q.orientation[i]);
-                    p.radius.push(q.radius[i]);
-                    p.body.push(q.body[i] + offset);
-                    if heated {
-                        p.temperature.push(q.temperature[i]);
-                        if pending {
-                            p.temperature_pending.push(pending_of(q, i));
-                        }
-                    }
-                }
-                if walls {
-                    p.wall_reference.extend_from_slice(&q.wall_reference);
+        for (r, i) in joint_order(states) {
+            let q = &states[r].particles;
+            p.position.push(q.position[i]);
+            p.velocity.push(q.velocity[i]);
+            p.omega.push(q.omega[i]);
+            p.orientation.push(q.orientation[i]);
+            p.radius.push(q.radius[i]);
+            p.body.push(q.body[i] + r as u32 * self.face_stride);
+            if heated {
+                p.temperature.push(q.temperature[i]);
+                if pending {
+                    p.temperature_pending.push(pending_of(q, i));
                 }
             }
-            if !walls {
-                p.n_free = p.position.len();
+            if i >= q.n_free {
+                p.wall_reference.push(q.wall_reference[i - q.n_free]);
             }
         }
+        p.n_free = states.iter().map(|s| s.particles.n_free).sum();
         let mut contacts = Vec::new();
         for (r, s) in states.iter().enumerate() {
             contacts.extend(s.contacts.iter().map(|c| PairHistory {
@@ -259,6 +228,23 @@ impl ReplicaLayout {
     }
 }
 
+/// Every particle of `states` as (replica, its id in its own scene), in the joint state's
+/// order: free particles replica by replica, then wall particles replica by replica.
+fn joint_order(states: &[SimState]) -> impl Iterator<Item = (usize, usize)> + '_ {
+    let part = move |walls: bool| {
+        states.iter().enumerate().flat_map(move |(r, s)| {
+            let q = &s.particles;
+            let ids = if walls {
+                q.n_free..q.len()
+            } else {
+                0..q.n_free
+            };
+            ids.map(move |i| (r, i))
+        })
+    };
+    part(false).chain(part(true))
+}
+
 /// What the replicas of one GPU state must share, as a comparable value: scenes with equal
 /// keys can be stepped together.
 #[derive(Clone, Debug, PartialEq)]
@@ -298,7 +284,8 @@ pub fn replica_key(scene: &Scene, model: &Model) -> Result<ReplicaKey, String> {
 }
 
 /// The joint model and layout of scenes with equal [`replica_key`]s: the first scene's model
-/// with every replica's particle constants, and a grid `len` replicas wide.
+/// with every replica's particle constants, and a grid `len` replicas wide. One scene alone is
+/// one replica: its own model and a layout of one.
 pub fn joint_model(models: &[Model], states: &[SimState]) -> (Model, ReplicaLayout) {
     let first = &models[0];
     let face_stride = first.pairs.n_faces() as u32;
@@ -333,16 +320,12 @@ pub fn joint_model(models: &[Model], states: &[SimState]) -> (Model, ReplicaLayo
         wall += nw;
     }
     let mut model = first.clone();
-    let order = |walls: bool| {
-        models.iter().zip(states).flat_map(move |(m, s)| {
-            let n = s.particles.n_free;
-            let ids = if walls { n..s.particles.len() } else { 0..n };
-            ids.map(move |i| (m.inverse[i], m.inverse_heat_capacity[i]))
-        })
-    };
-    let joined: Vec<_> = order(false).chain(order(true)).collect();
-    model.inverse = joined.iter().map(|x| x.0).collect();
-    model.inverse_heat_capacity = joined.iter().map(|x| x.1).collect();
+    model.inverse = joint_order(states)
+        .map(|(r, i)| models[r].inverse[i])
+        .collect();
+    model.inverse_heat_capacity = joint_order(states)
+        .map(|(r, i)| models[r].inverse_heat_capacity[i])
+        .collect();
     model.min_radius = models
         .iter()
         .map(|m| m.min_radius)

@@ -156,7 +156,7 @@ impl GpuState {
             .zip(&replica_of)
             .map(|(&x, &r)| {
                 let (voxel, offset) = frame.split(x);
-                (voxel + replicas.voxel_shift(r as usize), offset)
+                (voxel + replicas.replica_shift(r as usize), offset)
             })
             .collect();
         let offsets: Vec<Vec4> = (0..p.len())
@@ -359,7 +359,7 @@ impl GpuState {
             n_free,
             position: (0..n)
                 .map(|i| {
-                    let shift = self.replicas.voxel_shift(replica_of[i] as usize);
+                    let shift = self.replicas.replica_shift(replica_of[i] as usize);
                     self.frame
                         .compose(cells[i].truncate() - shift, pos[i].truncate())
                 })

@@ -41,7 +41,7 @@ pub use report::{
     HopperSummary, MixingSummary, ReposeSummary, FLOW_STOPPED, FLOW_WINDOW,
 };
 pub use session::RunView;
-use session::SceneRun;
+use session::{ReplicaStates, ReplicaView, SceneRun};
 pub use state_file::{check_belongs, read_state_file, write_state_file, StateFile, STATE_FORMAT};
 
 /// Why a run stopped early.
@@ -175,7 +175,9 @@ pub fn run_scene(
 ) -> Result<RunSummary, RunError> {
     let mut run = SceneRun::open(ctx, scene, opts)?;
     let mut sim = GpuSimulation::new(ctx, scene, &run.initial)?;
-    run.begin(&sim)?;
+    // The stop's state reads share one download.
+    let states = ReplicaStates::default();
+    run.begin(&ReplicaView::of(&sim, 0, &states))?;
     let end = run.end();
     let mut progress = progress::Progress::new(opts.progress, scene.time.total_steps, sim.step());
     let start = std::time::Instant::now();
@@ -197,10 +199,12 @@ pub fn run_scene(
         if let Some(recorder) = run.record.collision.as_mut() {
             recorder.record(&sim.read_leading_particles(2)?);
         }
-        if let Err(e) = run.at_stop(&sim) {
+        if let Err(e) = run.at_stop(&ReplicaView::of(&sim, 0, &states)) {
             result = Err(e);
             break;
         }
+        // (The stop's state is not kept past it: a large bed's would double the host's.)
+        states.clear();
         progress.update(&run.position(sim.step(), start.elapsed().as_secs_f64()));
         if interrupt_requested(opts) {
             interrupted = true;
@@ -208,7 +212,12 @@ pub fn run_scene(
         }
     }
     progress.finish();
-    run.finish(&sim, result, interrupted, start.elapsed().as_secs_f64())
+    run.finish(
+        &ReplicaView::of(&sim, 0, &states),
+        result,
+        interrupted,
+        start.elapsed().as_secs_f64(),
+    )
 }
 
 /// Whether a signal asked the run to stop.

@@ -198,11 +198,7 @@ struct Group<'c> {
 impl<'c> Group<'c> {
     /// Replica r of `sim`, seen as its scene's own simulation.
     fn view<'s, 'a>(&'s self, sim: &'s GpuSimulation<'a>, r: usize) -> ReplicaView<'s, 'a> {
-        ReplicaView {
-            sim,
-            replica: r,
-            states: &self.states,
-        }
+        ReplicaView::of(sim, r, &self.states)
     }
 
     /// Ends replica r's run with `result` (its outputs written as its run alone would).
@@ -321,6 +317,10 @@ fn run_group(ctx: &GpuContext, runs: Vec<SceneRun>) -> GroupResults {
                 Ok(()) => {}
             }
         }
+        // (The stop's states are not kept past it: a large bed's would double the host's.)
+        if !g.has_ended() {
+            g.states.clear();
+        }
         let steps = (sim.step() - first) as f64;
         let seconds = g.start.elapsed().as_secs_f64().max(1e-9);
         progress.update(&progress::Position {
@@ -364,7 +364,7 @@ fn without_ended<'a>(
     sim: &GpuSimulation<'a>,
     g: &mut Group,
 ) -> Result<Option<GpuSimulation<'a>>, RunError> {
-    let mut states = sim.read_replica_states()?;
+    let mut states = g.states.take_all(sim)?;
     for r in 0..g.members.len() {
         let m = g.members[r];
         if let Some(mut run) = g.runs[m].take() {

@@ -1,8 +1,9 @@
 //! One scene's run as its simulation advances: what it writes and gathers at each stop (a
 //! statistics row, mixing and surface samples, images, VTK frames, checkpoints) and at its end
 //! (the state file, the end-of-run analyses, `summary.json`). The simulation is seen through a
-//! [`RunView`]: a scene's own simulation (`kiln run`), or its replica in a sweep's shared state,
-//! so a replica's outputs are those of the scene run alone.
+//! [`RunView`], a [`ReplicaView`]: the only replica of a scene's own simulation (`kiln run`),
+//! or its replica in a sweep's shared state, so a replica's outputs are those of the scene run
+//! alone.
 
 use std::cell::RefCell;
 use std::path::PathBuf;
@@ -32,40 +33,53 @@ pub trait RunView {
     fn counters(&self) -> ListCounters;
 }
 
-impl RunView for GpuSimulation<'_> {
-    fn step(&self) -> u64 {
-        GpuSimulation::step(self)
-    }
-    fn stats(&self) -> Stats {
-        GpuSimulation::stats(self)
-    }
-    fn read_state(&self) -> Result<SimState, StepError> {
-        GpuSimulation::read_state(self)
-    }
-    fn wall_contact_durations(&self) -> Result<Vec<u32>, StepError> {
-        GpuSimulation::wall_contact_durations(self)
-    }
-    fn counters(&self) -> ListCounters {
-        GpuSimulation::counters(self)
-    }
-}
-
-/// Every replica's state at one step, downloaded once for all of them.
+/// Every replica's state at one step, downloaded once for all the reads of a stop and all
+/// replicas.
 #[derive(Default)]
 pub struct ReplicaStates(RefCell<Option<(u64, Vec<SimState>)>>);
 
 impl ReplicaStates {
-    /// Forgets the states (the replicas changed).
+    /// Forgets the states (after a stop, or when the replicas change).
     pub fn clear(&self) {
         *self.0.borrow_mut() = None;
     }
+
+    /// Replica `r`'s state at `sim`'s step, downloading every replica's once per step.
+    fn get(&self, sim: &GpuSimulation, r: usize) -> Result<SimState, StepError> {
+        let mut cache = self.0.borrow_mut();
+        if cache.as_ref().is_none_or(|(step, _)| *step != sim.step()) {
+            *cache = Some((sim.step(), sim.read_replica_states()?));
+        }
+        let (_, states) = cache.as_ref().expect("filled above");
+        Ok(states[r].clone())
+    }
+
+    /// Every replica's state at `sim`'s step (the cached ones, if of this step), leaving the
+    /// cache empty.
+    pub fn take_all(&self, sim: &GpuSimulation) -> Result<Vec<SimState>, StepError> {
+        match self.0.borrow_mut().take() {
+            Some((step, states)) if step == sim.step() => Ok(states),
+            _ => sim.read_replica_states(),
+        }
+    }
 }
 
-/// One replica of a shared simulation, seen as a scene's own.
+/// One replica of a simulation (a run's is its only one), seen as the scene's own.
 pub struct ReplicaView<'s, 'a> {
     pub sim: &'s GpuSimulation<'a>,
     pub replica: usize,
     pub states: &'s ReplicaStates,
+}
+
+impl<'s, 'a> ReplicaView<'s, 'a> {
+    /// Replica `replica` of `sim`, its state reads shared through `states`.
+    pub fn of(sim: &'s GpuSimulation<'a>, replica: usize, states: &'s ReplicaStates) -> Self {
+        ReplicaView {
+            sim,
+            replica,
+            states,
+        }
+    }
 }
 
 impl RunView for ReplicaView<'_, '_> {
@@ -76,15 +90,7 @@ impl RunView for ReplicaView<'_, '_> {
         self.sim.replica_stats(self.replica)
     }
     fn read_state(&self) -> Result<SimState, StepError> {
-        let mut cache = self.states.0.borrow_mut();
-        if cache
-            .as_ref()
-            .is_none_or(|(step, _)| *step != self.sim.step())
-        {
-            *cache = Some((self.sim.step(), self.sim.read_replica_states()?));
-        }
-        let (_, states) = cache.as_ref().expect("filled above");
-        Ok(states[self.replica].clone())
+        self.states.get(self.sim, self.replica)
     }
     fn wall_contact_durations(&self) -> Result<Vec<u32>, StepError> {
         Ok(self

@@ -16,11 +16,11 @@
 //! particle within half the skin of where it was at the last build.
 
 use super::guards::{BatchFlags, StepError};
-use super::{reduced_bytes, GpuSimulation, MAX_BATCH, MIN_BATCH};
+use super::{reduced_bytes, GpuSimulation, Motion, MAX_BATCH, MIN_BATCH};
 use crate::gpu::buffers::Buffer;
 use crate::gpu::context::GpuError;
 use crate::gpu::kernels::{Kernel, WORKGROUP_SIZE};
-use crate::gpu::params::{from_storage_bytes, uniform_bytes, Reduced, StepClock};
+use crate::gpu::params::{from_storage_bytes, uniform_bytes, StepClock};
 use crate::gpu::readback::read_buffer;
 use crate::model::PAIR_GROWTH;
 
@@ -204,7 +204,7 @@ impl GpuSimulation<'_> {
             let after = self.step + k + 1;
             let c = StepClock {
                 wall_clock: (k as usize * n_replicas) as u32,
-                plane_time: ((after - 1) as f64 * self.scene.time.dt) as f32,
+                plane_time: ((after - 1) as f64 * self.scene().time.dt) as f32,
             };
             let entry = uniform_bytes(&c);
             let at = k as usize * stride;
@@ -257,13 +257,12 @@ impl GpuSimulation<'_> {
             .collect::<Result<_, _>>()
             .map_err(|e| GpuError::Readback(e.to_string()))?;
         // The list policy reads the largest speed and displacement of any replica.
-        self.last = self
+        self.motion = self
             .per_replica
             .iter()
-            .fold(self.per_replica[0], |a, b| Reduced {
-                max_speed: a.max_speed.max(b.max_speed),
-                max_displacement: a.max_displacement.max(b.max_displacement),
-                ..a
+            .fold(Motion::default(), |m, b| Motion {
+                max_speed: m.max_speed.max(b.max_speed),
+                max_displacement: m.max_displacement.max(b.max_displacement),
             });
         let flags_at = n_replicas * r;
         let flags = BatchFlags {
@@ -272,7 +271,7 @@ impl GpuSimulation<'_> {
         self.step += count;
         self.check_batch(flags)?;
         let half_skin = 0.5 * self.model.skin;
-        let moved = self.last.max_displacement as f64;
+        let moved = self.motion.max_displacement as f64;
         if moved > half_skin {
             self.counters.skin_violations += 1;
         }
@@ -283,8 +282,8 @@ impl GpuSimulation<'_> {
 
     /// Largest distance a particle can plausibly move in `steps` steps from now [m].
     fn predicted_span(&self, steps: u64) -> f64 {
-        let t = steps as f64 * self.scene.time.dt;
-        (2.0 * self.last.max_speed as f64 + self.scene.gravity.length() * t) * t
+        let t = steps as f64 * self.scene().time.dt;
+        (2.0 * self.motion.max_speed as f64 + self.scene().gravity.length() * t) * t
     }
 
     /// Longest batch (≤ MAX_BATCH) after which no particle has plausibly moved more than half the
@@ -304,7 +303,7 @@ impl GpuSimulation<'_> {
         let moved = if self.rebuild_due {
             0.0
         } else {
-            self.last.max_displacement as f64
+            self.motion.max_displacement as f64
         };
         self.safe_steps(moved)
     }

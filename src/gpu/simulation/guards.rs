@@ -99,7 +99,7 @@ impl GpuSimulation<'_> {
     fn check_replica(&self, last: &crate::gpu::params::Reduced) -> Result<(), StepError> {
         let ratio = last.max_thermal_ratio as f64;
         if ratio > THERMAL_RATIO_LIMIT {
-            let dt = self.scene.time.dt;
+            let dt = self.scene().time.dt;
             return Err(StepError::ThermalStep {
                 step: self.step,
                 ratio,
@@ -116,7 +116,7 @@ impl GpuSimulation<'_> {
         }
         let fraction = last.max_overlap as f64 / self.model.min_radius;
         if fraction > OVERLAP_RUNAWAY_FRACTION {
-            let t = &self.scene.time;
+            let t = &self.scene().time;
             return Err(StepError::OverlapRunaway {
                 step: self.step,
                 overlap: last.max_overlap as f64,

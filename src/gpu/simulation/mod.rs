@@ -40,6 +40,14 @@ pub struct LeadingParticles {
     pub first_contact_overlap: f64,
 }
 
+/// The largest speed and displacement since the last list build of any particle of any
+/// replica (what sizes the next batch).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+struct Motion {
+    max_speed: f32,
+    max_displacement: f32,
+}
+
 /// Longest batch of steps recorded into one submission.
 pub const MAX_BATCH: u64 = 256;
 /// Shortest batch worth running on old lists; below it the lists are rebuilt first.
@@ -71,9 +79,8 @@ pub struct GpuSimulation<'a> {
     params: StepParams,
     /// The kernels adhere (`KernelConstants::adhesion`): the third history buffer is per pair.
     adhesive: bool,
-    /// The first replica's scene: what all replicas share (time step, gravity, sub-models).
-    scene: Scene,
-    /// Every replica's scene (one for a run).
+    /// Every replica's scene (one for a run); they share the first's time step, gravity and
+    /// sub-models (`gpu::replicas::replica_key`).
     scenes: Vec<Scene>,
     model: Model,
     bind_groups: KernelBindGroups,
@@ -83,8 +90,8 @@ pub struct GpuSimulation<'a> {
     readback: wgpu::Buffer,
     step: u64,
     rebuild_due: bool,
-    /// The batch's statistics over all replicas (the list policy's speeds and displacements).
-    last: Reduced,
+    /// What the list policy reads of the last batch, over all replicas.
+    motion: Motion,
     /// The batch's statistics per replica.
     per_replica: Vec<Reduced>,
     counters: ListCounters,
@@ -109,8 +116,9 @@ impl<'a> GpuSimulation<'a> {
         state: &SimState,
         pair_capacity: u64,
     ) -> Result<Self, StepError> {
+        // One scene is one replica.
         let model = Model::for_state(scene, state);
-        let layout = ReplicaLayout::single(&model, &state.particles);
+        let (model, layout) = super::replicas::joint_model(&[model], std::slice::from_ref(state));
         Self::build(
             ctx,
             vec![scene.clone()],
@@ -235,7 +243,6 @@ impl<'a> GpuSimulation<'a> {
             state: gpu_state,
             params,
             adhesive: constants.adhesion,
-            scene: scene.clone(),
             scenes,
             model,
             bind_groups,
@@ -246,14 +253,14 @@ impl<'a> GpuSimulation<'a> {
             step: state.step,
             rebuild_due: true,
             // The first batch is sized from the uploaded speeds (a resumed bed is moving).
-            last: Reduced {
+            motion: Motion {
                 max_speed: state
                     .particles
                     .velocity
                     .iter()
                     .map(|v| v.length())
                     .fold(0.0, f64::max) as f32,
-                ..Default::default()
+                max_displacement: 0.0,
             },
             per_replica: vec![Reduced::default(); n_replicas],
             counters: ListCounters::default(),
@@ -267,7 +274,12 @@ impl<'a> GpuSimulation<'a> {
 
     /// Statistics reduced at the end of the last batch.
     pub fn reduced(&self) -> &Reduced {
-        &self.last
+        &self.per_replica[0]
+    }
+
+    /// The first replica's scene: the time step, gravity and sub-models all replicas share.
+    fn scene(&self) -> &Scene {
+        &self.scenes[0]
     }
 
     /// The statistics row of the current step (reduced at the end of the last batch); of
@@ -458,8 +470,12 @@ impl<'a> GpuSimulation<'a> {
         Ok(state)
     }
 
-    /// Every replica's state, as the scene run alone would hold it, in one download.
+    /// Every replica's state, as the scene run alone would hold it, in one download (a run's
+    /// one state as it is).
     pub fn read_replica_states(&self) -> Result<Vec<SimState>, StepError> {
+        if self.replicas() == 1 {
+            return Ok(vec![self.read_state()?]);
+        }
         let joint = self.state.read_state(self.ctx, self.step)?;
         Ok(self
             .state
