@@ -174,27 +174,18 @@ impl<'c> SceneRun<'c> {
         )?;
         let first_step = initial.step;
         let due = |st: u64| st > first_step || (st == 0 && first_step == 0);
-        let schedule = |steps: Vec<(u64, usize)>| {
-            let mut s: Vec<_> = steps.into_iter().filter(|&(st, _)| due(st)).collect();
+        // (step, series) of every snapshot still ahead, in step order.
+        let schedule = |series: &mut dyn Iterator<Item = &[u64]>| {
+            let mut s: Vec<(u64, usize)> = series
+                .enumerate()
+                .flat_map(|(k, steps)| steps.iter().map(move |&st| (st, k)))
+                .filter(|&(st, _)| due(st))
+                .collect();
             s.sort_unstable();
             s
         };
-        let shots = schedule(
-            scene
-                .images
-                .iter()
-                .enumerate()
-                .flat_map(|(k, s)| s.steps.iter().map(move |&st| (st, k)))
-                .collect(),
-        );
-        let frames = schedule(
-            scene
-                .vtk
-                .iter()
-                .enumerate()
-                .flat_map(|(k, s)| s.steps.iter().map(move |&st| (st, k)))
-                .collect(),
-        );
+        let shots = schedule(&mut scene.images.iter().map(|s| s.steps.as_slice()));
+        let frames = schedule(&mut scene.vtk.iter().map(|s| s.steps.as_slice()));
         // Frames listed in the record after the resumed step were written by the run that was
         // stopped; they are written again.
         record.vtk_frames.retain(|(_, step, _)| !due(*step));
