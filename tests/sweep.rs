@@ -197,6 +197,17 @@ fn a_stopped_sweep_goes_on_from_its_states_as_replicas_again() {
         out.contains("4 variants in 1 GPU state(s) of 4 replica(s)"),
         "the resumed variants share one state again: {out}"
     );
+    // A finished sweep asked for more revolutions goes on from its final states.
+    let short = base().replace("revolutions = 0.01", "revolutions = 0.005") + SWEEP;
+    std::fs::write(d.join("short.toml"), short).unwrap();
+    kiln(&["sweep", "short.toml", "--out", "extended", "--quiet"], d);
+    let out = kiln(&["sweep", "swept.toml", "--out", "extended", "--quiet"], d);
+    assert!(
+        !out.contains("done earlier") && out.contains("4 variants in 2 GPU state(s)"),
+        "the finished variants are extended, as replicas of the states that ended at one step: {out}"
+    );
+    let again = kiln(&["sweep", "swept.toml", "--out", "extended", "--quiet"], d);
+    assert_eq!(again.matches("done earlier").count(), 4, "{again}");
     let stats = |p: &str| std::fs::read_to_string(d.join(p).join("stats.csv")).unwrap();
     for rpm in [20, 40] {
         for friction in [0.2, 0.5] {
@@ -206,6 +217,15 @@ fn a_stopped_sweep_goes_on_from_its_states_as_replicas_again() {
                 stats(&format!("stopped/{v}")),
                 "{v}: stopped and resumed as replicas, bit for bit"
             );
+            // Bit for bit, with one row more: the short run's last step.
+            let straight = stats(&format!("straight/{v}"));
+            let extended = stats(&format!("extended/{v}"));
+            let kept: Vec<&str> = extended
+                .lines()
+                .filter(|l| straight.lines().any(|s| s == *l))
+                .collect();
+            assert_eq!(kept, straight.lines().collect::<Vec<_>>(), "{v}: extended");
+            assert_eq!(extended.lines().count(), kept.len() + 1, "{v}: {extended}");
         }
     }
 }

@@ -59,7 +59,7 @@ pub fn study(args: StudyArgs) -> Result<ExitCode, Box<dyn std::error::Error>> {
     let ctx = kiln::gpu::GpuContext::new()?;
     let interrupt = super::interrupt_flag()?;
     for (k, (case, scene)) in scenes.iter().enumerate() {
-        if super::finished(&scene.output) {
+        if super::finished(scene) {
             println!("[{}/{}] {case}: done earlier", k + 1, scenes.len());
             continue;
         }

@@ -85,7 +85,7 @@ pub fn sweep(args: SweepArgs) -> Result<ExitCode, Box<dyn std::error::Error>> {
     let start = std::time::Instant::now();
     let pending: Vec<usize> = (0..scenes.len())
         .filter(|&k| {
-            let done = super::finished(&scenes[k].1.output);
+            let done = super::finished(&scenes[k].1);
             if done {
                 println!(
                     "[{}/{}] {}: done earlier",
