@@ -83,6 +83,17 @@ struct Reduced {
     max_thermal_ratio: f32,     // max over particles of dt * sum(Hc) / C_i (eq. 2.35)
 }
 
+// A pair's partner word: the partner's id, and in the top bit whether the pair's contact was
+// open after the last step (its history and effect entries not zero), so that contact_forces
+// skips the many listed pairs that are apart without loading their history. The bit changes
+// only when a contact forms or ends; a rebuild carries it with the history. Mirrored by
+// `PAIR_OPEN` in src/gpu/state.rs.
+const PAIR_OPEN: u32 = 0x80000000u;
+
+fn partner_id(word: u32) -> u32 {
+    return word & ~PAIR_OPEN;
+}
+
 // Whether no component is infinite or NaN (exponent bits not all set).
 fn is_finite_vec(v: vec3<f32>) -> bool {
     let bits = bitcast<vec3<u32>>(v) & vec3<u32>(0x7f800000u);

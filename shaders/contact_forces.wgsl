@@ -4,36 +4,35 @@
 // through ref_pair): each pair is evaluated once and every entry is written by exactly one
 // thread, so sums run in a fixed order without float atomics.
 
-// A pair not in contact this step: its entries hold zeros; a contact that has just ended is
-// dropped (counted, if with a wall, in the duration histogram) and starts afresh if it
-// re-forms. Entries of pairs that were not open already hold zeros and are not written again:
-// most listed pairs are apart, and their writes were most of the pass's memory traffic.
-fn clear_contact(p: u32, hb: vec4<u32>) {
-    if (!history_is_open(hb)) {
-        // Not open last step either: its entries already hold zeros (a rebuild clears them all).
-        return;
-    }
+// A contact that has just ended: its entries and history are zeroed and its partner word
+// marked apart (PAIR_OPEN clear); counted, if with a wall, in the duration histogram. It starts
+// afresh if it re-forms. Pairs that were apart already hold zeros and are not visited at all:
+// most listed pairs are apart, and every load or store per pair counts (on lavapipe each is a
+// loop over the SIMD lanes).
+fn clear_contact(p: u32, j: u32, hb: vec4<u32>) {
+    pair_partner[p] = j;
     pair_force[p] = vec4<f32>(0.0);
     pair_torque[p] = vec4<f32>(0.0);
     if (MODEL_HEAT) {
         pair_heat[p] = vec2<f32>(0.0);
     }
-    if (MODEL_HEAT && pair_partner[p] >= params.n_free) {
+    if (MODEL_HEAT && j >= params.n_free) {
         // Wall contact durations, in steps, binned by powers of two, per replica (the wall's).
-        let replica = u32(wall_ref[pair_partner[p] - params.n_free].w);
+        let replica = u32(wall_ref[j - params.n_free].w);
         let bin = min(firstLeadingBit(max(history_age(hb), 1u)), 31u);
         atomicAdd(&contact_times[32u * replica + bin], 1u);
     }
     store_history(p, PackedHistory(vec4<f32>(0.0), vec4<u32>(0u), vec2<f32>(0.0)));
 }
 
-// The packed history of a pair; its third part exists only in adhesive scenes.
-fn load_history(p: u32) -> PackedHistory {
+// The packed history of a pair whose `b` part is loaded; its third part exists only in
+// adhesive scenes.
+fn load_history(p: u32, b: vec4<u32>) -> PackedHistory {
     var c = vec2<f32>(0.0);
     if (MODEL_ADHESION) {
         c = hist_c[p];
     }
-    return PackedHistory(hist_a[p], hist_b[p], c);
+    return PackedHistory(hist_a[p], b, c);
 }
 
 fn store_history(p: u32, h: PackedHistory) {
@@ -42,15 +41,6 @@ fn store_history(p: u32, h: PackedHistory) {
     if (MODEL_ADHESION) {
         hist_c[p] = h.c;
     }
-}
-
-// Whether owned pair p is evaluated this step: touching, or an adhesive contact whose neck may
-// still hold at negative overlap.
-fn queued(ci: vec3<i32>, pi: vec4<f32>, p: u32) -> bool {
-    let j = pair_partner[p];
-    let pj = pos[j];
-    let sep = pair_separation(ci, pi.xyz, pi.w, pos_cell[j].xyz, pj.xyz, pj.w);
-    return in_contact(sep.overlap) || (MODEL_ADHESION && history_holds_neck(hist_b[p]));
 }
 
 // The owner's running sum over its pairs.
@@ -62,13 +52,11 @@ struct OwnSum {
     heat: vec2<f32>,   // (sum Q, sum Hc)
 }
 
-// Evaluates owned pair p of particle i: its history advanced, the partner's share left in the
-// pair's entries, the owner's added to `sum`.
-fn evaluate_pair(i: u32, p: u32, bi: u32, ci: vec3<i32>, pi: vec4<f32>, vi: vec3<f32>, wi: vec3<f32>, sum: OwnSum) -> OwnSum {
+// Evaluates owned pair p of particle i with partner j (word: its partner word, hb: its history's
+// `b` part): its history advanced, the partner's share left in the pair's entries, the owner's
+// added to `sum`.
+fn evaluate_pair(i: u32, p: u32, word: u32, hb: vec4<u32>, j: u32, pj: vec4<f32>, sep: PairSeparation, bi: u32, pi: vec4<f32>, vi: vec3<f32>, wi: vec3<f32>, sum: OwnSum) -> OwnSum {
     var out = sum;
-    let j = pair_partner[p];
-    let pj = pos[j];
-    let sep = pair_separation(ci, pi.xyz, pi.w, pos_cell[j].xyz, pj.xyz, pj.w);
     let overlap = sep.overlap;
     let n = normalize(sep.d);
     let lever_i = pi.w - 0.5 * overlap;
@@ -76,7 +64,7 @@ fn evaluate_pair(i: u32, p: u32, bi: u32, ci: vec3<i32>, pi: vec4<f32>, vi: vec3
     let u_i = vi + cross(wi, lever_i * n);
     let u_j = vel[j].xyz + cross(omega[j].xyz, -lever_j * n);
     let geo = ContactGeometry(n, overlap, pi.w * pj.w / (pi.w + pj.w), u_i - u_j);
-    let packed = load_history(p);
+    let packed = load_history(p, hb);
     var history = unpack_history(packed);
     let bj = body[j];
     var face_i = bi;
@@ -96,7 +84,9 @@ fn evaluate_pair(i: u32, p: u32, bi: u32, ci: vec3<i32>, pi: vec4<f32>, vi: vec3
     let pair = pairs[pair_index(face_i, face_j)];
     let result = contact_force(geo, pair, history, params.dt);
     if (!result.out.open) {
-        clear_contact(p, packed.b); // an adhesive neck that broke
+        if (word >= PAIR_OPEN) {
+            clear_contact(p, j, hb); // an adhesive neck that broke
+        }
         return out;
     }
     let h = result.history;
@@ -106,6 +96,9 @@ fn evaluate_pair(i: u32, p: u32, bi: u32, ci: vec3<i32>, pi: vec4<f32>, vi: vec3
         atomicMax(&flags[1], 0xffffffffu - p);
     }
     store_history(p, pack_history(h, history_age(packed.b) + 1u));
+    if (word < PAIR_OPEN) {
+        pair_partner[p] = j | PAIR_OPEN; // a contact that has just formed
+    }
     let tpl = result.out.torque_per_lever;
     // The partner's share: the opposite force, its own lever's torque, the opposite heat flow.
     pair_force[p] = vec4<f32>(result.out.force, overlap);
@@ -138,35 +131,24 @@ fn contact_forces(@builtin(global_invocation_id) gid: vec3<u32>) {
     let wi = omega[i].xyz;
     let bi = body[i];
     let end = pair_start[i + 1u];
-    // First pass: geometry of every owned pair; pairs out of contact get zero entries (and a
-    // cleared history) right away, the touching ones are queued. On SIMD hardware the law then
-    // runs as many times as the busiest lane has contacts, not neighbours.
-    var touching: array<u32, CONTACT_QUEUE>;
-    var n_touching = 0u;
-    var queued_all = true;
-    for (var p = pair_start[i]; p < end; p = p + 1u) {
-        let queue = queued(ci, pi, p);
-        if (!queue) {
-            clear_contact(p, hist_b[p]);
-        } else {
-            if (n_touching == CONTACT_QUEUE) {
-                queued_all = false; // more contacts than the queue holds: the slow path below
-            } else {
-                touching[n_touching] = p;
-                n_touching = n_touching + 1u;
-            }
-        }
-    }
+    // Pairs in owner order, so the sums run in the same order every run. A pair apart now and
+    // apart after the last step is skipped on its partner word alone.
     var sum = OwnSum(vec3<f32>(0.0), 0.0, vec3<f32>(0.0), 0.0, vec2<f32>(0.0));
-    if (queued_all) {
-        for (var k = 0u; k < n_touching; k = k + 1u) {
-            sum = evaluate_pair(i, touching[k], bi, ci, pi, vi, wi, sum);
+    for (var p = pair_start[i]; p < end; p = p + 1u) {
+        let word = pair_partner[p];
+        let j = partner_id(word);
+        let pj = pos[j];
+        let sep = pair_separation(ci, pi.xyz, pi.w, pos_cell[j].xyz, pj.xyz, pj.w);
+        let touching = in_contact(sep.overlap);
+        if (!touching && word < PAIR_OPEN) {
+            continue;
         }
-    } else {
-        for (var p = pair_start[i]; p < end; p = p + 1u) {
-            if (queued(ci, pi, p)) {
-                sum = evaluate_pair(i, p, bi, ci, pi, vi, wi, sum);
-            }
+        let hb = hist_b[p];
+        // Touching, or an adhesive contact whose neck may still hold at negative overlap.
+        if (touching || (MODEL_ADHESION && history_holds_neck(hb))) {
+            sum = evaluate_pair(i, p, word, hb, j, pj, sep, bi, pi, vi, wi, sum);
+        } else {
+            clear_contact(p, j, hb);
         }
     }
     own_effect[3u * i] = vec4<f32>(sum.force, sum.deepest);

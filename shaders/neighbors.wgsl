@@ -179,10 +179,12 @@ fn carry_history(@builtin(global_invocation_id) gid: vec3<u32>) {
     for (var p = pair_start_new[i]; p < pair_start_new[i + 1u]; p = p + 1u) {
         let j = pair_partner_new[p];
         // Both lists are sorted: a merge walk finds the pair's old index.
-        while (old_p < old_end && pair_partner[old_p] < j) {
+        while (old_p < old_end && partner_id(pair_partner[old_p]) < j) {
             old_p = old_p + 1u;
         }
-        if (old_p < old_end && pair_partner[old_p] == j) {
+        if (old_p < old_end && partner_id(pair_partner[old_p]) == j) {
+            // The old word's PAIR_OPEN bit goes with the history it describes.
+            pair_partner_new[p] = pair_partner[old_p];
             hist_a[p] = pair_force[old_p];
             hist_b[p] = bitcast<vec4<u32>>(pair_torque[old_p]);
             if (MODEL_ADHESION) {

@@ -36,9 +36,6 @@ pub struct Model {
     /// Per particle: 1 / (ρ c V) [K/J]; zero for walls (held at their temperature) and
     /// without heat.
     pub inverse_heat_capacity: Vec<f64>,
-    /// Touching pairs a particle's contact queue holds (`contact_forces`; more take a slower
-    /// path, never a wrong one).
-    pub contact_queue: u32,
     /// The scene's planar walls.
     pub planes: Vec<crate::scene::Plane>,
 }
@@ -93,7 +90,6 @@ impl Model {
         // The period is a whole number of cells of f32 size (within 6e-8 of the container's
         // length): the GPU wraps cell indices, the CPU reference wraps by this period.
         let period_z = period_z.map(|_| grid.dims[2] as f64 * grid.cell_size.z);
-        let contact_queue = contact_queue_capacity(scene);
         Model {
             pairs,
             period_z,
@@ -102,7 +98,6 @@ impl Model {
             grid,
             inverse,
             inverse_heat_capacity,
-            contact_queue,
             planes: scene.planes.clone(),
         }
     }
@@ -129,20 +124,6 @@ pub const PAIR_GROWTH: f64 = 1.25;
 /// Pairs to allocate for `n_free` free particles and `contacts` open contacts to upload.
 pub fn initial_pair_capacity(n_free: u64, contacts: u64) -> u64 {
     ((PAIRS_PER_PARTICLE * n_free as f64).ceil() as u64).max(contacts) + 1
-}
-
-/// Capacity of a particle's queue of touching owned pairs (`contact_forces`; a particle with
-/// more takes a slower path, never a wrong one): equal spheres touch at most 12 others (the
-/// kissing number), walls included; a large particle among small ones up to (r_max/r_min)²
-/// times more.
-pub fn contact_queue_capacity(scene: &Scene) -> u32 {
-    let r_min = scene
-        .species
-        .iter()
-        .map(|s| s.radius)
-        .fold(f64::INFINITY, f64::min);
-    let ratio = (scene.max_radius() / r_min).max(1.0);
-    ((24.0 * ratio * ratio).ceil() as u32).clamp(24, 256)
 }
 
 fn grid_for(scene: &Scene, particles: &Particles, reach: f64, period_z: Option<f64>) -> Grid {

@@ -1,12 +1,14 @@
 //! The pair layout `contact_forces` and `integrate` rely on: each pair stored once, by its
 //! owner (the lower id), partners sorted; each free partner gathering every pair that lists it
 //! exactly once, by owner id; pairs that are not open holding zeros in their force, torque and
-//! heat entries (so nothing asks which are live); and pair buffers that grow when a bed lists
+//! heat entries (so nothing asks which are live), and their partner word's open bit saying
+//! whether they are (`contact_forces` skips the others on it); and pair buffers that grow when a bed lists
 //! more pairs than they hold, without changing the run.
 
 mod common;
 
 use glam::Vec4;
+use kiln::gpu::state::{partner_id, PAIR_OPEN};
 use kiln::gpu::{Buffer, GpuSimulation};
 use kiln::laws::history::history_is_open;
 
@@ -53,7 +55,8 @@ stats_interval = 0.005
             |b: Buffer| -> Vec<u32> { bytemuck::cast_slice(&sim.download(b).unwrap()).to_vec() };
         let vec4s =
             |b: Buffer| -> Vec<Vec4> { bytemuck::cast_slice(&sim.download(b).unwrap()).to_vec() };
-        let (start, partner) = (u32s(Buffer::PairStart), u32s(Buffer::PairPartner));
+        let (start, words) = (u32s(Buffer::PairStart), u32s(Buffer::PairPartner));
+        let partner: Vec<u32> = words.iter().map(|&w| partner_id(w)).collect();
         let (ref_start, ref_pair) = (u32s(Buffer::RefStart), u32s(Buffer::RefPair));
         let hist_b: Vec<[u32; 4]> =
             bytemuck::cast_slice(&sim.download(Buffer::HistB).unwrap()).to_vec();
@@ -75,6 +78,12 @@ stats_interval = 0.005
                 if p > a {
                     assert!(partner[p] > partner[p - 1], "partners of {i} not sorted");
                 }
+                assert_eq!(
+                    words[p] & PAIR_OPEN != 0,
+                    history_is_open(hist_b[p]),
+                    "pair ({i}, {}): its partner word's open bit disagrees with its history",
+                    partner[p]
+                );
                 if history_is_open(hist_b[p]) {
                     open += 1;
                 } else {

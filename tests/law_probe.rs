@@ -351,7 +351,6 @@ fn wgsl_contact_law_matches_rust_on_every_branch() {
     let states = states();
     let cases: Vec<ProbeCase> = states.iter().map(|s| s.case).collect();
     let all = KernelConstants {
-        contact_queue: 24,
         plastic: true,
         damping: true,
         heat: true,
@@ -509,7 +508,6 @@ fn wgsl_contact_law_matches_rust_on_every_branch() {
     // The production kernels of a plain elastic scene compile the optional models out: the
     // elastic families must give the same answers without them.
     let plain = KernelConstants {
-        contact_queue: 24,
         plastic: false,
         damping: false,
         heat: false,

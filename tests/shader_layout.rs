@@ -12,7 +12,6 @@ use kiln::gpu::params::{
 /// All 2^7 combinations of the `MODEL_*` switches (planar walls: none or two).
 fn every_model() -> impl Iterator<Item = KernelConstants> {
     (0..128u32).map(|bits| KernelConstants {
-        contact_queue: 24,
         plastic: bits & 1 != 0,
         damping: bits & 2 != 0,
         heat: bits & 4 != 0,

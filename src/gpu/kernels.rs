@@ -135,7 +135,7 @@ pub static KERNELS: [KernelSpec; 13] = [
             (B::BodyFaces, Read),
             (B::Quat, Read),
             (B::PairStart, Read),
-            (B::PairPartner, Read),
+            (B::PairPartner, ReadWrite),
             (B::HistA, ReadWrite),
             (B::HistB, ReadWrite),
             (B::HistC, ReadWrite),
@@ -307,7 +307,7 @@ pub static KERNELS: [KernelSpec; 13] = [
             (B::PairStart, Read),
             (B::PairPartner, Read),
             (B::PairStartNew, Read),
-            (B::PairPartnerNew, Read),
+            (B::PairPartnerNew, ReadWrite),
             (B::PairForce, Read),
             (B::PairTorque, Read),
             (B::PairHeat, Read),
@@ -351,15 +351,12 @@ pub static KERNELS: [KernelSpec; 13] = [
     },
 ];
 
-/// Compile-time constants of a simulation's kernels: the contact queue's capacity, and which optional
+/// Compile-time constants of a simulation's kernels: which optional
 /// sub-models any pair of the scene uses. A scene that does not use a sub-model gets kernels
 /// without it (the shader compiler removes the code behind a false constant), not a runtime
 /// branch per contact.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct KernelConstants {
-    /// Contacts a particle's queue of touching pairs holds (`contact_forces`; more take a
-    /// slower path).
-    pub contact_queue: u32,
     /// Some pair yields (elastic–plastic normal law, eqs. 2.7–2.9).
     pub plastic: bool,
     /// Some pair has contact damping (eq. 2.32).
@@ -379,14 +376,8 @@ pub struct KernelConstants {
 
 impl KernelConstants {
     /// The constants a pair table needs.
-    pub fn for_pairs(
-        contact_queue: u32,
-        pairs: &crate::materials::PairTable,
-        heat: bool,
-        orientation: bool,
-    ) -> Self {
+    pub fn for_pairs(pairs: &crate::materials::PairTable, heat: bool, orientation: bool) -> Self {
         KernelConstants {
-            contact_queue,
             plastic: pairs
                 .pairs()
                 .iter()
@@ -427,12 +418,11 @@ pub fn file_bindings(spec: &KernelSpec) -> Vec<(Buffer, Access)> {
     out
 }
 
-/// The generated prelude: workgroup size, contact queue and the `MODEL_*` switches.
+/// The generated prelude: workgroup size and the `MODEL_*` switches.
 fn prelude(entry: &str, c: KernelConstants) -> String {
     format!(
         "// Generated prelude for `{entry}`.\n\
          const WORKGROUP_SIZE: u32 = {WORKGROUP_SIZE}u;\n\
-         const CONTACT_QUEUE: u32 = {}u;\n\
          const MODEL_PLASTIC: bool = {};\n\
          const MODEL_DAMPING: bool = {};\n\
          const MODEL_HEAT: bool = {};\n\
@@ -441,7 +431,6 @@ fn prelude(entry: &str, c: KernelConstants) -> String {
          const MODEL_JANUS: bool = {};\n\
          const N_PLANES: u32 = {}u;\n\
          const MODEL_PLANES: bool = {};\n",
-        c.contact_queue,
         c.plastic,
         c.damping,
         c.heat,

@@ -12,7 +12,7 @@
 //! `tests/replicas.rs` checks it.
 //!
 //! What the replicas of one state must share (what the dispatches fix): the kernels (the same
-//! sub-models and contact queue), the time step, gravity, the grid's cells and the skin, and
+//! sub-models), the time step, gravity, the grid's cells and the skin, and
 //! the pair table's shape. Their lengths may differ: a replica whose run has ended is dropped
 //! (`run::replicas`). [`ReplicaKey`] names them; scenes that
 //! differ in any of them run as separate states.
@@ -263,7 +263,6 @@ pub fn replica_key(scene: &Scene, model: &Model) -> Result<ReplicaKey, String> {
         return Err("scenes with planar walls run on their own".into());
     }
     let constants = super::kernels::KernelConstants::for_pairs(
-        model.contact_queue,
         &model.pairs,
         scene.heat.is_some(),
         scene.tracks_orientation(),

@@ -103,6 +103,15 @@ impl PositionFrame {
     }
 }
 
+/// The top bit of a pair's partner word (`pair_partner`): the pair's contact was open after the
+/// last step (mirror of `PAIR_OPEN` in common.wgsl). The partner's id is the word without it.
+pub const PAIR_OPEN: u32 = 1 << 31;
+
+/// The partner's id in a partner word.
+pub fn partner_id(word: u32) -> u32 {
+    word & !PAIR_OPEN
+}
+
 fn bytes<T: bytemuck::Pod>(items: &[T]) -> Vec<u8> {
     bytemuck::cast_slice(items).to_vec()
 }
@@ -123,6 +132,9 @@ impl GpuState {
         pair_capacity: u64,
     ) -> Self {
         let p: &Particles = &state.particles;
+        // Ids fit below the PAIR_OPEN bit: 2^31 particles would need a 32 GiB position
+        // buffer, beyond any adapter's binding.
+        debug_assert!((p.len() as u64) < PAIR_OPEN as u64);
         // (Contacts out of range are refused with a reason by the state file's checks.)
         let mut open: Vec<&PairHistory> = state
             .contacts
@@ -141,7 +153,7 @@ impl GpuState {
         let mut hist = PairHistories::zeros(pairs, adhesive);
         for (k, c) in open.iter().enumerate() {
             pair_start[c.i as usize + 1] += 1;
-            partner[k] = c.j;
+            partner[k] = c.j | PAIR_OPEN; // open: the first build carries the bit
             hist.set(k, &pack_history(&c.history(), c.age));
         }
         for i in 0..p.n_free {
@@ -392,7 +404,8 @@ impl GpuState {
         let mut contacts = Vec::new();
         for i in 0..n_free {
             let (first, end) = (start[i] as usize, start[i + 1] as usize);
-            for (k, &j) in partner.iter().enumerate().take(end).skip(first) {
+            for (k, &word) in partner.iter().enumerate().take(end).skip(first) {
+                let j = partner_id(word);
                 let packed = hist.get(k);
                 if history_is_open(packed.b) {
                     contacts.push(PairHistory::new(

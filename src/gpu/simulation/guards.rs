@@ -137,7 +137,9 @@ impl GpuSimulation<'_> {
         let (start, partner) = (u32s(Buffer::PairStart), u32s(Buffer::PairPartner));
         // The owner: the last particle whose first pair is at or before `pair`.
         let i = start.partition_point(|&s| s <= pair).saturating_sub(1);
-        let j = partner.get(pair as usize).copied().unwrap_or(u32::MAX);
+        let j = partner
+            .get(pair as usize)
+            .map_or(u32::MAX, |&w| crate::gpu::state::partner_id(w));
         let packed = state
             .read_histories(ctx, [Buffer::HistA, Buffer::HistB, Buffer::HistC])
             .map(|h| h.get(pair as usize))

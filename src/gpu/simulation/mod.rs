@@ -193,7 +193,6 @@ impl<'a> GpuSimulation<'a> {
         };
         let device = &ctx.device;
         let constants = KernelConstants::for_pairs(
-            model.contact_queue,
             &model.pairs,
             scene.heat.is_some(),
             scene.tracks_orientation(),
