@@ -23,6 +23,7 @@ struct StepParams {
 struct StepClock {
     wall_clock: u32,           // this step's first entry of `wall_clock` (one per replica)
     plane_time: f32,           // simulated time at the start of this step (planar walls) [s]
+    statistics: u32,           // 1 on a batch's last step, whose totals reduce.wgsl reads
 }
 
 // The particles of one replica: its free particles and its wall particles, each a contiguous

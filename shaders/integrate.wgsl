@@ -89,17 +89,23 @@ fn integrate(@builtin(global_invocation_id) gid: vec3<u32>) {
         temp[i] = vec4<f32>(base, delta, th.z, 0.0);
         thermal_ratio = params.dt * heat.y * th.z;
     }
-    // The step's totals, for the statistics (reduce.wgsl); contact_forces rewrites the sums.
-    own_effect[3u * i].w = deepest;
-    own_effect[3u * i + 1u].w = contacts;
-    own_effect[3u * i + 2u].z = thermal_ratio;
+    // The batch's last step leaves its totals for the statistics (reduce.wgsl);
+    // contact_forces rewrites the sums. Only then: each store is a loop over the lanes.
+    if (clock.statistics == 1u) {
+        own_effect[3u * i].w = deepest;
+        own_effect[3u * i + 1u].w = contacts;
+        if (MODEL_HEAT) {
+            own_effect[3u * i + 2u].z = thermal_ratio;
+        }
+    }
     let v = vel[i];
     let w = omega[i];
     let dt = params.dt;
     let v_new = v.xyz + (force * v.w + params.gravity) * dt;   // eq. 2.1
     let w_new = w.xyz + torque * w.w * dt;                     // eq. 2.2 (isotropic sphere)
-    let moved = displace(pos_cell[i].xyz, pos[i].xyz, v_new * dt);
-    pos[i] = vec4<f32>(moved.offset, pos[i].w);
+    let here = pos[i];
+    let moved = displace(pos_cell[i].xyz, here.xyz, v_new * dt);
+    pos[i] = vec4<f32>(moved.offset, here.w);
     pos_cell[i] = vec4<i32>(moved.voxel, 0);
     vel[i] = vec4<f32>(v_new, v.w);
     omega[i] = vec4<f32>(w_new, w.w);

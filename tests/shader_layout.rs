@@ -131,7 +131,8 @@ fn rust_structs_mirror_wgsl_layouts() {
         uniform_bytes,
         StepClock {
             wall_clock: 1,
-            plane_time: 2.0
+            plane_time: 2.0,
+            statistics: 3
         }
     );
     check_struct!(

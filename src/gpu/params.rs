@@ -27,11 +27,14 @@ pub struct StepParams {
     pub replica_cells: u32,
 }
 
-/// Per-step values: where the step's container poses start in the wall clock, and the time.
+/// Per-step values: where the step's container poses start in the wall clock, the time, and
+/// whether the step's totals are reduced.
 #[derive(Clone, Copy, Debug, Default, PartialEq, ShaderType)]
 pub struct StepClock {
     pub wall_clock: u32,
     pub plane_time: f32,
+    /// 1 on a batch's last step: `integrate` leaves the step's totals for the reduction.
+    pub statistics: u32,
 }
 
 /// The particle ranges of one replica (`Replica` in common.wgsl).

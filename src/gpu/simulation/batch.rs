@@ -205,6 +205,7 @@ impl GpuSimulation<'_> {
             let c = StepClock {
                 wall_clock: (k as usize * n_replicas) as u32,
                 plane_time: ((after - 1) as f64 * self.scene().time.dt) as f32,
+                statistics: u32::from(k + 1 == count),
             };
             let entry = uniform_bytes(&c);
             let at = k as usize * stride;
