@@ -221,11 +221,19 @@ pub fn bench_case(
             / n_free as f64,
     };
     if profile {
-        for (pass, secs) in sim.profile_passes(200)? {
+        for t in sim.profile_passes(200)? {
+            let device = t.device_s.map_or(String::new(), |d| {
+                format!(
+                    "   device {:>9.1} us/call  {:>6.3} us/particle",
+                    d * 1e6,
+                    d * 1e6 / n_free as f64
+                )
+            });
             println!(
-                "    {pass:<16} {:>9.1} us/call  {:>6.3} us/particle",
-                secs * 1e6,
-                secs * 1e6 / n_free as f64
+                "    {:<16} {:>9.1} us/call  {:>6.3} us/particle{device}",
+                t.pass,
+                t.host_s * 1e6,
+                t.host_s * 1e6 / n_free as f64
             );
         }
     }

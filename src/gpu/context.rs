@@ -20,6 +20,9 @@ pub struct GpuContext {
     /// Compile kernels with naga's runtime checks (bounds checks, loop bounds); off only for
     /// `kiln bench --shader-checks` to measure what they cost.
     pub shader_checks: bool,
+    /// The device writes timestamps at the start and end of compute passes (`kiln bench
+    /// --profile` times passes on the device where it can).
+    pub timestamps: bool,
 }
 
 impl GpuContext {
@@ -35,9 +38,10 @@ impl GpuContext {
         }))
         .map_err(|e| GpuError::NoAdapter(e.to_string()))?;
         let limits = adapter.limits();
+        let features = adapter.features() & wgpu::Features::TIMESTAMP_QUERY;
         let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
             label: Some("kiln"),
-            required_features: wgpu::Features::empty(),
+            required_features: features,
             required_limits: limits.clone(),
             experimental_features: Default::default(),
             memory_hints: wgpu::MemoryHints::Performance,
@@ -50,6 +54,7 @@ impl GpuContext {
             info: adapter.get_info(),
             limits,
             shader_checks: true,
+            timestamps: features.contains(wgpu::Features::TIMESTAMP_QUERY),
         })
     }
 
