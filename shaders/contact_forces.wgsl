@@ -6,9 +6,9 @@
 
 // A contact that has just ended: its entries and history are zeroed and its partner word
 // marked apart (PAIR_OPEN clear); counted, if with a wall, in the duration histogram. It starts
-// afresh if it re-forms. Pairs that were apart already hold zeros and are not visited at all:
-// most listed pairs are apart, and every load or store per pair counts (on lavapipe each is a
-// loop over the SIMD lanes).
+// afresh if it re-forms. Pairs that were apart already hold zeros: they are skipped on their
+// partner word, with no history load or store — most listed pairs are apart, and every load or
+// store per pair counts (on lavapipe each is a loop over the SIMD lanes).
 fn clear_contact(p: u32, j: u32, hb: vec4<u32>) {
     pair_partner[p] = j;
     pair_force[p] = vec4<f32>(0.0);
