@@ -14,35 +14,12 @@ use kiln::laws::history::history_is_open;
 
 #[test]
 fn pairs_are_stored_once_and_gathered_once_by_their_partner() {
-    let scene = common::scene(&format!(
-        r#"
-name = "slots"
-{bead}yield_stress = 1.0e6
-conductivity = 1.0
-heat_capacity = 800.0
-[[species]]
-name = "bead"
-material = "bead"
-radius = 0.001
-[container]
-kind = "tumbler"
-shape = "circle"
-diameter_d = 10
-length_d = 3
-rpm = 60
-[fill]
-level = 0.4
-[heat]
-wall_temperature = 400.0
-initial_temperature = 300.0
-[time]
-dt = 1.0e-5
-settle = 0.01
-duration = 0.03
-stats_interval = 0.005
-"#,
-        bead = common::SOFT_BEAD
-    ));
+    let scene = common::TinyDrum::new("slots")
+        .material("yield_stress = 1.0e6\nconductivity = 1.0\nheat_capacity = 800.0")
+        .rpm(60.0)
+        .heated(400.0, 300.0)
+        .time(0.01, 0.03, 0.005)
+        .scene();
     let ctx = common::gpu();
     let state = common::initial_state(&scene);
     let mut sim = GpuSimulation::new(&ctx, &scene, &state).expect("simulation");
@@ -144,30 +121,9 @@ stats_interval = 0.005
 
 #[test]
 fn pair_buffers_grow_without_changing_the_run() {
-    let scene = common::scene(&format!(
-        r#"
-name = "growth"
-{bead}
-[[species]]
-name = "bead"
-material = "bead"
-radius = 0.001
-[container]
-kind = "tumbler"
-shape = "circle"
-diameter_d = 10
-length_d = 3
-rpm = 30
-[fill]
-level = 0.4
-[time]
-dt = 1.0e-5
-settle = 0.01
-duration = 0.01
-stats_interval = 0.005
-"#,
-        bead = common::SOFT_BEAD
-    ));
+    let scene = common::TinyDrum::new("growth")
+        .time(0.01, 0.01, 0.005)
+        .scene();
     let ctx = common::gpu();
     let state = common::initial_state(&scene);
     let run = |capacity: Option<u64>| {

@@ -6,32 +6,14 @@ use std::process::Command;
 
 const KILN: &str = env!("CARGO_BIN_EXE_kiln");
 
-const SCENE: &str = r#"
-name = "damaged"
-[[material]]
-name = "bead"
-young = 1.0e7
-poisson = 0.3
-density = 1000.0
-friction = 0.35
-damping = 5.0e-5
-[[species]]
-name = "bead"
-material = "bead"
-radius = 0.001
-[container]
-kind = "tumbler"
-shape = "circle"
-diameter_d = 10
-length_d = 3
-rpm = 30
-[fill]
-level = 0.4
-[time]
-dt = 1.0e-5
-duration = 0.02
-stats_interval = 0.01
-"#;
+mod common;
+
+/// The drum whose state files are damaged (no settling: 2000 steps).
+fn scene_text() -> String {
+    common::TinyDrum::new("damaged")
+        .time(0.0, 0.02, 0.01)
+        .text()
+}
 
 /// Runs kiln; returns (exit code, stderr).
 fn kiln(args: &[&std::ffi::OsStr]) -> (Option<i32>, String) {
@@ -68,7 +50,7 @@ fn refused(what: &str, expect: &str, dir: &Path, scenario: &Path, state: &Path) 
 fn damaged_state_files_are_refused_with_a_reason() {
     let dir = tempfile::tempdir().unwrap();
     let scenario = dir.path().join("damaged.toml");
-    std::fs::write(&scenario, SCENE).unwrap();
+    std::fs::write(&scenario, scene_text()).unwrap();
     let out = dir.path().join("run");
     let (code, err) = kiln(&[
         "run".as_ref(),
@@ -236,7 +218,8 @@ fn an_unwritable_checkpoint_folder_is_refused_before_the_first_step() {
     std::fs::write(
         &scenario,
         format!(
-            "{SCENE}[output]\ncheckpoint_every = 0.001\ncheckpoint_folder = \"{}\"\n",
+            "{}[output]\ncheckpoint_every = 0.001\ncheckpoint_folder = \"{}\"\n",
+            scene_text(),
             folder.display()
         ),
     )

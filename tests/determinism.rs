@@ -8,30 +8,11 @@ use std::path::Path;
 use kiln::run::{read_state_file, run_scene, Resume, RunOptions};
 
 fn tiny_drum(output: &Path) -> kiln::scene::Scene {
-    let mut scene = common::scene(&format!(
-        r#"
-name = "determinism"
-{bead}yield_stress = 1.0e6
-[[species]]
-name = "bead"
-material = "bead"
-radius = 0.001
-[container]
-kind = "tumbler"
-shape = "square"
-diameter_d = 10
-length_d = 3
-rpm = 30
-[fill]
-level = 0.4
-[time]
-dt = 1.0e-5
-settle = 0.01
-duration = 0.02
-stats_interval = 0.002
-"#,
-        bead = common::SOFT_BEAD
-    ));
+    let mut scene = common::TinyDrum::new("determinism")
+        .material("yield_stress = 1.0e6")
+        .shape("square")
+        .time(0.01, 0.02, 0.002)
+        .scene();
     scene.output = output.to_owned();
     scene
 }

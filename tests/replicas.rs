@@ -13,41 +13,20 @@ use kiln::stats::Stats;
 /// A small drum: heated and adhesive when `heated`, so that every optional sub-model and the
 /// per-replica wall-contact histogram are exercised.
 fn drum(rpm: f64, friction: f64, level: f64, heated: bool) -> Scene {
-    let heat_material = if heated {
-        "conductivity = 1.0\nheat_capacity = 800.0\nsurface_energy = 0.02\nyield_stress = 1.0e6\n"
+    let drum = common::TinyDrum::new("replica")
+        .friction(friction)
+        .rpm(rpm)
+        .level(level)
+        .time(0.005, 0.015, 0.0025);
+    if heated {
+        drum.material(
+            "conductivity = 1.0\nheat_capacity = 800.0\nsurface_energy = 0.02\nyield_stress = 1.0e6",
+        )
+        .heated(400.0, 300.0)
+        .scene()
     } else {
-        ""
-    };
-    let heat = if heated {
-        "[heat]\nwall_temperature = 400.0\ninitial_temperature = 300.0\n"
-    } else {
-        ""
-    };
-    let bead = common::SOFT_BEAD.replace("friction = 0.35", &format!("friction = {friction}"));
-    common::scene(&format!(
-        r#"
-name = "replica"
-{bead}{heat_material}
-[[species]]
-name = "bead"
-material = "bead"
-radius = 0.001
-[container]
-kind = "tumbler"
-shape = "circle"
-diameter_d = 10
-length_d = 3
-rpm = {rpm}
-[fill]
-level = {level}
-{heat}
-[time]
-dt = 1.0e-5
-settle = 0.005
-duration = 0.015
-stats_interval = 0.0025
-"#
-    ))
+        drum.scene()
+    }
 }
 
 /// The statistics rows at every interval and the final state of one run.

@@ -26,42 +26,14 @@ fn vtk_series_reads_back_in_vtk() {
         return;
     }
     let dir = tempfile::tempdir().unwrap();
-    let mut scene = common::scene(&format!(
-        r#"
-name = "vtk"
-{bead}conductivity = 1.0
-heat_capacity = 400.0
-[[species]]
-name = "a"
-material = "bead"
-radius = 0.001
-[[species]]
-name = "b"
-material = "bead"
-radius = 0.001
-[container]
-kind = "tumbler"
-shape = "circle"
-diameter_d = 10
-length_d = 3
-rpm = 30
-[fill]
-level = 0.4
-arrangement = "left_right"
-[heat]
-initial_temperature = 300.0
-wall_temperature = 350.0
-[time]
-dt = 1.0e-5
-settle = 0.005
-duration = 0.01
-stats_interval = 0.005
-[[output.vtk]]
-every = 0.005
-contacts = true
-"#,
-        bead = common::SOFT_BEAD
-    ));
+    let mut scene = common::TinyDrum::new("vtk")
+        .material("conductivity = 1.0\nheat_capacity = 400.0")
+        .species(&["a", "b"])
+        .left_right()
+        .heated(350.0, 300.0)
+        .time(0.005, 0.01, 0.005)
+        .extra("[[output.vtk]]\nevery = 0.005\ncontacts = true")
+        .scene();
     scene.output = dir.path().to_owned();
     let ctx = common::gpu();
     let summary = kiln::run::run_scene(&ctx, &scene, &Default::default()).unwrap();
