@@ -72,6 +72,13 @@ fn stopped_and_resumed_run_equals_straight_run() {
     )
     .unwrap();
     assert!(resumed.complete);
+    // Its throughput is over the steps it ran, not the run's whole length.
+    assert_eq!(resumed.first_step, k);
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(split.join("summary.json")).unwrap())
+            .unwrap();
+    let rate = resumed.particles as f64 * (resumed.steps - k) as f64 / resumed.wall_seconds;
+    assert_eq!(summary["particle_steps_per_s"].as_f64(), Some(rate));
     let a = std::fs::read_to_string(straight.join("stats.csv")).unwrap();
     let b = std::fs::read_to_string(split.join("stats.csv")).unwrap();
     assert_eq!(a, b, "resumed statistics differ from the straight run");

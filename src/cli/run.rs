@@ -88,7 +88,8 @@ pub fn run(args: RunArgs) -> Result<ExitCode, Box<dyn std::error::Error>> {
     if let Some(from) = &s.resumed_from {
         eprintln!("kiln: resumed from {}", from.display());
     }
-    let rate = s.particles as f64 * (s.steps as f64) / s.wall_seconds.max(1e-9);
+    // Over the steps run now (a resumed run's earlier sessions are not in the wall time).
+    let rate = s.particles as f64 * (s.steps - s.first_step) as f64 / s.wall_seconds.max(1e-9);
     println!(
         "{}: {} steps ({} s simulated), {} particles, {:.1} s wall, {:.3e} particle-steps/s, {} list rebuilds{}",
         if s.complete { "done" } else if s.interrupted { "interrupted" } else { "stopped" },

@@ -105,7 +105,7 @@ pub fn sweep(args: SweepArgs) -> Result<ExitCode, Box<dyn std::error::Error>> {
     let mut particle_steps = 0.0;
     let mut tally = |k: usize, r: &Result<kiln::run::RunSummary, kiln::run::RunError>| match r {
         Ok(s) => {
-            particle_steps += s.particles as f64 * s.steps as f64;
+            particle_steps += s.particles as f64 * (s.steps - s.first_step) as f64;
             println!(
                 "{}: {} steps, {:.1} s wall",
                 label(k),

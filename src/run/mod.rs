@@ -111,7 +111,10 @@ pub struct RunOptions {
 /// What a run did.
 #[derive(Clone, Debug)]
 pub struct RunSummary {
+    /// The step the run ended at.
     pub steps: u64,
+    /// The step it started from (0, or the step of the state it resumed).
+    pub first_step: u64,
     pub complete: bool,
     /// Stopped by the interrupt flag (a signal) before the end.
     pub interrupted: bool,

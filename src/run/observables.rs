@@ -17,6 +17,8 @@ pub struct Observables {
     pub steps: u64,
     /// Simulated time [s].
     pub simulated_s: f64,
+    /// Wall-clock seconds of the run's last session (a resumed run's earlier sessions are
+    /// not counted), and its throughput over the steps of that session.
     pub wall_s: f64,
     pub particles: usize,
     pub particle_steps_per_s: f64,
@@ -59,7 +61,8 @@ impl Observables {
             simulated_s: s.steps as f64 * scene.time.dt,
             wall_s: s.wall_seconds,
             particles: s.particles,
-            particle_steps_per_s: s.particles as f64 * s.steps as f64 / s.wall_seconds.max(1e-9),
+            particle_steps_per_s: s.particles as f64 * (s.steps - s.first_step) as f64
+                / s.wall_seconds.max(1e-9),
             revolutions: match scene.container {
                 crate::scene::Container::Tumbler { omega, .. } if omega != 0.0 => {
                     Some(scene.container_angle(s.steps) / std::f64::consts::TAU)

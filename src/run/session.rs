@@ -462,6 +462,7 @@ impl<'c> SceneRun<'c> {
         }
         let summary = RunSummary {
             steps: step,
+            first_step: self.first_step,
             complete,
             interrupted,
             resumed_from: self.resumed_from.clone(),
