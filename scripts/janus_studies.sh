@@ -15,8 +15,8 @@
 #   SETTLE=seconds settling before the drum turns (default: each scenario's own)
 # The rotation rate is Froude-matched to the reference's 40 d drum at 5 rpm (Fr = w^2 R / g the
 # same: 5 sqrt(40 / D) rpm, 7.91 rpm at 16 d), so the bed rolls as the reference's does. On
-# lavapipe (2 cores) system b's two cases take about 20 minutes per revolution together,
-# system e's about 25.
+# lavapipe (2 cores) system b's two cases take about 25-30 minutes per revolution side by side
+# (760 000 steps of 1e-5 s), system e's about 40 (1.16 million steps of 6.5e-6 s).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out=${1:-out/janus_studies}
