@@ -29,7 +29,7 @@ if [ -z "$kiln" ]; then
     cargo build --release --quiet
     kiln=target/release/kiln
 fi
-rpm=$(python3 -c "print(round(5 * (40 / $diameter) ** 0.5, 3))")
+rpm=$(python3 -c "print(round(5 * (40 / $diameter) ** 0.5, 2))")
 sets=(--set "container.diameter_d=$diameter" --set "container.length_d=$length"
       --set "container.rpm=$rpm" --set "time.revolutions=$revolutions"
       ${SETTLE:+--set "time.settle=$SETTLE"})
