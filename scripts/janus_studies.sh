@@ -13,6 +13,8 @@
 #   REVOLUTIONS=2 (default) revolutions after settling; the reference runs 3-6
 #   DIAMETER_D=16 LENGTH_D=3 (default) the drum, in particle diameters (the reference: 40 x 4)
 #   SETTLE=seconds settling before the drum turns (default: each scenario's own)
+#   START=segregated (default: the scenarios' left/right lattice) or mixed (random placement,
+#         settled; the reference's "mixed start" column, folders system_<s>_mixed)
 # The rotation rate is Froude-matched to the reference's 40 d drum at 5 rpm (Fr = w^2 R / g the
 # same: 5 sqrt(40 / D) rpm, 7.91 rpm at 16 d), so the bed rolls as the reference's does. On
 # lavapipe (2 cores) system b's two cases take about 25-30 minutes per revolution side by side
@@ -33,12 +35,18 @@ rpm=$(python3 -c "print(round(5 * (40 / $diameter) ** 0.5, 2))")
 sets=(--set "container.diameter_d=$diameter" --set "container.length_d=$length"
       --set "container.rpm=$rpm" --set "time.revolutions=$revolutions"
       ${SETTLE:+--set "time.settle=$SETTLE"})
+start=${START:-segregated}
+case "$start" in
+    segregated) suffix= ;;
+    mixed) suffix=_mixed; sets+=(--set fill.arrangement=mixed --set fill.placement=random) ;;
+    *) echo "START=$start: use segregated or mixed" >&2; exit 2 ;;
+esac
 for s in $systems; do
     scenario=scenarios/janus/system_$s.toml
     [ -f "$scenario" ] || { echo "no $scenario (systems a-f)" >&2; exit 2; }
-    folder=$out/system_$s
+    folder=$out/system_$s$suffix
     mkdir -p "$folder"
-    echo "system $s: ${diameter} d x ${length} d at $rpm rpm, $revolutions revolutions -> $folder"
+    echo "system $s ($start start): ${diameter} d x ${length} d at $rpm rpm, $revolutions revolutions -> $folder"
     pids=()
     for case in adhesive janus; do
         "$kiln" study "$scenario" "${sets[@]}" --out "$folder" --cases "$case" --quiet \

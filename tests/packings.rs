@@ -1,5 +1,6 @@
 //! Packings: a run's initial packing exported to CSV (or VTK, or its state file) and imported as
-//! `fill.file` reproduces the run bit for bit; a collision rig starts from exact positions (two spheres touching at rest);
+//! `fill.file` reproduces the run bit for bit; a bed laid twice along the periodic axis moves as
+//! the bed it was copied from; a collision rig starts from exact positions (two spheres touching at rest);
 //! bad packings are refused with the file, the row and the reason, before the first step.
 
 mod common;
@@ -118,6 +119,81 @@ fn an_exported_packing_reproduces_its_run_bit_for_bit() {
     }
 }
 
+/// `kiln export --repeat-axial`: a bed settled in a 4 d slice, laid twice into an 8 d drum, moves
+/// as the slice does. By periodicity the doubled drum's exact motion is the slice's, each copy
+/// offset by one period; the runs differ only in float rounding (each particle's pairs are
+/// summed in a different order), which a few hundred steps of a slowly shearing bed keep to
+/// nanometres. The tolerance, 1e-4 d, is far below what a copy laid at a wrong offset, an
+/// overlapping seam or wall particles that do not repeat would show (tens of micrometres:
+/// the bed's overlaps). The slice has an even number of wall rows (4), so that the long drum's
+/// alternating rows repeat the slice's.
+#[test]
+fn a_bed_laid_twice_along_the_axis_moves_as_its_slice() {
+    let ctx = common::gpu();
+    let dir = tempfile::tempdir().unwrap();
+    let slice_text = |fill: &str| drum_text(fill).replace("length_d = 3", "length_d = 4");
+    let slice = scene_in(dir.path(), "slice.toml", &slice_text(""), "slice");
+    run_scene(&ctx, &slice, &RunOptions::default()).unwrap();
+    let settled = kiln::run::read_state_file(&dir.path().join("slice/state.json"), None)
+        .unwrap()
+        .state;
+    let n = settled.particles.n_free;
+    let csv =
+        |copies| kiln::setup::packing::repeated_packing_csv(&slice, &settled, copies).unwrap();
+    std::fs::write(dir.path().join("one.csv"), csv(1)).unwrap();
+    std::fs::write(dir.path().join("two.csv"), csv(2)).unwrap();
+    assert_eq!(csv(2).lines().count(), 1 + 2 * n);
+    assert!(kiln::setup::packing::repeated_packing_csv(&slice, &settled, 0).is_err());
+    // A slice of 3 d has 3 wall rows, alternately shifted: its copies' walls would not line up.
+    let odd = scene_in(dir.path(), "odd.toml", &drum_text(""), "odd");
+    let refused = kiln::setup::packing::repeated_packing_csv(&odd, &settled, 2).unwrap_err();
+    assert!(refused.contains("3 rows"), "{refused}");
+
+    let once = scene_in(
+        dir.path(),
+        "once.toml",
+        &slice_text("file = \"one.csv\""),
+        "once",
+    );
+    let twice_text = drum_text("file = \"two.csv\"").replace("length_d = 3", "length_d = 8");
+    let twice = scene_in(dir.path(), "twice.toml", &twice_text, "twice");
+    for scene in [&once, &twice] {
+        run_scene(&ctx, scene, &RunOptions::default()).unwrap();
+    }
+    let end = |d: &str| {
+        kiln::run::read_state_file(&dir.path().join(d).join("state.json"), None)
+            .unwrap()
+            .state
+            .particles
+    };
+    let (a, b) = (end("once"), end("twice"));
+    assert_eq!(b.n_free, 2 * n);
+    let length = slice.container.periodic_length().unwrap();
+    let d = 2.0 * slice.max_radius();
+    let mut worst = 0.0f64;
+    for copy in 0..2 {
+        for i in 0..n {
+            let expected = a.position[i];
+            let got = b.position[copy * n + i];
+            // Axial distance on the slice's period (both copies wrap onto the slice).
+            let dz = (got.z - expected.z).rem_euclid(length);
+            let dz = dz.min(length - dz);
+            let miss =
+                ((got.x - expected.x).powi(2) + (got.y - expected.y).powi(2) + dz * dz).sqrt();
+            worst = worst.max(miss);
+        }
+    }
+    assert!(
+        worst < 1e-4 * d,
+        "the doubled bed left its slice's motion: worst miss {worst:e} m ({:.2e} d)",
+        worst / d
+    );
+    println!(
+        "worst miss {worst:e} m ({:.2e} d) over {n} particles x 2",
+        worst / d
+    );
+}
+
 #[test]
 fn a_collision_rig_starts_from_two_spheres_touching_at_rest() {
     let dir = tempfile::tempdir().unwrap();
@@ -143,6 +219,9 @@ fn a_collision_rig_starts_from_two_spheres_touching_at_rest() {
     let summary = run_scene(&ctx, &scene, &RunOptions::default()).unwrap();
     assert!(summary.complete);
     assert_eq!(summary.last.kinetic_translational, 0.0);
+    // A rig has no periodic axis to lay copies along.
+    let refused = kiln::setup::packing::repeated_packing_csv(&scene, &start, 2).unwrap_err();
+    assert!(refused.contains("no periodic axis"), "{refused}");
     let end = kiln::run::read_state_file(&dir.path().join("out/state.json"), None).unwrap();
     let gap = (end.state.particles.position[1] - end.state.particles.position[0]).length();
     assert!(
@@ -155,7 +234,7 @@ fn a_collision_rig_starts_from_two_spheres_touching_at_rest() {
 #[test]
 fn bad_packings_are_refused_with_row_and_reason() {
     let dir = tempfile::tempdir().unwrap();
-    let cases: [(&str, &str, &str); 9] = [
+    let cases: [(&str, &str, &str); 10] = [
         (
             "x,y,z,radius,species\n0,0,NaN,0.001,small\n",
             "row 2",
@@ -195,6 +274,11 @@ fn bad_packings_are_refused_with_row_and_reason() {
             "x,y,z,radius,species\n0,0,0.001,0.001,small\n0.001,0,0.001,0.001,small\n",
             "row 3",
             "overlaps row 2",
+        ),
+        (
+            "x,y,z,radius,species\n0,-0.0118,0.0012,0.001,small\n",
+            "row 2",
+            "overlaps the wall particle at",
         ),
         (
             "x,y,z,radius,species,colour\n0,0,0.001,0.001,small,red\n",

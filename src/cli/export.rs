@@ -11,6 +11,11 @@ pub struct ExportArgs {
     /// Write the free particles as packing CSV.
     #[arg(long)]
     pub csv: Option<PathBuf>,
+    /// Lay the bed N times end to end along the periodic axis in the CSV: the settled bed of a
+    /// drum N times as long (settle a short slice, then run the long drum with
+    /// `--set container.length_d=<N x its length_d> --set fill.file=<the CSV>`).
+    #[arg(long, value_name = "N", default_value_t = 1, requires = "csv")]
+    pub repeat_axial: usize,
     /// Write the free particles as VTK PolyData (and beside it the wall particles as
     /// <stem>_walls.vtp, the contacts as lines in <stem>_contacts.vtp).
     #[arg(long)]
@@ -26,14 +31,25 @@ pub fn export(args: ExportArgs) -> Result<(), Box<dyn std::error::Error>> {
     kiln::run::check_belongs(&args.state, &file, &scene)?;
     let p = &file.state.particles;
     if let Some(csv) = &args.csv {
-        std::fs::write(csv, kiln::setup::packing::packing_csv(&scene, &file.state))
-            .map_err(|e| format!("{}: {e}", csv.display()))?;
+        let text =
+            kiln::setup::packing::repeated_packing_csv(&scene, &file.state, args.repeat_axial)?;
+        std::fs::write(csv, text).map_err(|e| format!("{}: {e}", csv.display()))?;
         println!(
             "wrote {} ({} particles, step {})",
             csv.display(),
-            p.n_free,
+            p.n_free * args.repeat_axial,
             file.state.step
         );
+        if args.repeat_axial > 1 {
+            let length_d =
+                scene.container.periodic_length().unwrap_or(0.0) / (2.0 * scene.max_radius());
+            println!(
+                "the bed of a drum {} times as long: --set container.length_d={} --set fill.file={}",
+                args.repeat_axial,
+                length_d * args.repeat_axial as f64,
+                csv.display()
+            );
+        }
     }
     if let Some(vtp) = &args.vtk {
         use kiln::vtk::{write_particles, Part};

@@ -199,21 +199,7 @@ pub fn initial_particles(scene: &Scene) -> Result<Particles, FillError> {
         (None, c) if scene.fill.random => random_fill(scene, c, present_diameter(scene))?,
         (None, c) => lattice_fill(scene, c, present_diameter(scene))?,
     };
-    let walls = match scene.container {
-        Container::Tumbler {
-            shape,
-            diameter,
-            length,
-            ..
-        } => tumbler_wall(shape, diameter, length, r_max),
-        Container::Box {
-            width,
-            height,
-            length,
-            ..
-        } => box_wall(width, height, length, r_max),
-        Container::Hopper { .. } | Container::Collision { .. } => Vec::new(),
-    };
+    let walls = wall_centres(scene);
     let n_free = free.len();
     let mut radius: Vec<f64> = species
         .iter()
@@ -262,6 +248,27 @@ pub fn initial_particles(scene: &Scene) -> Result<Particles, FillError> {
         }
     }
     Ok(particles)
+}
+
+/// The centres of a container's wall particles (radius: the largest species'), container frame:
+/// tumblers and boxes are walled by particles, hoppers and rigs by planes.
+pub(super) fn wall_centres(scene: &Scene) -> Vec<DVec3> {
+    let r_max = scene.max_radius();
+    match scene.container {
+        Container::Tumbler {
+            shape,
+            diameter,
+            length,
+            ..
+        } => tumbler_wall(shape, diameter, length, r_max),
+        Container::Box {
+            width,
+            height,
+            length,
+            ..
+        } => box_wall(width, height, length, r_max),
+        Container::Hopper { .. } | Container::Collision { .. } => Vec::new(),
+    }
 }
 
 /// The cross-section's bounding box (z = 0) and the periodic length of a container that is

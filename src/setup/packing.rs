@@ -407,6 +407,7 @@ fn check_packing(
         }
     }
     let radius = |p: &PackedParticle| scene.species[p.species as usize].radius;
+    let walls = super::fill::wall_centres(scene);
     for (k, p) in particles.iter().enumerate() {
         let at = || Some(rows.name(k));
         let finite = p.position.is_finite()
@@ -444,8 +445,14 @@ fn check_packing(
             }
             _ => {}
         }
-        let r = radius(p);
-        if !super::fill::inside(&scene.container, p.position, r * (1.0 - MAX_IMPORT_OVERLAP)) {
+        // A wall of particles is checked below, particle by particle: a settled particle nests
+        // between wall particles, beyond the smooth outline by up to a fraction of its radius.
+        let margin = if walls.is_empty() {
+            radius(p) * (1.0 - MAX_IMPORT_OVERLAP)
+        } else {
+            0.0
+        };
+        if !super::fill::inside(&scene.container, p.position, margin) {
             return Err(refuse(
                 path,
                 at(),
@@ -471,48 +478,76 @@ fn check_packing(
             }
         }
     }
-    // Overlaps, through a hash of cells one largest diameter wide.
+    // Overlaps, with each other and with the wall particles, through a hash of cells at least
+    // one largest diameter wide (along a periodic axis the last cell takes the remainder, so
+    // that the cells close the period).
     let cell = 2.0 * scene.max_radius();
     let period = scene.container.periodic_length();
+    let nz = period.map(|l| ((l / cell).floor() as i64).max(1));
     let key = |x: DVec3| {
+        let z = (x.z / cell).floor() as i64;
         (
             (x.x / cell).floor() as i64,
             (x.y / cell).floor() as i64,
-            (x.z / cell).floor() as i64,
+            nz.map_or(z, |nz| z.clamp(0, nz - 1)),
         )
     };
+    let n = particles.len();
+    let centre = |k: usize| {
+        if k < n {
+            particles[k].position
+        } else {
+            walls[k - n]
+        }
+    };
+    let size = |k: usize| {
+        if k < n {
+            radius(&particles[k])
+        } else {
+            scene.max_radius()
+        }
+    };
+    let name = |k: usize| {
+        if k < n {
+            rows.name(k)
+        } else {
+            format!(
+                "the wall particle at ({:.6}, {:.6}, {:.6}) m",
+                walls[k - n].x,
+                walls[k - n].y,
+                walls[k - n].z
+            )
+        }
+    };
     let mut cells: HashMap<(i64, i64, i64), Vec<usize>> = HashMap::new();
-    for (k, p) in particles.iter().enumerate() {
-        cells.entry(key(p.position)).or_default().push(k);
+    for k in 0..n + walls.len() {
+        cells.entry(key(centre(k))).or_default().push(k);
     }
-    let nz = period.map(|l| (l / cell).floor() as i64);
-    for (k, p) in particles.iter().enumerate() {
-        let (cx, cy, cz) = key(p.position);
+    for k in 0..n {
+        let (cx, cy, cz) = key(centre(k));
         for dx in -1..=1 {
             for dy in -1..=1 {
                 for dz in -1..=1 {
-                    let mut z = cz + dz;
-                    if let Some(nz) = nz {
-                        z = z.rem_euclid(nz.max(1));
-                    }
+                    let z = nz.map_or(cz + dz, |nz| (cz + dz).rem_euclid(nz));
                     let Some(list) = cells.get(&(cx + dx, cy + dy, z)) else {
                         continue;
                     };
                     for &m in list.iter().filter(|&&m| m > k) {
-                        let q = &particles[m];
-                        let mut d = q.position - p.position;
+                        let mut d = centre(m) - centre(k);
                         if let Some(l) = period {
                             d.z -= l * (d.z / l).round();
                         }
-                        let (ri, rj) = (radius(p), radius(q));
+                        let (ri, rj) = (size(k), size(m));
                         let overlap = ri + rj - d.length();
                         if overlap > MAX_IMPORT_OVERLAP * ri.min(rj) {
+                            // Named at the later free particle, against the other one.
+                            let (at, other) = if m < n { (m, k) } else { (k, m) };
                             return Err(refuse(
                                 path,
-                                Some(rows.name(m)),
+                                Some(rows.name(at)),
                                 format!(
                                     "overlaps {} by {:.3} % of the smaller radius (at most {} % is accepted)",
-                                    rows.name(k),
+                                    name(other),
                                     100.0 * overlap / ri.min(rj),
                                     100.0 * MAX_IMPORT_OVERLAP
                                 ),
@@ -529,6 +564,39 @@ fn check_packing(
 /// The free particles of a state as packing CSV (every column; floats written shortest
 /// round-trip, so that reading the file back gives the same numbers bit for bit).
 pub fn packing_csv(scene: &Scene, state: &crate::state::SimState) -> String {
+    repeated_packing_csv(scene, state, 1).unwrap_or_default()
+}
+
+/// The free particles as packing CSV, the bed laid `copies` times end to end along the
+/// container's periodic axis: a bed settled in a short periodic slice becomes the settled bed of
+/// a drum `copies` times as long (by periodicity, each copy's neighbours across a seam are the
+/// slice's own periodic neighbours, so the long bed starts as settled as the slice ended). With
+/// one copy the positions are written as they are (the CSV reads back bit for bit); with more,
+/// each axial coordinate is first wrapped into the slice's period.
+pub fn repeated_packing_csv(
+    scene: &Scene,
+    state: &crate::state::SimState,
+    copies: usize,
+) -> Result<String, String> {
+    let period = match (copies, scene.container.periodic_length()) {
+        (0, _) => return Err("--repeat-axial must be at least 1".into()),
+        (1, _) => None,
+        (_, Some(length)) => Some(length),
+        (_, None) => {
+            return Err(
+                "this container has no periodic axis to repeat the bed along (tumblers, boxes and hoppers have one; collision rigs do not)"
+                    .into(),
+            )
+        }
+    };
+    if let (Some(length), Container::Tumbler { .. }) = (period, &scene.container) {
+        let rows = super::walls::tumbler_wall_rows(length, scene.max_radius());
+        if rows % 2 == 1 {
+            return Err(format!(
+                "the tumbler's wall has {rows} rows of particles along its axis, alternate rows shifted: with an odd count its copies' walls do not line up at the seams; settle a slice of an even length_d"
+            ));
+        }
+    }
     let p = &state.particles;
     let heated = !p.temperature.is_empty();
     let mut out = String::from("x,y,z,radius,species,vx,vy,vz,wx,wy,wz,qw,qx,qy,qz");
@@ -536,20 +604,25 @@ pub fn packing_csv(scene: &Scene, state: &crate::state::SimState) -> String {
         out.push_str(",temperature");
     }
     out.push('\n');
-    for i in 0..p.n_free {
-        let (x, v, w, q) = (p.position[i], p.velocity[i], p.omega[i], p.orientation[i]);
-        let species = scene
-            .species
-            .get(p.body[i] as usize)
-            .map_or_else(|| p.body[i].to_string(), |s| s.name.clone());
-        out.push_str(&format!(
-            "{:?},{:?},{:?},{:?},{species},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?}",
-            x.x, x.y, x.z, p.radius[i], v.x, v.y, v.z, w.x, w.y, w.z, q.w, q.x, q.y, q.z
-        ));
-        if heated {
-            out.push_str(&format!(",{:?}", p.temperature[i]));
+    for copy in 0..copies {
+        for i in 0..p.n_free {
+            let (mut x, v, w, q) = (p.position[i], p.velocity[i], p.omega[i], p.orientation[i]);
+            if let Some(length) = period {
+                x.z = x.z.rem_euclid(length) + copy as f64 * length;
+            }
+            let species = scene
+                .species
+                .get(p.body[i] as usize)
+                .map_or_else(|| p.body[i].to_string(), |s| s.name.clone());
+            out.push_str(&format!(
+                "{:?},{:?},{:?},{:?},{species},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?}",
+                x.x, x.y, x.z, p.radius[i], v.x, v.y, v.z, w.x, w.y, w.z, q.w, q.x, q.y, q.z
+            ));
+            if heated {
+                out.push_str(&format!(",{:?}", p.temperature[i]));
+            }
+            out.push('\n');
         }
-        out.push('\n');
     }
-    out
+    Ok(out)
 }

@@ -34,6 +34,12 @@ fn sample_outline(outline: impl Fn(f64) -> DVec3, spacing: f64) -> Vec<(DVec3, D
     out
 }
 
+/// Rows of wall particles along a tumbler's periodic axis (alternate rows are shifted by half a
+/// spacing, so only an even count repeats when tumblers are laid end to end).
+pub fn tumbler_wall_rows(length: f64, wall_radius: f64) -> usize {
+    (length / (2.0 * wall_radius)).round().max(1.0) as usize
+}
+
 /// Wall particle centres for a tumbler of the given cross-section, `n_rows` rows along z over
 /// `length`, alternate rows shifted by half a spacing.
 pub fn tumbler_wall(shape: Shape, diameter: f64, length: f64, wall_radius: f64) -> Vec<DVec3> {
@@ -60,7 +66,7 @@ pub fn tumbler_wall(shape: Shape, diameter: f64, length: f64, wall_radius: f64) 
     };
     let d = 2.0 * wall_radius;
     let ring = sample_outline(outline, d);
-    let n_rows = (length / d).round().max(1.0) as usize;
+    let n_rows = tumbler_wall_rows(length, wall_radius);
     let mut out = Vec::with_capacity(ring.len() * n_rows);
     for row in 0..n_rows {
         let z = (row as f64 + 0.5) * length / n_rows as f64;
