@@ -19,7 +19,7 @@
 # same: 5 sqrt(40 / D) rpm, 7.91 rpm at 16 d), so the bed rolls as the reference's does. On
 # lavapipe (2 cores) system b's two cases take about 25-30 minutes per revolution side by side
 # (760 000 steps of 1e-5 s), system e's about 40 (1.16 million steps of 6.5e-6 s); system f's
-# Janus case steps 3.5e-6 s (its light Janus particles), some 70 minutes a revolution.
+# Janus case steps 3.5e-6 s (its light Janus particles), some 80 minutes a revolution.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out=${1:-out/janus_studies}
