@@ -15,7 +15,9 @@ use crate::scene::{Container, Scene};
 
 /// Largest overlap of two imported particles, or of one with the container wall, as a fraction
 /// of the smaller radius: deeper overlaps start with forces far beyond any the run would build.
-pub const MAX_IMPORT_OVERLAP: f64 = 0.02;
+/// A deep settled bed of reduced-stiffness beads holds a few percent itself (the 120 d deep bed
+/// of `scripts/settled_drum.sh`: 2.3 %), and must read back.
+pub const MAX_IMPORT_OVERLAP: f64 = 0.05;
 /// Largest relative difference between an imported radius and its species' radius (a species
 /// has one radius; f32 round trips differ by about 6e-8).
 pub const RADIUS_TOLERANCE: f64 = 1e-5;
