@@ -8,7 +8,10 @@
 #   bash scripts/chapter6.sh [OUT] [extra kiln run arguments]
 #
 # OUT defaults to out/chapter6. Run it again after a kill or a reboot and every unfinished run
-# resumes from its last checkpoint; finished runs are kept. Environment:
+# resumes from its last checkpoint. A finished run's results (summary.json, the heating, mixing
+# and wall-contact CSVs, the run's closing lines, fig44.png) are copied to RESULTS (default
+# docs/chapter6, committed): the tables read them there, and a run kept there is done, so a
+# fresh clone goes on with the runs still missing. Environment:
 #   SET=minimal (default) circle and square, glass and aluminium, 5 and 18 rpm at fill 0.5, and
 #                the circle at fill 0.25 (10 runs); SET=table10 all five shapes (20 runs);
 #                SET=table8 the circle at fills 0.5, 0.37, 0.25 and 5, 10, 15 rpm (glass)
@@ -17,6 +20,7 @@
 #           aluminium 7.4e-5 m2/s with rho = 1000 kg/m3, c = 385 J/(kg K)): 0.304 and 28.5
 #   REVOLUTIONS=1.5 (default) revolutions after settling
 #   ONLY=text   only the runs whose name contains it (e.g. ONLY=square_al_18rpm)
+#   RESULTS=dir where finished runs are kept (default docs/chapter6)
 # On lavapipe a 50 d drum turns 1.5 revolutions at 5 rpm in about 1.5 hours (18 rpm: a third of
 # that): an overnight job for the minimal set; on a GPU, minutes.
 set -euo pipefail
@@ -26,11 +30,8 @@ shift || true
 set_name=${SET:-minimal}
 reading=${READING:-stated}
 revolutions=${REVOLUTIONS:-1.5}
-kiln=${KILN:-}
-if [ -z "$kiln" ]; then
-    cargo build --release --quiet
-    kiln=target/release/kiln
-fi
+results=${RESULTS:-docs/chapter6}
+source scripts/kiln_binary.sh
 case "$reading" in
     stated) k_glass=1.0 k_al=1000.0 ;;
     diffusivity) k_glass=0.30415 k_al=28.49 ;;
@@ -56,7 +57,15 @@ case "$set_name" in
     *) echo "SET=$set_name: expected minimal, table10 or table8" >&2; exit 2 ;;
 esac
 
-mkdir -p "$out"
+mkdir -p "$out" "$results"
+# A run is finished when it completed and turned the revolutions now asked for.
+finished() {
+    [ -f "$1" ] && python3 - "$1" "$revolutions" <<'EOF'
+import json, sys
+s = json.load(open(sys.argv[1]))
+sys.exit(0 if s["complete"] and (s["revolutions"] or 0) >= 0.999 * float(sys.argv[2]) else 1)
+EOF
+}
 for c in "${cases[@]}"; do
     read -r shape mat rpm fill <<<"$c"
     IFS=: read -r kind diameter aspect <<<"${size[$shape]}"
@@ -64,45 +73,84 @@ for c in "${cases[@]}"; do
     name="${shape}_${mat}_${rpm}rpm_f${fill}_${reading}"
     case "$name" in *"${ONLY:-}"*) ;; *) continue ;; esac
     dir="$out/$name"
-    if [ -f "$dir/summary.json" ] && grep -q '"complete": true' "$dir/summary.json"; then
+    kept="$results/$name"
+    if finished "$kept/summary.json"; then
         continue
     fi
-    resume=()
-    if [ -f "$dir/checkpoint.json" ] || [ -f "$dir/state.json" ]; then resume=(--resume); fi
-    extra=()
-    [ "$aspect" != "-" ] && extra+=(--set "container.aspect=$aspect")
-    echo "== $name"
-    "$kiln" run scenarios/drum_heated.toml --output "$dir" "${resume[@]}" \
-        --set "name=$name" --set "container.shape=$kind" --set "container.diameter_d=$diameter" \
-        --set "container.rpm=$rpm" --set "fill.level=$fill" --set "material.glass.conductivity=$k" \
-        --set "time.revolutions=$revolutions" \
-        "${extra[@]}" "$@" | tee "$dir.log"
-    # Fig. 44's panels of half-filled runs: Poincaré section | temperature | depth average.
-    if [ "$fill" = 0.5 ]; then
-        "$kiln" poincare --state "$dir/state.json" --out "$dir/fig44.png" || true
+    # A run OUT already holds finished is kept below without running it again.
+    if ! finished "$dir/summary.json"; then
+        resume=()
+        if [ -f "$dir/checkpoint.json" ] || [ -f "$dir/state.json" ]; then resume=(--resume); fi
+        extra=()
+        [ "$aspect" != "-" ] && extra+=(--set "container.aspect=$aspect")
+        echo "== $name"
+        "$kiln" run scenarios/drum_heated.toml --output "$dir" "${resume[@]}" \
+            --set "name=$name" --set "container.shape=$kind" --set "container.diameter_d=$diameter" \
+            --set "container.rpm=$rpm" --set "fill.level=$fill" --set "material.glass.conductivity=$k" \
+            --set "time.revolutions=$revolutions" \
+            "${extra[@]}" "$@" | tee "$dir.log"
+        # Fig. 44's panels of half-filled runs: Poincaré section | temperature | depth average.
+        if [ "$fill" = 0.5 ]; then
+            "$kiln" poincare --state "$dir/state.json" --out "$dir/fig44.png" || true
+        fi
+    fi
+    if finished "$dir/summary.json"; then
+        mkdir -p "$kept"
+        for f in summary.json heating.csv mixing.csv wall_contacts.csv fig44.png; do
+            if [ -f "$dir/$f" ]; then cp "$dir/$f" "$kept/"; fi
+        done
+        sed -n '/^done:/,$p' "$dir.log" > "$kept/run.txt"
     fi
 done
 
-python3 - "$out" "$reading" <<'EOF'
-import json, pathlib, sys
-out, reading = pathlib.Path(sys.argv[1]), sys.argv[2]
+python3 - "$results" "$reading" <<'EOF'
+import json, pathlib, re, sys
+results, reading = pathlib.Path(sys.argv[1]), sys.argv[2]
+# The reference's values: Table 10 (h_T [W/m2K], Pe; fill 0.5), Table 11 (k_mix [1/s], fill
+# 0.5, 5 and 18 rpm) and Table 8 (k_mix of the glass circle over fills and 5-15 rpm; its
+# fill-0.5 row, 1.1e-3 at 5 rpm, disagrees with Table 11's 2.7e-4 for the same drum).
+TABLE10 = {
+    "circle": {("glass", 5): (116, 3), ("glass", 18): (135, 16), ("al", 5): (230, 0.037), ("al", 18): (295, 0.17)},
+    "square": {("glass", 5): (118, 6), ("glass", 18): (142, 23), ("al", 5): (238, 0.068), ("al", 18): (297, 0.24)},
+    "ellipse0.5": {("glass", 5): (110, 10), ("glass", 18): (123, 18), ("al", 5): (239, 0.103), ("al", 18): (253, 0.20)},
+    "ellipse0.6": {("glass", 5): (112, 9), ("glass", 18): (130, 17), ("al", 5): (225, 0.095), ("al", 18): (264, 0.18)},
+    "ellipse0.7": {("glass", 5): (113, 6), ("glass", 18): (133, 24), ("al", 5): (240, 0.068), ("al", 18): (302, 0.26)},
+}
+TABLE11 = {"circle": {5: 2.7e-4, 18: 1.2e-3}, "square": {5: 4.0e-4, 18: 1.4e-3},
+           "ellipse0.5": {5: 6.0e-4, 18: 1.2e-3}, "ellipse0.6": {5: 5.7e-4, 18: 1.1e-3},
+           "ellipse0.7": {5: 4.1e-4, 18: 1.7e-3}}
+TABLE8 = {"0.37": {5: 0.029, 10: 0.050, 15: 0.060}, "0.25": {5: 0.073, 10: 0.15, 15: 0.18}}
 rows = {}
-for f in sorted(out.glob("*/summary.json")):
-    s = json.loads(f.read_text())
+for f in sorted(results.glob("*/summary.json")):
     shape, mat, rpm, fill, rd = f.parent.name.rsplit("_", 4)
     if rd != reading:
         continue
-    rows[(shape, mat, rpm.removesuffix("rpm"), fill.removeprefix("f"))] = s
+    s = json.loads(f.read_text())
+    contact = s.get("wall_contact_mean_s")
+    if contact is None:  # summaries from before the field: the run's closing lines
+        run = f.parent / "run.txt"
+        m = re.search(r"mean duration ([0-9.eE+-]+) s", run.read_text() if run.exists() else "")
+        contact = float(m.group(1)) if m else None
+    rows[(shape, mat, int(rpm.removesuffix("rpm")), fill.removeprefix("f"))] = (s, contact)
 def num(v, fmt):
     return format(v, fmt) if isinstance(v, (int, float)) else "-"
-lines = [f"chapter 6, k read as {reading}: kiln's values (the reference's Table 10 / Table 8 beside them in docs)",
-         "", "shape        material  rpm  fill   h_T [W/m2K]  R2     k_mix [1/s]  Pe      Nu      revolutions  wall [h]"]
-for (shape, mat, rpm, fill), s in sorted(rows.items()):
-    turned = s["revolutions"] or 0.0
-    lines.append(f"{shape:<12} {mat:<9} {rpm:>3}  {fill:<5}  {num(s['h_t'], '11.1f')}  {num(s['h_t_r_squared'], '.3f')}  "
-                 f"{num(s['k_mix'], '11.2e')}  {num(s['peclet'], '6.3g')}  {num(s['nusselt'], '6.3g')}  "
-                 f"{turned:11.2f}  {s['wall_s'] / 3600:8.2f}{'' if s['complete'] else '  (unfinished)'}")
+lines = [f"Chapter 6, k read as {reading}: kiln beside the reference (ref.: Table 10 for h_T and Pe, "
+         "Table 11 for k_mix at fill 0.5, Table 8 at other fills; - where it gives none).", "",
+         "| shape | material | rpm | fill | h_T [W/m2K] | ref. | R2 | k_mix [1/s] | ref. | Pe | ref. "
+         "| Nu | wall contact [ms] | revolutions | wall [h] |",
+         "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+for (shape, mat, rpm, fill), (s, contact) in sorted(rows.items()):
+    h_ref, pe_ref = TABLE10.get(shape, {}).get((mat, rpm), (None, None)) if fill == "0.5" else (None, None)
+    if fill == "0.5":
+        k_ref = TABLE11.get(shape, {}).get(rpm)
+    else:
+        k_ref = TABLE8.get(fill, {}).get(rpm) if shape == "circle" and mat == "glass" else None
+    lines.append(f"| {shape} | {mat} | {rpm} | {fill} | {num(s['h_t'], '.1f')} | {num(h_ref, 'g')} | "
+                 f"{num(s['h_t_r_squared'], '.3f')} | {num(s['k_mix'], '.2e')} | {num(k_ref, '.1e')} | "
+                 f"{num(s['peclet'], '.3g')} | {num(pe_ref, 'g')} | {num(s['nusselt'], '.3g')} | "
+                 f"{num(contact * 1e3 if contact else None, '.2f')} | {(s['revolutions'] or 0.0):.2f} | "
+                 f"{s['wall_s'] / 3600:.2f}{'' if s['complete'] else ' (unfinished)'} |")
 text = "\n".join(lines) + "\n"
-(out / f"table_{reading}.txt").write_text(text)
+(results / f"table_{reading}.md").write_text(text)
 print(text, end="")
 EOF

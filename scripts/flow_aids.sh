@@ -12,11 +12,7 @@ cd "$(dirname "$0")/.."
 out=${1:-out/flow_aids}
 shift || true
 # KILN: a kiln binary to use instead of building this checkout.
-kiln=${KILN:-}
-if [ -z "$kiln" ]; then
-    cargo build --release --quiet
-    kiln=target/release/kiln
-fi
+source scripts/kiln_binary.sh
 mkdir -p "$out"
 
 run() { # name scenario [--set ...]

@@ -27,11 +27,7 @@ systems=${SYSTEMS:-b e}
 revolutions=${REVOLUTIONS:-2}
 diameter=${DIAMETER_D:-16}
 length=${LENGTH_D:-3}
-kiln=${KILN:-}
-if [ -z "$kiln" ]; then
-    cargo build --release --quiet
-    kiln=target/release/kiln
-fi
+source scripts/kiln_binary.sh
 rpm=$(python3 -c "print(round(5 * (40 / $diameter) ** 0.5, 2))")
 sets=(--set "container.diameter_d=$diameter" --set "container.length_d=$length"
       --set "container.rpm=$rpm" --set "time.revolutions=$revolutions"

@@ -24,11 +24,7 @@ slice=${SLICE_D:-4}
 copies=${COPIES:-10}
 settle_steps=${SETTLE_STEPS:-20000}
 steps=${STEPS:-300}
-kiln=${KILN:-}
-if [ -z "$kiln" ]; then
-    cargo build --release --quiet
-    kiln=target/release/kiln
-fi
+source scripts/kiln_binary.sh
 scenario=scenarios/drum_peer_d40.toml
 dt=1e-5 # the scenario's
 seconds() { python3 -c "print($1 * $dt)"; }

@@ -128,10 +128,7 @@ pub fn prediction(scene: &Scene) -> Option<String> {
 /// A finished case's measured mixing: the asymptotic IS from its summary.json and the IS
 /// curve (revolutions, IS) from its mixing.csv.
 pub fn measured(folder: &Path) -> (Option<f64>, Vec<(f64, f64)>) {
-    let asymptotic = std::fs::read_to_string(folder.join(crate::run::SUMMARY_FILE))
-        .ok()
-        .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
-        .and_then(|j| j["asymptotic_is"].as_f64());
+    let asymptotic = crate::run::Observables::read(folder).and_then(|o| o.asymptotic_is);
     let curve = std::fs::read_to_string(folder.join("mixing.csv"))
         .map(|t| {
             t.lines()

@@ -56,12 +56,7 @@ pub fn continuing(
 /// as the scene now asks (a study or sweep run again with more revolutions goes on from its
 /// states), or ended early because a hopper's flow stopped.
 pub fn finished(scene: &kiln::scene::Scene) -> bool {
-    std::fs::read_to_string(scene.output.join(kiln::run::SUMMARY_FILE))
-        .ok()
-        .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
-        .is_some_and(|j| {
-            j["complete"] == serde_json::Value::Bool(true)
-                && (j["steps"].as_u64() >= Some(scene.time.total_steps)
-                    || j["flow_stopped_s"].is_number())
-        })
+    kiln::run::Observables::read(&scene.output).is_some_and(|o| {
+        o.complete && (o.steps >= scene.time.total_steps || o.flow_stopped_s.is_some())
+    })
 }

@@ -480,7 +480,13 @@ fn annotate(
             title.push_str(&format!("  {turned:.2} rev"));
         }
     }
-    text::draw_text(img, 8, 6, 2, [0, 0, 0], &title);
+    // A long scene name in a small panel drops to the small font rather than run off it.
+    let scale = if text::text_width(&title, 2) + 16 <= img.width() {
+        2
+    } else {
+        1
+    };
+    text::draw_text(img, 8, 6, scale, [0, 0, 0], &title);
     let x = view_w as i64 + 12;
     let mut y = TITLE_BAND as i64 + 10;
     match opts.coloring {

@@ -1,7 +1,7 @@
 //! `summary.json`: the end-of-run observables of one run in one small file that scripts,
 //! spreadsheets and sweep collectors read (the reference's tables are made of these numbers).
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use super::RunSummary;
 use crate::scene::Scene;
@@ -10,7 +10,7 @@ use crate::scene::Scene;
 pub const SUMMARY_FILE: &str = "summary.json";
 
 /// The numbers a run ends with; absent where the scene has no such analysis.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Observables {
     pub scene: String,
     pub complete: bool,
@@ -33,6 +33,10 @@ pub struct Observables {
     pub asymptotic_is: Option<f64>,
     pub peclet: Option<f64>,
     pub nusselt: Option<f64>,
+    /// Heated scenes: mean and median duration [s] of the wall–particle contacts that ended
+    /// (the reference's Fig. 42 sets h_T against it).
+    pub wall_contact_mean_s: Option<f64>,
+    pub wall_contact_median_s: Option<f64>,
     /// Dynamic angle of repose [degrees]: mean and standard deviation over its window.
     pub dynamic_angle_deg: Option<f64>,
     pub dynamic_angle_sd_deg: Option<f64>,
@@ -76,6 +80,8 @@ impl Observables {
             asymptotic_is: mixing.and_then(|m| m.asymptotic_is.map(|a| a.0)),
             peclet: mixing.and_then(|m| m.peclet),
             nusselt: mixing.and_then(|m| m.nusselt),
+            wall_contact_mean_s: s.wall_contacts.as_ref().map(|c| c.mean),
+            wall_contact_median_s: s.wall_contacts.as_ref().map(|c| c.median),
             dynamic_angle_deg: s.repose.as_ref().map(|r| r.mean_deg),
             dynamic_angle_sd_deg: s.repose.as_ref().map(|r| r.std_deg),
             static_angle_deg: s
@@ -95,5 +101,12 @@ impl Observables {
                 }
             }),
         }
+    }
+
+    /// The observables of an earlier run in `folder`, if it wrote a readable summary (files
+    /// from before a field existed read it as absent).
+    pub fn read(folder: &std::path::Path) -> Option<Observables> {
+        let text = std::fs::read_to_string(folder.join(SUMMARY_FILE)).ok()?;
+        serde_json::from_str(&text).ok()
     }
 }

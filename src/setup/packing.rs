@@ -566,7 +566,7 @@ fn check_packing(
 /// The free particles of a state as packing CSV (every column; floats written shortest
 /// round-trip, so that reading the file back gives the same numbers bit for bit).
 pub fn packing_csv(scene: &Scene, state: &crate::state::SimState) -> String {
-    repeated_packing_csv(scene, state, 1).unwrap_or_default()
+    laid_csv(scene, state, 1, None)
 }
 
 /// The free particles as packing CSV, the bed laid `copies` times end to end along the
@@ -599,6 +599,17 @@ pub fn repeated_packing_csv(
             ));
         }
     }
+    Ok(laid_csv(scene, state, copies, period))
+}
+
+/// The CSV of `copies` copies of the free particles, each axial coordinate wrapped into
+/// `period` and shifted by a period per copy (`None`: one copy, positions as they are).
+fn laid_csv(
+    scene: &Scene,
+    state: &crate::state::SimState,
+    copies: usize,
+    period: Option<f64>,
+) -> String {
     let p = &state.particles;
     let heated = !p.temperature.is_empty();
     let mut out = String::from("x,y,z,radius,species,vx,vy,vz,wx,wy,wz,qw,qx,qy,qz");
@@ -626,5 +637,5 @@ pub fn repeated_packing_csv(
             out.push('\n');
         }
     }
-    Ok(out)
+    out
 }
