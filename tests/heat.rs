@@ -532,3 +532,67 @@ fn heated_drum_on_the_gpu_heats_like_the_cpu_reference() {
     // bed-average rise agrees to a few per cent rather than to round-off.
     assert!((g / c - 1.0).abs() < 0.05, "GPU rise {g} K vs CPU {c} K");
 }
+
+#[test]
+fn peclet_numbers_reproduce_table_10_from_table_11() {
+    use kiln::analysis::heating::{characteristic_length, peclet};
+    use kiln::scene::{Container, Shape};
+    // Table 11: each shape's size (4 mm beads) and k_mix at 5 and 18 rpm [1/s]; Table 10: Pe of
+    // glass (α_T = 7.9e-7 m²/s) and aluminium (7.4e-5) at 5 and 18 rpm, as section 6.1.4
+    // quotes the diffusivities. Other readings of eq. 6.2 miss every entry by far: λ the
+    // diameter by 4×, 1/t_mix = 2π k_mix by 6.3×.
+    let d = 0.004;
+    let rows = [
+        (
+            Shape::Circle,
+            50.0,
+            [2.7e-4, 1.2e-3],
+            [3.0, 16.0, 0.037, 0.17],
+        ),
+        (
+            Shape::Square,
+            50.0,
+            [4.0e-4, 1.4e-3],
+            [6.0, 23.0, 0.068, 0.24],
+        ),
+        (
+            Shape::Ellipse { aspect: 0.5 },
+            80.0,
+            [6.0e-4, 1.2e-3],
+            [10.0, 18.0, 0.103, 0.20],
+        ),
+        (
+            Shape::Ellipse { aspect: 0.6 },
+            72.0,
+            [5.7e-4, 1.1e-3],
+            [9.0, 17.0, 0.095, 0.18],
+        ),
+        (
+            Shape::Ellipse { aspect: 0.7 },
+            66.0,
+            [4.1e-4, 1.7e-3],
+            [6.0, 24.0, 0.068, 0.26],
+        ),
+    ];
+    for (shape, size_d, k_mix, pe) in rows {
+        let drum = Container::Tumbler {
+            shape,
+            diameter: size_d * d,
+            length: 4.0 * d,
+            omega: 1.0,
+            wall_material: 0,
+        };
+        let lambda = characteristic_length(&drum).unwrap();
+        for (i, alpha) in [7.9e-7, 7.4e-5].into_iter().enumerate() {
+            for (j, k) in k_mix.into_iter().enumerate() {
+                let (ours, table) = (peclet(k, alpha, lambda), pe[2 * i + j]);
+                // Table 11 prints k_mix to two digits and lists one per shape and rate (each
+                // material's run measured its own), Table 10 prints Pe to one to three: 15 %.
+                assert!(
+                    (ours / table - 1.0).abs() < 0.15,
+                    "{shape:?} {size_d} d, alpha {alpha}, k_mix {k}: Pe {ours} against {table}"
+                );
+            }
+        }
+    }
+}

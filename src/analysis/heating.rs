@@ -125,6 +125,32 @@ pub fn wetted_wall_area(container: &Container, fill: f64) -> Option<f64> {
     Some(perimeter_below * length)
 }
 
+/// Characteristic length λ of eq. 6.2 for a tumbler [m]: the radius of the circle of the same
+/// cross-section, √(A/π). The reference calls λ the drum's equivalent diameter, but its
+/// Table 10 Péclet numbers are those of this radius (with Table 11's k_mix and the quoted
+/// diffusivities all 20 agree within 14 %; with the diameter they would be 4× larger).
+pub fn characteristic_length(container: &Container) -> Option<f64> {
+    let Container::Tumbler {
+        shape, diameter, ..
+    } = *container
+    else {
+        return None;
+    };
+    let area = match shape {
+        Shape::Circle => std::f64::consts::PI * diameter * diameter / 4.0,
+        Shape::Square => diameter * diameter,
+        Shape::Ellipse { aspect } => std::f64::consts::PI * aspect * diameter * diameter / 4.0,
+    };
+    Some((area / std::f64::consts::PI).sqrt())
+}
+
+/// Péclet number of eq. 6.2, Pe = (1/t_mix) / (α_T/λ²), with 1/t_mix the mixing rate k_mix
+/// of eq. 6.1 [1/s], α_T the bed's thermal diffusivity [m²/s] and λ from
+/// `characteristic_length` [m]: the reading that reproduces the reference's Table 10.
+pub fn peclet(k_mix: f64, diffusivity: f64, lambda: f64) -> f64 {
+    k_mix * lambda * lambda / diffusivity
+}
+
 /// h_T [W/(m² K)] from the heating curve's slope [1/s], the bed's heat capacity [J/K] and the
 /// wetted wall area [m²] (eq. 6.3).
 pub fn apparent_heat_transfer_coefficient(

@@ -20,9 +20,9 @@ pub struct MixingSummary {
     /// The asymptotic IS as the reference reports it: the mean over the last half revolution
     /// (over the rotating part when that is shorter): (IS, samples averaged, from time [s]).
     pub asymptotic_is: Option<(f64, usize, f64)>,
-    /// Heated scenes: Péclet number 2π k_mix λ² / α_T (eq. 6.2) with λ the drum's equal-area
-    /// diameter and α_T = k_s / (ρ_s c) (the bed's ε cancels), and Nusselt number h_T λ / k_bed
-    /// with k_bed = k_s (1 − ε).
+    /// Heated scenes: Péclet number k_mix λ² / α_T (eq. 6.2, `analysis::heating::peclet`) with
+    /// λ the drum's equal-area radius and α_T = k_s / (ρ_s c) (the bed's ε cancels), and
+    /// Nusselt number h_T λ / k_bed with k_bed = k_s (1 − ε).
     pub peclet: Option<f64>,
     pub nusselt: Option<f64>,
     pub path: PathBuf,
@@ -543,26 +543,12 @@ pub(super) fn mixing_summary(
         source: std::io::Error::other(e),
     })?;
     let (mut peclet, mut nusselt) = (None, None);
-    if let (
-        true,
-        Some(_),
-        crate::scene::Container::Tumbler {
-            shape, diameter, ..
-        },
-    ) = (decays, &scene.heat, &scene.container)
-    {
+    let lambda = crate::analysis::heating::characteristic_length(&scene.container);
+    if let (true, Some(_), Some(lambda)) = (decays, &scene.heat, lambda) {
         let m = &scene.materials[scene.species[0].material];
         if let (Some(k), Some(c)) = (m.conductivity, m.heat_capacity) {
-            let area = match shape {
-                crate::scene::Shape::Circle => std::f64::consts::PI * diameter * diameter / 4.0,
-                crate::scene::Shape::Square => diameter * diameter,
-                crate::scene::Shape::Ellipse { aspect } => {
-                    std::f64::consts::PI * aspect * diameter * diameter / 4.0
-                }
-            };
-            let lambda = (4.0 * area / std::f64::consts::PI).sqrt();
             let alpha = k / (m.density * c);
-            peclet = Some(std::f64::consts::TAU * k_mix * lambda * lambda / alpha);
+            peclet = Some(crate::analysis::heating::peclet(k_mix, alpha, lambda));
             nusselt = heating.map(|h| h.h_t * lambda / (k * scene.fill.packing));
         }
     }
