@@ -86,6 +86,19 @@ fn stopped_and_resumed_run_equals_straight_run() {
         std::fs::read(straight.join("state.json")).unwrap(),
         std::fs::read(split.join("state.json")).unwrap()
     );
+    // Resumed once more at its end the run is only analysed again (as by a newer kiln): its
+    // summary stays as it was, wall time and throughput of the steps it ran included.
+    let before = kiln::run::Observables::read(&split).unwrap();
+    run_scene(
+        &ctx,
+        &tiny_drum(&split),
+        &RunOptions {
+            resume: Some(Resume::File(split.join("state.json"))),
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    assert_eq!(kiln::run::Observables::read(&split).unwrap(), before);
 }
 
 /// An open box (its bed's top sets no grid bound any more) with a tilted planar wall: a run

@@ -486,13 +486,21 @@ impl<'c> SceneRun<'c> {
                 .collect(),
         };
         let path = scene.output.join(SUMMARY_FILE);
-        let json =
-            serde_json::to_string_pretty(&Observables::of(&scene, &summary)).map_err(|e| {
-                RunError::Io {
-                    path: path.clone(),
-                    source: std::io::Error::other(e),
-                }
-            })?;
+        let mut observables = Observables::of(&scene, &summary);
+        // A session that found the run already at its end only analysed it again (a newer kiln
+        // on an old run): the run's own wall time and throughput stay those of its last steps.
+        if summary.steps == summary.first_step {
+            if let Some(earlier) =
+                Observables::read(&scene.output).filter(|o| o.steps == summary.steps)
+            {
+                observables.wall_s = earlier.wall_s;
+                observables.particle_steps_per_s = earlier.particle_steps_per_s;
+            }
+        }
+        let json = serde_json::to_string_pretty(&observables).map_err(|e| RunError::Io {
+            path: path.clone(),
+            source: std::io::Error::other(e),
+        })?;
         std::fs::write(&path, json + "\n").map_err(io_err(&path))?;
         Ok(summary)
     }
