@@ -77,29 +77,29 @@ for c in "${cases[@]}"; do
     if finished "$kept/summary.json"; then
         continue
     fi
-    # A run OUT already holds finished is kept below without running it again.
-    if ! finished "$dir/summary.json"; then
-        resume=()
-        if [ -f "$dir/checkpoint.json" ] || [ -f "$dir/state.json" ]; then resume=(--resume); fi
-        extra=()
-        [ "$aspect" != "-" ] && extra+=(--set "container.aspect=$aspect")
-        echo "== $name"
-        "$kiln" run scenarios/drum_heated.toml --output "$dir" "${resume[@]}" \
-            --set "name=$name" --set "container.shape=$kind" --set "container.diameter_d=$diameter" \
-            --set "container.rpm=$rpm" --set "fill.level=$fill" --set "material.glass.conductivity=$k" \
-            --set "time.revolutions=$revolutions" \
-            "${extra[@]}" "$@" | tee "$dir.log"
-        # Fig. 44's panels of half-filled runs: Poincaré section | temperature | depth average.
-        if [ "$fill" = 0.5 ]; then
-            "$kiln" poincare --state "$dir/state.json" --out "$dir/fig44.png" || true
-        fi
+    # A run OUT already holds finished (by an older kiln) is only analysed again by this one.
+    resume=()
+    if [ -f "$dir/checkpoint.json" ] || [ -f "$dir/state.json" ]; then resume=(--resume); fi
+    extra=()
+    [ "$aspect" != "-" ] && extra+=(--set "container.aspect=$aspect")
+    echo "== $name"
+    "$kiln" run scenarios/drum_heated.toml --output "$dir" "${resume[@]}" \
+        --set "name=$name" --set "container.shape=$kind" --set "container.diameter_d=$diameter" \
+        --set "container.rpm=$rpm" --set "fill.level=$fill" --set "material.glass.conductivity=$k" \
+        --set "time.revolutions=$revolutions" \
+        "${extra[@]}" "$@" | tee -a "$dir.log"
+    # Fig. 44's panels of half-filled runs: Poincaré section | temperature | depth average.
+    if [ "$fill" = 0.5 ]; then
+        "$kiln" poincare --state "$dir/state.json" --out "$dir/fig44.png" || true
     fi
     if finished "$dir/summary.json"; then
         mkdir -p "$kept"
         for f in summary.json heating.csv mixing.csv wall_contacts.csv fig44.png; do
             if [ -f "$dir/$f" ]; then cp "$dir/$f" "$kept/"; fi
         done
-        sed -n '/^done:/,$p' "$dir.log" > "$kept/run.txt"
+        # The closing lines of the last session (an analysis-only one reports 0 s of wall).
+        awk '/^done:/ { last = "" } { last = last $0 "\n" } END { printf "%s", last }' \
+            "$dir.log" > "$kept/run.txt"
     fi
 done
 

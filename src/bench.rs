@@ -285,6 +285,7 @@ pub fn bench_render(ctx: &GpuContext) -> Result<(), Box<dyn std::error::Error>> 
         slice_thickness: None,
         field_map: false,
         temperature_scale: crate::render::TemperatureScale::Bed,
+        scaled_top: 1.0,
     };
     let start = Instant::now();
     let renderer = crate::render::Renderer::new(ctx);

@@ -42,6 +42,10 @@ pub struct PoincareArgs {
     /// axial images show a rolling bed (its dynamic angle of repose) [degrees].
     #[arg(long, default_value_t = 0.0)]
     pub tilt: f64,
+    /// With --state: the (T − T0)/(TW − T0) at the top of both thermal panels' colour bar, in
+    /// (0, 1]; below 1 a bed that has barely warmed shows its pattern.
+    #[arg(long, default_value_t = 1.0, requires = "state")]
+    pub scaled_top: f64,
     /// Output PNG (the CSV is written beside it).
     #[arg(long, default_value = "poincare.png")]
     pub out: PathBuf,
@@ -94,6 +98,13 @@ fn shape_of(args: &PoincareArgs) -> Result<Shape, String> {
 }
 
 pub fn poincare(args: PoincareArgs) -> Result<(), Box<dyn std::error::Error>> {
+    if !(args.scaled_top > 0.0 && args.scaled_top <= 1.0) {
+        return Err(format!(
+            "--scaled-top {}: expected a scaled temperature in (0, 1] (1: the wall temperature)",
+            args.scaled_top
+        )
+        .into());
+    }
     if let Some(state) = &args.state {
         return panels(&args, state);
     }
@@ -189,6 +200,7 @@ fn panels(args: &PoincareArgs, path: &std::path::Path) -> Result<(), Box<dyn std
         height,
         coloring: Coloring::Temperature,
         temperature_scale: TemperatureScale::Walls,
+        scaled_top: args.scaled_top,
         ..RenderOptions::default()
     };
     let ctx = kiln::gpu::GpuContext::new()?;

@@ -75,6 +75,7 @@ pub fn render(args: RenderArgs) -> Result<(), Box<dyn std::error::Error>> {
         slice_thickness: slice.map(|s| s * 2.0 * scene.max_radius()),
         field_map,
         temperature_scale: temperature_scale.parse()?,
+        scaled_top: 1.0,
     };
     if opts.temperature_scale == kiln::render::TemperatureScale::Walls
         && scene

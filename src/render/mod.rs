@@ -347,7 +347,8 @@ pub fn temperature_range(scene: &Scene, state: &SimState, opts: &RenderOptions) 
     if let (TemperatureScale::Walls, Some(h)) = (opts.temperature_scale, &scene.heat) {
         if let Some(tw) = h.wall_temperature {
             let t0 = h.initial_temperature;
-            return (t0.min(tw), t0.max(tw).max(t0.min(tw) + 1e-6));
+            let top = t0 + opts.scaled_top * (tw - t0);
+            return (t0.min(top), t0.max(top).max(t0.min(top) + 1e-6));
         }
     }
     let p = &state.particles;
@@ -537,7 +538,8 @@ fn annotate(
             };
             let walls = opts.temperature_scale == TemperatureScale::Walls;
             let labels = if walls {
-                ["0".to_owned(), "0.5".to_owned(), "1".to_owned()]
+                let top = opts.scaled_top;
+                ["0".to_owned(), format!("{}", 0.5 * top), format!("{top}")]
             } else {
                 [
                     format!("{lo:.digits$}"),

@@ -93,6 +93,9 @@ pub struct RenderOptions {
     pub field_map: bool,
     /// The temperature colouring's range.
     pub temperature_scale: TemperatureScale,
+    /// With the walls' scale: the (T − T0)/(TW − T0) at the top of the colour bar, in (0, 1]
+    /// (1: the wall temperature; lower to see the pattern of a bed that has barely warmed).
+    pub scaled_top: f64,
 }
 
 impl Default for RenderOptions {
@@ -107,6 +110,7 @@ impl Default for RenderOptions {
             slice_thickness: None,
             field_map: false,
             temperature_scale: TemperatureScale::Bed,
+            scaled_top: 1.0,
         }
     }
 }

@@ -61,6 +61,7 @@ impl Checker<'_> {
                 })?,
                 None => defaults.temperature_scale,
             },
+            scaled_top: defaults.scaled_top,
         };
         if options.field_map && options.view != crate::scene::output::View::Axial {
             return Err(self.bad(
