@@ -54,6 +54,7 @@ fn render(state: &SimState, coloring: Coloring) -> RgbaImage {
         slice_thickness: None,
         field_map: false,
         temperature_scale: kiln::render::TemperatureScale::Bed,
+        scaled_top: 1.0,
     };
     Renderer::new(&ctx)
         .render(&ctx, &two_species_scene(), state, &opts)
@@ -189,6 +190,7 @@ fn hot_particle_on_a_cold_bed_shows_the_hot_end_of_the_colour_map() {
         slice_thickness: None,
         field_map: false,
         temperature_scale: kiln::render::TemperatureScale::Bed,
+        scaled_top: 1.0,
     };
     let img = Renderer::new(&ctx)
         .render(&ctx, &scene, &state, &opts)
@@ -221,6 +223,7 @@ fn field_map_shows_the_hot_particle_in_its_cell() {
         slice_thickness: None,
         field_map: true,
         temperature_scale: kiln::render::TemperatureScale::Bed,
+        scaled_top: 1.0,
     };
     let img = Renderer::new(&ctx)
         .render(&ctx, &scene, &state, &opts)
@@ -276,6 +279,7 @@ fn a_slice_keeps_only_the_particles_within_it() {
         slice_thickness: None,
         field_map: false,
         temperature_scale: kiln::render::TemperatureScale::Bed,
+        scaled_top: 1.0,
     };
     let all = renderer
         .render(&ctx, &two_species_scene(), &state, &opts)
@@ -389,12 +393,13 @@ fn the_walls_temperature_scale_spans_t0_to_tw_whatever_the_bed() {
     let mut state = pair_state([DQuat::IDENTITY; 2], [DVec3::ZERO; 2]);
     state.particles.temperature = vec![310.0, 320.0];
     let ctx = common::gpu();
-    let image = |scale| {
+    let image = |scale, scaled_top| {
         let opts = RenderOptions {
             width: W,
             height: H,
             coloring: Coloring::Temperature,
             temperature_scale: scale,
+            scaled_top,
             ..Default::default()
         };
         Renderer::new(&ctx)
@@ -402,11 +407,17 @@ fn the_walls_temperature_scale_spans_t0_to_tw_whatever_the_bed() {
             .unwrap()
     };
     use kiln::render::TemperatureScale;
-    let bed = sphere_centre_pixel(&image(TemperatureScale::Bed), true, 0);
-    let walls = sphere_centre_pixel(&image(TemperatureScale::Walls), true, 0);
+    let bed = sphere_centre_pixel(&image(TemperatureScale::Bed, 1.0), true, 0);
+    let walls = sphere_centre_pixel(&image(TemperatureScale::Walls, 1.0), true, 0);
+    // The walls' scale topped at 0.2 puts 320 K, the hotter particle, at the top.
+    let topped = sphere_centre_pixel(&image(TemperatureScale::Walls, 0.2), true, 0);
     // Viridis: yellow (high red and green) at the top, dark purple-blue near the bottom.
     assert!(bed[0] > 150 && bed[1] > 150, "bed scale: {bed:?}");
     assert!(walls[0] < 120 && walls[1] < 120, "walls scale: {walls:?}");
+    assert!(
+        topped[0] > 150 && topped[1] > 150,
+        "walls scale to 0.2: {topped:?}"
+    );
 }
 
 #[test]
