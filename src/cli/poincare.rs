@@ -98,13 +98,7 @@ fn shape_of(args: &PoincareArgs) -> Result<Shape, String> {
 }
 
 pub fn poincare(args: PoincareArgs) -> Result<(), Box<dyn std::error::Error>> {
-    if !(args.scaled_top > 0.0 && args.scaled_top <= 1.0) {
-        return Err(format!(
-            "--scaled-top {}: expected a scaled temperature in (0, 1] (1: the wall temperature)",
-            args.scaled_top
-        )
-        .into());
-    }
+    kiln::scene::output::check_scaled_top("--scaled-top", args.scaled_top)?;
     if let Some(state) = &args.state {
         return panels(&args, state);
     }

@@ -33,6 +33,9 @@ pub struct RenderArgs {
     /// Temperature colour bar: bed (its own range) | walls (T0 to TW, dimensionless).
     #[arg(long, default_value = "bed")]
     pub temperature_scale: String,
+    /// With the walls' scale: the (T − T0)/(TW − T0) at the top of the colour bar, in (0, 1].
+    #[arg(long, default_value_t = 1.0)]
+    pub scaled_top: f64,
 }
 
 pub fn render(args: RenderArgs) -> Result<(), Box<dyn std::error::Error>> {
@@ -46,7 +49,12 @@ pub fn render(args: RenderArgs) -> Result<(), Box<dyn std::error::Error>> {
         slice,
         field_map,
         temperature_scale,
+        scaled_top,
     } = args;
+    kiln::scene::output::check_scaled_top("--scaled-top", scaled_top)?;
+    if scaled_top != 1.0 && temperature_scale != "walls" {
+        return Err("--scaled-top tops the walls' scale: add --temperature-scale walls".into());
+    }
     let file = kiln::run::read_state_file(&state, None)?;
     if file.scenario.is_empty() {
         return Err(format!(
@@ -75,7 +83,7 @@ pub fn render(args: RenderArgs) -> Result<(), Box<dyn std::error::Error>> {
         slice_thickness: slice.map(|s| s * 2.0 * scene.max_radius()),
         field_map,
         temperature_scale: temperature_scale.parse()?,
-        scaled_top: 1.0,
+        scaled_top,
     };
     if opts.temperature_scale == kiln::render::TemperatureScale::Walls
         && scene

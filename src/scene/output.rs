@@ -98,6 +98,17 @@ pub struct RenderOptions {
     pub scaled_top: f64,
 }
 
+/// Refuses a top of the walls' scale outside (0, 1], naming the option.
+pub fn check_scaled_top(option: &str, top: f64) -> Result<(), String> {
+    if top > 0.0 && top <= 1.0 {
+        Ok(())
+    } else {
+        Err(format!(
+            "{option} {top}: expected a scaled temperature (T - T0)/(TW - T0) in (0, 1] (1: the wall temperature)"
+        ))
+    }
+}
+
 impl Default for RenderOptions {
     /// 1280 × 960 (4:3 fits a drum cross-section and its legend), species, axial, walls shown.
     fn default() -> Self {
