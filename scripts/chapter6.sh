@@ -104,7 +104,7 @@ for c in "${cases[@]}"; do
 done
 
 python3 - "$results" "$reading" <<'EOF'
-import json, pathlib, re, sys
+import json, pathlib, sys
 results, reading = pathlib.Path(sys.argv[1]), sys.argv[2]
 # The reference's values: Table 10 (h_T [W/m2K], Pe; fill 0.5), Table 11 (k_mix [1/s], fill
 # 0.5, 5 and 18 rpm) and Table 8 (k_mix of the glass circle over fills and 5-15 rpm; its
@@ -125,13 +125,7 @@ for f in sorted(results.glob("*/summary.json")):
     shape, mat, rpm, fill, rd = f.parent.name.rsplit("_", 4)
     if rd != reading:
         continue
-    s = json.loads(f.read_text())
-    contact = s.get("wall_contact_mean_s")
-    if contact is None:  # summaries from before the field: the run's closing lines
-        run = f.parent / "run.txt"
-        m = re.search(r"mean duration ([0-9.eE+-]+) s", run.read_text() if run.exists() else "")
-        contact = float(m.group(1)) if m else None
-    rows[(shape, mat, int(rpm.removesuffix("rpm")), fill.removeprefix("f"))] = (s, contact)
+    rows[(shape, mat, int(rpm.removesuffix("rpm")), fill.removeprefix("f"))] = json.loads(f.read_text())
 def num(v, fmt):
     return format(v, fmt) if isinstance(v, (int, float)) else "-"
 lines = [f"Chapter 6, k read as {reading}: kiln beside the reference (ref.: Table 10 for h_T and Pe, "
@@ -139,7 +133,8 @@ lines = [f"Chapter 6, k read as {reading}: kiln beside the reference (ref.: Tabl
          "| shape | material | rpm | fill | h_T [W/m2K] | ref. | R2 | k_mix [1/s] | ref. | Pe | ref. "
          "| Nu | wall contact [ms] | revolutions | wall [h] |",
          "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
-for (shape, mat, rpm, fill), (s, contact) in sorted(rows.items()):
+for (shape, mat, rpm, fill), s in sorted(rows.items()):
+    contact = s["wall_contact_mean_s"]
     h_ref, pe_ref = TABLE10.get(shape, {}).get((mat, rpm), (None, None)) if fill == "0.5" else (None, None)
     if fill == "0.5":
         k_ref = TABLE11.get(shape, {}).get(rpm)

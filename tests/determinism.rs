@@ -62,23 +62,24 @@ fn stopped_and_resumed_run_equals_straight_run() {
         !saved.state.contacts.is_empty(),
         "the stopped state should carry contact histories"
     );
-    let resumed = run_scene(
-        &ctx,
-        &tiny_drum(&split),
-        &RunOptions {
-            resume: Some(Resume::File(split.join("state.json"))),
-            ..Default::default()
-        },
-    )
-    .unwrap();
+    let resume = || {
+        run_scene(
+            &ctx,
+            &tiny_drum(&split),
+            &RunOptions {
+                resume: Some(Resume::File(split.join("state.json"))),
+                ..Default::default()
+            },
+        )
+        .unwrap()
+    };
+    let resumed = resume();
     assert!(resumed.complete);
     // Its throughput is over the steps it ran, not the run's whole length.
     assert_eq!(resumed.first_step, k);
-    let summary: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(split.join("summary.json")).unwrap())
-            .unwrap();
+    let summary = kiln::run::Observables::read(&split).unwrap();
     let rate = resumed.particles as f64 * (resumed.steps - k) as f64 / resumed.wall_seconds;
-    assert_eq!(summary["particle_steps_per_s"].as_f64(), Some(rate));
+    assert_eq!(summary.particle_steps_per_s, rate);
     let a = std::fs::read_to_string(straight.join("stats.csv")).unwrap();
     let b = std::fs::read_to_string(split.join("stats.csv")).unwrap();
     assert_eq!(a, b, "resumed statistics differ from the straight run");
@@ -88,17 +89,8 @@ fn stopped_and_resumed_run_equals_straight_run() {
     );
     // Resumed once more at its end the run is only analysed again (as by a newer kiln): its
     // summary stays as it was, wall time and throughput of the steps it ran included.
-    let before = kiln::run::Observables::read(&split).unwrap();
-    run_scene(
-        &ctx,
-        &tiny_drum(&split),
-        &RunOptions {
-            resume: Some(Resume::File(split.join("state.json"))),
-            ..Default::default()
-        },
-    )
-    .unwrap();
-    assert_eq!(kiln::run::Observables::read(&split).unwrap(), before);
+    resume();
+    assert_eq!(kiln::run::Observables::read(&split).unwrap(), summary);
 }
 
 /// An open box (its bed's top sets no grid bound any more) with a tilted planar wall: a run

@@ -136,12 +136,7 @@ pub fn characteristic_length(container: &Container) -> Option<f64> {
     else {
         return None;
     };
-    let area = match shape {
-        Shape::Circle => std::f64::consts::PI * diameter * diameter / 4.0,
-        Shape::Square => diameter * diameter,
-        Shape::Ellipse { aspect } => std::f64::consts::PI * aspect * diameter * diameter / 4.0,
-    };
-    Some((area / std::f64::consts::PI).sqrt())
+    Some((shape.area(diameter) / std::f64::consts::PI).sqrt())
 }
 
 /// Péclet number of eq. 6.2, Pe = (1/t_mix) / (α_T/λ²), with 1/t_mix the mixing rate k_mix

@@ -52,9 +52,6 @@ pub fn render(args: RenderArgs) -> Result<(), Box<dyn std::error::Error>> {
         scaled_top,
     } = args;
     kiln::scene::output::check_scaled_top("--scaled-top", scaled_top)?;
-    if scaled_top != 1.0 && temperature_scale != "walls" {
-        return Err("--scaled-top tops the walls' scale: add --temperature-scale walls".into());
-    }
     let file = kiln::run::read_state_file(&state, None)?;
     if file.scenario.is_empty() {
         return Err(format!(
@@ -92,6 +89,9 @@ pub fn render(args: RenderArgs) -> Result<(), Box<dyn std::error::Error>> {
             .is_none_or(|h| h.wall_temperature.is_none())
     {
         return Err("--temperature-scale walls: this run held no wall at a temperature (heat.wall_temperature); use bed".into());
+    }
+    if opts.scaled_top != 1.0 && opts.temperature_scale != kiln::render::TemperatureScale::Walls {
+        return Err("--scaled-top tops the walls' scale: add --temperature-scale walls".into());
     }
     if opts.field_map && opts.view != kiln::render::View::Axial {
         return Err("--field-map draws a cross-section: use --view axial".into());

@@ -64,6 +64,18 @@ pub enum Shape {
     },
 }
 
+impl Shape {
+    /// Area of the cross-section whose widest extent (diameter, side or major axis) is
+    /// `diameter` [m²].
+    pub fn area(self, diameter: f64) -> f64 {
+        match self {
+            Shape::Circle => std::f64::consts::PI * diameter * diameter / 4.0,
+            Shape::Square => diameter * diameter,
+            Shape::Ellipse { aspect } => std::f64::consts::PI * aspect * diameter * diameter / 4.0,
+        }
+    }
+}
+
 /// The container and its motion.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Container {

@@ -60,16 +60,7 @@ fn container_volume(container: &Container) -> f64 {
             diameter,
             length,
             ..
-        } => {
-            let area = match shape {
-                Shape::Circle => std::f64::consts::PI * diameter * diameter / 4.0,
-                Shape::Square => diameter * diameter,
-                Shape::Ellipse { aspect } => {
-                    std::f64::consts::PI * aspect * diameter * diameter / 4.0
-                }
-            };
-            area * length
-        }
+        } => shape.area(diameter) * length,
         Container::Box {
             width,
             height,
