@@ -130,9 +130,9 @@ def num(v, fmt):
     return format(v, fmt) if isinstance(v, (int, float)) else "-"
 lines = [f"Chapter 6, k read as {reading}: kiln beside the reference (ref.: Table 10 for h_T and Pe, "
          "Table 11 for k_mix at fill 0.5, Table 8 at other fills; - where it gives none).", "",
-         "| shape | material | rpm | fill | h_T [W/m2K] | ref. | R2 | k_mix [1/s] | ref. | Pe | ref. "
-         "| Nu | wall contact [ms] | revolutions | wall [h] |",
-         "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+         "| shape | material | rpm | fill | h_T [W/m2K] | ref. | R2 | wall cond. [W/m2K] | k_mix [1/s] "
+         "| ref. | Pe | ref. | Nu | wall contact [ms] | revolutions | wall [h] |",
+         "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
 for (shape, mat, rpm, fill), s in sorted(rows.items()):
     contact = s["wall_contact_mean_s"]
     h_ref, pe_ref = TABLE10.get(shape, {}).get((mat, rpm), (None, None)) if fill == "0.5" else (None, None)
@@ -141,7 +141,8 @@ for (shape, mat, rpm, fill), s in sorted(rows.items()):
     else:
         k_ref = TABLE8.get(fill, {}).get(rpm) if shape == "circle" and mat == "glass" else None
     lines.append(f"| {shape} | {mat} | {rpm} | {fill} | {num(s['h_t'], '.1f')} | {num(h_ref, 'g')} | "
-                 f"{num(s['h_t_r_squared'], '.3f')} | {num(s['k_mix'], '.2e')} | {num(k_ref, '.1e')} | "
+                 f"{num(s['h_t_r_squared'], '.3f')} | {num(s.get('wall_conductance'), '.3g')} | "
+                 f"{num(s['k_mix'], '.2e')} | {num(k_ref, '.1e')} | "
                  f"{num(s['peclet'], '.3g')} | {num(pe_ref, 'g')} | {num(s['nusselt'], '.3g')} | "
                  f"{num(contact * 1e3 if contact else None, '.2f')} | {(s['revolutions'] or 0.0):.2f} | "
                  f"{s['wall_s'] / 3600:.2f}{'' if s['complete'] else ' (unfinished)'} |")

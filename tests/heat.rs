@@ -144,6 +144,15 @@ fn static_column_between_hot_and_cold_walls_reaches_the_series_profile() {
         let expected =
             [r_wall, r_wall + r_bed, r_wall + 2.0 * r_bed].map(|r| 400.0 - 100.0 * r / total);
         let mut cpu = CpuSimulation::new(&scene, &state);
+        cpu.advance_to(1);
+        // The wall's conductance counts the two wall contacts, each ratio Hc, and not the two
+        // between free particles (the overlaps have not moved: exact to rounding).
+        let wall = 2.0 * ratio * contact_conductance(1.0e-6);
+        assert!(
+            (cpu.wall_conductance() / wall - 1.0).abs() < 1e-9,
+            "ratio {ratio}: wall conductance {} vs {wall}",
+            cpu.wall_conductance()
+        );
         cpu.advance_to(40_000);
         let t = cpu.state().particles.temperature.clone();
         for k in 0..3 {

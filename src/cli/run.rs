@@ -119,6 +119,10 @@ pub fn run(args: RunArgs) -> Result<ExitCode, Box<dyn std::error::Error>> {
             h.final_mean_temperature, h.h_t, h.fit.slope, h.fit.r_squared, h.fit.points, h.path.display()
         );
         poor_fit("h_T", "log heating curve", &h.fit);
+        println!(
+            "            wall contacts' conductance at the end: {:.3} W/(m2 K) (sum of Hc over the wetted wall area; h_T near it: the wall limits the heating)",
+            h.wall_conductance
+        );
     }
     for pvd in &s.vtk {
         println!("vtk:        {} (open in ParaView)", pvd.display());

@@ -8,7 +8,7 @@ use glam::{DQuat, DVec3};
 
 use crate::laws::janus::{contact_faces, face_axis, touching_face};
 use crate::laws::plane::plane_contact;
-use crate::laws::{contact_force, ContactGeometry, ContactHistory};
+use crate::laws::{contact_force, ContactGeometry, ContactHistory, ContactOutput};
 use crate::materials::Face;
 use crate::model::Model;
 use crate::scene::Scene;
@@ -34,6 +34,18 @@ pub struct PairRecord {
     pub overlap: f64,
     pub force: DVec3,
     pub contact_radius: f64,
+}
+
+/// One pair's contact over a step, as `CpuSimulation::step` applies it.
+struct PairEvaluation {
+    overlap: f64,
+    /// Lever arms from i's and j's centres to the contact point [m].
+    lever_i: f64,
+    lever_j: f64,
+    /// Hc of eq. 2.33 [W/K] at the step's contact radius.
+    conductance: f64,
+    output: ContactOutput,
+    history: ContactHistory,
 }
 
 impl CpuSimulation {
@@ -82,6 +94,70 @@ impl CpuSimulation {
         d
     }
 
+    /// The contact law over one step for pair i < j with its history before the step, or
+    /// `None` when the two are apart and were apart.
+    fn evaluate_pair(
+        &self,
+        i: usize,
+        j: usize,
+        old: Option<ContactHistory>,
+    ) -> Option<PairEvaluation> {
+        let p = &self.state.particles;
+        let d = self.minimum_image(p.position[j] - p.position[i]);
+        let dist = d.length();
+        let overlap = p.radius[i] + p.radius[j] - dist;
+        if overlap <= 0.0 && old.is_none() {
+            return None;
+        }
+        let nrm = d / dist;
+        let lever_i = p.radius[i] - 0.5 * overlap;
+        let lever_j = p.radius[j] - 0.5 * overlap;
+        let u_i = p.velocity[i] + p.omega[i].cross(nrm * lever_i);
+        let u_j = p.velocity[j] + p.omega[j].cross(-nrm * lever_j);
+        let r_star = p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]);
+        let geo = ContactGeometry {
+            normal: nrm,
+            overlap,
+            r_star,
+            relative_velocity: u_i - u_j,
+        };
+        let table = &self.model.pairs;
+        let (bi, bj) = (p.body[i] as usize, p.body[j] as usize);
+        let mut history = old.unwrap_or_default();
+        history.faces = contact_faces(
+            old.is_some(),
+            history.faces,
+            touching_face(table.is_janus(bi), face_axis(p.orientation[i]), nrm),
+            touching_face(table.is_janus(bj), face_axis(p.orientation[j]), -nrm),
+        );
+        let pair = table.face_pair(
+            table.face(bi, history.faces[0]),
+            table.face(bj, history.faces[1]),
+        );
+        let (output, history) = contact_force(&geo, pair, &history, self.scene.time.dt);
+        Some(PairEvaluation {
+            overlap,
+            lever_i,
+            lever_j,
+            conductance: crate::laws::contact::contact_conductance(pair, output.contact_radius),
+            output,
+            history,
+        })
+    }
+
+    /// Σ Hc (eq. 2.33) over the open contacts of free particles with wall particles [W/K]: the
+    /// conductance the wall offers the bed, through the contact radii the laws give this step.
+    pub fn wall_conductance(&self) -> f64 {
+        let n_free = self.state.particles.n_free as u32;
+        self.history
+            .iter()
+            .filter(|((_, j), _)| *j >= n_free)
+            .filter_map(|(&(i, j), &h)| self.evaluate_pair(i as usize, j as usize, Some(h)))
+            .filter(|e| e.output.open)
+            .map(|e| e.conductance)
+            .sum()
+    }
+
     /// Takes one step; returns the record of pair (0, 1) (useful for two-particle rigs).
     pub fn step(&mut self) -> PairRecord {
         let p = &self.state.particles;
@@ -96,69 +172,40 @@ impl CpuSimulation {
         let (mut contacts, mut deepest) = (0u64, 0.0f64);
         for i in 0..n_free {
             for j in i + 1..n {
-                let d = self.minimum_image(p.position[j] - p.position[i]);
-                let dist = d.length();
-                let overlap = p.radius[i] + p.radius[j] - dist;
                 let key = (i as u32, j as u32);
                 let old = self.history.get(&key).copied();
-                if overlap <= 0.0 && old.is_none() {
+                let Some(e) = self.evaluate_pair(i, j, old) else {
                     continue;
-                }
-                let nrm = d / dist;
-                let lever_i = p.radius[i] - 0.5 * overlap;
-                let lever_j = p.radius[j] - 0.5 * overlap;
-                let u_i = p.velocity[i] + p.omega[i].cross(nrm * lever_i);
-                let u_j = p.velocity[j] + p.omega[j].cross(-nrm * lever_j);
-                let r_star = p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]);
-                let geo = ContactGeometry {
-                    normal: nrm,
-                    overlap,
-                    r_star,
-                    relative_velocity: u_i - u_j,
                 };
-                let table = &self.model.pairs;
-                let (bi, bj) = (p.body[i] as usize, p.body[j] as usize);
-                let mut history = old.unwrap_or_default();
-                history.faces = contact_faces(
-                    old.is_some(),
-                    history.faces,
-                    touching_face(table.is_janus(bi), face_axis(p.orientation[i]), nrm),
-                    touching_face(table.is_janus(bj), face_axis(p.orientation[j]), -nrm),
-                );
-                let pair = table.face_pair(
-                    table.face(bi, history.faces[0]),
-                    table.face(bj, history.faces[1]),
-                );
-                let (out, hist) = contact_force(&geo, pair, &history, dt);
+                let out = e.output;
                 if out.open {
-                    self.history.insert(key, hist);
+                    self.history.insert(key, e.history);
                     contacts += 1;
-                    deepest = deepest.max(overlap);
+                    deepest = deepest.max(e.overlap);
                 } else {
                     self.history.remove(&key);
                 }
                 if i == 0 && j == 1 {
                     record = PairRecord {
-                        overlap,
+                        overlap: e.overlap,
                         force: out.force,
                         contact_radius: out.contact_radius,
                     };
                 }
                 force[i] += out.force;
-                torque[i] += out.torque_per_lever * lever_i;
+                torque[i] += out.torque_per_lever * e.lever_i;
                 if j < n_free {
                     force[j] -= out.force;
-                    torque[j] += out.torque_per_lever * lever_j;
+                    torque[j] += out.torque_per_lever * e.lever_j;
                 }
                 if heated && out.open {
                     // Eq. 2.33.
-                    let hc = crate::laws::contact::contact_conductance(pair, out.contact_radius);
-                    let q = hc * (p.temperature[j] - p.temperature[i]);
+                    let q = e.conductance * (p.temperature[j] - p.temperature[i]);
                     heat[i] += q;
-                    conductance_sum[i] += hc;
+                    conductance_sum[i] += e.conductance;
                     if j < n_free {
                         heat[j] -= q;
-                        conductance_sum[j] += hc;
+                        conductance_sum[j] += e.conductance;
                     }
                 }
             }

@@ -27,6 +27,9 @@ pub struct Observables {
     /// Apparent heat transfer coefficient h_T [W/(m² K)] (eq. 6.3) and its fit's R².
     pub h_t: Option<f64>,
     pub h_t_r_squared: Option<f64>,
+    /// Σ Hc of the final state's wall contacts over the wetted wall area [W/(m² K)]: the
+    /// bound h_T meets when the wall contacts limit the heating.
+    pub wall_conductance: Option<f64>,
     /// Mixing rate k_mix [1/s] (eq. 6.1), the final and asymptotic IS (eq. 2.43).
     pub k_mix: Option<f64>,
     pub intensity_of_segregation: Option<f64>,
@@ -75,6 +78,7 @@ impl Observables {
             },
             h_t: s.heating.as_ref().map(|h| h.h_t),
             h_t_r_squared: s.heating.as_ref().map(|h| h.fit.r_squared),
+            wall_conductance: s.heating.as_ref().map(|h| h.wall_conductance),
             k_mix: mixing.map(|m| m.k_mix),
             intensity_of_segregation: mixing.map(|m| m.last.intensity_of_segregation),
             asymptotic_is: mixing.and_then(|m| m.asymptotic_is.map(|a| a.0)),

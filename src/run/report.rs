@@ -304,6 +304,10 @@ pub struct HeatingSummary {
     pub fit: crate::analysis::heating::LineFit,
     /// Mean bed temperature at the end [K].
     pub final_mean_temperature: f64,
+    /// Σ Hc of the final state's open free–wall contacts over the wetted wall area
+    /// [W/(m² K)]: h_T's bound when the particles at the wall are near the bed's mean
+    /// temperature, reached when the wall contacts limit the heating.
+    pub wall_conductance: f64,
     /// Where the curve was written.
     pub path: PathBuf,
 }
@@ -361,6 +365,7 @@ pub(super) fn wall_contacts(
 pub(super) fn heating_summary(
     scene: &Scene,
     initial: &SimState,
+    last: &SimState,
     rows: &[(f64, f64)],
     path: &Path,
 ) -> Result<Option<HeatingSummary>, RunError> {
@@ -438,6 +443,7 @@ pub(super) fn heating_summary(
         h_t: apparent_heat_transfer_coefficient(fit.slope, capacity, area),
         fit,
         final_mean_temperature,
+        wall_conductance: crate::cpu::CpuSimulation::new(scene, last).wall_conductance() / area,
         path: path.to_owned(),
     }))
 }

@@ -403,6 +403,7 @@ impl<'c> SceneRun<'c> {
         let heating = report::heating_summary(
             &scene,
             &self.initial,
+            &file.state,
             &record.temperatures,
             &scene.output.join("heating.csv"),
         )?;
