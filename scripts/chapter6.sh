@@ -145,7 +145,7 @@ for (shape, mat, rpm, fill), s in sorted(rows.items()):
                  f"{num(s['k_mix'], '.2e')} | {num(k_ref, '.1e')} | "
                  f"{num(s['peclet'], '.3g')} | {num(pe_ref, 'g')} | {num(s['nusselt'], '.3g')} | "
                  f"{num(contact * 1e3 if contact else None, '.2f')} | {(s['revolutions'] or 0.0):.2f} | "
-                 f"{s['wall_s'] / 3600:.2f}{'' if s['complete'] else ' (unfinished)'} |")
+                 f"{(s.get('run_wall_s') or s['wall_s']) / 3600:.2f}{'' if s['complete'] else ' (unfinished)'} |")
 text = "\n".join(lines) + "\n"
 (results / f"table_{reading}.md").write_text(text)
 print(text, end="")

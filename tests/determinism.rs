@@ -80,6 +80,16 @@ fn stopped_and_resumed_run_equals_straight_run() {
     let summary = kiln::run::Observables::read(&split).unwrap();
     let rate = resumed.particles as f64 * (resumed.steps - k) as f64 / resumed.wall_seconds;
     assert_eq!(summary.particle_steps_per_s, rate);
+    // The whole run's wall time adds the sessions (wall_time.csv keeps them to the ms).
+    assert_eq!(first.run_wall_seconds, Some(first.wall_seconds));
+    let total = resumed.run_wall_seconds.unwrap();
+    assert!(
+        (total - (first.wall_seconds + resumed.wall_seconds)).abs() < 1e-3,
+        "run wall time {total} s, sessions {} + {} s",
+        first.wall_seconds,
+        resumed.wall_seconds
+    );
+    assert_eq!(summary.run_wall_s, Some(total));
     let a = std::fs::read_to_string(straight.join("stats.csv")).unwrap();
     let b = std::fs::read_to_string(split.join("stats.csv")).unwrap();
     assert_eq!(a, b, "resumed statistics differ from the straight run");

@@ -10,7 +10,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 
 use kiln::gpu::GpuContext;
-use kiln::run::{run_scene, seconds, Resume, RunOptions};
+use kiln::run::{clock, run_scene, seconds, Resume, RunOptions};
 
 /// Exit status of a run stopped by a signal (EX_TEMPFAIL: "try again later").
 pub const INTERRUPTED: u8 = 75;
@@ -88,7 +88,7 @@ pub fn run(args: RunArgs) -> Result<ExitCode, Box<dyn std::error::Error>> {
     if let Some(from) = &s.resumed_from {
         eprintln!("kiln: resumed from {}", from.display());
     }
-    // Over the steps run now (a resumed run's earlier sessions are not in the wall time).
+    // Over the steps run now (the whole run's wall time follows on a resumed run).
     let rate = s.particles as f64 * (s.steps - s.first_step) as f64 / s.wall_seconds.max(1e-9);
     println!(
         "{}: {} steps ({} s simulated), {} particles, {:.1} s wall, {:.3e} particle-steps/s, {} list rebuilds{}",
@@ -101,6 +101,12 @@ pub fn run(args: RunArgs) -> Result<ExitCode, Box<dyn std::error::Error>> {
         s.rebuilds,
         if s.skin_violations > 0 { format!(", WARNING {} skin violations", s.skin_violations) } else { String::new() }
     );
+    if let (Some(_), Some(total)) = (&s.resumed_from, s.run_wall_seconds) {
+        println!(
+            "            the whole run, over its sessions: {} wall (wall_time.csv)",
+            clock(total)
+        );
+    }
     println!(
         "statistics: {}\nstate:      {}",
         s.stats_path.display(),

@@ -8,6 +8,7 @@
 //! * `<series>_<step>.vtp` and `<series>.pvd` — VTK series of `[[output.vtk]]` (ParaView);
 //! * heated tumblers: `heating.csv` and `heating.png`, the log heating curve and its fit;
 //! * `checkpoint.json` — the state every checkpoint interval (in the checkpoint folder);
+//! * `wall_time.csv` — the run's wall time at each state written, across resumed sessions;
 //! * `state.json` — the state file ([`StateFile`]) at the end of the run and when it is
 //!   interrupted. Both are written atomically and carry the [`RunRecord`], so the end-of-run
 //!   analyses of a resumed run cover the whole run.
@@ -26,6 +27,7 @@ mod progress;
 mod record;
 mod replicas;
 mod report;
+mod run_time;
 mod session;
 mod state_file;
 mod stats_log;
@@ -40,6 +42,7 @@ pub use report::{
     fitted_surface, flow_stopped, heap_range, surface_snapshot, CollisionRecorder, HeatingSummary,
     HopperSummary, MixingSummary, ReposeSummary, FLOW_STOPPED, FLOW_WINDOW,
 };
+pub use run_time::WALL_TIME_FILE;
 pub use session::RunView;
 use session::{ReplicaStates, ReplicaView, SceneRun};
 pub use state_file::{check_belongs, read_state_file, write_state_file, StateFile, STATE_FORMAT};
@@ -121,7 +124,11 @@ pub struct RunSummary {
     /// The state file the run continued from.
     pub resumed_from: Option<PathBuf>,
     pub last: Stats,
+    /// Wall seconds of this session's stepping.
     pub wall_seconds: f64,
+    /// Wall seconds of the whole run, this session and the ones it resumed from
+    /// (`wall_time.csv`); None where the resumed state's time is not recorded.
+    pub run_wall_seconds: Option<f64>,
     pub particles: usize,
     pub rebuilds: u64,
     pub skin_violations: u64,

@@ -17,9 +17,12 @@ pub struct Observables {
     pub steps: u64,
     /// Simulated time [s].
     pub simulated_s: f64,
-    /// Wall-clock seconds of the run's last session (a resumed run's earlier sessions are
-    /// not counted), and its throughput over the steps of that session.
+    /// Wall-clock seconds of the run's last session, and its throughput over the steps of
+    /// that session.
     pub wall_s: f64,
+    /// Wall-clock seconds of the whole run, over every session that ran it (`wall_time.csv`;
+    /// null where a resumed state's earlier time is not recorded).
+    pub run_wall_s: Option<f64>,
     pub particles: usize,
     pub particle_steps_per_s: f64,
     /// Rotating tumblers: revolutions turned after settling.
@@ -67,6 +70,7 @@ impl Observables {
             steps: s.steps,
             simulated_s: s.steps as f64 * scene.time.dt,
             wall_s: s.wall_seconds,
+            run_wall_s: s.run_wall_seconds,
             particles: s.particles,
             particle_steps_per_s: s.particles as f64 * (s.steps - s.first_step) as f64
                 / s.wall_seconds.max(1e-9),

@@ -10,8 +10,8 @@ use std::path::PathBuf;
 
 use super::{
     checkpoint, checkpoint_path, io_err, latest_state, progress::Position, read_state_file, report,
-    stats_log, vtk_series, write_state_file, Observables, Resume, RunError, RunOptions, RunRecord,
-    RunSummary, StateFile, CSV_HEADER, STATE_FILE, STATE_FORMAT, SUMMARY_FILE,
+    run_time, stats_log, vtk_series, write_state_file, Observables, Resume, RunError, RunOptions,
+    RunRecord, RunSummary, StateFile, CSV_HEADER, STATE_FILE, STATE_FORMAT, SUMMARY_FILE,
 };
 use crate::gpu::{GpuContext, GpuSimulation, ListCounters, StepError};
 use crate::scene::{Container, Scene};
@@ -120,6 +120,7 @@ pub struct SceneRun<'c> {
     frames: Vec<(u64, usize)>,
     images_written: Vec<PathBuf>,
     checkpoints: checkpoint::CheckpointClock,
+    run_time: run_time::RunTime,
     last: Stats,
     /// The binary pair whose mixing is sampled (tumblers with two plain species or more).
     mixing_pair: Option<(u32, u32)>,
@@ -173,6 +174,8 @@ impl<'c> SceneRun<'c> {
             resumed_from.as_ref().map(|_| initial.step),
         )?;
         let first_step = initial.step;
+        let run_time =
+            run_time::RunTime::open(&scene.output, resumed_from.as_ref().map(|_| first_step))?;
         let due = |st: u64| st > first_step || (st == 0 && first_step == 0);
         // (step, series) of every snapshot still ahead, in step order.
         let schedule = |series: &mut dyn Iterator<Item = &[u64]>| {
@@ -222,6 +225,7 @@ impl<'c> SceneRun<'c> {
             frames,
             images_written: Vec::new(),
             checkpoints: checkpoint::CheckpointClock::new(scene, first_step),
+            run_time,
             last: Stats::default(),
             mixing_pair,
             mixing_every: (t.total_steps / t.stats_every / 200).max(1),
@@ -263,6 +267,7 @@ impl<'c> SceneRun<'c> {
 
     /// The snapshots due at the first step (before anything is simulated).
     pub fn begin(&mut self, view: &dyn RunView) -> Result<(), RunError> {
+        self.run_time.start();
         self.snapshots(view)
     }
 
@@ -313,6 +318,7 @@ impl<'c> SceneRun<'c> {
             if file.state.particles.is_finite() {
                 write_state_file(&checkpoint_path(&self.scene), &file)?;
                 self.checkpoints.written(step);
+                self.run_time.written(step, None)?;
             }
         }
         Ok(())
@@ -397,6 +403,7 @@ impl<'c> SceneRun<'c> {
         let record = self.session_record(view)?;
         let file = self.state_file(state, complete, record);
         write_state_file(&state_path, &file)?;
+        self.run_time.written(file.state.step, Some(wall_seconds))?;
         result?;
         let record = &file.record;
         let counters = view.counters();
@@ -469,6 +476,7 @@ impl<'c> SceneRun<'c> {
             resumed_from: self.resumed_from.clone(),
             last: self.last,
             wall_seconds,
+            run_wall_seconds: self.run_time.total(Some(wall_seconds)),
             particles: self.particles(),
             rebuilds: counters.rebuilds,
             skin_violations: counters.skin_violations,
@@ -495,6 +503,7 @@ impl<'c> SceneRun<'c> {
                 Observables::read(&scene.output).filter(|o| o.steps == summary.steps)
             {
                 observables.wall_s = earlier.wall_s;
+                observables.run_wall_s = earlier.run_wall_s;
                 observables.particle_steps_per_s = earlier.particle_steps_per_s;
             }
         }
