@@ -491,4 +491,30 @@ fn a_walls_temperature_scale_needs_walls_held_at_a_temperature() {
         "color = \"species\"\ntemperature_scale = \"kelvin\"",
     );
     assert!(msg.contains("bed") && msg.contains("walls"), "{msg}");
+    // The top of the walls' scale: in (0, 1], and only with that scale.
+    let msg = refused_image(
+        "color = \"species\"",
+        "color = \"species\"\nscaled_top = 1.5",
+    );
+    assert!(
+        msg.contains("output.image[0].scaled_top") && msg.contains("(0, 1]"),
+        "{msg}"
+    );
+    let msg = refused_image(
+        "color = \"species\"",
+        "color = \"species\"\nscaled_top = 0.5",
+    );
+    assert!(
+        msg.contains("output.image[0].scaled_top") && msg.contains("temperature_scale = \"walls\""),
+        "{msg}"
+    );
+    let heated = std::fs::read_to_string("scenarios/drum_heated.toml")
+        .unwrap()
+        .replacen(
+            "color = \"temperature\"",
+            "color = \"temperature\"\ntemperature_scale = \"walls\"\nscaled_top = 0.02",
+            1,
+        );
+    let scene = parse_scene(&heated, Path::new("scenarios/drum_heated.toml")).unwrap();
+    assert_eq!(scene.images[0].options.scaled_top, 0.02);
 }

@@ -294,4 +294,6 @@ pub struct ImageFile {
     pub field_map: Option<bool>,
     /// bed (default: the frame's own range) | walls (T0 to TW, dimensionless).
     pub temperature_scale: Option<String>,
+    /// With the walls' scale: the scaled temperature at the top of the colour bar, in (0, 1].
+    pub scaled_top: Option<f64>,
 }

@@ -98,14 +98,16 @@ pub struct RenderOptions {
     pub scaled_top: f64,
 }
 
+/// Why a top of the walls' scale outside (0, 1] is refused.
+pub const SCALED_TOP_RANGE: &str =
+    "expected a scaled temperature (T - T0)/(TW - T0) in (0, 1] (1: the wall temperature)";
+
 /// Refuses a top of the walls' scale outside (0, 1], naming the option.
 pub fn check_scaled_top(option: &str, top: f64) -> Result<(), String> {
     if top > 0.0 && top <= 1.0 {
         Ok(())
     } else {
-        Err(format!(
-            "{option} {top}: expected a scaled temperature (T - T0)/(TW - T0) in (0, 1] (1: the wall temperature)"
-        ))
+        Err(format!("{option} {top}: {SCALED_TOP_RANGE}"))
     }
 }
 

@@ -61,8 +61,29 @@ impl Checker<'_> {
                 })?,
                 None => defaults.temperature_scale,
             },
-            scaled_top: defaults.scaled_top,
+            scaled_top: match im.scaled_top {
+                Some(top) => {
+                    crate::scene::output::check_scaled_top("scaled_top", top).map_err(|_| {
+                        self.bad(
+                            key("scaled_top"),
+                            top,
+                            crate::scene::output::SCALED_TOP_RANGE,
+                        )
+                    })?;
+                    top
+                }
+                None => defaults.scaled_top,
+            },
         };
+        if im.scaled_top.is_some()
+            && options.temperature_scale != crate::scene::output::TemperatureScale::Walls
+        {
+            return Err(self.bad(
+                key("scaled_top"),
+                options.scaled_top,
+                "the top is a point of the walls' scale: add temperature_scale = \"walls\"",
+            ));
+        }
         if options.field_map && options.view != crate::scene::output::View::Axial {
             return Err(self.bad(
                 key("field_map"),
