@@ -52,21 +52,48 @@ struct OwnSum {
     heat: vec2<f32>,   // (sum Q, sum Hc)
 }
 
-// Evaluates owned pair p of particle i with partner j (word: its partner word, hb: its history's
-// `b` part): its history advanced, the partner's share left in the pair's entries, the owner's
-// added to `sum`.
-fn evaluate_pair(i: u32, p: u32, word: u32, hb: vec4<u32>, j: u32, pj: vec4<f32>, sep: PairSeparation, bi: u32, pi: vec4<f32>, vi: vec3<f32>, wi: vec3<f32>, sum: OwnSum) -> OwnSum {
+// What the walk loads once per owner particle.
+struct Owner {
+    id: u32,
+    body: u32,
+    pos: vec4<f32>,    // position, radius
+    vel: vec3<f32>,
+    omega: vec3<f32>,
+}
+
+// One owned pair as the walk found it: its index, partner word and partner, the partner's
+// position and radius, the separation, and its history's `b` part.
+struct ListedPair {
+    index: u32,
+    word: u32,
+    partner: u32,
+    pos: vec4<f32>,
+    sep: PairSeparation,
+    hb: vec4<u32>,
+}
+
+// Evaluates an owned pair of `owner`: its history advanced, the partner's share left in the
+// pair's entries, the owner's added to `sum`.
+fn evaluate_pair(owner: Owner, listed: ListedPair, sum: OwnSum) -> OwnSum {
     var out = sum;
-    let overlap = sep.overlap;
-    let n = normalize(sep.d);
+    let i = owner.id;
+    let p = listed.index;
+    let j = listed.partner;
+    let word = listed.word;
+    let hb = listed.hb;
+    let pi = owner.pos;
+    let pj = listed.pos;
+    let overlap = listed.sep.overlap;
+    let n = normalize(listed.sep.d);
     let lever_i = pi.w - 0.5 * overlap;
     let lever_j = pj.w - 0.5 * overlap;
-    let u_i = vi + cross(wi, lever_i * n);
+    let u_i = owner.vel + cross(owner.omega, lever_i * n);
     let u_j = vel[j].xyz + cross(omega[j].xyz, -lever_j * n);
     let geo = ContactGeometry(n, overlap, pi.w * pj.w / (pi.w + pj.w), u_i - u_j);
     let packed = load_history(p, hb);
     var history = unpack_history(packed);
     let bj = body[j];
+    let bi = owner.body;
     var face_i = bi;
     var face_j = bj;
     if (MODEL_JANUS) {
@@ -125,11 +152,9 @@ fn contact_forces(@builtin(global_invocation_id) gid: vec3<u32>) {
     if (i >= params.n_free) {
         return;
     }
-    let pi = pos[i];
+    let owner = Owner(i, body[i], pos[i], vel[i].xyz, omega[i].xyz);
+    let pi = owner.pos;
     let ci = pos_cell[i].xyz;
-    let vi = vel[i].xyz;
-    let wi = omega[i].xyz;
-    let bi = body[i];
     let end = pair_start[i + 1u];
     // Pairs in owner order, so the sums run in the same order every run. A pair apart now and
     // apart after the last step is skipped on its partner word alone.
@@ -146,7 +171,7 @@ fn contact_forces(@builtin(global_invocation_id) gid: vec3<u32>) {
         let hb = hist_b[p];
         // Touching, or an adhesive contact whose neck may still hold at negative overlap.
         if (touching || (MODEL_ADHESION && history_holds_neck(hb))) {
-            sum = evaluate_pair(i, p, word, hb, j, pj, sep, bi, pi, vi, wi, sum);
+            sum = evaluate_pair(owner, ListedPair(p, word, j, pj, sep, hb), sum);
         } else {
             clear_contact(p, j, hb);
         }
