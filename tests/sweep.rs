@@ -149,7 +149,9 @@ fn a_swept_variant_equals_the_variant_run_alone_and_split_jobs_collect_the_same(
             .map(str::to_owned)
             .collect();
         let keep: Vec<usize> = (0..head.len())
-            .filter(|&i| head[i] != "wall_s" && head[i] != "particle_steps_per_s")
+            .filter(|&i| {
+                !["wall_s", "run_wall_s", "particle_steps_per_s"].contains(&head[i].as_str())
+            })
             .collect();
         t.lines()
             .map(|l| {
