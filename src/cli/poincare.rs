@@ -98,7 +98,12 @@ fn shape_of(args: &PoincareArgs) -> Result<Shape, String> {
 }
 
 pub fn poincare(args: PoincareArgs) -> Result<(), Box<dyn std::error::Error>> {
-    kiln::scene::output::check_scaled_top("--scaled-top", args.scaled_top)?;
+    if let Some(why) = kiln::scene::output::scaled_top_refusal(
+        args.scaled_top,
+        kiln::scene::output::TemperatureScale::Walls,
+    ) {
+        return Err(format!("--scaled-top {}: {why}", args.scaled_top).into());
+    }
     if let Some(state) = &args.state {
         return panels(&args, state);
     }

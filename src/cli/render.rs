@@ -51,7 +51,6 @@ pub fn render(args: RenderArgs) -> Result<(), Box<dyn std::error::Error>> {
         temperature_scale,
         scaled_top,
     } = args;
-    kiln::scene::output::check_scaled_top("--scaled-top", scaled_top)?;
     let file = kiln::run::read_state_file(&state, None)?;
     if file.scenario.is_empty() {
         return Err(format!(
@@ -90,8 +89,10 @@ pub fn render(args: RenderArgs) -> Result<(), Box<dyn std::error::Error>> {
     {
         return Err("--temperature-scale walls: this run held no wall at a temperature (heat.wall_temperature); use bed".into());
     }
-    if opts.scaled_top != 1.0 && opts.temperature_scale != kiln::render::TemperatureScale::Walls {
-        return Err("--scaled-top tops the walls' scale: add --temperature-scale walls".into());
+    if let Some(why) =
+        kiln::scene::output::scaled_top_refusal(opts.scaled_top, opts.temperature_scale)
+    {
+        return Err(format!("--scaled-top {scaled_top}: {why}").into());
     }
     if opts.field_map && opts.view != kiln::render::View::Axial {
         return Err("--field-map draws a cross-section: use --view axial".into());

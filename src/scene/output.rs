@@ -98,16 +98,18 @@ pub struct RenderOptions {
     pub scaled_top: f64,
 }
 
-/// Why a top of the walls' scale outside (0, 1] is refused.
-pub const SCALED_TOP_RANGE: &str =
-    "expected a scaled temperature (T - T0)/(TW - T0) in (0, 1] (1: the wall temperature)";
-
-/// Refuses a top of the walls' scale outside (0, 1], naming the option.
-pub fn check_scaled_top(option: &str, top: f64) -> Result<(), String> {
-    if top > 0.0 && top <= 1.0 {
-        Ok(())
+/// Why a top of the walls' scale is refused, if it is: outside (0, 1], or set (not 1) on
+/// another scale. The scene's image series and `kiln render`/`kiln poincare` share it.
+pub fn scaled_top_refusal(top: f64, scale: TemperatureScale) -> Option<&'static str> {
+    if !(top > 0.0 && top <= 1.0) {
+        Some("expected a scaled temperature (T - T0)/(TW - T0) in (0, 1] (1: the wall temperature)")
+    } else if top != 1.0 && scale != TemperatureScale::Walls {
+        Some(
+            "the top is a point of the walls' scale: use it (temperature_scale = \"walls\", \
+             --temperature-scale walls)",
+        )
     } else {
-        Err(format!("{option} {top}: {SCALED_TOP_RANGE}"))
+        None
     }
 }
 

@@ -61,28 +61,12 @@ impl Checker<'_> {
                 })?,
                 None => defaults.temperature_scale,
             },
-            scaled_top: match im.scaled_top {
-                Some(top) => {
-                    crate::scene::output::check_scaled_top("scaled_top", top).map_err(|_| {
-                        self.bad(
-                            key("scaled_top"),
-                            top,
-                            crate::scene::output::SCALED_TOP_RANGE,
-                        )
-                    })?;
-                    top
-                }
-                None => defaults.scaled_top,
-            },
+            scaled_top: im.scaled_top.unwrap_or(defaults.scaled_top),
         };
-        if im.scaled_top.is_some()
-            && options.temperature_scale != crate::scene::output::TemperatureScale::Walls
+        if let Some(why) =
+            crate::scene::output::scaled_top_refusal(options.scaled_top, options.temperature_scale)
         {
-            return Err(self.bad(
-                key("scaled_top"),
-                options.scaled_top,
-                "the top is a point of the walls' scale: add temperature_scale = \"walls\"",
-            ));
+            return Err(self.bad(key("scaled_top"), options.scaled_top, why));
         }
         if options.field_map && options.view != crate::scene::output::View::Axial {
             return Err(self.bad(
