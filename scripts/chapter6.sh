@@ -66,6 +66,33 @@ s = json.load(open(sys.argv[1]))
 sys.exit(0 if s["complete"] and (s["revolutions"] or 0) >= 0.999 * float(sys.argv[2]) else 1)
 EOF
 }
+# The aluminium result of a glass run, from its companion field: the glass run's summary with
+# the companion's heat numbers (the motion, k_mix and wall contacts are the same), its heating
+# curve, and Fig. 44's panels of the companion field.
+keep_companion() {
+    local dir=$1 kept=$2 al=$3
+    mkdir -p "$al"
+    python3 - "$kept/summary.json" "$al/summary.json" "$(basename "$al")" "$(basename "$kept")" <<'EOF'
+import json, sys
+s = json.load(open(sys.argv[1]))
+c = s.pop("companion")
+for key in ("h_t", "h_t_r_squared", "wall_conductance", "peclet", "nusselt"):
+    s[key] = c[key]
+s["scene"] = sys.argv[3]
+s["companion_of"] = sys.argv[4]
+json.dump(s, open(sys.argv[2], "w"), indent=2)
+EOF
+    cp "$dir/heating_al.csv" "$al/heating.csv"
+    for f in mixing.csv wall_contacts.csv; do
+        if [ -f "$dir/$f" ]; then cp "$dir/$f" "$al/"; fi
+    done
+    if [ "$fill" = 0.5 ]; then
+        "$kiln" poincare --state "$dir/state.json" --companion --out "$al/fig44.png" || true
+    fi
+    { echo "(aluminium: the companion field of $(basename "$kept"), every k x $k_al / $k_glass)"
+      cat "$kept/run.txt"; } > "$al/run.txt"
+}
+
 for c in "${cases[@]}"; do
     read -r shape mat rpm fill <<<"$c"
     IFS=: read -r kind diameter aspect <<<"${size[$shape]}"
@@ -77,11 +104,19 @@ for c in "${cases[@]}"; do
     if finished "$kept/summary.json"; then
         continue
     fi
+    if [ "$mat" = al ] && printf '%s\n' "${cases[@]}" | grep -qx "$shape glass $rpm $fill"; then
+        echo "== $name: the companion field of ${shape}_glass_${rpm}rpm_f${fill}_${reading} (kept when that run finishes)"
+        continue
+    fi
     # A run OUT already holds finished (by an older kiln) is only analysed again by this one.
     resume=()
     if [ -f "$dir/checkpoint.json" ] || [ -f "$dir/state.json" ]; then resume=(--resume); fi
     extra=()
     [ "$aspect" != "-" ] && extra+=(--set "container.aspect=$aspect")
+    # A glass run carries the aluminium bed's temperatures as its companion field (only k
+    # differs, and heat does not move the grains): one run gives both materials.
+    [ "$mat" = glass ] && extra+=(--set heat.companion.label=al
+        --set "heat.companion.conductivity_factor=$(python3 -c "print($k_al / $k_glass)")")
     echo "== $name"
     "$kiln" run scenarios/drum_heated.toml --output "$dir" "${resume[@]}" \
         --set "name=$name" --set "container.shape=$kind" --set "container.diameter_d=$diameter" \
@@ -100,6 +135,9 @@ for c in "${cases[@]}"; do
         # The closing lines of the last session (an analysis-only one reports 0 s of wall).
         awk '/^done:/ { last = "" } { last = last $0 "\n" } END { printf "%s", last }' \
             "$dir.log" > "$kept/run.txt"
+        if [ "$mat" = glass ] && [ -f "$dir/heating_al.csv" ]; then
+            keep_companion "$dir" "$kept" "$results/${shape}_al_${rpm}rpm_f${fill}_${reading}"
+        fi
     fi
 done
 
@@ -126,6 +164,11 @@ for f in sorted(results.glob("*/summary.json")):
     if rd != reading:
         continue
     rows[(shape, mat, int(rpm.removesuffix("rpm")), fill.removeprefix("f"))] = json.loads(f.read_text())
+def wall(s):
+    # A companion field's row took no run of its own: its glass run's time covers both.
+    if s.get("companion_of"):
+        return "(in " + s["companion_of"].split("_")[0] + " glass)"
+    return f"{(s.get('run_wall_s') or s['wall_s']) / 3600:.2f}{'' if s['complete'] else ' (unfinished)'}"
 def num(v, fmt):
     return format(v, fmt) if isinstance(v, (int, float)) else "-"
 lines = [f"Chapter 6, k read as {reading}: kiln beside the reference (ref.: Table 10 for h_T and Pe, "
@@ -145,7 +188,7 @@ for (shape, mat, rpm, fill), s in sorted(rows.items()):
                  f"{num(s['k_mix'], '.2e')} | {num(k_ref, '.1e')} | "
                  f"{num(s['peclet'], '.3g')} | {num(pe_ref, 'g')} | {num(s['nusselt'], '.3g')} | "
                  f"{num(contact * 1e3 if contact else None, '.2f')} | {(s['revolutions'] or 0.0):.2f} | "
-                 f"{(s.get('run_wall_s') or s['wall_s']) / 3600:.2f}{'' if s['complete'] else ' (unfinished)'} |")
+                 f"{wall(s)} |")
 text = "\n".join(lines) + "\n"
 (results / f"table_{reading}.md").write_text(text)
 print(text, end="")

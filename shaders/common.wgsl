@@ -17,6 +17,7 @@ struct StepParams {
     skin: f32,                 // neighbour-list skin [m]
     n_replicas: u32,           // independent scenes stepped together (a sweep); 1 for a run
     replica_cells: u32,        // grid cells along x per replica (replica r's start at r times this)
+    companion_factor: f32,     // the companion temperature field's factor on every conductivity
 }
 
 // Per-step values (uniform, one 256-byte entry per step of a batch, dynamic offset).
@@ -82,6 +83,7 @@ struct Reduced {
     temperature_sum: f32,       // sum of free particles' temperatures [K]
     heat_content: f32,          // sum of C_i T_i over free particles [J]
     max_thermal_ratio: f32,     // max over particles of dt * sum(Hc) / C_i (eq. 2.35)
+    companion_temperature_sum: f32, // the companion field's sum over free particles [K]
 }
 
 // A pair's partner word: the partner's id, and in the top bit whether the pair's contact was

@@ -16,6 +16,9 @@ fn clear_contact(p: u32, j: u32, hb: vec4<u32>) {
     if (MODEL_HEAT) {
         pair_heat[p] = vec2<f32>(0.0);
     }
+    if (MODEL_COMPANION) {
+        pair_heat_companion[p] = 0.0;
+    }
     if (MODEL_HEAT && j >= params.n_free) {
         // Wall contact durations, in steps, binned by powers of two, per replica (the wall's).
         let replica = u32(wall_ref[j - params.n_free].w);
@@ -50,6 +53,7 @@ struct OwnSum {
     torque: vec3<f32>,
     contacts: f32,
     heat: vec2<f32>,   // (sum Q, sum Hc)
+    companion_heat: f32, // sum Q of the companion field
 }
 
 // What the walk loads once per owner particle.
@@ -142,6 +146,14 @@ fn evaluate_pair(owner: Owner, listed: ListedPair, sum: OwnSum) -> OwnSum {
         let q = hc * ((tj.x - ti.x) + (tj.y - ti.y));
         pair_heat[p] = vec2<f32>(q, hc);
         out.heat = out.heat + vec2<f32>(q, hc);
+        if (MODEL_COMPANION) {
+            // The companion field: every conductivity times its factor (Hc linear in k).
+            let ci = temp_companion[i];
+            let cj = temp_companion[j];
+            let qc = (params.companion_factor * hc) * ((cj.x - ci.x) + (cj.y - ci.y));
+            pair_heat_companion[p] = qc;
+            out.companion_heat = out.companion_heat + qc;
+        }
     }
     return out;
 }
@@ -158,7 +170,7 @@ fn contact_forces(@builtin(global_invocation_id) gid: vec3<u32>) {
     let end = pair_start[i + 1u];
     // Pairs in owner order, so the sums run in the same order every run. A pair apart now and
     // apart after the last step is skipped on its partner word alone.
-    var sum = OwnSum(vec3<f32>(0.0), 0.0, vec3<f32>(0.0), 0.0, vec2<f32>(0.0));
+    var sum = OwnSum(vec3<f32>(0.0), 0.0, vec3<f32>(0.0), 0.0, vec2<f32>(0.0), 0.0);
     for (var p = pair_start[i]; p < end; p = p + 1u) {
         let word = pair_partner[p];
         let j = partner_id(word);
@@ -179,6 +191,6 @@ fn contact_forces(@builtin(global_invocation_id) gid: vec3<u32>) {
     own_effect[3u * i] = vec4<f32>(sum.force, sum.deepest);
     own_effect[3u * i + 1u] = vec4<f32>(sum.torque, sum.contacts);
     if (MODEL_HEAT) {
-        own_effect[3u * i + 2u] = vec4<f32>(sum.heat, 0.0, 0.0);
+        own_effect[3u * i + 2u] = vec4<f32>(sum.heat, 0.0, sum.companion_heat);
     }
 }

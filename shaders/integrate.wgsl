@@ -14,6 +14,18 @@ fn quat_mul(a: vec4<f32>, b: vec4<f32>) -> vec4<f32> {
     );
 }
 
+// One explicit step of eq. 2.34 of a temperature held as (large part, small part), with heat
+// flow `q` [W] into a particle of inverse heat capacity `inverse_c` [K/J].
+fn advance_temperature(t: vec2<f32>, q: f32, inverse_c: f32) -> vec2<f32> {
+    var base = t.x;
+    var delta = t.y + params.dt * q * inverse_c;
+    if (abs(delta) > TEMPERATURE_FOLD) {
+        base = base + delta;
+        delta = 0.0;
+    }
+    return vec2<f32>(base, delta);
+}
+
 @compute @workgroup_size(WORKGROUP_SIZE)
 fn integrate(@builtin(global_invocation_id) gid: vec3<u32>) {
     let i = gid.x;
@@ -48,8 +60,12 @@ fn integrate(@builtin(global_invocation_id) gid: vec3<u32>) {
     var contacts = own_t.w;
     var deepest = own_f.w;
     var heat = vec2<f32>(0.0); // (sum Q, sum Hc)
+    var companion_heat = 0.0;  // sum Q of the companion field
     if (MODEL_HEAT) {
         heat = own_effect[3u * i + 2u].xy;
+    }
+    if (MODEL_COMPANION) {
+        companion_heat = own_effect[3u * i + 2u].w;
     }
     for (var r = ref_start[i]; r < ref_start[i + 1u]; r = r + 1u) {
         let p = ref_pair[r];
@@ -60,6 +76,9 @@ fn integrate(@builtin(global_invocation_id) gid: vec3<u32>) {
         if (MODEL_HEAT) {
             let h = pair_heat[p];
             heat = heat + vec2<f32>(-h.x, h.y);
+        }
+        if (MODEL_COMPANION) {
+            companion_heat = companion_heat - pair_heat_companion[p];
         }
     }
     if (MODEL_PLANES) {
@@ -73,6 +92,9 @@ fn integrate(@builtin(global_invocation_id) gid: vec3<u32>) {
         if (MODEL_HEAT) {
             heat = heat + plane_effect[3u * i + 2u].xy;
         }
+        if (MODEL_COMPANION) {
+            companion_heat = companion_heat + plane_effect[3u * i + 2u].z;
+        }
     }
     var thermal_ratio = 0.0;
     if (MODEL_HEAT) {
@@ -80,14 +102,11 @@ fn integrate(@builtin(global_invocation_id) gid: vec3<u32>) {
         // resolves 3e-5 K, more than a step's increment, so increments collect in a small
         // second term folded into the first once it passes TEMPERATURE_FOLD.
         let th = temp[i];
-        var base = th.x;
-        var delta = th.y + params.dt * heat.x * th.z;
-        if (abs(delta) > TEMPERATURE_FOLD) {
-            base = base + delta;
-            delta = 0.0;
-        }
-        temp[i] = vec4<f32>(base, delta, th.z, 0.0);
+        temp[i] = vec4<f32>(advance_temperature(th.xy, heat.x, th.z), th.z, 0.0);
         thermal_ratio = params.dt * heat.y * th.z;
+        if (MODEL_COMPANION) {
+            temp_companion[i] = advance_temperature(temp_companion[i], companion_heat, th.z);
+        }
     }
     // The batch's last step leaves its totals for the statistics (reduce.wgsl);
     // contact_forces rewrites the sums. Only then: each store is a loop over the lanes.

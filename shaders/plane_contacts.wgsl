@@ -112,6 +112,7 @@ fn plane_contacts(@builtin(global_invocation_id) gid: vec3<u32>) {
     var force = vec3<f32>(0.0);
     var torque = vec3<f32>(0.0);
     var heat = vec2<f32>(0.0);
+    var companion_heat = 0.0;
     var deepest = 0.0;
     var count = 0.0;
     for (var k = 0u; k < N_PLANES; k = k + 1u) {
@@ -160,9 +161,14 @@ fn plane_contacts(@builtin(global_invocation_id) gid: vec3<u32>) {
             let hc = contact_conductance(pair, result.out.contact_radius);
             let ti = temp[i];
             heat = heat + vec2<f32>(hc * ((plane.offset.w - ti.x) - ti.y), hc);
+            if (MODEL_COMPANION) {
+                let ci = temp_companion[i];
+                companion_heat = companion_heat
+                    + (params.companion_factor * hc) * ((plane.offset.w - ci.x) - ci.y);
+            }
         }
     }
     plane_effect[3u * i] = vec4<f32>(force, deepest);
     plane_effect[3u * i + 1u] = vec4<f32>(torque, count);
-    plane_effect[3u * i + 2u] = vec4<f32>(heat, 0.0, 0.0);
+    plane_effect[3u * i + 2u] = vec4<f32>(heat, companion_heat, 0.0);
 }

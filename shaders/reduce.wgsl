@@ -22,11 +22,12 @@ fn combine(a: Reduced, b: Reduced) -> Reduced {
     r.temperature_sum = a.temperature_sum + b.temperature_sum;
     r.heat_content = a.heat_content + b.heat_content;
     r.max_thermal_ratio = max(a.max_thermal_ratio, b.max_thermal_ratio);
+    r.companion_temperature_sum = a.companion_temperature_sum + b.companion_temperature_sum;
     return r;
 }
 
 fn empty_reduced() -> Reduced {
-    return Reduced(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0u, 0u, 0xffffffffu, 0.0, 0.0, 0.0);
+    return Reduced(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0u, 0u, 0xffffffffu, 0.0, 0.0, 0.0, 0.0);
 }
 
 fn tree_reduce(t: u32) {
@@ -75,6 +76,10 @@ fn reduce_partial(@builtin(local_invocation_id) lid: vec3<u32>, @builtin(workgro
                 r.temperature_sum = th.x + th.y;
                 r.heat_content = (th.x + th.y) / th.z;
                 r.max_thermal_ratio = own_effect[3u * i + 2u].z;
+            }
+            if (MODEL_COMPANION) {
+                let tc = temp_companion[i];
+                r.companion_temperature_sum = tc.x + tc.y;
             }
         }
     }

@@ -266,8 +266,7 @@ pub fn bench_render(ctx: &GpuContext) -> Result<(), Box<dyn std::error::Error>> 
         radius: vec![d / 2.0; n],
         body: vec![0; n],
         wall_reference: vec![],
-        temperature: vec![],
-        temperature_pending: vec![],
+        ..crate::state::Particles::default()
     };
     let state = SimState {
         step: 0,

@@ -35,6 +35,13 @@ pub struct Particles {
     /// integrate.wgsl), so that a resumed run continues bit for bit; empty = none.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub temperature_pending: Vec<f64>,
+    /// The companion field's temperatures [K] (`[heat.companion]`), as `temperature`; empty
+    /// without one.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub companion_temperature: Vec<f64>,
+    /// The companion field's pending parts, as `temperature_pending`.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub companion_temperature_pending: Vec<f64>,
 }
 
 impl Particles {
@@ -49,6 +56,31 @@ impl Particles {
             && v(&self.velocity)
             && v(&self.omega)
             && self.temperature.iter().all(|t| t.is_finite())
+            && self.companion_temperature.iter().all(|t| t.is_finite())
+    }
+
+    /// Puts the companion field (`[heat.companion]`) in the place of the scene's own, so that
+    /// what reads temperatures (images, profiles) shows it; refused without one.
+    pub fn show_companion(&mut self) -> Result<(), &'static str> {
+        if self.companion_temperature.is_empty() {
+            return Err("this state carries no companion temperature field ([heat.companion])");
+        }
+        std::mem::swap(&mut self.temperature, &mut self.companion_temperature);
+        std::mem::swap(
+            &mut self.temperature_pending,
+            &mut self.companion_temperature_pending,
+        );
+        Ok(())
+    }
+
+    /// Starts the companion field where a scene has one and the particles do not yet: every
+    /// particle at its own temperature (walls included).
+    pub fn start_companion(&mut self, scene: &crate::scene::Scene) {
+        let wanted = scene.heat.as_ref().is_some_and(|h| h.companion.is_some());
+        if wanted && self.companion_temperature.is_empty() {
+            self.companion_temperature = self.temperature.clone();
+            self.companion_temperature_pending = self.temperature_pending.clone();
+        }
     }
     /// Whether there are no particles at all.
     pub fn is_empty(&self) -> bool {
@@ -81,6 +113,11 @@ impl Particles {
         for (name, len) in [
             ("temperature", self.temperature.len()),
             ("temperature_pending", self.temperature_pending.len()),
+            ("companion_temperature", self.companion_temperature.len()),
+            (
+                "companion_temperature_pending",
+                self.companion_temperature_pending.len(),
+            ),
         ] {
             if len != 0 && len != n {
                 return Err(format!("{name} has {len} entries, expected 0 or {n}"));
@@ -117,18 +154,27 @@ impl Particles {
                 self.radius[i]
             ));
         }
-        if let Some(i) = self
-            .temperature
-            .iter()
-            .position(|t| !(t.is_finite() && *t > 0.0))
-        {
-            return Err(format!(
-                "particle {i}: temperature {} K is not a positive absolute temperature",
-                self.temperature[i]
-            ));
+        for (name, field) in [
+            ("temperature", &self.temperature),
+            ("companion_temperature", &self.companion_temperature),
+        ] {
+            if let Some(i) = field.iter().position(|t| !(t.is_finite() && *t > 0.0)) {
+                return Err(format!(
+                    "particle {i}: {name} {} K is not a positive absolute temperature",
+                    field[i]
+                ));
+            }
         }
-        if let Some(i) = self.temperature_pending.iter().position(|t| !t.is_finite()) {
-            return Err(format!("particle {i}: temperature_pending is not finite"));
+        for (name, field) in [
+            ("temperature_pending", &self.temperature_pending),
+            (
+                "companion_temperature_pending",
+                &self.companion_temperature_pending,
+            ),
+        ] {
+            if let Some(i) = field.iter().position(|t| !t.is_finite()) {
+                return Err(format!("particle {i}: {name} is not finite"));
+            }
         }
         Ok(())
     }

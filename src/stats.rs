@@ -26,12 +26,16 @@ pub struct Stats {
     pub mean_temperature: Option<f64>,
     pub heat_content: Option<f64>,
     pub max_thermal_ratio: Option<f64>,
+    /// With `[heat.companion]`: the companion field's ⟨T⟩ [K].
+    pub companion_mean_temperature: Option<f64>,
 }
 
 /// CSV header matching [`Stats::write_csv_row`].
 pub const CSV_HEADER: &str = "step,time_s,kinetic_translational_J,kinetic_rotational_J,contacts,max_overlap_m,com_x_m,com_y_m,max_speed_m_per_s";
 /// Columns appended in heated scenes.
 pub const CSV_HEAT_COLUMNS: &str = ",mean_temperature_K,heat_content_J,max_thermal_ratio";
+/// The column appended with a companion field, before its label: `,mean_temperature_K_<label>`.
+pub const CSV_COMPANION_COLUMN: &str = ",mean_temperature_K_";
 
 impl Stats {
     /// One CSV row: every number the shortest text that reads back to the same f64 (`300.0`,
@@ -56,6 +60,9 @@ impl Stats {
             self.max_thermal_ratio,
         ) {
             write!(out, ",{t:?},{h:?},{r:?}")?;
+        }
+        if let Some(t) = self.companion_mean_temperature {
+            write!(out, ",{t:?}")?;
         }
         writeln!(out)
     }

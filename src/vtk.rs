@@ -69,6 +69,13 @@ pub fn write_particles(path: &Path, state: &SimState, part: Part) -> Result<(), 
             IOBuffer::F64(p.temperature[range.clone()].to_vec()),
         ));
     }
+    if !p.companion_temperature.is_empty() {
+        // (A data array of its own: the label is in the scene the frame comes with.)
+        point.push(scalar(
+            "companion_temperature",
+            IOBuffer::F64(p.companion_temperature[range.clone()].to_vec()),
+        ));
+    }
     let piece = PolyDataPiece {
         points: IOBuffer::F64(flat(&p.position)),
         verts: Some(VertexNumbers::XML {

@@ -169,7 +169,7 @@ stats_interval = 0.01
         body: vec![0, 1],
         wall_reference: vec![DVec3::new(0.0, 0.0, 0.0015)],
         temperature: vec![],
-        temperature_pending: vec![],
+        ..Particles::default()
     };
     let mut sim = CpuSimulation::new(
         &scene,

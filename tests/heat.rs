@@ -76,7 +76,7 @@ fn row_of_particles(n_free: usize, walls: usize, overlap: f64, temps: &[f64]) ->
             radius: vec![R; n],
             body: (0..n).map(|i| if i < n_free { 0 } else { 1 }).collect(),
             temperature: temps.to_vec(),
-            temperature_pending: vec![],
+            ..Particles::default()
         },
         contacts: vec![],
         plane_contacts: Vec::new(),
@@ -375,7 +375,7 @@ fn mixing_measures_separate_segregated_from_mixed_beds() {
             body: vec![],
             wall_reference: vec![],
             temperature: vec![],
-            temperature_pending: vec![],
+            ..Particles::default()
         };
         for i in 0..40 {
             for j in 0..40 {
@@ -480,7 +480,7 @@ fn wall_contact_histogram_and_radial_profiles_summarise_known_inputs() {
         body: vec![],
         wall_reference: vec![],
         temperature: vec![],
-        temperature_pending: vec![],
+        ..Particles::default()
     };
     for i in -40..=40 {
         for j in -40..0 {
@@ -604,4 +604,134 @@ fn peclet_numbers_reproduce_table_10_from_table_11() {
             }
         }
     }
+}
+
+/// The small heated drum of the GPU-vs-CPU test, with conductivity `k` and extra `[heat]` keys.
+fn small_heated_drum(k: &str, companion: &str) -> kiln::scene::Scene {
+    let text = std::fs::read_to_string("scenarios/drum_heated.toml")
+        .unwrap()
+        .replace("diameter_d = 30", "diameter_d = 10")
+        .replace("conductivity = 1.0 ", &format!("conductivity = {k} "))
+        .replace("settle = 0.2", "settle = 0.01")
+        .replace("revolutions = 0.25", "duration = 0.02")
+        .replace(
+            "wall_conductance_ratio = 1.0",
+            "wall_conductance_ratio = 1.3",
+        )
+        .replace("[time]", &format!("{companion}\n[time]"));
+    kiln::scene::parse_scene(&text, std::path::Path::new("small_heated.toml")).unwrap()
+}
+
+fn largest_difference(a: &[f64], b: &[f64]) -> f64 {
+    assert_eq!(a.len(), b.len());
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn companion_field_is_the_run_with_scaled_conductivities() {
+    // k = 1 carrying a companion at k x 700, against the run with k = 700 itself; the walls
+    // conduct 1.3 times the pairs, so the two ways of forming a wall's Hc round apart.
+    let factor = 700.0;
+    let with = small_heated_drum(
+        "1.0",
+        &format!("[heat.companion]\nlabel = \"scaled\"\nconductivity_factor = {factor}"),
+    );
+    let scaled = small_heated_drum("700.0", "");
+    let same = small_heated_drum(
+        "1.0",
+        "[heat.companion]\nlabel = \"same\"\nconductivity_factor = 1.0",
+    );
+    let end = with.time.total_steps;
+    let ctx = common::gpu();
+    let run = |scene: &kiln::scene::Scene| {
+        let state = common::initial_state(scene);
+        let mut gpu = GpuSimulation::new(&ctx, scene, &state).unwrap();
+        gpu.advance_to(end).unwrap();
+        (gpu.read_state().unwrap().particles, gpu.stats())
+    };
+    let (w, w_stats) = run(&with);
+    let (s, _) = run(&scaled);
+    let (one, _) = run(&same);
+    // Heat does not move the grains: the same motion to the bit.
+    assert_eq!(w.position, s.position);
+    assert_eq!(w.velocity, s.velocity);
+    // The companion at x 1 is the scene's own field, to the bit.
+    assert_eq!(one.companion_temperature, one.temperature);
+    assert_eq!(one.temperature, w.temperature);
+    // At x 700 it is the k = 700 run's field to f32 rounding: a wall's Hc rounds apart
+    // (700 (2.6 k a) against (2.6 700 k) a) by up to 1e-7 of itself each step, and the
+    // differences wander through the bed; 3e-5 K was seen for a rise of 9.7 K. A bound of
+    // 1e-3 K (1e-4 of the rise) passes rounding and fails any factor misapplied to a single
+    // pass (one wrong contact kind shifts the mean by kelvins).
+    let rise = s.temperature[..s.n_free]
+        .iter()
+        .map(|t| t - 300.0)
+        .fold(0.0, f64::max);
+    let gap = largest_difference(&w.companion_temperature, &s.temperature);
+    eprintln!("companion x {factor} against k x {factor}: largest |dT| {gap:.3e} K of a rise up to {rise:.3} K");
+    assert!(rise > 1.0, "the scaled bed should have warmed ({rise} K)");
+    assert!(gap < 1e-3, "{gap} K");
+    // The statistics column: the companion's mean, not the scene's.
+    let mean = |t: &[f64]| t[..w.n_free].iter().sum::<f64>() / w.n_free as f64;
+    let reported = w_stats.companion_mean_temperature.unwrap();
+    assert!(
+        (reported - mean(&w.companion_temperature)).abs() < 1e-3,
+        "{reported}"
+    );
+    assert!(reported - w_stats.mean_temperature.unwrap() > 0.1);
+
+    // The CPU reference carries it the same way: there, in f64, the two runs agree to
+    // round-off, and the GPU's companion follows the CPU's as the scene's own field does
+    // (a few per cent of the bed-average rise, see the test above).
+    let state = common::initial_state(&with);
+    let mut cpu = CpuSimulation::new(&with, &state);
+    cpu.advance_to(end);
+    let mut cpu_scaled = CpuSimulation::new(&scaled, &common::initial_state(&scaled));
+    cpu_scaled.advance_to(end);
+    let c = &cpu.state().particles;
+    let cpu_gap = largest_difference(
+        &c.companion_temperature,
+        &cpu_scaled.state().particles.temperature,
+    );
+    assert!(
+        cpu_gap < 1e-9,
+        "CPU companion vs CPU k x {factor}: {cpu_gap} K"
+    );
+    let mean_rise = |t: &[f64]| mean(t) - 300.0;
+    let (cr, gr) = (
+        mean_rise(&c.companion_temperature),
+        mean_rise(&w.companion_temperature),
+    );
+    assert!(
+        (gr / cr - 1.0).abs() < 0.05,
+        "GPU companion rise {gr} K vs CPU {cr} K"
+    );
+}
+
+#[test]
+fn companion_field_resumes_bit_for_bit() {
+    let scene = small_heated_drum(
+        "1.0",
+        "[heat.companion]\nlabel = \"al\"\nconductivity_factor = 1000.0",
+    );
+    let end = scene.time.total_steps;
+    let ctx = common::gpu();
+    let state = common::initial_state(&scene);
+    let mut straight = GpuSimulation::new(&ctx, &scene, &state).unwrap();
+    straight.advance_to(end).unwrap();
+    let mut first = GpuSimulation::new(&ctx, &scene, &state).unwrap();
+    first.advance_to(end / 2 + 7).unwrap();
+    let half = first.read_state().unwrap();
+    assert!(!half.particles.companion_temperature_pending.is_empty());
+    let mut second = GpuSimulation::new(&ctx, &scene, &half).unwrap();
+    second.advance_to(end).unwrap();
+    let (a, b) = (
+        straight.read_state().unwrap().particles,
+        second.read_state().unwrap().particles,
+    );
+    assert_eq!(a.companion_temperature, b.companion_temperature);
+    assert_eq!(a.temperature, b.temperature);
 }

@@ -52,6 +52,14 @@ fn predicted_buffer_sizes_are_the_allocated_ones() {
                 16.0,
             ),
         ),
+        (
+            "heated with a companion field",
+            drum(
+                "conductivity = 1.0\nheat_capacity = 400.0\n",
+                &format!("{heat}[heat.companion]\nlabel = \"al\"\nconductivity_factor = 1000.0\n"),
+                12.0,
+            ),
+        ),
     ] {
         let scene = common::scene(&text);
         let state = common::initial_state(&scene);

@@ -518,3 +518,48 @@ fn a_walls_temperature_scale_needs_walls_held_at_a_temperature() {
     let scene = parse_scene(&heated, Path::new("scenarios/drum_heated.toml")).unwrap();
     assert_eq!(scene.images[0].options.scaled_top, 0.02);
 }
+
+#[test]
+fn a_companion_field_needs_a_positive_factor_and_a_file_name_label() {
+    let heated = std::fs::read_to_string("scenarios/drum_heated.toml").unwrap();
+    let with = |table: &str| {
+        let text = heated.replacen("[time]", &format!("{table}\n[time]"), 1);
+        parse_scene(&text, Path::new("scenarios/drum_heated.toml"))
+    };
+    let scene = with("[heat.companion]\nlabel = \"al\"\nconductivity_factor = 1000.0").unwrap();
+    assert_eq!(scene.companion().unwrap().conductivity_factor, 1000.0);
+    for (table, key, why) in [
+        (
+            "[heat.companion]\nlabel = \"al\"\nconductivity_factor = 0.0",
+            "heat.companion.conductivity_factor",
+            "positive",
+        ),
+        (
+            "[heat.companion]\nlabel = \"al\"\nconductivity_factor = -2.0",
+            "heat.companion.conductivity_factor",
+            "positive",
+        ),
+        (
+            "[heat.companion]\nlabel = \"al/../x\"\nconductivity_factor = 2.0",
+            "heat.companion.label",
+            "letters, digits",
+        ),
+        (
+            "[heat.companion]\nlabel = \"\"\nconductivity_factor = 2.0",
+            "heat.companion.label",
+            "letters, digits",
+        ),
+    ] {
+        let msg = with(table).map(|_| ()).unwrap_err().to_string();
+        assert!(msg.contains(key) && msg.contains(why), "{table}: {msg}");
+    }
+    // A key it does not know, with the ones it does.
+    let msg = with("[heat.companion]\nlabel = \"al\"\nfactor = 2.0")
+        .map(|_| ())
+        .unwrap_err()
+        .to_string();
+    assert!(
+        msg.contains("factor") && msg.contains("conductivity_factor"),
+        "{msg}"
+    );
+}

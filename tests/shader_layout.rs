@@ -9,17 +9,21 @@ use kiln::gpu::params::{
     storage_bytes, uniform_bytes, PairParams, Plane, Reduced, Replica, StepClock, StepParams,
 };
 
-/// All 2^7 combinations of the `MODEL_*` switches (planar walls: none or two).
+/// All combinations of the `MODEL_*` switches (planar walls: none or two), the companion
+/// field only with heat: 2^7 + 2^6.
 fn every_model() -> impl Iterator<Item = KernelConstants> {
-    (0..128u32).map(|bits| KernelConstants {
-        plastic: bits & 1 != 0,
-        damping: bits & 2 != 0,
-        heat: bits & 4 != 0,
-        adhesion: bits & 8 != 0,
-        orientation: bits & 16 != 0,
-        planes: if bits & 32 != 0 { 2 } else { 0 },
-        janus: bits & 64 != 0,
-    })
+    (0..256u32)
+        .filter(|bits| bits & 128 == 0 || bits & 4 != 0)
+        .map(|bits| KernelConstants {
+            plastic: bits & 1 != 0,
+            damping: bits & 2 != 0,
+            heat: bits & 4 != 0,
+            companion: bits & 128 != 0,
+            adhesion: bits & 8 != 0,
+            orientation: bits & 16 != 0,
+            planes: if bits & 32 != 0 { 2 } else { 0 },
+            janus: bits & 64 != 0,
+        })
 }
 
 fn parse(label: &str, source: &str) -> naga::Module {
@@ -124,6 +128,7 @@ fn rust_structs_mirror_wgsl_layouts() {
             skin: 20.0,
             n_replicas: 21,
             replica_cells: 22,
+            companion_factor: 23.0,
         }
     );
     check_struct!(
@@ -191,6 +196,7 @@ fn rust_structs_mirror_wgsl_layouts() {
             temperature_sum: 12.0,
             heat_content: 13.0,
             max_thermal_ratio: 14.0,
+            companion_temperature_sum: 15.0,
         }
     );
 }

@@ -60,3 +60,18 @@ pub fn finished(scene: &kiln::scene::Scene) -> bool {
         o.complete && (o.steps >= scene.time.total_steps || o.flow_stopped_s.is_some())
     })
 }
+
+/// `--companion`: the state's companion temperature field shown in place of the scene's own,
+/// and the scene named after it, so images say which field they show.
+pub fn show_companion(
+    path: &std::path::Path,
+    scene: &mut kiln::scene::Scene,
+    particles: &mut kiln::state::Particles,
+) -> Result<(), String> {
+    let label = scene.companion().map(|c| c.label.clone());
+    let refused = |why: &str| format!("{}: --companion: {why}", path.display());
+    let label = label.ok_or_else(|| refused("the scene has no [heat.companion]"))?;
+    particles.show_companion().map_err(refused)?;
+    scene.name = format!("{} ({label} field)", scene.name);
+    Ok(())
+}

@@ -46,6 +46,10 @@ pub struct PoincareArgs {
     /// (0, 1]; below 1 a bed that has barely warmed shows its pattern.
     #[arg(long, default_value_t = 1.0, requires = "state")]
     pub scaled_top: f64,
+    /// With --state: the thermal panels show the companion temperature field
+    /// ([heat.companion]) instead of the scene's own.
+    #[arg(long, requires = "state")]
+    pub companion: bool,
     /// Output PNG (the CSV is written beside it).
     #[arg(long, default_value = "poincare.png")]
     pub out: PathBuf,
@@ -158,10 +162,13 @@ pub fn poincare(args: PoincareArgs) -> Result<(), Box<dyn std::error::Error>> {
 /// Fig. 44's panel set for a heated tumbler's state.
 fn panels(args: &PoincareArgs, path: &std::path::Path) -> Result<(), Box<dyn std::error::Error>> {
     use kiln::render::{Coloring, RenderOptions, TemperatureScale};
-    let file = kiln::run::read_state_file(path, None)?;
-    let scene = kiln::scene::parse_scene(&file.scenario, path)?;
+    let mut file = kiln::run::read_state_file(path, None)?;
+    let mut scene = kiln::scene::parse_scene(&file.scenario, path)?;
     kiln::run::check_belongs(path, &file, &scene)?;
     let shape = scene_shape(&scene, path)?;
+    if args.companion {
+        super::show_companion(path, &mut scene, &mut file.state.particles)?;
+    }
     if scene
         .heat
         .as_ref()

@@ -36,6 +36,9 @@ pub struct RenderArgs {
     /// With the walls' scale: the (T − T0)/(TW − T0) at the top of the colour bar, in (0, 1].
     #[arg(long, default_value_t = 1.0)]
     pub scaled_top: f64,
+    /// Colour by the companion temperature field ([heat.companion]) instead of the scene's own.
+    #[arg(long)]
+    pub companion: bool,
 }
 
 pub fn render(args: RenderArgs) -> Result<(), Box<dyn std::error::Error>> {
@@ -50,8 +53,9 @@ pub fn render(args: RenderArgs) -> Result<(), Box<dyn std::error::Error>> {
         field_map,
         temperature_scale,
         scaled_top,
+        companion,
     } = args;
-    let file = kiln::run::read_state_file(&state, None)?;
+    let mut file = kiln::run::read_state_file(&state, None)?;
     if file.scenario.is_empty() {
         return Err(format!(
             "{}: the state file carries no scenario text (written by an older kiln)",
@@ -59,8 +63,11 @@ pub fn render(args: RenderArgs) -> Result<(), Box<dyn std::error::Error>> {
         )
         .into());
     }
-    let scene = kiln::scene::parse_scene(&file.scenario, &state)?;
+    let mut scene = kiln::scene::parse_scene(&file.scenario, &state)?;
     kiln::run::check_belongs(&state, &file, &scene)?;
+    if companion {
+        super::show_companion(&state, &mut scene, &mut file.state.particles)?;
+    }
     let (width, height) = parse_size(&size)?;
     if let Some(s) = slice {
         if !(s.is_finite() && s > 0.0) {

@@ -130,6 +130,23 @@ pub fn run(args: RunArgs) -> Result<ExitCode, Box<dyn std::error::Error>> {
             h.wall_conductance
         );
     }
+    if let Some(c) = &s.companion {
+        if let Some(h) = &c.heating {
+            println!(
+                "companion:  \"{}\" (every k x {}): <T> = {:.3} K at the end; h_T = {:.3} W/(m2 K) (R2 = {:.4}); wall contacts' conductance {:.3} W/(m2 K){}{} -> {}",
+                c.label,
+                c.conductivity_factor,
+                h.final_mean_temperature,
+                h.h_t,
+                h.fit.r_squared,
+                h.wall_conductance,
+                c.peclet.map(|p| format!("; Pe = {p:.3}")).unwrap_or_default(),
+                c.nusselt.map(|n| format!(", Nu = {n:.3}")).unwrap_or_default(),
+                h.path.display()
+            );
+            poor_fit("the companion's h_T", "log heating curve", &h.fit);
+        }
+    }
     for pvd in &s.vtk {
         println!("vtk:        {} (open in ParaView)", pvd.display());
     }

@@ -167,6 +167,13 @@ impl CpuSimulation {
         let mut torque = vec![DVec3::ZERO; n_free];
         let heated = !p.temperature.is_empty();
         let mut heat = vec![0.0f64; if heated { n_free } else { 0 }];
+        // The companion field (`[heat.companion]`): the same conductances times its factor.
+        let companion = (!p.companion_temperature.is_empty()).then(|| {
+            self.scene
+                .companion()
+                .map_or(1.0, |c| c.conductivity_factor)
+        });
+        let mut companion_heat = vec![0.0f64; if companion.is_some() { n_free } else { 0 }];
         let mut conductance_sum = vec![0.0f64; heat.len()];
         let mut record = PairRecord::default();
         let (mut contacts, mut deepest) = (0u64, 0.0f64);
@@ -206,6 +213,14 @@ impl CpuSimulation {
                     if j < n_free {
                         heat[j] -= q;
                         conductance_sum[j] += e.conductance;
+                    }
+                    if let Some(factor) = companion {
+                        let t = &p.companion_temperature;
+                        let q = factor * e.conductance * (t[j] - t[i]);
+                        companion_heat[i] += q;
+                        if j < n_free {
+                            companion_heat[j] -= q;
+                        }
                     }
                 }
             }
@@ -259,6 +274,9 @@ impl CpuSimulation {
                     let hc = crate::laws::contact::contact_conductance(pair, out.contact_radius);
                     heat[i] += hc * (tw - p.temperature[i]);
                     conductance_sum[i] += hc;
+                    if let Some(factor) = companion {
+                        companion_heat[i] += factor * hc * (tw - p.companion_temperature[i]);
+                    }
                 }
             }
         }
@@ -270,6 +288,9 @@ impl CpuSimulation {
         let p = &mut self.state.particles;
         for (i, q) in heat.iter().enumerate() {
             p.temperature[i] += dt * q * self.model.inverse_heat_capacity[i]; // eq. 2.34
+        }
+        for (i, q) in companion_heat.iter().enumerate() {
+            p.companion_temperature[i] += dt * q * self.model.inverse_heat_capacity[i];
         }
         self.integrate(&force, &torque);
         record
@@ -349,6 +370,11 @@ impl CpuSimulation {
                     .sum(),
             );
             s.max_thermal_ratio = Some(self.max_thermal_ratio);
+        }
+        if !p.companion_temperature.is_empty() {
+            let n = p.n_free as f64;
+            s.companion_mean_temperature =
+                Some(p.companion_temperature[..p.n_free].iter().sum::<f64>() / n);
         }
         s
     }

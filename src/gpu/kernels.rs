@@ -143,6 +143,8 @@ pub static KERNELS: [KernelSpec; 13] = [
             (B::PairTorque, ReadWrite),
             (B::Temp, Read),
             (B::PairHeat, ReadWrite),
+            (B::TempCompanion, Read),
+            (B::PairHeatCompanion, ReadWrite),
             (B::OwnEffect, ReadWrite),
             (B::WallRef, Read),
             (B::ContactTimes, ReadWrite),
@@ -164,6 +166,7 @@ pub static KERNELS: [KernelSpec; 13] = [
             (B::Omega, Read),
             (B::Body, Read),
             (B::Temp, Read),
+            (B::TempCompanion, Read),
             (B::BodyFaces, Read),
             (B::Quat, Read),
             (B::Planes, Read),
@@ -198,6 +201,8 @@ pub static KERNELS: [KernelSpec; 13] = [
             (B::PairTorque, Read),
             (B::Temp, ReadWrite),
             (B::PairHeat, Read),
+            (B::TempCompanion, ReadWrite),
+            (B::PairHeatCompanion, Read),
             (B::PlaneEffect, Read),
         ],
     },
@@ -332,6 +337,7 @@ pub static KERNELS: [KernelSpec; 13] = [
             (B::PosBuild, Read),
             (B::OwnEffect, Read),
             (B::Temp, Read),
+            (B::TempCompanion, Read),
             (B::Replicas, Read),
             (B::Partials, ReadWrite),
         ],
@@ -363,6 +369,8 @@ pub struct KernelConstants {
     pub damping: bool,
     /// The scene conducts heat (eqs. 2.33–2.34).
     pub heat: bool,
+    /// A companion temperature field rides along (`[heat.companion]`).
+    pub companion: bool,
     /// Some pair adheres (Thornton–Ning normal, Thornton–Yin tangential, eqs. 2.14–2.31).
     pub adhesion: bool,
     /// The scene reads particle orientations (a Janus species or an orientation image):
@@ -376,7 +384,11 @@ pub struct KernelConstants {
 
 impl KernelConstants {
     /// The constants a pair table needs.
-    pub fn for_pairs(pairs: &crate::materials::PairTable, heat: bool, orientation: bool) -> Self {
+    pub fn for_pairs(
+        pairs: &crate::materials::PairTable,
+        heat: Option<&crate::scene::Heat>,
+        orientation: bool,
+    ) -> Self {
         KernelConstants {
             plastic: pairs
                 .pairs()
@@ -388,7 +400,8 @@ impl KernelConstants {
                 .iter()
                 .chain(pairs.plane_pairs())
                 .any(|p| p.damping > 0.0),
-            heat,
+            heat: heat.is_some(),
+            companion: heat.is_some_and(|h| h.companion.is_some()),
             adhesion: pairs
                 .pairs()
                 .iter()
@@ -426,6 +439,7 @@ fn prelude(entry: &str, c: KernelConstants) -> String {
          const MODEL_PLASTIC: bool = {};\n\
          const MODEL_DAMPING: bool = {};\n\
          const MODEL_HEAT: bool = {};\n\
+         const MODEL_COMPANION: bool = {};\n\
          const MODEL_ADHESION: bool = {};\n\
          const MODEL_ORIENTATION: bool = {};\n\
          const MODEL_JANUS: bool = {};\n\
@@ -434,6 +448,7 @@ fn prelude(entry: &str, c: KernelConstants) -> String {
         c.plastic,
         c.damping,
         c.heat,
+        c.companion,
         c.adhesion,
         c.orientation,
         c.janus,

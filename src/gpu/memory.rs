@@ -23,6 +23,8 @@ pub struct Layout {
     pub n_planes: u64,
     pub adhesive: bool,
     pub heated: bool,
+    /// A companion temperature field (`[heat.companion]`).
+    pub companion: bool,
     /// Scenes stepped together in one state (`gpu::replicas`); 1 for a run.
     pub n_replicas: u64,
 }
@@ -67,6 +69,7 @@ impl Layout {
             n_planes: scene.planes.len() as u64,
             adhesive: scene.pairs.pairs().iter().any(|p| p.surface_energy > 0.0),
             heated: scene.heat.is_some(),
+            companion: scene.companion().is_some(),
             n_replicas: 1,
         }
     }
@@ -125,6 +128,20 @@ impl Buffer {
             Buffer::Temp => {
                 if l.heated {
                     16 * n
+                } else {
+                    0
+                }
+            }
+            Buffer::TempCompanion => {
+                if l.companion {
+                    8 * n
+                } else {
+                    0
+                }
+            }
+            Buffer::PairHeatCompanion => {
+                if l.companion {
+                    4 * pairs
                 } else {
                     0
                 }
@@ -189,7 +206,12 @@ impl MemoryEstimate {
                     (sum + bytes, if bytes > big.1 { (b, bytes) } else { big })
                 });
         // Host f64 state: three vectors, a quaternion, radius, body, temperatures.
-        let particle = 3 * 24 + 32 + 8 + 4 + if layout.heated { 16 } else { 0 };
+        let particle = 3 * 24
+            + 32
+            + 8
+            + 4
+            + if layout.heated { 16 } else { 0 }
+            + if layout.companion { 16 } else { 0 };
         let n = layout.n_total;
         let host = 2 * particle * n + 64 * n + 56 * layout.pairs() + largest.1;
         MemoryEstimate {

@@ -25,6 +25,8 @@ pub struct StepParams {
     pub skin: f32,
     pub n_replicas: u32,
     pub replica_cells: u32,
+    /// The companion temperature field's factor on every conductivity (0 without one).
+    pub companion_factor: f32,
 }
 
 /// Per-step values: where the step's container poses start in the wall clock, the time, and
@@ -76,6 +78,7 @@ pub struct Reduced {
     pub temperature_sum: f32,
     pub heat_content: f32,
     pub max_thermal_ratio: f32,
+    pub companion_temperature_sum: f32,
 }
 
 /// A pair's constants as the kernels read them (f32), converted once from the f64

@@ -209,6 +209,8 @@ impl ReplicaLayout {
                     } else {
                         ids.iter().map(|&i| p.temperature_pending[i]).collect()
                     },
+                    // (Sweeps refuse scenes with a companion field.)
+                    ..Particles::default()
                 };
                 SimState {
                     step: joint.step,
@@ -262,9 +264,12 @@ pub fn replica_key(scene: &Scene, model: &Model) -> Result<ReplicaKey, String> {
     if !model.planes.is_empty() {
         return Err("scenes with planar walls run on their own".into());
     }
+    if scene.companion().is_some() {
+        return Err("a scene with a companion temperature field runs on its own".into());
+    }
     let constants = super::kernels::KernelConstants::for_pairs(
         &model.pairs,
-        scene.heat.is_some(),
+        scene.heat.as_ref(),
         scene.tracks_orientation(),
     );
     let g = &model.grid;

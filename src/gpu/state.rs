@@ -62,6 +62,8 @@ pub struct GpuState {
     pub n_cells: u32,
     /// Whether temperatures are kept (heated scenes).
     pub heated: bool,
+    /// Whether a companion temperature field is kept (`[heat.companion]`).
+    pub companion: bool,
     /// Planar walls.
     pub n_planes: u32,
     /// How positions are split into cells and offsets.
@@ -144,7 +146,14 @@ impl GpuState {
         open.sort_by_key(|c| (c.i, c.j));
         let pairs = (pair_capacity.max(open.len() as u64 + 1)) as usize;
         let heated = !p.temperature.is_empty();
+        let companion = heated && !p.companion_temperature.is_empty();
         let f = |x: f64| x as f32;
+        // A temperature as the GPU holds it, (large part, small part): the split it held when
+        // the state was written, if known (T − pending rounds back to exactly its f32 base).
+        let split_temperature = |t: f64, pending: Option<f64>| {
+            let hi = (t - pending.unwrap_or(0.0)) as f32;
+            [hi, pending.map_or((t - hi as f64) as f32, f)]
+        };
         let inverse = |i: usize| (f(model.inverse[i].0), f(model.inverse[i].1));
 
         // Open contacts as the old pairs (owner-major, sorted by partner).
@@ -275,17 +284,26 @@ impl GpuState {
                 Buffer::Temp if heated => bytes(
                     &(0..p.len())
                         .map(|i| {
-                            // The split the GPU held when the state was written, if known:
-                            // T − pending rounds back to exactly its f32 base.
                             let pending = p.temperature_pending.get(i).copied();
-                            let hi = (p.temperature[i] - pending.unwrap_or(0.0)) as f32;
-                            let lo = pending.map_or((p.temperature[i] - hi as f64) as f32, f);
+                            let [hi, lo] = split_temperature(p.temperature[i], pending);
                             [hi, lo, f(model.inverse_heat_capacity[i]), 0.0]
                         })
                         .collect::<Vec<_>>(),
                 ),
+                Buffer::TempCompanion if companion => bytes(
+                    &(0..p.len())
+                        .map(|i| {
+                            let pending = p.companion_temperature_pending.get(i).copied();
+                            split_temperature(p.companion_temperature[i], pending)
+                        })
+                        .collect::<Vec<_>>(),
+                ),
                 Buffer::PairHeat if heated || adhesive => bytes(&vec![[0.0f32; 2]; pairs]),
-                Buffer::Temp | Buffer::PairHeat => Vec::new(),
+                Buffer::PairHeatCompanion if companion => bytes(&vec![0.0f32; pairs]),
+                Buffer::Temp
+                | Buffer::PairHeat
+                | Buffer::TempCompanion
+                | Buffer::PairHeatCompanion => Vec::new(),
                 Buffer::PairStart => bytes(&pair_start),
                 Buffer::PairStartNew | Buffer::RefStart => bytes(&starts),
                 Buffer::PairPartner => bytes(&partner),
@@ -313,6 +331,7 @@ impl GpuState {
             n_planes: model.planes.len() as u32,
             n_cells: params.n_cells,
             heated,
+            companion,
             frame,
             replicas: replicas.clone(),
         }
@@ -388,8 +407,7 @@ impl GpuState {
                 .iter()
                 .map(|&v| v3(v))
                 .collect(),
-            temperature: Vec::new(),
-            temperature_pending: Vec::new(),
+            ..Particles::default()
         };
         if self.heated {
             let temp = self.download_as::<[f32; 4]>(ctx, Buffer::Temp)?;
@@ -398,6 +416,15 @@ impl GpuState {
                 .map(|t| t[0] as f64 + t[1] as f64)
                 .collect();
             particles.temperature_pending = temp[..n].iter().map(|t| t[1] as f64).collect();
+        }
+        if self.companion {
+            let temp = self.download_as::<[f32; 2]>(ctx, Buffer::TempCompanion)?;
+            particles.companion_temperature = temp[..n]
+                .iter()
+                .map(|t| t[0] as f64 + t[1] as f64)
+                .collect();
+            particles.companion_temperature_pending =
+                temp[..n].iter().map(|t| t[1] as f64).collect();
         }
         let (start, partner) = (read_u32(Buffer::PairStart)?, read_u32(Buffer::PairPartner)?);
         let hist = self.read_histories(ctx, [Buffer::HistA, Buffer::HistB, Buffer::HistC])?;

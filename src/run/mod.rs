@@ -138,6 +138,8 @@ pub struct RunSummary {
     pub images: Vec<PathBuf>,
     /// Heated tumblers: the heating curve's fit after settling.
     pub heating: Option<HeatingSummary>,
+    /// Heated tumblers with `[heat.companion]`: the companion field's heating, Pe and Nu.
+    pub companion: Option<report::CompanionSummary>,
     /// Tumblers with several species: the mixing of species 0.
     pub mixing: Option<MixingSummary>,
     /// Heated scenes: durations of the wall–particle contacts that ended during the run

@@ -39,6 +39,9 @@ pub struct Observables {
     pub asymptotic_is: Option<f64>,
     pub peclet: Option<f64>,
     pub nusselt: Option<f64>,
+    /// With `[heat.companion]`: its field's h_T, R², wall conductance, Pe and Nu.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub companion: Option<CompanionObservables>,
     /// Heated scenes: mean and median duration [s] of the wall–particle contacts that ended
     /// (the reference's Fig. 42 sets h_T against it).
     pub wall_contact_mean_s: Option<f64>,
@@ -58,6 +61,19 @@ pub struct Observables {
     pub bond_ratio_1: Option<f64>,
     pub bond_ratio_2: Option<f64>,
     pub predicted_state: Option<String>,
+}
+
+/// The companion temperature field's numbers in `summary.json` (as the scene's own field's).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CompanionObservables {
+    pub label: String,
+    pub conductivity_factor: f64,
+    pub h_t: Option<f64>,
+    pub h_t_r_squared: Option<f64>,
+    pub wall_conductance: Option<f64>,
+    pub final_mean_temperature: Option<f64>,
+    pub peclet: Option<f64>,
+    pub nusselt: Option<f64>,
 }
 
 impl Observables {
@@ -88,6 +104,16 @@ impl Observables {
             asymptotic_is: mixing.and_then(|m| m.asymptotic_is.map(|a| a.0)),
             peclet: mixing.and_then(|m| m.peclet),
             nusselt: mixing.and_then(|m| m.nusselt),
+            companion: s.companion.as_ref().map(|c| CompanionObservables {
+                label: c.label.clone(),
+                conductivity_factor: c.conductivity_factor,
+                h_t: c.heating.as_ref().map(|h| h.h_t),
+                h_t_r_squared: c.heating.as_ref().map(|h| h.fit.r_squared),
+                wall_conductance: c.heating.as_ref().map(|h| h.wall_conductance),
+                final_mean_temperature: c.heating.as_ref().map(|h| h.final_mean_temperature),
+                peclet: c.peclet,
+                nusselt: c.nusselt,
+            }),
             wall_contact_mean_s: s.wall_contacts.as_ref().map(|c| c.mean),
             wall_contact_median_s: s.wall_contacts.as_ref().map(|c| c.median),
             dynamic_angle_deg: s.repose.as_ref().map(|r| r.mean_deg),

@@ -12,6 +12,9 @@ use crate::analysis::mixing::Mixing;
 pub struct RunRecord {
     /// (time [s], ⟨T⟩ [K]) of every statistics row of a heated scene.
     pub temperatures: Vec<(f64, f64)>,
+    /// (time [s], ⟨T⟩ [K]) of the companion field (`[heat.companion]`) at the same rows.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub companion_temperatures: Vec<(f64, f64)>,
     /// (time [s], translational, rotational kinetic energy [J]) of every statistics row.
     pub energies: Vec<(f64, f64, f64)>,
     /// (time [s], mixing of the binary pair) of the sampled statistics rows.

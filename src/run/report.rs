@@ -361,13 +361,54 @@ pub(super) fn wall_contacts(
     Ok(Some(c))
 }
 
-/// Fits the heating curve of a heated tumbler's run and writes it as CSV (time, ⟨T⟩, log curve).
+/// The companion temperature field's heating (`[heat.companion]`), with its Pe and Nu.
+#[derive(Clone, Debug)]
+pub struct CompanionSummary {
+    pub label: String,
+    pub conductivity_factor: f64,
+    pub heating: Option<HeatingSummary>,
+    pub peclet: Option<f64>,
+    pub nusselt: Option<f64>,
+}
+
+/// The companion field's heating curve (`heating_<label>.csv`) and numbers, if the scene has one.
+pub(super) fn companion_summary(
+    scene: &Scene,
+    initial: &SimState,
+    last: &SimState,
+    rows: &[(f64, f64)],
+    mixing: Option<&MixingSummary>,
+) -> Result<Option<CompanionSummary>, RunError> {
+    let Some(c) = scene.companion() else {
+        return Ok(None);
+    };
+    let path = scene.output.join(format!("heating_{}.csv", c.label));
+    let heating = heating_summary(scene, initial, last, rows, &path, Some(c))?;
+    let (peclet, nusselt) = heat_numbers(
+        scene,
+        mixing.map(|m| m.k_mix).filter(|&k| k > 0.0),
+        heating.as_ref(),
+        c.conductivity_factor,
+    );
+    Ok(Some(CompanionSummary {
+        label: c.label.clone(),
+        conductivity_factor: c.conductivity_factor,
+        heating,
+        peclet,
+        nusselt,
+    }))
+}
+
+/// Fits the heating curve of a heated tumbler's run and writes it as CSV (time, ⟨T⟩, log
+/// curve): of the scene's own field, or of its `companion` field (whose wall contacts conduct
+/// its factor times the scene's).
 pub(super) fn heating_summary(
     scene: &Scene,
     initial: &SimState,
     last: &SimState,
     rows: &[(f64, f64)],
     path: &Path,
+    companion: Option<&crate::scene::HeatCompanion>,
 ) -> Result<Option<HeatingSummary>, RunError> {
     use crate::analysis::heating::{
         apparent_heat_transfer_coefficient, fit_line, heating_curve, wetted_wall_area,
@@ -410,7 +451,14 @@ pub(super) fn heating_summary(
     let plot_path = path.with_extension("png");
     line_plot(
         &plot_path,
-        &format!("{}: heating curve (eq. 6.3)", scene.name),
+        &format!(
+            "{}{}: heating curve (eq. 6.3)",
+            scene.name,
+            companion.map_or(String::new(), |c| format!(
+                ", {} (k x {})",
+                c.label, c.conductivity_factor
+            ))
+        ),
         "time [s]",
         "ln((T_W - T_0) / (T_W - <T>))",
         &[
@@ -443,7 +491,9 @@ pub(super) fn heating_summary(
         h_t: apparent_heat_transfer_coefficient(fit.slope, capacity, area),
         fit,
         final_mean_temperature,
-        wall_conductance: crate::cpu::CpuSimulation::new(scene, last).wall_conductance() / area,
+        wall_conductance: companion.map_or(1.0, |c| c.conductivity_factor)
+            * crate::cpu::CpuSimulation::new(scene, last).wall_conductance()
+            / area,
         path: path.to_owned(),
     }))
 }
@@ -548,16 +598,7 @@ pub(super) fn mixing_summary(
         path: plot_path.clone(),
         source: std::io::Error::other(e),
     })?;
-    let (mut peclet, mut nusselt) = (None, None);
-    let lambda = crate::analysis::heating::characteristic_length(&scene.container);
-    if let (true, Some(_), Some(lambda)) = (decays, &scene.heat, lambda) {
-        let m = &scene.materials[scene.species[0].material];
-        if let (Some(k), Some(c)) = (m.conductivity, m.heat_capacity) {
-            let alpha = k / (m.density * c);
-            peclet = Some(crate::analysis::heating::peclet(k_mix, alpha, lambda));
-            nusselt = heating.map(|h| h.h_t * lambda / (k * scene.fill.packing));
-        }
-    }
+    let (peclet, nusselt) = heat_numbers(scene, decays.then_some(k_mix), heating, 1.0);
     let last = rows[rows.len() - 1].1;
     let asymptotic_is = match scene.container {
         crate::scene::Container::Tumbler { omega, .. } if omega > 0.0 => {
@@ -587,6 +628,31 @@ pub(super) fn mixing_summary(
         nusselt,
         path: path.to_owned(),
     }))
+}
+
+/// Pe = k_mix λ² / α_T (eq. 6.2) for a mixing rate and Nu = h_T λ / k_bed, with the
+/// conductivity of species 0's material times `conductivity_factor` (1, or a companion
+/// field's); `None` where the scene has no heat, no drum length λ or no such rate.
+fn heat_numbers(
+    scene: &Scene,
+    k_mix: Option<f64>,
+    heating: Option<&HeatingSummary>,
+    conductivity_factor: f64,
+) -> (Option<f64>, Option<f64>) {
+    let lambda = crate::analysis::heating::characteristic_length(&scene.container);
+    let (Some(_), Some(lambda)) = (&scene.heat, lambda) else {
+        return (None, None);
+    };
+    let m = &scene.materials[scene.species[0].material];
+    let (Some(k), Some(c)) = (m.conductivity, m.heat_capacity) else {
+        return (None, None);
+    };
+    let k = k * conductivity_factor;
+    let alpha = k / (m.density * c);
+    (
+        k_mix.map(|k_mix| crate::analysis::heating::peclet(k_mix, alpha, lambda)),
+        heating.map(|h| h.h_t * lambda / (k * scene.fill.packing)),
+    )
 }
 
 /// Temperature along radial planes at the scene's profile angles to the free surface, as

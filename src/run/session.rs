@@ -161,12 +161,17 @@ impl<'c> SceneRun<'c> {
             ),
         };
         let header = format!(
-            "{CSV_HEADER}{}",
+            "{CSV_HEADER}{}{}",
             if scene.heat.is_some() {
                 crate::stats::CSV_HEAT_COLUMNS
             } else {
                 ""
-            }
+            },
+            scene.companion().map_or(String::new(), |c| format!(
+                "{}{}",
+                crate::stats::CSV_COMPANION_COLUMN,
+                c.label
+            ))
         );
         let stats_log = stats_log::StatsLog::create(
             &scene.output.join("stats.csv"),
@@ -413,12 +418,20 @@ impl<'c> SceneRun<'c> {
             &file.state,
             &record.temperatures,
             &scene.output.join("heating.csv"),
+            None,
         )?;
         let mixing = report::mixing_summary(
             &scene,
             &record.mixing,
             heating.as_ref(),
             &scene.output.join("mixing.csv"),
+        )?;
+        let companion = report::companion_summary(
+            &scene,
+            &self.initial,
+            &file.state,
+            &record.companion_temperatures,
+            mixing.as_ref(),
         )?;
         if !record.pair_mixing.is_empty() {
             report::pair_mixing_csv(
@@ -484,6 +497,7 @@ impl<'c> SceneRun<'c> {
             stats_path: scene.output.join("stats.csv"),
             images: std::mem::take(&mut self.images_written),
             heating,
+            companion,
             mixing,
             wall_contacts,
             repose,
@@ -576,6 +590,9 @@ fn record_row(record: &mut RunRecord, row: &Stats) {
         .push((row.time, row.kinetic_translational, row.kinetic_rotational));
     if let Some(mean) = row.mean_temperature {
         record.temperatures.push((row.time, mean));
+    }
+    if let Some(mean) = row.companion_mean_temperature {
+        record.companion_temperatures.push((row.time, mean));
     }
 }
 

@@ -128,6 +128,20 @@ pub fn check_belongs(path: &Path, file: &StateFile, scene: &Scene) -> Result<(),
             ),
         ));
     }
+    let companion = scene.heat.as_ref().and_then(|h| h.companion.as_ref());
+    if p.companion_temperature.is_empty() != companion.is_none() {
+        return Err(bad(
+            path,
+            match companion {
+                Some(c) => format!(
+                    "it has no companion temperatures, the scene has [heat.companion] \"{}\" \
+                     (a companion field starts with the run: start it again, or drop the table)",
+                    c.label
+                ),
+                None => "it has companion temperatures, the scene has no [heat.companion]".into(),
+            },
+        ));
+    }
     if p.temperature.is_empty() != scene.heat.is_none() {
         return Err(bad(
             path,

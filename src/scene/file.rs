@@ -226,6 +226,20 @@ pub struct HeatFile {
     /// Angles of the radial temperature profiles to the free surface [degrees]; default
     /// 30, 60, 90, 120, 150.
     pub profile_angles: Option<Vec<f64>>,
+    /// A second temperature field carried through the same motion (`[heat.companion]`).
+    pub companion: Option<CompanionFile>,
+}
+
+/// `[heat.companion]`: a temperature field whose conductivities are all `conductivity_factor`
+/// times the scene's, advanced beside the scene's own field on the same contacts.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct CompanionFile {
+    /// What the field stands for, in output names (`heating_<label>.csv`): letters, digits,
+    /// `-` and `_`.
+    pub label: String,
+    /// Every conductivity (particles and walls) times this factor.
+    pub conductivity_factor: f64,
 }
 
 #[derive(Clone, Debug, Deserialize, Serialize)]

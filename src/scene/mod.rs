@@ -51,6 +51,20 @@ pub struct Heat {
     pub initial_temperature: f64,
     /// Angles of the radial temperature profiles to the free surface [degrees], in (0, 180).
     pub profile_angles: Vec<f64>,
+    /// A second temperature field through the same motion; `None` keeps one field.
+    pub companion: Option<HeatCompanion>,
+}
+
+/// A second temperature field of a heated scene: every conductivity (particles and walls)
+/// times `conductivity_factor`, advanced on the same contacts as the scene's own field. Heat
+/// does not act on the motion, so the field is the one a run with the scaled conductivities
+/// would give (a bed of another material with the same mechanics), for the cost of a heat
+/// pass instead of a run (eq. 2.33: Hc is linear in k).
+#[derive(Clone, Debug, PartialEq)]
+pub struct HeatCompanion {
+    /// Its name in outputs (`heating_<label>.csv`, `summary.json`).
+    pub label: String,
+    pub conductivity_factor: f64,
 }
 
 /// Cross-section of a tumbler.
@@ -312,6 +326,11 @@ impl Scene {
                 .images
                 .iter()
                 .any(|im| im.options.coloring == output::Coloring::Orientation)
+    }
+
+    /// The heated scene's companion temperature field, if it has one.
+    pub fn companion(&self) -> Option<&HeatCompanion> {
+        self.heat.as_ref().and_then(|h| h.companion.as_ref())
     }
 
     /// Radius of the largest species [m].

@@ -184,6 +184,7 @@ pub fn initial_particles(scene: &Scene) -> Result<Particles, FillError> {
         (None, &Container::Collision { speed, angle, gap }) => {
             let mut pair = collision_pair(scene, speed, angle, gap);
             initial_orientations(scene, &mut pair);
+            pair.start_companion(scene);
             return Ok(pair);
         }
         // Spaced for the largest species the bed has (a species with a share of zero has none).
@@ -225,6 +226,8 @@ pub fn initial_particles(scene: &Scene) -> Result<Particles, FillError> {
         wall_reference: walls,
         temperature,
         temperature_pending: Vec::new(),
+        companion_temperature: Vec::new(),
+        companion_temperature_pending: Vec::new(),
     };
     check_planes(scene, &particles)?;
     initial_orientations(scene, &mut particles);
@@ -238,6 +241,7 @@ pub fn initial_particles(scene: &Scene) -> Result<Particles, FillError> {
             particles.temperature[i] = t;
         }
     }
+    particles.start_companion(scene);
     Ok(particles)
 }
 
@@ -688,6 +692,6 @@ fn collision_pair(scene: &Scene, speed: f64, angle: f64, gap: f64) -> Particles 
             ],
             None => Vec::new(),
         },
-        temperature_pending: Vec::new(),
+        ..Particles::default()
     }
 }

@@ -106,7 +106,12 @@ impl GpuSimulation<'_> {
         }
         // New pairs: start their effects from zero (contact_forces writes only the entries of
         // open contacts, and zeros once when a contact ends).
-        for b in [Buffer::PairForce, Buffer::PairTorque, Buffer::PairHeat] {
+        for b in [
+            Buffer::PairForce,
+            Buffer::PairTorque,
+            Buffer::PairHeat,
+            Buffer::PairHeatCompanion,
+        ] {
             encoder.clear_buffer(self.state.buffer(b), 0, None);
         }
         // The new pairs made current (only their listed part).

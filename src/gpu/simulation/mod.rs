@@ -190,11 +190,14 @@ impl<'a> GpuSimulation<'a> {
             skin: model.skin as f32,
             n_replicas: layout.len() as u32,
             replica_cells: layout.cells_x,
+            companion_factor: scene
+                .companion()
+                .map_or(0.0, |c| c.conductivity_factor as f32),
         };
         let device = &ctx.device;
         let constants = KernelConstants::for_pairs(
             &model.pairs,
-            scene.heat.is_some(),
+            scene.heat.as_ref(),
             scene.tracks_orientation(),
         );
         let gpu_state = GpuState::new(
@@ -316,6 +319,9 @@ impl<'a> GpuSimulation<'a> {
             mean_temperature: heated.then(|| r.temperature_sum as f64 / n_free),
             heat_content: heated.then_some(r.heat_content as f64),
             max_thermal_ratio: heated.then_some(r.max_thermal_ratio as f64),
+            companion_mean_temperature: scene
+                .companion()
+                .map(|_| r.companion_temperature_sum as f64 / n_free),
         }
     }
 
@@ -345,6 +351,7 @@ impl<'a> GpuSimulation<'a> {
                 .iter()
                 .any(|p| p.surface_energy > 0.0),
             heated: s.heated,
+            companion: s.companion,
             n_replicas: s.replicas.len() as u64,
         }
     }

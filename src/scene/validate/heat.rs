@@ -1,7 +1,7 @@
 //! The `[heat]` table.
 
 use super::{Checker, SceneError};
-use crate::scene::{Container, Heat, Material, Species};
+use crate::scene::{Container, Heat, HeatCompanion, Material, Species};
 
 impl Checker<'_> {
     pub(super) fn heat(
@@ -78,11 +78,41 @@ impl Checker<'_> {
                 "angles in (0, 180) degrees from the free surface into the bed",
             )?;
         }
+        let companion = match &h.companion {
+            None => None,
+            Some(c) => Some(self.companion(c)?),
+        };
         Ok(Heat {
             wall_temperature,
             wall_conductance_ratio,
             initial_temperature,
             profile_angles,
+            companion,
+        })
+    }
+
+    fn companion(
+        &self,
+        c: &crate::scene::file::CompanionFile,
+    ) -> Result<HeatCompanion, SceneError> {
+        let conductivity_factor = self.range(
+            "heat.companion.conductivity_factor",
+            c.conductivity_factor,
+            0.0,
+            f64::INFINITY,
+            "a positive factor on every conductivity",
+        )?;
+        let simple = |ch: char| ch.is_ascii_alphanumeric() || ch == '-' || ch == '_';
+        if c.label.is_empty() || !c.label.chars().all(simple) {
+            return Err(self.bad(
+                "heat.companion.label",
+                format!("\"{}\"", c.label),
+                "a label names output files: use letters, digits, - and _ (e.g. \"aluminium\")",
+            ));
+        }
+        Ok(HeatCompanion {
+            label: c.label.clone(),
+            conductivity_factor,
         })
     }
 }
