@@ -18,7 +18,8 @@ use crate::state::SimState;
 pub struct BenchArgs {
     /// Cases to run: d40 (40 d across, 4 d long), d80 (80 d, 4 d), d80l16 (80 d, 16 d), and
     /// d40heat (d40 with conduction: k = 1 W/(m K), c = 840 J/(kg K), walls at 400 K, bed at
-    /// 300 K, the peers' heated run), d40adhesion (d40 with Thornton-Ning adhesion at Bo_vdw = 15, eq. 3.1),
+    /// 300 K, the peers' heated run), d40companion (d40heat carrying a companion temperature
+    /// field at k x 1000), d40adhesion (d40 with Thornton-Ning adhesion at Bo_vdw = 15, eq. 3.1),
     /// d40orientation (d40 advancing orientations, as for Janus images), d40janus (d40adhesion's
     /// beads as Janus particles, face B a quarter of face A's Γ), d40full (adhesion and heat);
     /// large drums d240l40 (about 10⁶ free particles) and d520l80 (about 10⁷), each also with
@@ -54,7 +55,7 @@ pub fn drum_scene_text(
     steps: u64,
 ) -> String {
     let dt = 1.0e-5;
-    let heat = matches!(physics, Physics::Heat | Physics::Full);
+    let heat = matches!(physics, Physics::Heat | Physics::Companion | Physics::Full);
     // Granular Bond number Bo_vdw = 2πΓR*/(m g) = 15 (eq. 3.1, the reference's base case): with
     // R* = 1 mm and m g = 3.29e-4 N, Γ = 0.785 J/m².
     let adhesion = if matches!(physics, Physics::Adhesion | Physics::Janus | Physics::Full) {
@@ -78,7 +79,12 @@ pub fn drum_scene_text(
     let (heat_material, heat_table) = if heat {
         (
             "conductivity = 1.0\nheat_capacity = 840.0",
-            "[heat]\ninitial_temperature = 300.0\nwall_temperature = 400.0",
+            if physics == Physics::Companion {
+                "[heat]\ninitial_temperature = 300.0\nwall_temperature = 400.0\n\
+                 [heat.companion]\nlabel = \"al\"\nconductivity_factor = 1000.0"
+            } else {
+                "[heat]\ninitial_temperature = 300.0\nwall_temperature = 400.0"
+            },
         )
     } else {
         ("", "")
@@ -119,6 +125,7 @@ stats_interval = {duration:e}
         suffix = match physics {
             Physics::Plain => "",
             Physics::Heat => "_heat",
+            Physics::Companion => "_companion",
             Physics::Adhesion => "_adhesion",
             Physics::Orientation => "_orientation",
             Physics::Janus => "_janus",
@@ -134,6 +141,8 @@ stats_interval = {duration:e}
 pub enum Physics {
     Plain,
     Heat,
+    /// Heat with a companion temperature field (`[heat.companion]`, k x 1000).
+    Companion,
     Adhesion,
     Orientation,
     Janus,
@@ -146,6 +155,7 @@ fn case_geometry(name: &str) -> Option<(u32, u32, Physics)> {
     match name {
         "d40" => Some((40, 4, Physics::Plain)),
         "d40heat" => Some((40, 4, Physics::Heat)),
+        "d40companion" => Some((40, 4, Physics::Companion)),
         "d40adhesion" => Some((40, 4, Physics::Adhesion)),
         "d40orientation" => Some((40, 4, Physics::Orientation)),
         "d40janus" => Some((40, 4, Physics::Janus)),
@@ -341,7 +351,7 @@ pub fn run_bench(args: &BenchArgs) -> Result<(), Box<dyn std::error::Error>> {
         .iter()
         .flat_map(|case| checks.iter().map(move |&c| (case, c)));
     for (case, with_checks) in runs {
-        let (d, l, physics) = case_geometry(case).ok_or_else(|| format!("unknown bench case \"{case}\"; known: d40, d40heat, d40adhesion, d40orientation, d40janus, d40full, d80, d80l16, d240l40, d240l40full, d520l80, d520l80full"))?;
+        let (d, l, physics) = case_geometry(case).ok_or_else(|| format!("unknown bench case \"{case}\"; known: d40, d40heat, d40companion, d40adhesion, d40orientation, d40janus, d40full, d80, d80l16, d240l40, d240l40full, d520l80, d520l80full"))?;
         let text = drum_scene_text(d, l, physics, args.settle, args.steps);
         let scene = parse_scene(&text, Path::new(&format!("<bench {case}>")))?;
         ctx.shader_checks = with_checks;
@@ -382,6 +392,17 @@ pub fn run_bench(args: &BenchArgs) -> Result<(), Box<dyn std::error::Error>> {
                 cost(r) * 1e6,
                 cost(base) * 1e6,
                 cost(r) / cost(base)
+            );
+        }
+        if let (Some((_, heat)), Some((_, companion))) = (
+            results.iter().find(|(c, _)| *c == "d40heat"),
+            results.iter().find(|(c, _)| *c == "d40companion"),
+        ) {
+            println!(
+                "cost of a companion temperature field over heat: {:.3} us per particle-step against {:.3} us, x{:.2}",
+                cost(companion) * 1e6,
+                cost(heat) * 1e6,
+                cost(companion) / cost(heat)
             );
         }
         if let (Some((_, adhesive)), Some((_, janus))) = (
