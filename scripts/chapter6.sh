@@ -21,6 +21,10 @@
 #   REVOLUTIONS=1.5 (default) revolutions after settling
 #   ONLY=text   only the runs whose name contains it (e.g. ONLY=square_al_18rpm)
 #   RESULTS=dir where finished runs are kept (default docs/chapter6)
+#   PARK=1      run nothing: park each unfinished run's last checkpoint (gzipped, with its
+#               stats.csv and wall_time.csv) in RESULTS/<run>/parked, to be committed; a later
+#               run of the script, in any clone, resumes from it. A run kept as finished drops
+#               its parked checkpoint.
 # On lavapipe a 50 d drum turns 1.5 revolutions at 5 rpm in about 1.5 hours (18 rpm: a third of
 # that): an overnight job for the minimal set; on a GPU, minutes.
 set -euo pipefail
@@ -102,11 +106,30 @@ for c in "${cases[@]}"; do
     dir="$out/$name"
     kept="$results/$name"
     if finished "$kept/summary.json"; then
+        rm -rf "$kept/parked"
         continue
     fi
     if [ "$mat" = al ] && printf '%s\n' "${cases[@]}" | grep -qx "$shape glass $rpm $fill"; then
         echo "== $name: the companion field of ${shape}_glass_${rpm}rpm_f${fill}_${reading} (kept when that run finishes)"
         continue
+    fi
+    parked="$kept/parked"
+    if [ -n "${PARK:-}" ]; then
+        if [ -f "$dir/checkpoint.json" ]; then
+            mkdir -p "$parked"
+            gzip -9c "$dir/checkpoint.json" > "$parked/checkpoint.json.gz.new"
+            mv "$parked/checkpoint.json.gz.new" "$parked/checkpoint.json.gz"
+            for f in stats.csv wall_time.csv; do cp "$dir/$f" "$parked/"; done
+            echo "== $name: parked at step $(tail -n 1 "$dir/wall_time.csv" | cut -d, -f1) in $parked"
+        fi
+        continue
+    fi
+    if [ ! -f "$dir/checkpoint.json" ] && [ ! -f "$dir/state.json" ] \
+        && [ -f "$parked/checkpoint.json.gz" ]; then
+        mkdir -p "$dir"
+        gunzip -c "$parked/checkpoint.json.gz" > "$dir/checkpoint.json"
+        for f in stats.csv wall_time.csv; do cp "$parked/$f" "$dir/"; done
+        echo "== $name: resumes from the checkpoint parked in $parked"
     fi
     # A run OUT already holds finished (by an older kiln) is only analysed again by this one.
     resume=()
@@ -129,6 +152,7 @@ for c in "${cases[@]}"; do
     fi
     if finished "$dir/summary.json"; then
         mkdir -p "$kept"
+        rm -rf "$parked"
         for f in summary.json heating.csv mixing.csv wall_contacts.csv fig44.png; do
             if [ -f "$dir/$f" ]; then cp "$dir/$f" "$kept/"; fi
         done
@@ -140,6 +164,8 @@ for c in "${cases[@]}"; do
         fi
     fi
 done
+
+[ -n "${PARK:-}" ] && exit 0
 
 python3 - "$results" "$reading" <<'EOF'
 import json, pathlib, sys
