@@ -63,12 +63,14 @@ fn time_step_studies_trade_cost_for_error_and_write_their_charts() {
         .map(|p| (p.knob, p.cost.wall_per_simulated))
         .collect();
     by_fraction.sort_by(|a, b| a.0.total_cmp(&b.0));
-    for w in by_fraction.windows(2) {
-        assert!(
-            w[0].1 > w[1].1,
-            "cost must fall as dt grows: {by_fraction:?}"
-        );
-    }
+    // Wall time, so only the ends are compared: 10x the step should cost about a tenth, and
+    // other work on the machine can slow one point by 2-3x (neighbouring points, 3x apart,
+    // were seen swapped beside two long runs).
+    let (first, last) = (by_fraction[0], by_fraction[by_fraction.len() - 1]);
+    assert!(
+        first.1 > 2.0 * last.1,
+        "cost must fall as dt grows: {by_fraction:?}"
+    );
     let thermal = run_study(&ctx, "thermal", true).unwrap().remove(0);
     assert_rising(&thermal, "relaxation", 0.0);
     for study in [&contact, &thermal] {
