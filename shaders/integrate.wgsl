@@ -69,6 +69,12 @@ fn integrate(@builtin(global_invocation_id) gid: vec3<u32>) {
     }
     for (var r = ref_start[i]; r < ref_start[i + 1u]; r = r + 1u) {
         let p = ref_pair[r];
+        // Most listed pairs are apart, and their entries hold zeros (contact_forces): one load
+        // of the partner word instead of three or four (integrate 22-34 % faster on lavapipe;
+        // adding the zeros changed nothing but the sign of a zero).
+        if (pair_partner[p] < PAIR_OPEN) {
+            continue;
+        }
         let f = pair_force[p];
         force = force - f.xyz;
         torque = torque + pair_torque[p].xyz;

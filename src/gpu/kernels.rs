@@ -197,6 +197,7 @@ pub static KERNELS: [KernelSpec; 13] = [
             (B::OwnEffect, ReadWrite),
             (B::RefStart, Read),
             (B::RefPair, Read),
+            (B::PairPartner, Read),
             (B::PairForce, Read),
             (B::PairTorque, Read),
             (B::Temp, ReadWrite),
