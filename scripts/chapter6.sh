@@ -21,7 +21,7 @@
 #   REVOLUTIONS=1.5 (default) revolutions after settling
 #   ONLY=text   only the runs whose name contains it (e.g. ONLY=square_al_18rpm)
 #   RESULTS=dir where finished runs are kept (default docs/chapter6)
-#   PARK=1      run nothing: park each unfinished run's last checkpoint (gzipped, with its
+#   PARK=1      run nothing: park each unfinished run's last state (gzipped, with its
 #               stats.csv and wall_time.csv) in RESULTS/<run>/parked, to be committed; a later
 #               run of the script, in any clone, resumes from it. A run kept as finished drops
 #               its parked checkpoint.
@@ -115,9 +115,14 @@ for c in "${cases[@]}"; do
     fi
     parked="$kept/parked"
     if [ -n "${PARK:-}" ]; then
-        if [ -f "$dir/checkpoint.json" ]; then
+        # The later of the last checkpoint and the state an interrupted run wrote.
+        latest="$dir/checkpoint.json"
+        if [ -f "$dir/state.json" ] && { [ ! -f "$latest" ] || [ "$dir/state.json" -nt "$latest" ]; }; then
+            latest="$dir/state.json"
+        fi
+        if [ -f "$latest" ]; then
             mkdir -p "$parked"
-            gzip -9c "$dir/checkpoint.json" > "$parked/checkpoint.json.gz.new"
+            gzip -9c "$latest" > "$parked/checkpoint.json.gz.new"
             mv "$parked/checkpoint.json.gz.new" "$parked/checkpoint.json.gz"
             for f in stats.csv wall_time.csv; do cp "$dir/$f" "$parked/"; done
             echo "== $name: parked at step $(tail -n 1 "$dir/wall_time.csv" | cut -d, -f1) in $parked"
