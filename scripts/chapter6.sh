@@ -25,8 +25,10 @@
 #               stats.csv and wall_time.csv) in RESULTS/<run>/parked, to be committed; a later
 #               run of the script, in any clone, resumes from it. A run kept as finished drops
 #               its parked checkpoint.
-# On lavapipe a 50 d drum turns 1.5 revolutions at 5 rpm in about 1.5 hours (18 rpm: a third of
-# that): an overnight job for the minimal set; on a GPU, minutes.
+# Glass runs carry the aluminium bed as a companion temperature field ([heat.companion]), so
+# each aluminium row comes from its glass run. On lavapipe (2 cores, two runs side by side) a
+# 50 d drum takes 1.4-1.9 h for 1.5 revolutions at 18 rpm and about 4 h (circle) to 5 h
+# (square) for 1.1 at 5 rpm: longer than a sitting, hence PARK; on a GPU, minutes.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out=${1:-out/chapter6}
