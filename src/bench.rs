@@ -394,27 +394,25 @@ pub fn run_bench(args: &BenchArgs) -> Result<(), Box<dyn std::error::Error>> {
                 cost(r) / cost(base)
             );
         }
-        if let (Some((_, heat)), Some((_, companion))) = (
-            results.iter().find(|(c, _)| *c == "d40heat"),
-            results.iter().find(|(c, _)| *c == "d40companion"),
-        ) {
-            println!(
-                "cost of a companion temperature field over heat: {:.3} us per particle-step against {:.3} us, x{:.2}",
-                cost(companion) * 1e6,
-                cost(heat) * 1e6,
-                cost(companion) / cost(heat)
-            );
-        }
-        if let (Some((_, adhesive)), Some((_, janus))) = (
-            results.iter().find(|(c, _)| *c == "d40adhesion"),
-            results.iter().find(|(c, _)| *c == "d40janus"),
-        ) {
-            println!(
-                "cost of Janus faces over plain adhesion: {:.3} us per particle-step against {:.3} us, x{:.2}",
-                cost(janus) * 1e6,
-                cost(adhesive) * 1e6,
-                cost(janus) / cost(adhesive)
-            );
+        // Models that build on another: what they add over it.
+        let find = |name: &str| results.iter().find(|(c, _)| *c == name).map(|(_, r)| r);
+        for (what, over, variant, on) in [
+            (
+                "a companion temperature field",
+                "heat",
+                "d40companion",
+                "d40heat",
+            ),
+            ("Janus faces", "plain adhesion", "d40janus", "d40adhesion"),
+        ] {
+            if let (Some(r), Some(b)) = (find(variant), find(on)) {
+                println!(
+                    "cost of {what} over {over}: {:.3} us per particle-step against {:.3} us, x{:.2}",
+                    cost(r) * 1e6,
+                    cost(b) * 1e6,
+                    cost(r) / cost(b)
+                );
+            }
         }
     } else if let (Some((_, first)), Some((_, last))) = (results.first(), results.last()) {
         if results.len() > 1 {

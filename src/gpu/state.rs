@@ -409,22 +409,22 @@ impl GpuState {
                 .collect(),
             ..Particles::default()
         };
+        // A temperature field held as (large part, small part, ...): T and the pending part.
+        let joined = |parts: Vec<&[f32]>| -> (Vec<f64>, Vec<f64>) {
+            let whole = parts.iter().map(|t| t[0] as f64 + t[1] as f64).collect();
+            (whole, parts.iter().map(|t| t[1] as f64).collect())
+        };
         if self.heated {
             let temp = self.download_as::<[f32; 4]>(ctx, Buffer::Temp)?;
-            particles.temperature = temp[..n]
-                .iter()
-                .map(|t| t[0] as f64 + t[1] as f64)
-                .collect();
-            particles.temperature_pending = temp[..n].iter().map(|t| t[1] as f64).collect();
+            (particles.temperature, particles.temperature_pending) =
+                joined(temp[..n].iter().map(|t| &t[..]).collect());
         }
         if self.companion {
             let temp = self.download_as::<[f32; 2]>(ctx, Buffer::TempCompanion)?;
-            particles.companion_temperature = temp[..n]
-                .iter()
-                .map(|t| t[0] as f64 + t[1] as f64)
-                .collect();
-            particles.companion_temperature_pending =
-                temp[..n].iter().map(|t| t[1] as f64).collect();
+            (
+                particles.companion_temperature,
+                particles.companion_temperature_pending,
+            ) = joined(temp[..n].iter().map(|t| &t[..]).collect());
         }
         let (start, partner) = (read_u32(Buffer::PairStart)?, read_u32(Buffer::PairPartner)?);
         let hist = self.read_histories(ctx, [Buffer::HistA, Buffer::HistB, Buffer::HistC])?;
