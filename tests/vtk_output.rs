@@ -180,3 +180,62 @@ fn planar_walls_are_written_as_their_own_vtk_series() {
     }
     assert_eq!(planes["cell_arrays"]["wall"][0].as_i64(), Some(0));
 }
+
+/// A run resumed in another folder (its state copied there, its earlier frames not) lists in
+/// its `.pvd` the frames that folder holds, so the collection still opens.
+#[test]
+fn a_run_resumed_elsewhere_lists_only_the_frames_it_holds() {
+    let first = tempfile::tempdir().unwrap();
+    let moved = tempfile::tempdir().unwrap();
+    let mut scene = common::TinyDrum::new("vtk_moved")
+        .time(0.005, 0.01, 0.005)
+        .extra("[[output.vtk]]\nevery = 0.005")
+        .scene();
+    scene.output = first.path().to_owned();
+    let ctx = common::gpu();
+    let stop = (0.01 / scene.time.dt).round() as u64;
+    let options = kiln::run::RunOptions {
+        stop_at_step: Some(stop),
+        ..Default::default()
+    };
+    kiln::run::run_scene(&ctx, &scene, &options).unwrap();
+    let frames = |dir: &std::path::Path| -> Vec<String> {
+        let pvd = std::fs::read_to_string(dir.join("particles.pvd")).unwrap();
+        pvd.split("file=\"")
+            .skip(1)
+            .map(|rest| rest.split('"').next().unwrap().to_owned())
+            .collect()
+    };
+    let before = frames(first.path());
+    assert_eq!(before.len(), 2, "frames at 0.005 and 0.01 s: {before:?}");
+
+    std::fs::copy(
+        first.path().join("state.json"),
+        moved.path().join("state.json"),
+    )
+    .unwrap();
+    scene.output = moved.path().to_owned();
+    let options = kiln::run::RunOptions {
+        resume: Some(kiln::run::Resume::File(moved.path().join("state.json"))),
+        ..Default::default()
+    };
+    kiln::run::run_scene(&ctx, &scene, &options).unwrap();
+    let after = frames(moved.path());
+    assert!(!after.is_empty(), "the resumed run wrote no frame");
+    for f in &after {
+        assert!(
+            moved.path().join(f).exists(),
+            "particles.pvd names {f}, which the folder does not hold ({after:?})"
+        );
+        assert!(!before.contains(f), "{f} was written before the move");
+    }
+    // Resumed in its own folder, a run keeps every frame listed.
+    scene.output = first.path().to_owned();
+    let options = kiln::run::RunOptions {
+        resume: Some(kiln::run::Resume::Latest),
+        ..Default::default()
+    };
+    kiln::run::run_scene(&ctx, &scene, &options).unwrap();
+    let all = frames(first.path());
+    assert_eq!(all.len(), before.len() + after.len(), "{all:?}");
+}

@@ -3,6 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::report::HeatingSummary;
 use super::RunSummary;
 use crate::scene::Scene;
 
@@ -27,19 +28,14 @@ pub struct Observables {
     pub particle_steps_per_s: f64,
     /// Rotating tumblers: revolutions turned after settling.
     pub revolutions: Option<f64>,
-    /// Apparent heat transfer coefficient h_T [W/(m² K)] (eq. 6.3) and its fit's R².
-    pub h_t: Option<f64>,
-    pub h_t_r_squared: Option<f64>,
-    /// Σ Hc of the final state's wall contacts over the wetted wall area [W/(m² K)]: the
-    /// bound h_T meets when the wall contacts limit the heating.
-    pub wall_conductance: Option<f64>,
+    /// The scene's own temperature field: h_T, R², wall conductance, Pe, Nu.
+    #[serde(flatten)]
+    pub heat: HeatObservables,
     /// Mixing rate k_mix [1/s] (eq. 6.1), the final and asymptotic IS (eq. 2.43).
     pub k_mix: Option<f64>,
     pub intensity_of_segregation: Option<f64>,
     pub asymptotic_is: Option<f64>,
-    pub peclet: Option<f64>,
-    pub nusselt: Option<f64>,
-    /// With `[heat.companion]`: its field's h_T, R², wall conductance, Pe and Nu.
+    /// With `[heat.companion]`: the same numbers of its field.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub companion: Option<CompanionObservables>,
     /// Heated scenes: mean and median duration [s] of the wall–particle contacts that ended
@@ -63,17 +59,43 @@ pub struct Observables {
     pub predicted_state: Option<String>,
 }
 
-/// The companion temperature field's numbers in `summary.json` (as the scene's own field's).
+/// The heat numbers of one temperature field (in `summary.json` as keys of the enclosing
+/// object).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct HeatObservables {
+    /// Apparent heat transfer coefficient h_T [W/(m² K)] (eq. 6.3) and its fit's R².
+    pub h_t: Option<f64>,
+    pub h_t_r_squared: Option<f64>,
+    /// Σ Hc of the final state's wall contacts over the wetted wall area [W/(m² K)]: the
+    /// bound h_T meets when the wall contacts limit the heating.
+    pub wall_conductance: Option<f64>,
+    /// ⟨T⟩ at the end of the run [K].
+    pub final_mean_temperature: Option<f64>,
+    /// Péclet number (eq. 6.2) and Nusselt number h_T λ / k_bed.
+    pub peclet: Option<f64>,
+    pub nusselt: Option<f64>,
+}
+
+impl HeatObservables {
+    fn of(heating: Option<&HeatingSummary>, peclet: Option<f64>, nusselt: Option<f64>) -> Self {
+        HeatObservables {
+            h_t: heating.map(|h| h.h_t),
+            h_t_r_squared: heating.map(|h| h.fit.r_squared),
+            wall_conductance: heating.map(|h| h.wall_conductance),
+            final_mean_temperature: heating.map(|h| h.final_mean_temperature),
+            peclet,
+            nusselt,
+        }
+    }
+}
+
+/// The companion temperature field's numbers in `summary.json`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct CompanionObservables {
     pub label: String,
     pub conductivity_factor: f64,
-    pub h_t: Option<f64>,
-    pub h_t_r_squared: Option<f64>,
-    pub wall_conductance: Option<f64>,
-    pub final_mean_temperature: Option<f64>,
-    pub peclet: Option<f64>,
-    pub nusselt: Option<f64>,
+    #[serde(flatten)]
+    pub heat: HeatObservables,
 }
 
 impl Observables {
@@ -96,23 +118,18 @@ impl Observables {
                 }
                 _ => None,
             },
-            h_t: s.heating.as_ref().map(|h| h.h_t),
-            h_t_r_squared: s.heating.as_ref().map(|h| h.fit.r_squared),
-            wall_conductance: s.heating.as_ref().map(|h| h.wall_conductance),
+            heat: HeatObservables::of(
+                s.heating.as_ref(),
+                mixing.and_then(|m| m.peclet),
+                mixing.and_then(|m| m.nusselt),
+            ),
             k_mix: mixing.map(|m| m.k_mix),
             intensity_of_segregation: mixing.map(|m| m.last.intensity_of_segregation),
             asymptotic_is: mixing.and_then(|m| m.asymptotic_is.map(|a| a.0)),
-            peclet: mixing.and_then(|m| m.peclet),
-            nusselt: mixing.and_then(|m| m.nusselt),
             companion: s.companion.as_ref().map(|c| CompanionObservables {
                 label: c.label.clone(),
                 conductivity_factor: c.conductivity_factor,
-                h_t: c.heating.as_ref().map(|h| h.h_t),
-                h_t_r_squared: c.heating.as_ref().map(|h| h.fit.r_squared),
-                wall_conductance: c.heating.as_ref().map(|h| h.wall_conductance),
-                final_mean_temperature: c.heating.as_ref().map(|h| h.final_mean_temperature),
-                peclet: c.peclet,
-                nusselt: c.nusselt,
+                heat: HeatObservables::of(c.heating.as_ref(), c.peclet, c.nusselt),
             }),
             wall_contact_mean_s: s.wall_contacts.as_ref().map(|c| c.mean),
             wall_contact_median_s: s.wall_contacts.as_ref().map(|c| c.median),
@@ -142,5 +159,45 @@ impl Observables {
     pub fn read(folder: &std::path::Path) -> Option<Observables> {
         let text = std::fs::read_to_string(folder.join(SUMMARY_FILE)).ok()?;
         serde_json::from_str(&text).ok()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A summary written before a field existed still reads (a study run again goes on from
+    /// it), and one written now reads back as it was, its heat numbers at the top level and in
+    /// the companion block.
+    #[test]
+    fn summaries_of_earlier_versions_read_and_new_ones_round_trip() {
+        // Written by an earlier kiln: no run_wall_s, final_mean_temperature or companion.
+        let old = include_str!("../../docs/chapter6/circle_glass_18rpm_f0.5_stated/summary.json");
+        let mut read: Observables = serde_json::from_str(old).expect("an earlier summary reads");
+        assert!(read.complete);
+        assert!(read.heat.h_t.is_some_and(|h| h > 0.0));
+        let mut companion = read.heat.clone();
+        companion.h_t = read.heat.h_t.map(|h| h * 200.0);
+        read.companion = Some(CompanionObservables {
+            label: "al".into(),
+            conductivity_factor: 1000.0,
+            heat: companion,
+        });
+        let text = serde_json::to_string(&read).unwrap();
+        let value: serde_json::Value = serde_json::from_str(&text).unwrap();
+        for key in [
+            "h_t",
+            "h_t_r_squared",
+            "wall_conductance",
+            "peclet",
+            "nusselt",
+        ] {
+            assert!(value.get(key).is_some(), "{key} at the top level: {text}");
+            assert!(
+                value["companion"].get(key).is_some(),
+                "{key} in companion: {text}"
+            );
+        }
+        assert_eq!(serde_json::from_str::<Observables>(&text).unwrap(), read);
     }
 }

@@ -375,7 +375,7 @@ pub struct CompanionSummary {
 pub(super) fn companion_summary(
     scene: &Scene,
     initial: &SimState,
-    last: &SimState,
+    wall_conductance: &dyn Fn() -> f64,
     rows: &[(f64, f64)],
     mixing: Option<&MixingSummary>,
 ) -> Result<Option<CompanionSummary>, RunError> {
@@ -383,7 +383,7 @@ pub(super) fn companion_summary(
         return Ok(None);
     };
     let path = scene.output.join(format!("heating_{}.csv", c.label));
-    let heating = heating_summary(scene, initial, last, rows, &path, Some(c))?;
+    let heating = heating_summary(scene, initial, wall_conductance, rows, &path, Some(c))?;
     let (peclet, nusselt) = heat_numbers(
         scene,
         mixing.map(|m| m.k_mix).filter(|&k| k > 0.0),
@@ -401,11 +401,12 @@ pub(super) fn companion_summary(
 
 /// Fits the heating curve of a heated tumbler's run and writes it as CSV (time, ⟨T⟩, log
 /// curve): of the scene's own field, or of its `companion` field (whose wall contacts conduct
-/// its factor times the scene's).
+/// its factor times the scene's). `wall_conductance` gives Σ Hc of the final state's wall
+/// contacts [W/K], asked only when there is a curve to fit.
 pub(super) fn heating_summary(
     scene: &Scene,
     initial: &SimState,
-    last: &SimState,
+    wall_conductance: &dyn Fn() -> f64,
     rows: &[(f64, f64)],
     path: &Path,
     companion: Option<&crate::scene::HeatCompanion>,
@@ -491,8 +492,7 @@ pub(super) fn heating_summary(
         h_t: apparent_heat_transfer_coefficient(fit.slope, capacity, area),
         fit,
         final_mean_temperature,
-        wall_conductance: companion.map_or(1.0, |c| c.conductivity_factor)
-            * crate::cpu::CpuSimulation::new(scene, last).wall_conductance()
+        wall_conductance: companion.map_or(1.0, |c| c.conductivity_factor) * wall_conductance()
             / area,
         path: path.to_owned(),
     }))

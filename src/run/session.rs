@@ -412,10 +412,18 @@ impl<'c> SceneRun<'c> {
         result?;
         let record = &file.record;
         let counters = view.counters();
+        // Σ Hc of the final wall contacts, from the CPU reference's laws: built once, for
+        // both temperature fields.
+        let wall_conductance = std::cell::OnceCell::new();
+        let wall_conductance = || {
+            *wall_conductance.get_or_init(|| {
+                crate::cpu::CpuSimulation::new(&scene, &file.state).wall_conductance()
+            })
+        };
         let heating = report::heating_summary(
             &scene,
             &self.initial,
-            &file.state,
+            &wall_conductance,
             &record.temperatures,
             &scene.output.join("heating.csv"),
             None,
@@ -429,7 +437,7 @@ impl<'c> SceneRun<'c> {
         let companion = report::companion_summary(
             &scene,
             &self.initial,
-            &file.state,
+            &wall_conductance,
             &record.companion_temperatures,
             mixing.as_ref(),
         )?;

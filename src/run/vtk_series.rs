@@ -2,7 +2,7 @@
 //! `<name>_walls_<step>.vtp` (wall particles, if any), `<name>_planes_<step>.vtp` (planar walls,
 //! if any) and, if asked, `<name>_contacts_<step>.vtp` (contacts as lines) at the scheduled
 //! steps, each series indexed by its `.pvd`, rewritten after every frame so that a stopped run
-//! leaves collections that open.
+//! leaves collections that open (listing the frames the output folder holds).
 
 use super::session::RunView;
 use super::{RunError, RunRecord};
@@ -55,10 +55,13 @@ pub(super) fn write_due(
             record.vtk_frames.push((stem, step, file));
         }
         for stem in ["", "_walls", "_planes", "_contacts"].map(|s| format!("{}{s}", series.name)) {
+            // Frames of earlier sessions that this folder no longer holds (a run resumed
+            // from a state copied elsewhere) are left out: a collection naming a missing
+            // file does not open in ParaView.
             let listed: Vec<(f64, String)> = record
                 .vtk_frames
                 .iter()
-                .filter(|(s, _, _)| *s == stem)
+                .filter(|(s, _, f)| *s == stem && scene.output.join(f).exists())
                 .map(|(_, st, f)| (*st as f64 * scene.time.dt, f.clone()))
                 .collect();
             if listed.is_empty() {
