@@ -125,6 +125,12 @@ fn voxel_size() -> vec3<f32> {
     return params.cell_size / f32(POSITION_SUBCELLS);
 }
 
+// The texel of particle i in the position mirrors (src/gpu/mirrors.rs): `pos_mirror` holds
+// `pos[i]` and `pos_cell_mirror` `pos_cell[i]`, read by contact_forces, written by integrate.
+fn mirror_texel(i: u32) -> vec2<i32> {
+    return vec2<i32>(i32(i & (MIRROR_WIDTH - 1u)), i32(i >> MIRROR_SHIFT));
+}
+
 // Voxels along the periodic axis.
 fn periodic_voxels() -> i32 {
     return i32(params.grid_dims.z) * POSITION_SUBCELLS;

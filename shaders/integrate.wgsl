@@ -26,6 +26,15 @@ fn advance_temperature(t: vec2<f32>, q: f32, inverse_c: f32) -> vec2<f32> {
     return vec2<f32>(base, delta);
 }
 
+// A particle's new voxel and (offset, radius), in the buffers and in their mirrors.
+fn place(i: u32, voxel: vec3<i32>, offset_radius: vec4<f32>) {
+    pos[i] = offset_radius;
+    pos_cell[i] = vec4<i32>(voxel, 0);
+    let texel = mirror_texel(i);
+    textureStore(pos_mirror, texel, offset_radius);
+    textureStore(pos_cell_mirror, texel, vec4<i32>(voxel, 0));
+}
+
 @compute @workgroup_size(WORKGROUP_SIZE)
 fn integrate(@builtin(global_invocation_id) gid: vec3<u32>) {
     let i = gid.x;
@@ -45,8 +54,7 @@ fn integrate(@builtin(global_invocation_id) gid: vec3<u32>) {
         // Walls are placed from their angle each step: they keep the absolute coordinate's
         // spacing (there is no slow motion of theirs to accumulate).
         let parts = split_position(x - params.grid_origin);
-        pos[i] = vec4<f32>(parts.offset, pos[i].w);
-        pos_cell[i] = vec4<i32>(parts.voxel + replica_shift(replica), 0);
+        place(i, parts.voxel + replica_shift(replica), vec4<f32>(parts.offset, pos[i].w));
         vel[i] = vec4<f32>(pose.z * x.y, -pose.z * x.x, 0.0, 0.0);
         omega[i] = vec4<f32>(0.0, 0.0, -pose.z, 0.0);
         return;
@@ -130,8 +138,7 @@ fn integrate(@builtin(global_invocation_id) gid: vec3<u32>) {
     let w_new = w.xyz + torque * w.w * dt;                     // eq. 2.2 (isotropic sphere)
     let here = pos[i];
     let moved = displace(pos_cell[i].xyz, here.xyz, v_new * dt);
-    pos[i] = vec4<f32>(moved.offset, here.w);
-    pos_cell[i] = vec4<i32>(moved.voxel, 0);
+    place(i, moved.voxel, vec4<f32>(moved.offset, here.w));
     vel[i] = vec4<f32>(v_new, v.w);
     omega[i] = vec4<f32>(w_new, w.w);
     // Orientation: exact rotation by |w| dt about w (space frame), q' = dq * q, then renormalised

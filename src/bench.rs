@@ -227,8 +227,7 @@ pub fn bench_case(
         rebuilds: sim.counters().rebuilds - rebuilds_before,
         contacts_per_particle: 2.0 * sim.reduced().contacts as f64 / n_free as f64,
         pairs_per_particle: sim.counters().pairs as f64 / n_free as f64,
-        bytes_per_particle: sim.buffer_bytes().iter().map(|(_, b)| b).sum::<u64>() as f64
-            / n_free as f64,
+        bytes_per_particle: sim.device_bytes() as f64 / n_free as f64,
     };
     if profile {
         for t in sim.profile_passes(200)? {

@@ -77,6 +77,11 @@ fn predicted_buffer_sizes_are_the_allocated_ones() {
         // one from the built state: the particle counts are the fill's own.
         let planned = check_scene(&scene, Some(&ctx.limits)).unwrap().unwrap();
         let built = MemoryEstimate::new(layout);
+        assert_eq!(
+            built.mirrors,
+            sim.mirror_bytes(),
+            "{what}: position mirrors"
+        );
         assert_eq!(planned.layout.n_free, built.layout.n_free, "{what}");
         assert_eq!(planned.layout.n_total, built.layout.n_total, "{what}");
         let ratio = planned.device as f64 / built.device as f64;
@@ -99,7 +104,8 @@ fn a_scene_far_too_large_is_refused_before_anything_is_built() {
     assert!(started.elapsed().as_secs_f64() < 1.0);
     match &err {
         MemoryError::Host { needed, .. } => assert!(*needed > 1 << 40, "{err}"),
-        MemoryError::Device { .. } => {} // a machine with more than a terabyte free
+        // A machine with more than a terabyte free.
+        MemoryError::Device { .. } | MemoryError::Mirrors { .. } => {}
     }
     let text = err.to_string();
     assert!(text.contains("GiB"), "{text}");
@@ -115,4 +121,29 @@ fn a_scene_far_too_large_is_refused_before_anything_is_built() {
             .to_string();
         assert!(err.contains("free particles of this scene fit"), "{err}");
     }
+}
+
+#[test]
+fn a_scene_whose_position_mirrors_exceed_the_adapter_textures_is_refused() {
+    let ctx = common::gpu();
+    let scene = common::scene(&drum("", "", 60.0));
+    let (free, walls) = kiln::setup::planned_counts(&scene);
+    let n_total = (free.unwrap() + walls) as u64;
+    let rows = kiln::gpu::mirrors::mirror_rows(n_total);
+    assert!(rows >= 2, "{n_total} particles fill {rows} row(s)");
+    // An adapter whose 2D textures hold one row fewer than the mirrors need.
+    let limits = wgpu::Limits {
+        max_texture_dimension_2d: (rows - 1) as u32,
+        ..ctx.limits.clone()
+    };
+    let err = check_scene(&scene, Some(&limits)).unwrap_err();
+    assert!(matches!(err, MemoryError::Mirrors { .. }), "{err}");
+    let text = err.to_string();
+    assert!(text.contains("texture rows"), "{text}");
+    let estimate = check_scene(&scene, Some(&ctx.limits)).unwrap().unwrap();
+    let fit = estimate.largest_fitting(&limits);
+    assert!(
+        fit < free.unwrap() as u64 && fit as f64 > 0.5 * free.unwrap() as f64,
+        "{fit} of {free:?} free particles said to fit rows - 1 of {rows} rows"
+    );
 }

@@ -5,6 +5,7 @@
 use std::ops::Index;
 
 use super::buffers::{Buffer, GpuBuffers};
+use super::mirrors::{self, MirrorAccess, ParticleMirrors, MIRROR_SHIFT, MIRROR_WIDTH};
 
 /// Threads per workgroup of the per-particle passes (`WORKGROUP_SIZE` in WGSL).
 pub const WORKGROUP_SIZE: u32 = 64;
@@ -75,6 +76,8 @@ pub struct KernelSpec {
     pub uses_grid: bool,
     pub uses_laws: bool,
     pub uses_clock: bool,
+    /// The particle position mirrors (`mirrors.rs`), bound after the buffers.
+    pub mirrors: Option<MirrorAccess>,
     pub bindings: &'static [(Buffer, Access)],
 }
 
@@ -124,6 +127,7 @@ pub static KERNELS: [KernelSpec; 13] = [
         uses_grid: false,
         uses_laws: true,
         uses_clock: false,
+        mirrors: Some(MirrorAccess::Read),
         bindings: &[
             (B::Params, Uniform),
             (B::Pos, Read),
@@ -158,6 +162,7 @@ pub static KERNELS: [KernelSpec; 13] = [
         uses_grid: false,
         uses_laws: true,
         uses_clock: true,
+        mirrors: None,
         bindings: &[
             (B::Params, Uniform),
             (B::Pos, Read),
@@ -185,6 +190,7 @@ pub static KERNELS: [KernelSpec; 13] = [
         uses_grid: false,
         uses_laws: false,
         uses_clock: true,
+        mirrors: Some(MirrorAccess::Write),
         bindings: &[
             (B::Params, Uniform),
             (B::Pos, ReadWrite),
@@ -214,6 +220,7 @@ pub static KERNELS: [KernelSpec; 13] = [
         uses_grid: true,
         uses_laws: false,
         uses_clock: false,
+        mirrors: None,
         bindings: &[
             (B::Params, Uniform),
             (B::Pos, Read),
@@ -231,6 +238,7 @@ pub static KERNELS: [KernelSpec; 13] = [
         uses_grid: true,
         uses_laws: false,
         uses_clock: false,
+        mirrors: None,
         bindings: &[
             (B::Params, Uniform),
             (B::CellCount, ReadWrite),
@@ -244,6 +252,7 @@ pub static KERNELS: [KernelSpec; 13] = [
         uses_grid: true,
         uses_laws: false,
         uses_clock: false,
+        mirrors: None,
         bindings: &[
             (B::Params, Uniform),
             (B::CellOf, Read),
@@ -259,6 +268,7 @@ pub static KERNELS: [KernelSpec; 13] = [
         uses_grid: true,
         uses_laws: false,
         uses_clock: false,
+        mirrors: None,
         bindings: NEIGHBOR_VISIT,
     },
     KernelSpec {
@@ -268,6 +278,7 @@ pub static KERNELS: [KernelSpec; 13] = [
         uses_grid: true,
         uses_laws: false,
         uses_clock: false,
+        mirrors: None,
         bindings: &[
             (B::Params, Uniform),
             (B::PairCount, Read),
@@ -284,6 +295,7 @@ pub static KERNELS: [KernelSpec; 13] = [
         uses_grid: true,
         uses_laws: false,
         uses_clock: false,
+        mirrors: None,
         bindings: NEIGHBOR_VISIT,
     },
     KernelSpec {
@@ -293,6 +305,7 @@ pub static KERNELS: [KernelSpec; 13] = [
         uses_grid: true,
         uses_laws: false,
         uses_clock: false,
+        mirrors: None,
         bindings: &[
             (B::Params, Uniform),
             (B::PairStartNew, Read),
@@ -308,6 +321,7 @@ pub static KERNELS: [KernelSpec; 13] = [
         uses_grid: true,
         uses_laws: false,
         uses_clock: false,
+        mirrors: None,
         bindings: &[
             (B::Params, Uniform),
             (B::PairStart, Read),
@@ -329,6 +343,7 @@ pub static KERNELS: [KernelSpec; 13] = [
         uses_grid: false,
         uses_laws: false,
         uses_clock: false,
+        mirrors: None,
         bindings: &[
             (B::Params, Uniform),
             (B::Pos, Read),
@@ -350,6 +365,7 @@ pub static KERNELS: [KernelSpec; 13] = [
         uses_grid: false,
         uses_laws: false,
         uses_clock: false,
+        mirrors: None,
         bindings: &[
             (B::Params, Uniform),
             (B::Partials, Read),
@@ -445,7 +461,9 @@ fn prelude(entry: &str, c: KernelConstants) -> String {
          const MODEL_ORIENTATION: bool = {};\n\
          const MODEL_JANUS: bool = {};\n\
          const N_PLANES: u32 = {}u;\n\
-         const MODEL_PLANES: bool = {};\n",
+         const MODEL_PLANES: bool = {};\n\
+         const MIRROR_WIDTH: u32 = {MIRROR_WIDTH}u;\n\
+         const MIRROR_SHIFT: u32 = {MIRROR_SHIFT}u;\n",
         c.plastic,
         c.damping,
         c.heat,
@@ -478,7 +496,8 @@ pub fn compose(spec: &KernelSpec, constants: KernelConstants) -> String {
     if spec.uses_laws {
         LAWS.iter().for_each(|l| s.push_str(l));
     }
-    for (b, (name, access)) in file_bindings(spec).iter().enumerate() {
+    let bindings = file_bindings(spec);
+    for (b, (name, access)) in bindings.iter().enumerate() {
         let space = match access {
             Uniform => "uniform",
             Read => "storage, read",
@@ -489,6 +508,9 @@ pub fn compose(spec: &KernelSpec, constants: KernelConstants) -> String {
             name.name(),
             name.wgsl_type()
         ));
+    }
+    if let Some(access) = spec.mirrors {
+        s.push_str(&mirrors::declarations(access, bindings.len()));
     }
     if spec.uses_clock {
         s.push_str("@group(1) @binding(0) var<uniform> clock: StepClock;\n");
@@ -560,11 +582,12 @@ impl GpuKernels {
                         )
                     }
                 };
-                let entries: Vec<_> = file_bindings(spec)
-                    .into_iter()
+                let bindings = file_bindings(spec);
+                let mut entries: Vec<_> = bindings
+                    .iter()
                     .enumerate()
                     .filter(|(_, (name, _))| spec.bindings.iter().any(|(n, _)| n == name))
-                    .map(|(b, (_, access))| wgpu::BindGroupLayoutEntry {
+                    .map(|(b, &(_, access))| wgpu::BindGroupLayoutEntry {
                         binding: b as u32,
                         visibility: wgpu::ShaderStages::COMPUTE,
                         ty: wgpu::BindingType::Buffer {
@@ -579,6 +602,9 @@ impl GpuKernels {
                         count: None,
                     })
                     .collect();
+                if let Some(access) = spec.mirrors {
+                    entries.extend(mirrors::layout_entries(access, bindings.len() as u32));
+                }
                 let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
                     label: Some(spec.entry),
                     entries: &entries,
@@ -616,20 +642,29 @@ impl GpuKernels {
         &self.kernels[k as usize]
     }
 
-    /// Binds every kernel to the buffers it names.
-    pub fn bind(&self, device: &wgpu::Device, buffers: &GpuBuffers) -> KernelBindGroups {
+    /// Binds every kernel to the buffers it names and, where it uses them, the mirrors.
+    pub fn bind(
+        &self,
+        device: &wgpu::Device,
+        buffers: &GpuBuffers,
+        mirrors: &ParticleMirrors,
+    ) -> KernelBindGroups {
         let groups = KERNELS
             .iter()
             .map(|spec| {
-                let entries: Vec<_> = file_bindings(spec)
-                    .into_iter()
+                let bindings = file_bindings(spec);
+                let mut entries: Vec<_> = bindings
+                    .iter()
                     .enumerate()
                     .filter(|(_, (b, _))| spec.bindings.iter().any(|(n, _)| n == b))
-                    .map(|(binding, (b, _))| wgpu::BindGroupEntry {
+                    .map(|(binding, &(b, _))| wgpu::BindGroupEntry {
                         binding: binding as u32,
                         resource: buffers[b].as_entire_binding(),
                     })
                     .collect();
+                if spec.mirrors.is_some() {
+                    entries.extend(mirrors.entries(bindings.len() as u32));
+                }
                 device.create_bind_group(&wgpu::BindGroupDescriptor {
                     label: Some(spec.entry),
                     layout: &self.get(spec.kernel).layout,

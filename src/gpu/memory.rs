@@ -4,6 +4,7 @@
 
 use super::buffers::{Buffer, CONTACT_TIME_BINS};
 use super::kernels::REDUCE_THREADS;
+use super::mirrors::{mirror_rows, MIRROR_BYTES_PER_PARTICLE, MIRROR_WIDTH};
 use super::params::{storage_bytes, uniform_bytes, PairParams, Plane, Reduced, StepParams};
 use crate::scene::{Container, Scene};
 
@@ -190,6 +191,8 @@ pub struct MemoryEstimate {
     pub device: u64,
     /// The largest single buffer (what one storage binding must hold).
     pub largest: (Buffer, u64),
+    /// The position mirrors' textures [bytes] (`gpu::mirrors`; in `device`).
+    pub mirrors: u64,
     /// Peak host memory while building, uploading and reading back the state [bytes]: the f64
     /// particles twice (the state and its download), the upload's staging arrays, the largest
     /// buffer's bytes, and the contact histories read back.
@@ -214,10 +217,12 @@ impl MemoryEstimate {
             + if layout.companion { 16 } else { 0 };
         let n = layout.n_total;
         let host = 2 * particle * n + 64 * n + 56 * layout.pairs() + largest.1;
+        let mirrors = mirror_rows(n) * MIRROR_WIDTH as u64 * MIRROR_BYTES_PER_PARTICLE;
         MemoryEstimate {
             layout,
-            device,
+            device: device + mirrors,
             largest,
+            mirrors,
             host,
         }
     }
@@ -227,19 +232,30 @@ impl MemoryEstimate {
         self.device as f64 / self.layout.n_free.max(1) as f64
     }
 
-    /// Whether the largest buffer fits one storage binding of `limits`.
+    /// Whether the largest buffer fits one storage binding of `limits`, and the position
+    /// mirrors a texture.
     pub fn fits(&self, limits: &wgpu::Limits) -> bool {
         self.largest.1 <= limits.max_storage_buffer_binding_size
             && self.largest.1 <= limits.max_buffer_size
+            && self.mirrors_fit(limits)
     }
 
-    /// The most free particles (walls in proportion) whose largest buffer fits `limits`.
+    /// Whether the mirrors' rows fit the adapter's largest 2D texture.
+    pub fn mirrors_fit(&self, limits: &wgpu::Limits) -> bool {
+        mirror_rows(self.layout.n_total) <= limits.max_texture_dimension_2d as u64
+    }
+
+    /// The most free particles (walls in proportion) whose largest buffer fits `limits` and
+    /// whose mirrors fit a texture.
     pub fn largest_fitting(&self, limits: &wgpu::Limits) -> u64 {
         let cap = limits
             .max_storage_buffer_binding_size
             .min(limits.max_buffer_size) as f64;
-        let per_free = self.largest.1 as f64 / self.layout.n_free.max(1) as f64;
-        (cap / per_free).floor() as u64
+        let free = self.layout.n_free.max(1) as f64;
+        let per_free = self.largest.1 as f64 / free;
+        let texels = MIRROR_WIDTH as f64 * limits.max_texture_dimension_2d as f64;
+        let mirrored = texels * free / self.layout.n_total.max(1) as f64;
+        (cap / per_free).min(mirrored).floor() as u64
     }
 }
 
@@ -278,6 +294,13 @@ pub enum MemoryError {
         limit: u64,
         fit: u64,
     },
+    #[error("the scene's {particles} particles need position mirrors of {rows} texture rows of {MIRROR_WIDTH}, but this adapter's textures hold {limit} rows: at most about {fit} free particles of this scene fit; run a smaller scene or use a GPU with larger limits")]
+    Mirrors {
+        particles: u64,
+        rows: u64,
+        limit: u32,
+        fit: u64,
+    },
 }
 
 /// The scene's memory estimate, refused if the host (its available memory now) or one storage
@@ -303,6 +326,14 @@ pub fn check_scene(
         }
     }
     if let Some(limits) = limits {
+        if !estimate.mirrors_fit(limits) {
+            return Err(MemoryError::Mirrors {
+                particles: estimate.layout.n_total,
+                rows: mirror_rows(estimate.layout.n_total),
+                limit: limits.max_texture_dimension_2d,
+                fit: estimate.largest_fitting(limits),
+            });
+        }
         if !estimate.fits(limits) {
             return Err(MemoryError::Device {
                 buffer: estimate.largest.0.name(),

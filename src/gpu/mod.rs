@@ -9,6 +9,7 @@ pub mod buffers;
 pub mod context;
 pub mod kernels;
 pub mod memory;
+pub mod mirrors;
 pub mod params;
 pub mod readback;
 pub mod replicas;

@@ -5,6 +5,7 @@ use glam::{DQuat, DVec3, IVec3, IVec4, Vec2, Vec4};
 
 use super::buffers::{Buffer, GpuBuffers, CONTACT_TIME_BINS};
 use super::context::{GpuContext, GpuError};
+use super::mirrors::ParticleMirrors;
 use super::params::{
     storage_bytes, uniform_bytes, PairParams, Plane as GpuPlane, Reduced, StepParams,
 };
@@ -70,6 +71,8 @@ pub struct GpuState {
     pub frame: PositionFrame,
     /// The scenes it holds (one for a run).
     pub replicas: ReplicaLayout,
+    /// Texture copies of `pos` and `pos_cell` for the partners' reads (`mirrors.rs`).
+    pub mirrors: ParticleMirrors,
 }
 
 /// Position voxels per grid cell edge (`POSITION_SUBCELLS` in `common.wgsl`).
@@ -325,6 +328,7 @@ impl GpuState {
         };
         GpuState {
             buffers: GpuBuffers::new(device, contents),
+            mirrors: ParticleMirrors::new(device, p.len() as u32),
             n_free: p.n_free as u32,
             n_total: p.len() as u32,
             pair_capacity: pairs as u32,

@@ -129,10 +129,12 @@ impl GpuSimulation<'_> {
         encoder.pop_debug_group();
     }
 
-    /// Stage `steps`: `count` steps of `contact_forces` then `integrate`, the latter reading
-    /// its step's clock entry.
+    /// Stage `steps`: the position mirrors refreshed, then `count` steps of `contact_forces`
+    /// then `integrate`, the latter reading its step's clock entry.
     fn queue_steps(&self, encoder: &mut wgpu::CommandEncoder, count: u64) {
         encoder.push_debug_group("steps");
+        // The mirrors as the buffers are now; integrate keeps them so within the batch.
+        self.state.mirrors.refresh(encoder, &self.state.buffers);
         let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
             label: Some("steps"),
             timestamp_writes: None,

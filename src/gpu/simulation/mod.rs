@@ -210,7 +210,7 @@ impl<'a> GpuSimulation<'a> {
             pair_capacity,
         );
         let kernels = GpuKernels::new(device, constants, ctx.shader_checks);
-        let bind_groups = kernels.bind(device, &gpu_state.buffers);
+        let bind_groups = kernels.bind(device, &gpu_state.buffers, &gpu_state.mirrors);
         let clock_stride = StepClock::min_size()
             .get()
             .next_multiple_of(ctx.limits.min_uniform_buffer_offset_alignment as u64);
@@ -331,6 +331,16 @@ impl<'a> GpuSimulation<'a> {
             .iter()
             .map(|&b| (b, self.state.buffers[b].size()))
             .collect()
+    }
+
+    /// Bytes of the position mirrors' textures (`gpu::mirrors`).
+    pub fn mirror_bytes(&self) -> u64 {
+        self.state.mirrors.bytes()
+    }
+
+    /// Device memory allocated: every buffer and the mirrors [bytes].
+    pub fn device_bytes(&self) -> u64 {
+        self.buffer_bytes().iter().map(|(_, b)| b).sum::<u64>() + self.mirror_bytes()
     }
 
     /// The layout the buffers were sized for (see [`crate::gpu::memory::Layout`]).
@@ -457,7 +467,9 @@ impl<'a> GpuSimulation<'a> {
         self.ctx
             .queue
             .write_buffer(grown.buffer(Buffer::ContactTimes), 0, &durations);
-        self.bind_groups = self.kernels.bind(&self.ctx.device, &grown.buffers);
+        self.bind_groups = self
+            .kernels
+            .bind(&self.ctx.device, &grown.buffers, &grown.mirrors);
         self.state = grown;
         self.counters.pair_growths += 1;
         Ok(())

@@ -76,6 +76,13 @@ impl GpuSimulation<'_> {
             device_s: None,
         });
         self.write_clock(1);
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("mirrors"),
+        });
+        self.state
+            .mirrors
+            .refresh(&mut encoder, &self.state.buffers);
+        submit_and_wait(encoder)?;
         for (kernel, threads) in [
             (Kernel::ContactForces, self.state.n_free),
             (Kernel::Integrate, self.state.n_total),

@@ -1,0 +1,182 @@
+//! Texture copies of the particles' positions (`pos`, `pos_cell`) that `contact_forces` reads its
+//! partners from, the only lane-varying reads of a listed pair that is apart.
+//!
+//! Why textures: on lavapipe (Mesa 22.3's llvmpipe) a storage-buffer load whose address differs
+//! between lanes runs as a loop over the 8 lanes with a bounds check and a branch per word, while a
+//! texel fetch is one vector gather (`emit_load_mem` against `lp_build_fetch_texel` in gallivm).
+//! Measured on `kiln bench --cases d40,d40heat`: the step 8–23 % faster (`contact_forces` 2.4–3.0 →
+//! 1.7–2.1 ms), results bit for bit the same (a texel holds the same four words). `integrate`
+//! writes the mirrors beside the buffers every step (write-only storage textures); each batch first
+//! copies the buffers in, so that whatever wrote them between batches (an upload, a grown state) is
+//! seen. Particle i is texel (i mod [`MIRROR_WIDTH`], i / [`MIRROR_WIDTH`]) (`mirror_texel` in
+//! common.wgsl).
+
+use super::buffers::{Buffer, GpuBuffers};
+
+/// Texels per row: a power of two (the shader splits an id with a mask and a shift).
+pub const MIRROR_WIDTH: u32 = 2048;
+/// log2 of [`MIRROR_WIDTH`].
+pub const MIRROR_SHIFT: u32 = MIRROR_WIDTH.trailing_zeros();
+/// Bytes per particle of both mirrors (two 16-byte texels).
+pub const MIRROR_BYTES_PER_PARTICLE: u64 = 32;
+
+/// How a kernel uses the mirrors.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum MirrorAccess {
+    /// `texture_2d` bindings read with `textureLoad`.
+    Read,
+    /// Write-only storage textures (`integrate`).
+    Write,
+}
+
+/// The mirror textures in binding order: (WGSL name, texel format, sampled type).
+const MIRRORS: [(&str, wgpu::TextureFormat, &str, &str); 2] = [
+    (
+        "pos_mirror",
+        wgpu::TextureFormat::Rgba32Float,
+        "f32",
+        "rgba32float",
+    ),
+    (
+        "pos_cell_mirror",
+        wgpu::TextureFormat::Rgba32Sint,
+        "i32",
+        "rgba32sint",
+    ),
+];
+
+/// The buffers the mirrors copy, in the same order.
+const MIRRORED: [Buffer; 2] = [Buffer::Pos, Buffer::PosCell];
+
+/// Rows of the mirrors of `n` particles.
+pub fn mirror_rows(n: u64) -> u64 {
+    n.div_ceil(MIRROR_WIDTH as u64).max(1)
+}
+
+/// The WGSL declarations of the mirrors at bindings `first`, `first + 1`.
+pub fn declarations(access: MirrorAccess, first: usize) -> String {
+    MIRRORS
+        .iter()
+        .enumerate()
+        .map(|(k, (name, _, sampled, format))| {
+            let ty = match access {
+                MirrorAccess::Read => format!("texture_2d<{sampled}>"),
+                MirrorAccess::Write => format!("texture_storage_2d<{format}, write>"),
+            };
+            format!("@group(0) @binding({}) var {name}: {ty};\n", first + k)
+        })
+        .collect()
+}
+
+/// The bind-group layout entries of the mirrors at bindings `first`, `first + 1`.
+pub fn layout_entries(access: MirrorAccess, first: u32) -> Vec<wgpu::BindGroupLayoutEntry> {
+    MIRRORS
+        .iter()
+        .enumerate()
+        .map(|(k, &(_, format, _, _))| wgpu::BindGroupLayoutEntry {
+            binding: first + k as u32,
+            visibility: wgpu::ShaderStages::COMPUTE,
+            ty: match access {
+                MirrorAccess::Read => wgpu::BindingType::Texture {
+                    sample_type: match format {
+                        wgpu::TextureFormat::Rgba32Sint => wgpu::TextureSampleType::Sint,
+                        _ => wgpu::TextureSampleType::Float { filterable: false },
+                    },
+                    view_dimension: wgpu::TextureViewDimension::D2,
+                    multisampled: false,
+                },
+                MirrorAccess::Write => wgpu::BindingType::StorageTexture {
+                    access: wgpu::StorageTextureAccess::WriteOnly,
+                    format,
+                    view_dimension: wgpu::TextureViewDimension::D2,
+                },
+            },
+            count: None,
+        })
+        .collect()
+}
+
+/// The mirrors of one simulation's particles.
+pub struct ParticleMirrors {
+    textures: [wgpu::Texture; 2],
+    views: [wgpu::TextureView; 2],
+    n: u32,
+}
+
+impl ParticleMirrors {
+    /// Mirrors for `n` particles (the rows were checked against the adapter's limit by
+    /// `memory::check_scene` or `GpuState`'s caller).
+    pub fn new(device: &wgpu::Device, n: u32) -> Self {
+        let rows = mirror_rows(n as u64) as u32;
+        let textures = MIRRORS.map(|(name, format, _, _)| {
+            device.create_texture(&wgpu::TextureDescriptor {
+                label: Some(name),
+                size: wgpu::Extent3d {
+                    width: MIRROR_WIDTH,
+                    height: rows,
+                    depth_or_array_layers: 1,
+                },
+                mip_level_count: 1,
+                sample_count: 1,
+                dimension: wgpu::TextureDimension::D2,
+                format,
+                usage: wgpu::TextureUsages::TEXTURE_BINDING
+                    | wgpu::TextureUsages::STORAGE_BINDING
+                    | wgpu::TextureUsages::COPY_DST,
+                view_formats: &[],
+            })
+        });
+        let views = [0, 1].map(|k| textures[k].create_view(&Default::default()));
+        ParticleMirrors { textures, views, n }
+    }
+
+    /// Bytes of the allocated textures.
+    pub fn bytes(&self) -> u64 {
+        self.textures
+            .iter()
+            .map(|t| t.width() as u64 * t.height() as u64 * 16)
+            .sum()
+    }
+
+    /// The bind-group entries of the mirrors at bindings `first`, `first + 1`.
+    pub fn entries(&self, first: u32) -> [wgpu::BindGroupEntry<'_>; 2] {
+        [0, 1].map(|k| wgpu::BindGroupEntry {
+            binding: first + k as u32,
+            resource: wgpu::BindingResource::TextureView(&self.views[k]),
+        })
+    }
+
+    /// Copies the mirrored buffers into the textures: whole rows, then the last partial one.
+    pub fn refresh(&self, encoder: &mut wgpu::CommandEncoder, buffers: &GpuBuffers) {
+        let w = MIRROR_WIDTH;
+        let (full, rest) = (self.n / w, self.n % w);
+        for (texture, &buffer) in self.textures.iter().zip(&MIRRORED) {
+            for (y, width, height) in [(0, w, full), (full, rest, 1)] {
+                if width == 0 || height == 0 {
+                    continue;
+                }
+                encoder.copy_buffer_to_texture(
+                    wgpu::TexelCopyBufferInfo {
+                        buffer: &buffers[buffer],
+                        layout: wgpu::TexelCopyBufferLayout {
+                            offset: 16 * w as u64 * y as u64,
+                            bytes_per_row: Some(16 * w),
+                            rows_per_image: None,
+                        },
+                    },
+                    wgpu::TexelCopyTextureInfo {
+                        texture,
+                        mip_level: 0,
+                        origin: wgpu::Origin3d { x: 0, y, z: 0 },
+                        aspect: wgpu::TextureAspect::All,
+                    },
+                    wgpu::Extent3d {
+                        width,
+                        height,
+                        depth_or_array_layers: 1,
+                    },
+                );
+            }
+        }
+    }
+}
