@@ -8,9 +8,12 @@ fn bin_count(@builtin(global_invocation_id) gid: vec3<u32>) {
     if (i >= params.n_total) {
         return;
     }
-    let cell = cell_index(cell_coords(pos_cell[i].xyz));
+    // The position from the mirrors (src/gpu/mirrors.rs): gathers, not loops over the lanes.
+    let here = mirror_texel(i);
+    let voxel = textureLoad(pos_cell_mirror, here, 0).xyz;
+    let cell = cell_index(cell_coords(voxel));
     // Where the lists are built from, for the skin check (reduce.wgsl).
-    pos_build[i] = vec4<f32>(relative_position(pos_cell[i].xyz, pos[i].xyz), 0.0);
+    pos_build[i] = vec4<f32>(relative_position(voxel, textureLoad(pos_mirror, here, 0).xyz), 0.0);
     cell_of[i] = cell;
     cell_rank[i] = atomicAdd(&cell_count[cell], 1u);
 }

@@ -126,7 +126,8 @@ fn voxel_size() -> vec3<f32> {
 }
 
 // The texel of particle i in the position mirrors (src/gpu/mirrors.rs): `pos_mirror` holds
-// `pos[i]` and `pos_cell_mirror` `pos_cell[i]`, read by contact_forces, written by integrate.
+// `pos[i]` and `pos_cell_mirror` `pos_cell[i]`, read by the binning, the neighbour visits and
+// contact_forces, written by integrate.
 fn mirror_texel(i: u32) -> vec2<i32> {
     return vec2<i32>(i32(i & (MIRROR_WIDTH - 1u)), i32(i >> MIRROR_SHIFT));
 }

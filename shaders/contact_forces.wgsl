@@ -164,9 +164,11 @@ fn contact_forces(@builtin(global_invocation_id) gid: vec3<u32>) {
     if (i >= params.n_free) {
         return;
     }
-    let owner = Owner(i, body[i], pos[i], vel[i].xyz, omega[i].xyz);
+    // The owner's position and voxel from the mirrors too (a gather, not a loop over lanes).
+    let here = mirror_texel(i);
+    let owner = Owner(i, body[i], textureLoad(pos_mirror, here, 0), vel[i].xyz, omega[i].xyz);
     let pi = owner.pos;
-    let ci = pos_cell[i].xyz;
+    let ci = textureLoad(pos_cell_mirror, here, 0).xyz;
     let end = pair_start[i + 1u];
     // Pairs in owner order, so the sums run in the same order every run. A pair apart now and
     // apart after the last step is skipped on its partner word alone.

@@ -16,8 +16,11 @@ struct NeighborCounts {
 // by insertion. The same positions give the same counts in both passes, and the host has made
 // room for them (`scan_neighbors` totals) before the filling pass runs.
 fn visit_neighbors(i: u32, fill: bool) -> NeighborCounts {
-    let pi = pos[i];
-    let ci = pos_cell[i].xyz;
+    // Positions from the mirrors (src/gpu/mirrors.rs): a candidate costs a texel gather, not
+    // a loop over the lanes per word.
+    let here = mirror_texel(i);
+    let pi = textureLoad(pos_mirror, here, 0);
+    let ci = textureLoad(pos_cell_mirror, here, 0).xyz;
     let home = cell_coords(ci);
     let dims = vec3<i32>(params.grid_dims);
     var counts = NeighborCounts(0u, 0u);
@@ -57,8 +60,10 @@ fn visit_neighbors(i: u32, fill: bool) -> NeighborCounts {
                     if (j == i) {
                         continue;
                     }
-                    let pj = pos[j];
-                    let d = separation(ci, pi.xyz, pos_cell[j].xyz, pj.xyz);
+                    let texel = mirror_texel(j);
+                    let pj = textureLoad(pos_mirror, texel, 0);
+                    let cj = textureLoad(pos_cell_mirror, texel, 0).xyz;
+                    let d = separation(ci, pi.xyz, cj, pj.xyz);
                     let reach = pi.w + pj.w + params.skin;
                     if (dot(d, d) >= reach * reach) {
                         continue;

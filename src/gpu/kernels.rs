@@ -106,8 +106,6 @@ use Buffer as B;
 /// counts, then fills).
 const NEIGHBOR_VISIT: &[(Buffer, Access)] = &[
     (B::Params, Uniform),
-    (B::Pos, Read),
-    (B::PosCell, Read),
     (B::CellStart, Read),
     (B::CellSorted, Read),
     (B::PairCount, ReadWrite),
@@ -220,11 +218,9 @@ pub static KERNELS: [KernelSpec; 13] = [
         uses_grid: true,
         uses_laws: false,
         uses_clock: false,
-        mirrors: None,
+        mirrors: Some(MirrorAccess::Read),
         bindings: &[
             (B::Params, Uniform),
-            (B::Pos, Read),
-            (B::PosCell, Read),
             (B::PosBuild, ReadWrite),
             (B::CellOf, ReadWrite),
             (B::CellRank, ReadWrite),
@@ -268,7 +264,7 @@ pub static KERNELS: [KernelSpec; 13] = [
         uses_grid: true,
         uses_laws: false,
         uses_clock: false,
-        mirrors: None,
+        mirrors: Some(MirrorAccess::Read),
         bindings: NEIGHBOR_VISIT,
     },
     KernelSpec {
@@ -295,7 +291,7 @@ pub static KERNELS: [KernelSpec; 13] = [
         uses_grid: true,
         uses_laws: false,
         uses_clock: false,
-        mirrors: None,
+        mirrors: Some(MirrorAccess::Read),
         bindings: NEIGHBOR_VISIT,
     },
     KernelSpec {
@@ -448,6 +444,16 @@ pub fn file_bindings(spec: &KernelSpec) -> Vec<(Buffer, Access)> {
     out
 }
 
+/// How the kernels of `spec`'s file use the mirrors: declared in every kernel of a file if one
+/// uses them (its shared functions may), as [`file_bindings`] does for buffers; bound only
+/// where the kernel says so.
+pub fn file_mirrors(spec: &KernelSpec) -> Option<MirrorAccess> {
+    KERNELS
+        .iter()
+        .filter(|k| k.source == spec.source)
+        .find_map(|k| k.mirrors)
+}
+
 /// The generated prelude: workgroup size and the `MODEL_*` switches.
 fn prelude(entry: &str, c: KernelConstants) -> String {
     format!(
@@ -509,7 +515,7 @@ pub fn compose(spec: &KernelSpec, constants: KernelConstants) -> String {
             name.wgsl_type()
         ));
     }
-    if let Some(access) = spec.mirrors {
+    if let Some(access) = file_mirrors(spec) {
         s.push_str(&mirrors::declarations(access, bindings.len()));
     }
     if spec.uses_clock {

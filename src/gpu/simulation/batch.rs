@@ -43,6 +43,10 @@ impl GpuSimulation<'_> {
             label: Some("count pairs"),
         });
         encoder.push_debug_group("rebuild: count");
+        // The binning and the visits read positions from the mirrors.
+        self.state
+            .mirrors
+            .refresh(&mut encoder, &self.state.buffers);
         encoder.clear_buffer(self.state.buffer(Buffer::CellCount), 0, None);
         {
             let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
@@ -84,6 +88,8 @@ impl GpuSimulation<'_> {
     /// pairs made current. `pairs`: how many the count found.
     pub(super) fn queue_rebuild(&self, encoder: &mut wgpu::CommandEncoder, pairs: u64) {
         encoder.push_debug_group("rebuild");
+        // A grown state's mirrors are new: `fill_neighbors` reads them.
+        self.state.mirrors.refresh(encoder, &self.state.buffers);
         // The old histories wait in the effect buffers while the new pairs are listed (see
         // `carry_history`).
         for (from, to) in [
