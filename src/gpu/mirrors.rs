@@ -1,15 +1,16 @@
 //! Texture copies of the particles' positions (`pos`, `pos_cell`) that `contact_forces` reads its
-//! partners from, the only lane-varying reads of a listed pair that is apart.
+//! pairs' positions from (the only reads of a listed pair that is apart besides its partner word),
+//! and the binning and the neighbour visits of a list rebuild theirs.
 //!
-//! Why textures: on lavapipe (Mesa 22.3's llvmpipe) a storage-buffer load whose address differs
-//! between lanes runs as a loop over the 8 lanes with a bounds check and a branch per word, while a
-//! texel fetch is one vector gather (`emit_load_mem` against `lp_build_fetch_texel` in gallivm).
-//! Measured on `kiln bench --cases d40,d40heat`: the step 8–23 % faster (`contact_forces` 2.4–3.0 →
-//! 1.7–2.1 ms), results bit for bit the same (a texel holds the same four words). `integrate`
-//! writes the mirrors beside the buffers every step (write-only storage textures); each batch first
-//! copies the buffers in, so that whatever wrote them between batches (an upload, a grown state) is
-//! seen. Particle i is texel (i mod [`MIRROR_WIDTH`], i / [`MIRROR_WIDTH`]) (`mirror_texel` in
-//! common.wgsl).
+//! Why textures: on lavapipe (Mesa 22.3's llvmpipe) every storage-buffer load (even at the
+//! invocation's own index) runs as a loop over the 8 lanes with a bounds check and a branch per
+//! word, while a texel fetch is one vector gather (`emit_load_mem` against `lp_build_fetch_texel`
+//! in gallivm). Measured on `kiln bench --cases d40,d40heat`: the step 8–23 % faster
+//! (`contact_forces` 2.4–3.0 → 1.7–2.1 ms), and list rebuilds 20–40 % more, results bit for bit the
+//! same (a texel holds the same four words). `integrate` writes the mirrors beside the buffers
+//! every step (write-only storage textures); each batch and each rebuild first copies the buffers
+//! in, so that whatever wrote them in between (an upload, a grown state) is seen. Particle i is
+//! texel (i mod [`MIRROR_WIDTH`], i / [`MIRROR_WIDTH`]) (`mirror_texel` in common.wgsl).
 
 use super::buffers::{Buffer, GpuBuffers};
 
