@@ -182,6 +182,8 @@ pub struct BenchResult {
     pub dt: f64,
     pub seconds: f64,
     pub rebuilds: u64,
+    /// Batches timed (each ends with a reduction and a read-back).
+    pub batches: u64,
     pub contacts_per_particle: f64,
     /// Pairs listed per free particle at the last rebuild.
     pub pairs_per_particle: f64,
@@ -212,7 +214,7 @@ pub fn bench_case(
     let mut sim = GpuSimulation::new(ctx, scene, &state)?;
     let settle = scene.time.settle_steps;
     sim.advance_to(settle)?;
-    let rebuilds_before = sim.counters().rebuilds;
+    let before = sim.counters();
     let start = Instant::now();
     sim.advance_to(scene.time.total_steps)?;
     let seconds = start.elapsed().as_secs_f64();
@@ -224,7 +226,8 @@ pub fn bench_case(
         steps: scene.time.total_steps - settle,
         dt: scene.time.dt,
         seconds,
-        rebuilds: sim.counters().rebuilds - rebuilds_before,
+        rebuilds: sim.counters().rebuilds - before.rebuilds,
+        batches: sim.counters().batches - before.batches,
         contacts_per_particle: 2.0 * sim.reduced().contacts as f64 / n_free as f64,
         pairs_per_particle: sim.counters().pairs as f64 / n_free as f64,
         bytes_per_particle: sim.device_bytes() as f64 / n_free as f64,
@@ -326,7 +329,7 @@ pub fn run_bench(args: &BenchArgs) -> Result<(), Box<dyn std::error::Error>> {
         args.settle, args.steps
     );
     println!(
-        "{:<14} {:>7} {:>6} {:>7} {:>8} {:>9} {:>14} {:>9} {:>10} {:>7} {:>7}",
+        "{:<14} {:>7} {:>6} {:>7} {:>8} {:>9} {:>14} {:>9} {:>8} {:>10} {:>7} {:>7}",
         "case",
         "N",
         "walls",
@@ -335,6 +338,7 @@ pub fn run_bench(args: &BenchArgs) -> Result<(), Box<dyn std::error::Error>> {
         "wall [s]",
         "p-steps/s",
         "rebuilds",
+        "batches",
         "contacts/p",
         "pairs/p",
         "bytes/p"
@@ -363,7 +367,7 @@ pub fn run_bench(args: &BenchArgs) -> Result<(), Box<dyn std::error::Error>> {
             continue;
         }
         println!(
-            "{:<14} {:>7} {:>6} {:>7} {:>8.0e} {:>9.2} {:>14.3e} {:>9} {:>10.2} {:>7.2} {:>7.0}",
+            "{:<14} {:>7} {:>6} {:>7} {:>8.0e} {:>9.2} {:>14.3e} {:>9} {:>8} {:>10.2} {:>7.2} {:>7.0}",
             case,
             r.particles,
             r.wall_particles,
@@ -372,6 +376,7 @@ pub fn run_bench(args: &BenchArgs) -> Result<(), Box<dyn std::error::Error>> {
             r.seconds,
             r.particle_steps_per_second(),
             r.rebuilds,
+            r.batches,
             r.contacts_per_particle,
             r.pairs_per_particle,
             r.bytes_per_particle

@@ -22,7 +22,8 @@ fn every_pass_is_timed_on_the_host_and_the_device() {
             "rebuild: list",
             "contact_forces",
             "integrate",
-            "reduce_partial"
+            "reduce_partial",
+            "reduce_final"
         ]
     );
     for t in &times {

@@ -93,7 +93,7 @@ buffers! {
     CellOf "cell_of" Scratch "array<u32>": "Cell of each particle.",
     CellRank "cell_rank" Scratch "array<u32>": "Rank of each particle within its cell.",
     CellSorted "cell_sorted" Scratch "array<u32>": "Particle ids sorted by cell.",
-    Partials "partials" Scratch "array<Reduced>": "Per replica, per-workgroup partial reductions.",
+    Partials "partials" Scratch "array<Reduced>": "Per replica, the partial reductions of its runs of `REDUCE_CHUNK` particles.",
     Reduced "reduced" Diagnostic "array<Reduced>": "The batch's reduced statistics, per replica.",
     Flags "flags" Diagnostic "array<atomic<u32>>": "Guards: [1] first non-finite contact; [2] pairs and [3] partner listings counted by the last rebuild.",
     ContactTimes "contact_times" Diagnostic "array<atomic<u32>>": "Wall-contact durations, power-of-two bins, per replica.",

@@ -9,8 +9,9 @@ use super::mirrors::{self, MirrorAccess, ParticleMirrors, MIRROR_SHIFT, MIRROR_W
 
 /// Threads per workgroup of the per-particle passes (`WORKGROUP_SIZE` in WGSL).
 pub const WORKGROUP_SIZE: u32 = 64;
-/// Threads of the reduction and scan passes (fixed at 256 in their WGSL).
-pub const REDUCE_THREADS: u32 = 256;
+/// Particles each `reduce_partial` invocation combines in order into one partial
+/// (`REDUCE_CHUNK` in WGSL).
+pub const REDUCE_CHUNK: u32 = 16;
 
 /// How a pass uses a buffer.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -469,7 +470,8 @@ fn prelude(entry: &str, c: KernelConstants) -> String {
          const N_PLANES: u32 = {}u;\n\
          const MODEL_PLANES: bool = {};\n\
          const MIRROR_WIDTH: u32 = {MIRROR_WIDTH}u;\n\
-         const MIRROR_SHIFT: u32 = {MIRROR_SHIFT}u;\n",
+         const MIRROR_SHIFT: u32 = {MIRROR_SHIFT}u;\n\
+         const REDUCE_CHUNK: u32 = {REDUCE_CHUNK}u;\n",
         c.plastic,
         c.damping,
         c.heat,

@@ -3,7 +3,7 @@
 //! peak, so that `kiln check` can report them and `kiln run` refuse what cannot fit.
 
 use super::buffers::{Buffer, CONTACT_TIME_BINS};
-use super::kernels::REDUCE_THREADS;
+use super::kernels::REDUCE_CHUNK;
 use super::mirrors::{mirror_rows, MIRROR_BYTES_PER_PARTICLE, MIRROR_WIDTH};
 use super::params::{storage_bytes, uniform_bytes, PairParams, Plane, Reduced, StepParams};
 use crate::scene::{Container, Scene};
@@ -173,7 +173,7 @@ impl Buffer {
             Buffer::CellOf | Buffer::CellRank | Buffer::CellSorted => 4 * n.max(1),
             // (An upper bound for several replicas: each gets as many as the largest needs.)
             Buffer::Partials => {
-                reduced_stride * l.n_replicas * n.div_ceil(REDUCE_THREADS as u64).max(1)
+                reduced_stride * l.n_replicas * n.div_ceil(REDUCE_CHUNK as u64).max(1)
             }
             Buffer::Reduced => reduced_stride * l.n_replicas,
             Buffer::Flags => 16,

@@ -51,12 +51,13 @@ impl ReplicaLayout {
         self.ranges.is_empty()
     }
 
-    /// Reduction workgroups per replica: enough for the largest (`reduce.wgsl`).
+    /// Partial reductions per replica, one per run of `REDUCE_CHUNK` particles: enough for the
+    /// largest (`reduce.wgsl`).
     pub fn partials_per_replica(&self) -> usize {
-        let threads = super::kernels::REDUCE_THREADS;
+        let chunk = super::kernels::REDUCE_CHUNK;
         self.ranges
             .iter()
-            .map(|r| (r.free_count + r.wall_count).div_ceil(threads).max(1) as usize)
+            .map(|r| (r.free_count + r.wall_count).div_ceil(chunk).max(1) as usize)
             .max()
             .unwrap_or(1)
     }

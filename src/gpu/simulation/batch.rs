@@ -35,6 +35,21 @@ impl GpuSimulation<'_> {
         pass.dispatch_workgroups(threads.div_ceil(per_group).max(1), 1, 1);
     }
 
+    /// Dispatches a reduction kernel: one row of workgroups per replica (`reduce.wgsl`), of an
+    /// invocation per partial (`reduce_partial`) or one workgroup (`reduce_final`).
+    pub(super) fn dispatch_reduction(&self, pass: &mut wgpu::ComputePass<'_>, k: Kernel) {
+        let replicas = &self.state.replicas;
+        let groups = match k {
+            Kernel::ReducePartial => {
+                (replicas.partials_per_replica() as u32).div_ceil(WORKGROUP_SIZE)
+            }
+            _ => 1,
+        };
+        pass.set_pipeline(&self.kernels.get(k).pipeline);
+        pass.set_bind_group(0, &self.bind_groups[k], &[]);
+        pass.dispatch_workgroups(groups, replicas.len() as u32, 1);
+    }
+
     /// Stage `rebuild`, first half: the particles binned and their pairs counted; returns the
     /// pairs and the partner listings the new lists need.
     pub(super) fn count_pairs(&self) -> Result<(u64, u64), GpuError> {
@@ -176,25 +191,14 @@ impl GpuSimulation<'_> {
     /// flags, copied into the mappable readback buffer.
     fn queue_reduction(&self, encoder: &mut wgpu::CommandEncoder) {
         encoder.push_debug_group("reduce");
-        let replicas = &self.state.replicas;
-        let n_replicas = replicas.len() as u32;
+        let n_replicas = self.state.replicas.len() as u32;
         {
             let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
                 label: Some("reduce"),
                 timestamp_writes: None,
             });
-            // One row of workgroups per replica (`reduce.wgsl`).
-            for (k, groups) in [
-                (
-                    Kernel::ReducePartial,
-                    replicas.partials_per_replica() as u32,
-                ),
-                (Kernel::ReduceFinal, 1),
-            ] {
-                pass.set_pipeline(&self.kernels.get(k).pipeline);
-                pass.set_bind_group(0, &self.bind_groups[k], &[]);
-                pass.dispatch_workgroups(groups, n_replicas, 1);
-            }
+            self.dispatch_reduction(&mut pass, Kernel::ReducePartial);
+            self.dispatch_reduction(&mut pass, Kernel::ReduceFinal);
         }
         encoder.pop_debug_group();
         encoder.push_debug_group("readback");
@@ -283,6 +287,7 @@ impl GpuSimulation<'_> {
             bad_contact: *bytemuck::from_bytes(&bytes[flags_at + 4..flags_at + 8]),
         };
         self.step += count;
+        self.counters.batches += 1;
         self.check_batch(flags)?;
         let half_skin = 0.5 * self.model.skin;
         let moved = self.motion.max_displacement as f64;

@@ -60,6 +60,8 @@ fn reduced_bytes() -> u64 {
 /// Counters of the neighbour-list machinery.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct ListCounters {
+    /// Batches run so far (each ends with a reduction and a read-back).
+    pub batches: u64,
     /// Neighbour-list rebuilds so far.
     pub rebuilds: u64,
     /// Batch ends at which some particle had moved more than half the skin since the last

@@ -83,10 +83,12 @@ impl GpuSimulation<'_> {
             .mirrors
             .refresh(&mut encoder, &self.state.buffers);
         submit_and_wait(encoder)?;
+        // Threads of a step's kernels; the reduction's workgroups are per replica.
         for (kernel, threads) in [
-            (Kernel::ContactForces, self.state.n_free),
-            (Kernel::Integrate, self.state.n_total),
-            (Kernel::ReducePartial, self.state.n_total),
+            (Kernel::ContactForces, Some(self.state.n_free)),
+            (Kernel::Integrate, Some(self.state.n_total)),
+            (Kernel::ReducePartial, None),
+            (Kernel::ReduceFinal, None),
         ] {
             let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
                 label: Some(kernel.entry()),
@@ -104,7 +106,10 @@ impl GpuSimulation<'_> {
                     pass.set_bind_group(1, &self.clock_group, &[0]);
                 }
                 for _ in 0..calls {
-                    self.dispatch(&mut pass, kernel, threads);
+                    match threads {
+                        Some(threads) => self.dispatch(&mut pass, kernel, threads),
+                        None => self.dispatch_reduction(&mut pass, kernel),
+                    }
                 }
             }
             if let Some(t) = &stamps {
