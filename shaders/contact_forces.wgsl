@@ -28,6 +28,19 @@ fn clear_contact(p: u32, j: u32, hb: vec4<u32>) {
     store_history(p, PackedHistory(vec4<f32>(0.0), vec4<u32>(0u), vec2<f32>(0.0)));
 }
 
+// Entry k of the pair table, from its mirror (src/gpu/mirrors.rs: two texels of words, in
+// the field order of PairParams): gathers, where a storage load is a loop over the lanes.
+fn load_pair(k: u32) -> PairParams {
+    let t = 2u * k; // even, so both texels share a row
+    let at = vec2<i32>(i32(t & (MIRROR_WIDTH - 1u)), i32(t >> MIRROR_SHIFT));
+    let a = textureLoad(pair_table, at, 0);
+    let b = textureLoad(pair_table, at + vec2<i32>(1, 0), 0);
+    return PairParams(
+        bitcast<f32>(a.x), bitcast<f32>(a.y), bitcast<f32>(a.z), bitcast<f32>(a.w),
+        b.x, bitcast<f32>(b.y), bitcast<f32>(b.z), bitcast<f32>(b.w),
+    );
+}
+
 // The packed history of a pair whose `b` part is loaded; its third part exists only in
 // adhesive scenes.
 fn load_history(p: u32, b: vec4<u32>) -> PackedHistory {
@@ -112,7 +125,7 @@ fn evaluate_pair(owner: Owner, listed: ListedPair, sum: OwnSum) -> OwnSum {
         face_i = face_of(bi, face_b_i, history.faces.x);
         face_j = face_of(bj, face_b_j, history.faces.y);
     }
-    let pair = pairs[pair_index(face_i, face_j)];
+    let pair = load_pair(pair_index(face_i, face_j));
     let result = contact_force(geo, pair, history, params.dt);
     if (!result.out.open) {
         if (word >= PAIR_OPEN) {

@@ -129,12 +129,9 @@ pub static KERNELS: [KernelSpec; 13] = [
         mirrors: Some(MirrorAccess::Read),
         bindings: &[
             (B::Params, Uniform),
-            (B::Pos, Read),
-            (B::PosCell, Read),
             (B::Vel, Read),
             (B::Omega, Read),
             (B::Body, Read),
-            (B::Pairs, Read),
             (B::BodyFaces, Read),
             (B::Quat, Read),
             (B::PairStart, Read),
@@ -670,8 +667,8 @@ impl GpuKernels {
                         resource: buffers[b].as_entire_binding(),
                     })
                     .collect();
-                if spec.mirrors.is_some() {
-                    entries.extend(mirrors.entries(bindings.len() as u32));
+                if let Some(access) = spec.mirrors {
+                    entries.extend(mirrors.entries(access, bindings.len() as u32));
                 }
                 device.create_bind_group(&wgpu::BindGroupDescriptor {
                     label: Some(spec.entry),

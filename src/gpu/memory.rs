@@ -4,7 +4,7 @@
 
 use super::buffers::{Buffer, CONTACT_TIME_BINS};
 use super::kernels::REDUCE_CHUNK;
-use super::mirrors::{mirror_rows, MIRROR_BYTES_PER_PARTICLE, MIRROR_WIDTH};
+use super::mirrors::{mirror_bytes, mirror_rows, MIRROR_WIDTH, PAIR_TABLE_TEXELS};
 use super::params::{storage_bytes, uniform_bytes, PairParams, Plane, Reduced, StepParams};
 use crate::scene::{Container, Scene};
 
@@ -191,7 +191,8 @@ pub struct MemoryEstimate {
     pub device: u64,
     /// The largest single buffer (what one storage binding must hold).
     pub largest: (Buffer, u64),
-    /// The position mirrors' textures [bytes] (`gpu::mirrors`; in `device`).
+    /// The mirrors' textures (positions and the pair table) [bytes] (`gpu::mirrors`; in
+    /// `device`).
     pub mirrors: u64,
     /// Peak host memory while building, uploading and reading back the state [bytes]: the f64
     /// particles twice (the state and its download), the upload's staging arrays, the largest
@@ -217,7 +218,7 @@ impl MemoryEstimate {
             + if layout.companion { 16 } else { 0 };
         let n = layout.n_total;
         let host = 2 * particle * n + 64 * n + 56 * layout.pairs() + largest.1;
-        let mirrors = mirror_rows(n) * MIRROR_WIDTH as u64 * MIRROR_BYTES_PER_PARTICLE;
+        let mirrors = mirror_bytes(n, layout.n_faces * layout.n_faces);
         MemoryEstimate {
             layout,
             device: device + mirrors,
@@ -242,7 +243,9 @@ impl MemoryEstimate {
 
     /// Whether the mirrors' rows fit the adapter's largest 2D texture.
     pub fn mirrors_fit(&self, limits: &wgpu::Limits) -> bool {
-        mirror_rows(self.layout.n_total) <= limits.max_texture_dimension_2d as u64
+        let entries = self.layout.n_faces * self.layout.n_faces;
+        let rows = mirror_rows(self.layout.n_total).max(mirror_rows(PAIR_TABLE_TEXELS * entries));
+        rows <= limits.max_texture_dimension_2d as u64
     }
 
     /// The most free particles (walls in proportion) whose largest buffer fits `limits` and

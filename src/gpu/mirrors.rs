@@ -1,6 +1,7 @@
 //! Texture copies of the particles' positions (`pos`, `pos_cell`) that `contact_forces` reads its
 //! pairs' positions from (the only reads of a listed pair that is apart besides its partner word),
-//! and the binning and the neighbour visits of a list rebuild theirs.
+//! and the binning and the neighbour visits of a list rebuild theirs; and of the pair table, which
+//! a touching pair reads its constants from (`load_pair` in contact_forces.wgsl).
 //!
 //! Why textures: on lavapipe (Mesa 22.3's llvmpipe) every storage-buffer load (even at the
 //! invocation's own index) runs as a loop over the 8 lanes with a bounds check and a branch per
@@ -18,20 +19,33 @@ use super::buffers::{Buffer, GpuBuffers};
 pub const MIRROR_WIDTH: u32 = 2048;
 /// log2 of [`MIRROR_WIDTH`].
 pub const MIRROR_SHIFT: u32 = MIRROR_WIDTH.trailing_zeros();
-/// Bytes per particle of both mirrors (two 16-byte texels).
+/// Bytes per particle of both position mirrors (two 16-byte texels).
 pub const MIRROR_BYTES_PER_PARTICLE: u64 = 32;
+/// Texels per entry of the pair table's mirror (`PairParams`: eight 4-byte words).
+pub const PAIR_TABLE_TEXELS: u64 = 2;
 
 /// How a kernel uses the mirrors.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum MirrorAccess {
-    /// `texture_2d` bindings read with `textureLoad`.
+    /// All three as `texture_2d` bindings read with `textureLoad`.
     Read,
-    /// Write-only storage textures (`integrate`).
+    /// The position mirrors as write-only storage textures (`integrate`).
     Write,
 }
 
-/// The mirror textures in binding order: (WGSL name, texel format, sampled type).
-const MIRRORS: [(&str, wgpu::TextureFormat, &str, &str); 2] = [
+impl MirrorAccess {
+    /// How many of [`MIRRORS`] a kernel binds: the pair table is only read.
+    fn count(self) -> usize {
+        match self {
+            MirrorAccess::Read => MIRRORS.len(),
+            MirrorAccess::Write => 2,
+        }
+    }
+}
+
+/// The mirror textures in binding order: (WGSL name, texel format, sampled type, storage
+/// format). The pair table's words are held as bits (`u32`), so every field reads back exact.
+const MIRRORS: [(&str, wgpu::TextureFormat, &str, &str); 3] = [
     (
         "pos_mirror",
         wgpu::TextureFormat::Rgba32Float,
@@ -44,19 +58,32 @@ const MIRRORS: [(&str, wgpu::TextureFormat, &str, &str); 2] = [
         "i32",
         "rgba32sint",
     ),
+    (
+        "pair_table",
+        wgpu::TextureFormat::Rgba32Uint,
+        "u32",
+        "rgba32uint",
+    ),
 ];
 
 /// The buffers the mirrors copy, in the same order.
-const MIRRORED: [Buffer; 2] = [Buffer::Pos, Buffer::PosCell];
+const MIRRORED: [Buffer; 3] = [Buffer::Pos, Buffer::PosCell, Buffer::Pairs];
 
-/// Rows of the mirrors of `n` particles.
+/// Rows of `n` texels (the mirrors of `n` particles).
 pub fn mirror_rows(n: u64) -> u64 {
     n.div_ceil(MIRROR_WIDTH as u64).max(1)
 }
 
-/// The WGSL declarations of the mirrors at bindings `first`, `first + 1`.
+/// Bytes of the mirrors of `n` particles and a pair table of `entries` entries.
+pub fn mirror_bytes(n: u64, entries: u64) -> u64 {
+    let row = MIRROR_WIDTH as u64 * 16;
+    (mirror_rows(n) * MIRROR_BYTES_PER_PARTICLE / 16 + mirror_rows(PAIR_TABLE_TEXELS * entries))
+        * row
+}
+
+/// The WGSL declarations of the mirrors a kernel with `access` binds, from binding `first` on.
 pub fn declarations(access: MirrorAccess, first: usize) -> String {
-    MIRRORS
+    MIRRORS[..access.count()]
         .iter()
         .enumerate()
         .map(|(k, (name, _, sampled, format))| {
@@ -69,9 +96,9 @@ pub fn declarations(access: MirrorAccess, first: usize) -> String {
         .collect()
 }
 
-/// The bind-group layout entries of the mirrors at bindings `first`, `first + 1`.
+/// The bind-group layout entries of the mirrors a kernel with `access` binds, from `first` on.
 pub fn layout_entries(access: MirrorAccess, first: u32) -> Vec<wgpu::BindGroupLayoutEntry> {
-    MIRRORS
+    MIRRORS[..access.count()]
         .iter()
         .enumerate()
         .map(|(k, &(_, format, _, _))| wgpu::BindGroupLayoutEntry {
@@ -81,6 +108,7 @@ pub fn layout_entries(access: MirrorAccess, first: u32) -> Vec<wgpu::BindGroupLa
                 MirrorAccess::Read => wgpu::BindingType::Texture {
                     sample_type: match format {
                         wgpu::TextureFormat::Rgba32Sint => wgpu::TextureSampleType::Sint,
+                        wgpu::TextureFormat::Rgba32Uint => wgpu::TextureSampleType::Uint,
                         _ => wgpu::TextureSampleType::Float { filterable: false },
                     },
                     view_dimension: wgpu::TextureViewDimension::D2,
@@ -99,17 +127,21 @@ pub fn layout_entries(access: MirrorAccess, first: u32) -> Vec<wgpu::BindGroupLa
 
 /// The mirrors of one simulation's particles.
 pub struct ParticleMirrors {
-    textures: [wgpu::Texture; 2],
-    views: [wgpu::TextureView; 2],
-    n: u32,
+    textures: [wgpu::Texture; 3],
+    views: [wgpu::TextureView; 3],
+    /// Texels each texture mirrors: the particles, twice; the pair table's.
+    texels: [u32; 3],
 }
 
 impl ParticleMirrors {
-    /// Mirrors for `n` particles (the rows were checked against the adapter's limit by
-    /// `memory::check_scene` or `GpuState`'s caller).
-    pub fn new(device: &wgpu::Device, n: u32) -> Self {
-        let rows = mirror_rows(n as u64) as u32;
+    /// Mirrors for `n` particles and a pair table of `entries` entries (the rows were checked
+    /// against the adapter's limit by `memory::check_scene` or `GpuState`'s caller).
+    pub fn new(device: &wgpu::Device, n: u32, entries: u32) -> Self {
+        let texels = [n, n, PAIR_TABLE_TEXELS as u32 * entries];
+        let mut k = 0;
         let textures = MIRRORS.map(|(name, format, _, _)| {
+            let rows = mirror_rows(texels[k] as u64) as u32;
+            k += 1;
             device.create_texture(&wgpu::TextureDescriptor {
                 label: Some(name),
                 size: wgpu::Extent3d {
@@ -127,8 +159,12 @@ impl ParticleMirrors {
                 view_formats: &[],
             })
         });
-        let views = [0, 1].map(|k| textures[k].create_view(&Default::default()));
-        ParticleMirrors { textures, views, n }
+        let views = [0, 1, 2].map(|k| textures[k].create_view(&Default::default()));
+        ParticleMirrors {
+            textures,
+            views,
+            texels,
+        }
     }
 
     /// Bytes of the allocated textures.
@@ -139,19 +175,21 @@ impl ParticleMirrors {
             .sum()
     }
 
-    /// The bind-group entries of the mirrors at bindings `first`, `first + 1`.
-    pub fn entries(&self, first: u32) -> [wgpu::BindGroupEntry<'_>; 2] {
-        [0, 1].map(|k| wgpu::BindGroupEntry {
-            binding: first + k as u32,
-            resource: wgpu::BindingResource::TextureView(&self.views[k]),
-        })
+    /// The bind-group entries of the mirrors a kernel with `access` binds, from `first` on.
+    pub fn entries(&self, access: MirrorAccess, first: u32) -> Vec<wgpu::BindGroupEntry<'_>> {
+        (0..access.count())
+            .map(|k| wgpu::BindGroupEntry {
+                binding: first + k as u32,
+                resource: wgpu::BindingResource::TextureView(&self.views[k]),
+            })
+            .collect()
     }
 
     /// Copies the mirrored buffers into the textures: whole rows, then the last partial one.
     pub fn refresh(&self, encoder: &mut wgpu::CommandEncoder, buffers: &GpuBuffers) {
         let w = MIRROR_WIDTH;
-        let (full, rest) = (self.n / w, self.n % w);
-        for (texture, &buffer) in self.textures.iter().zip(&MIRRORED) {
+        for ((texture, &buffer), &n) in self.textures.iter().zip(&MIRRORED).zip(&self.texels) {
+            let (full, rest) = (n / w, n % w);
             for (y, width, height) in [(0, w, full), (full, rest, 1)] {
                 if width == 0 || height == 0 {
                     continue;

@@ -328,7 +328,7 @@ impl GpuState {
         };
         GpuState {
             buffers: GpuBuffers::new(device, contents),
-            mirrors: ParticleMirrors::new(device, p.len() as u32),
+            mirrors: ParticleMirrors::new(device, p.len() as u32, replicas.pairs.len() as u32),
             n_free: p.n_free as u32,
             n_total: p.len() as u32,
             pair_capacity: pairs as u32,
