@@ -5,7 +5,7 @@
 use std::ops::Index;
 
 use super::buffers::{Buffer, GpuBuffers};
-use super::mirrors::{self, MirrorAccess, ParticleMirrors, MIRROR_SHIFT, MIRROR_WIDTH};
+use super::mirrors::{self, Mirror, MirrorAccess, ParticleMirrors, MIRROR_SHIFT, MIRROR_WIDTH};
 
 /// Threads per workgroup of the per-particle passes (`WORKGROUP_SIZE` in WGSL).
 pub const WORKGROUP_SIZE: u32 = 64;
@@ -77,8 +77,8 @@ pub struct KernelSpec {
     pub uses_grid: bool,
     pub uses_laws: bool,
     pub uses_clock: bool,
-    /// The particle position mirrors (`mirrors.rs`), bound after the buffers.
-    pub mirrors: Option<MirrorAccess>,
+    /// The mirror textures it binds (`mirrors.rs`), after the buffers.
+    pub mirrors: &'static [(Mirror, MirrorAccess)],
     pub bindings: &'static [(Buffer, Access)],
 }
 
@@ -105,6 +105,19 @@ use Buffer as B;
 
 /// The buffers of the two passes that visit each particle's neighbours (`visit_neighbors`
 /// counts, then fills).
+/// The position mirrors, read.
+const POSITION_MIRRORS: &[(Mirror, MirrorAccess)] = &[
+    (Mirror::Pos, MirrorAccess::Read),
+    (Mirror::PosCell, MirrorAccess::Read),
+];
+
+/// `contact_forces`' mirrors: the positions and the pair table, read.
+const CONTACT_MIRRORS: &[(Mirror, MirrorAccess)] = &[
+    (Mirror::Pos, MirrorAccess::Read),
+    (Mirror::PosCell, MirrorAccess::Read),
+    (Mirror::PairTable, MirrorAccess::Read),
+];
+
 const NEIGHBOR_VISIT: &[(Buffer, Access)] = &[
     (B::Params, Uniform),
     (B::CellStart, Read),
@@ -126,7 +139,7 @@ pub static KERNELS: [KernelSpec; 13] = [
         uses_grid: false,
         uses_laws: true,
         uses_clock: false,
-        mirrors: Some(MirrorAccess::Read),
+        mirrors: CONTACT_MIRRORS,
         bindings: &[
             (B::Params, Uniform),
             (B::Vel, Read),
@@ -158,7 +171,7 @@ pub static KERNELS: [KernelSpec; 13] = [
         uses_grid: false,
         uses_laws: true,
         uses_clock: true,
-        mirrors: None,
+        mirrors: &[],
         bindings: &[
             (B::Params, Uniform),
             (B::Pos, Read),
@@ -186,7 +199,10 @@ pub static KERNELS: [KernelSpec; 13] = [
         uses_grid: false,
         uses_laws: false,
         uses_clock: true,
-        mirrors: Some(MirrorAccess::Write),
+        mirrors: &[
+            (Mirror::Pos, MirrorAccess::Write),
+            (Mirror::PosCell, MirrorAccess::Write),
+        ],
         bindings: &[
             (B::Params, Uniform),
             (B::Pos, ReadWrite),
@@ -216,7 +232,7 @@ pub static KERNELS: [KernelSpec; 13] = [
         uses_grid: true,
         uses_laws: false,
         uses_clock: false,
-        mirrors: Some(MirrorAccess::Read),
+        mirrors: POSITION_MIRRORS,
         bindings: &[
             (B::Params, Uniform),
             (B::PosBuild, ReadWrite),
@@ -232,7 +248,7 @@ pub static KERNELS: [KernelSpec; 13] = [
         uses_grid: true,
         uses_laws: false,
         uses_clock: false,
-        mirrors: None,
+        mirrors: &[],
         bindings: &[
             (B::Params, Uniform),
             (B::CellCount, ReadWrite),
@@ -246,7 +262,7 @@ pub static KERNELS: [KernelSpec; 13] = [
         uses_grid: true,
         uses_laws: false,
         uses_clock: false,
-        mirrors: None,
+        mirrors: &[],
         bindings: &[
             (B::Params, Uniform),
             (B::CellOf, Read),
@@ -262,7 +278,7 @@ pub static KERNELS: [KernelSpec; 13] = [
         uses_grid: true,
         uses_laws: false,
         uses_clock: false,
-        mirrors: Some(MirrorAccess::Read),
+        mirrors: POSITION_MIRRORS,
         bindings: NEIGHBOR_VISIT,
     },
     KernelSpec {
@@ -272,7 +288,7 @@ pub static KERNELS: [KernelSpec; 13] = [
         uses_grid: true,
         uses_laws: false,
         uses_clock: false,
-        mirrors: None,
+        mirrors: &[],
         bindings: &[
             (B::Params, Uniform),
             (B::PairCount, Read),
@@ -289,7 +305,7 @@ pub static KERNELS: [KernelSpec; 13] = [
         uses_grid: true,
         uses_laws: false,
         uses_clock: false,
-        mirrors: Some(MirrorAccess::Read),
+        mirrors: POSITION_MIRRORS,
         bindings: NEIGHBOR_VISIT,
     },
     KernelSpec {
@@ -299,7 +315,7 @@ pub static KERNELS: [KernelSpec; 13] = [
         uses_grid: true,
         uses_laws: false,
         uses_clock: false,
-        mirrors: None,
+        mirrors: &[],
         bindings: &[
             (B::Params, Uniform),
             (B::PairStartNew, Read),
@@ -315,7 +331,7 @@ pub static KERNELS: [KernelSpec; 13] = [
         uses_grid: true,
         uses_laws: false,
         uses_clock: false,
-        mirrors: None,
+        mirrors: &[],
         bindings: &[
             (B::Params, Uniform),
             (B::PairStart, Read),
@@ -337,7 +353,7 @@ pub static KERNELS: [KernelSpec; 13] = [
         uses_grid: false,
         uses_laws: false,
         uses_clock: false,
-        mirrors: None,
+        mirrors: &[],
         bindings: &[
             (B::Params, Uniform),
             (B::Pos, Read),
@@ -359,7 +375,7 @@ pub static KERNELS: [KernelSpec; 13] = [
         uses_grid: false,
         uses_laws: false,
         uses_clock: false,
-        mirrors: None,
+        mirrors: &[],
         bindings: &[
             (B::Params, Uniform),
             (B::Partials, Read),
@@ -442,14 +458,31 @@ pub fn file_bindings(spec: &KernelSpec) -> Vec<(Buffer, Access)> {
     out
 }
 
-/// How the kernels of `spec`'s file use the mirrors: declared in every kernel of a file if one
-/// uses them (its shared functions may), as [`file_bindings`] does for buffers; bound only
-/// where the kernel says so.
-pub fn file_mirrors(spec: &KernelSpec) -> Option<MirrorAccess> {
-    KERNELS
-        .iter()
-        .filter(|k| k.source == spec.source)
-        .find_map(|k| k.mirrors)
+/// The mirrors of `spec`'s file, in binding order (after its buffers): declared in every kernel
+/// of a file if one uses them (its shared functions may), as [`file_bindings`] does for
+/// buffers; bound only where the kernel names them. One file uses a mirror one way.
+pub fn file_mirrors(spec: &KernelSpec) -> Vec<(Mirror, MirrorAccess)> {
+    let mut out: Vec<(Mirror, MirrorAccess)> = Vec::new();
+    for k in KERNELS.iter().filter(|k| k.source == spec.source) {
+        for &(mirror, access) in k.mirrors {
+            match out.iter().find(|(m, _)| *m == mirror) {
+                Some(&(_, a)) => assert_eq!(a, access, "{mirror:?} used two ways in one file"),
+                None => out.push((mirror, access)),
+            }
+        }
+    }
+    out
+}
+
+/// The binding of each mirror `spec` names: after the file's buffers, in the file's order.
+fn mirror_bindings(spec: &KernelSpec) -> Vec<(Mirror, MirrorAccess, u32)> {
+    let first = file_bindings(spec).len() as u32;
+    file_mirrors(spec)
+        .into_iter()
+        .enumerate()
+        .filter(|(_, (m, _))| spec.mirrors.iter().any(|(n, _)| n == m))
+        .map(|(k, (m, a))| (m, a, first + k as u32))
+        .collect()
 }
 
 /// The generated prelude: workgroup size and the `MODEL_*` switches.
@@ -514,8 +547,8 @@ pub fn compose(spec: &KernelSpec, constants: KernelConstants) -> String {
             name.wgsl_type()
         ));
     }
-    if let Some(access) = file_mirrors(spec) {
-        s.push_str(&mirrors::declarations(access, bindings.len()));
+    for (k, (mirror, access)) in file_mirrors(spec).into_iter().enumerate() {
+        s.push_str(&mirrors::declaration(mirror, access, bindings.len() + k));
     }
     if spec.uses_clock {
         s.push_str("@group(1) @binding(0) var<uniform> clock: StepClock;\n");
@@ -607,9 +640,11 @@ impl GpuKernels {
                         count: None,
                     })
                     .collect();
-                if let Some(access) = spec.mirrors {
-                    entries.extend(mirrors::layout_entries(access, bindings.len() as u32));
-                }
+                entries.extend(
+                    mirror_bindings(spec)
+                        .into_iter()
+                        .map(|(mirror, access, b)| mirror.layout_entry(access, b)),
+                );
                 let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
                     label: Some(spec.entry),
                     entries: &entries,
@@ -667,9 +702,11 @@ impl GpuKernels {
                         resource: buffers[b].as_entire_binding(),
                     })
                     .collect();
-                if let Some(access) = spec.mirrors {
-                    entries.extend(mirrors.entries(access, bindings.len() as u32));
-                }
+                entries.extend(
+                    mirror_bindings(spec)
+                        .into_iter()
+                        .map(|(mirror, _, b)| mirrors.entry(mirror, b)),
+                );
                 device.create_bind_group(&wgpu::BindGroupDescriptor {
                     label: Some(spec.entry),
                     layout: &self.get(spec.kernel).layout,

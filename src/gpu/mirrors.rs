@@ -24,50 +24,94 @@ pub const MIRROR_BYTES_PER_PARTICLE: u64 = 32;
 /// Texels per entry of the pair table's mirror (`PairParams`: eight 4-byte words).
 pub const PAIR_TABLE_TEXELS: u64 = 2;
 
-/// How a kernel uses the mirrors.
+/// How a kernel uses a mirror.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum MirrorAccess {
-    /// All three as `texture_2d` bindings read with `textureLoad`.
+    /// A `texture_2d` read with `textureLoad`.
     Read,
-    /// The position mirrors as write-only storage textures (`integrate`).
+    /// A write-only storage texture (`integrate`'s position mirrors).
     Write,
 }
 
-impl MirrorAccess {
-    /// How many of [`MIRRORS`] a kernel binds: the pair table is only read.
-    fn count(self) -> usize {
+/// A mirror texture, and the buffer it copies.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Mirror {
+    /// `pos`: offset in the voxel, radius.
+    Pos,
+    /// `pos_cell`: the voxel.
+    PosCell,
+    /// `pairs`, the pair table: two texels of words per `PairParams` entry, held as bits
+    /// (`u32`), so every field reads back exact.
+    PairTable,
+}
+
+impl Mirror {
+    pub const ALL: [Mirror; 3] = [Mirror::Pos, Mirror::PosCell, Mirror::PairTable];
+
+    /// Its WGSL name.
+    pub fn name(self) -> &'static str {
         match self {
-            MirrorAccess::Read => MIRRORS.len(),
-            MirrorAccess::Write => 2,
+            Mirror::Pos => "pos_mirror",
+            Mirror::PosCell => "pos_cell_mirror",
+            Mirror::PairTable => "pair_table",
+        }
+    }
+
+    pub fn format(self) -> wgpu::TextureFormat {
+        match self {
+            Mirror::Pos => wgpu::TextureFormat::Rgba32Float,
+            Mirror::PosCell => wgpu::TextureFormat::Rgba32Sint,
+            Mirror::PairTable => wgpu::TextureFormat::Rgba32Uint,
+        }
+    }
+
+    /// The WGSL type of a binding with `access`.
+    fn wgsl_type(self, access: MirrorAccess) -> String {
+        let (sampled, storage) = match self {
+            Mirror::Pos => ("f32", "rgba32float"),
+            Mirror::PosCell => ("i32", "rgba32sint"),
+            Mirror::PairTable => ("u32", "rgba32uint"),
+        };
+        match access {
+            MirrorAccess::Read => format!("texture_2d<{sampled}>"),
+            MirrorAccess::Write => format!("texture_storage_2d<{storage}, write>"),
+        }
+    }
+
+    /// The buffer it copies.
+    fn source(self) -> Buffer {
+        match self {
+            Mirror::Pos => Buffer::Pos,
+            Mirror::PosCell => Buffer::PosCell,
+            Mirror::PairTable => Buffer::Pairs,
+        }
+    }
+
+    /// The bind-group layout entry of a binding with `access`.
+    pub fn layout_entry(self, access: MirrorAccess, binding: u32) -> wgpu::BindGroupLayoutEntry {
+        wgpu::BindGroupLayoutEntry {
+            binding,
+            visibility: wgpu::ShaderStages::COMPUTE,
+            ty: match access {
+                MirrorAccess::Read => wgpu::BindingType::Texture {
+                    sample_type: match self {
+                        Mirror::Pos => wgpu::TextureSampleType::Float { filterable: false },
+                        Mirror::PosCell => wgpu::TextureSampleType::Sint,
+                        Mirror::PairTable => wgpu::TextureSampleType::Uint,
+                    },
+                    view_dimension: wgpu::TextureViewDimension::D2,
+                    multisampled: false,
+                },
+                MirrorAccess::Write => wgpu::BindingType::StorageTexture {
+                    access: wgpu::StorageTextureAccess::WriteOnly,
+                    format: self.format(),
+                    view_dimension: wgpu::TextureViewDimension::D2,
+                },
+            },
+            count: None,
         }
     }
 }
-
-/// The mirror textures in binding order: (WGSL name, texel format, sampled type, storage
-/// format). The pair table's words are held as bits (`u32`), so every field reads back exact.
-const MIRRORS: [(&str, wgpu::TextureFormat, &str, &str); 3] = [
-    (
-        "pos_mirror",
-        wgpu::TextureFormat::Rgba32Float,
-        "f32",
-        "rgba32float",
-    ),
-    (
-        "pos_cell_mirror",
-        wgpu::TextureFormat::Rgba32Sint,
-        "i32",
-        "rgba32sint",
-    ),
-    (
-        "pair_table",
-        wgpu::TextureFormat::Rgba32Uint,
-        "u32",
-        "rgba32uint",
-    ),
-];
-
-/// The buffers the mirrors copy, in the same order.
-const MIRRORED: [Buffer; 3] = [Buffer::Pos, Buffer::PosCell, Buffer::Pairs];
 
 /// Rows of `n` texels (the mirrors of `n` particles).
 pub fn mirror_rows(n: u64) -> u64 {
@@ -81,51 +125,16 @@ pub fn mirror_bytes(n: u64, entries: u64) -> u64 {
         * row
 }
 
-/// The WGSL declarations of the mirrors a kernel with `access` binds, from binding `first` on.
-pub fn declarations(access: MirrorAccess, first: usize) -> String {
-    MIRRORS[..access.count()]
-        .iter()
-        .enumerate()
-        .map(|(k, (name, _, sampled, format))| {
-            let ty = match access {
-                MirrorAccess::Read => format!("texture_2d<{sampled}>"),
-                MirrorAccess::Write => format!("texture_storage_2d<{format}, write>"),
-            };
-            format!("@group(0) @binding({}) var {name}: {ty};\n", first + k)
-        })
-        .collect()
+/// The WGSL declaration of `mirror` with `access` at `binding`.
+pub fn declaration(mirror: Mirror, access: MirrorAccess, binding: usize) -> String {
+    format!(
+        "@group(0) @binding({binding}) var {}: {};\n",
+        mirror.name(),
+        mirror.wgsl_type(access)
+    )
 }
 
-/// The bind-group layout entries of the mirrors a kernel with `access` binds, from `first` on.
-pub fn layout_entries(access: MirrorAccess, first: u32) -> Vec<wgpu::BindGroupLayoutEntry> {
-    MIRRORS[..access.count()]
-        .iter()
-        .enumerate()
-        .map(|(k, &(_, format, _, _))| wgpu::BindGroupLayoutEntry {
-            binding: first + k as u32,
-            visibility: wgpu::ShaderStages::COMPUTE,
-            ty: match access {
-                MirrorAccess::Read => wgpu::BindingType::Texture {
-                    sample_type: match format {
-                        wgpu::TextureFormat::Rgba32Sint => wgpu::TextureSampleType::Sint,
-                        wgpu::TextureFormat::Rgba32Uint => wgpu::TextureSampleType::Uint,
-                        _ => wgpu::TextureSampleType::Float { filterable: false },
-                    },
-                    view_dimension: wgpu::TextureViewDimension::D2,
-                    multisampled: false,
-                },
-                MirrorAccess::Write => wgpu::BindingType::StorageTexture {
-                    access: wgpu::StorageTextureAccess::WriteOnly,
-                    format,
-                    view_dimension: wgpu::TextureViewDimension::D2,
-                },
-            },
-            count: None,
-        })
-        .collect()
-}
-
-/// The mirrors of one simulation's particles.
+/// The mirrors of one simulation, indexed by [`Mirror`].
 pub struct ParticleMirrors {
     textures: [wgpu::Texture; 3],
     views: [wgpu::TextureView; 3],
@@ -139,11 +148,12 @@ impl ParticleMirrors {
     pub fn new(device: &wgpu::Device, n: u32, entries: u32) -> Self {
         let texels = [n, n, PAIR_TABLE_TEXELS as u32 * entries];
         let mut k = 0;
-        let textures = MIRRORS.map(|(name, format, _, _)| {
+        let textures = Mirror::ALL.map(|mirror| {
             let rows = mirror_rows(texels[k] as u64) as u32;
             k += 1;
+            let format = mirror.format();
             device.create_texture(&wgpu::TextureDescriptor {
-                label: Some(name),
+                label: Some(mirror.name()),
                 size: wgpu::Extent3d {
                     width: MIRROR_WIDTH,
                     height: rows,
@@ -175,20 +185,19 @@ impl ParticleMirrors {
             .sum()
     }
 
-    /// The bind-group entries of the mirrors a kernel with `access` binds, from `first` on.
-    pub fn entries(&self, access: MirrorAccess, first: u32) -> Vec<wgpu::BindGroupEntry<'_>> {
-        (0..access.count())
-            .map(|k| wgpu::BindGroupEntry {
-                binding: first + k as u32,
-                resource: wgpu::BindingResource::TextureView(&self.views[k]),
-            })
-            .collect()
+    /// The bind-group entry of `mirror` at `binding`.
+    pub fn entry(&self, mirror: Mirror, binding: u32) -> wgpu::BindGroupEntry<'_> {
+        wgpu::BindGroupEntry {
+            binding,
+            resource: wgpu::BindingResource::TextureView(&self.views[mirror as usize]),
+        }
     }
 
     /// Copies the mirrored buffers into the textures: whole rows, then the last partial one.
     pub fn refresh(&self, encoder: &mut wgpu::CommandEncoder, buffers: &GpuBuffers) {
         let w = MIRROR_WIDTH;
-        for ((texture, &buffer), &n) in self.textures.iter().zip(&MIRRORED).zip(&self.texels) {
+        for ((texture, mirror), &n) in self.textures.iter().zip(Mirror::ALL).zip(&self.texels) {
+            let buffer = mirror.source();
             let (full, rest) = (n / w, n % w);
             for (y, width, height) in [(0, w, full), (full, rest, 1)] {
                 if width == 0 || height == 0 {
