@@ -430,23 +430,44 @@ mod tests {
         }
     }
 
+    /// The map's Jacobian at `p`, by central differences over 1e-4 (the integrated map is
+    /// exact to ~1e-7, see the step test).
+    fn jacobian(m: &FlowModel, p: DVec2, steps: usize) -> glam::DMat2 {
+        let map = |p: DVec2| m.period_map(p, 0, steps);
+        let e = 1e-4;
+        let dx = (map(p + DVec2::X * e) - map(p - DVec2::X * e)) / (2.0 * e);
+        let dy = (map(p + DVec2::Y * e) - map(p - DVec2::Y * e)) / (2.0 * e);
+        glam::DMat2::from_cols(dx, dy)
+    }
+
+    /// Newton on P(p) − p from `seed`: a period-one point of the stroboscopic map, and how far
+    /// the map moves it.
+    fn period_one_point(m: &FlowModel, seed: DVec2, steps: usize) -> (DVec2, f64) {
+        let mut p = seed;
+        for _ in 0..12 {
+            let j = jacobian(m, p, steps) - glam::DMat2::IDENTITY;
+            p -= j.inverse() * (m.period_map(p, 0, steps) - p);
+        }
+        (p, (m.period_map(p, 0, steps) - p).length())
+    }
+
+    /// The islands that must show in the square and the ellipse B̄ = 0.6 (seeds where `kiln
+    /// poincare` draws them): the centre of each is an elliptic period-one point, and it stays
+    /// put when the integration step is halved.
+    const ISLANDS: [(Shape, DVec2); 2] = [
+        (Shape::Rectangle { aspect: 1.0 }, DVec2::new(0.43, -0.48)),
+        // The long closed orbits under the ellipse's surface.
+        (Shape::Ellipse { aspect: 0.6 }, DVec2::new(0.05, -0.08)),
+    ];
+
     #[test]
-    fn the_squares_island_stays_put_under_a_finer_step() {
-        let m = model(Shape::Rectangle { aspect: 1.0 });
-        let fixed = |steps: usize| {
-            let map = |p: DVec2| m.period_map(p, 0, steps);
-            let e = 1e-4;
-            let mut p = DVec2::new(0.43, -0.48);
-            for _ in 0..12 {
-                let dx = (map(p + DVec2::X * e) - map(p - DVec2::X * e)) / (2.0 * e);
-                let dy = (map(p + DVec2::Y * e) - map(p - DVec2::Y * e)) / (2.0 * e);
-                let j = glam::DMat2::from_cols(dx, dy) - glam::DMat2::IDENTITY;
-                p -= j.inverse() * (map(p) - p);
-            }
-            p
-        };
-        let (a, b) = (fixed(STEPS_PER_PERIOD), fixed(2 * STEPS_PER_PERIOD));
-        assert!((a - b).length() < 1e-5, "{a} against {b}");
+    fn the_islands_stay_put_under_a_finer_step() {
+        for (shape, seed) in ISLANDS {
+            let m = model(shape);
+            let (a, _) = period_one_point(&m, seed, STEPS_PER_PERIOD);
+            let (b, _) = period_one_point(&m, seed, 2 * STEPS_PER_PERIOD);
+            assert!((a - b).length() < 1e-5, "{shape:?}: {a} against {b}");
+        }
     }
 
     /// How far two tracers 1e-9 apart have drifted after `periods`.
@@ -457,7 +478,7 @@ mod tests {
     }
 
     #[test]
-    fn the_circles_flow_is_regular_and_the_squares_is_chaotic() {
+    fn the_circles_flow_is_regular_the_squares_and_the_ellipses_chaotic() {
         // A steady flow is integrable: neighbours part only by shear, linearly in time.
         // The square's time-periodic flow stretches and folds: neighbours in its chaotic sea
         // part exponentially, to the size of the sea, within 60 periods.
@@ -466,39 +487,38 @@ mod tests {
         let square = separation(&model(Shape::Rectangle { aspect: 1.0 }), seed, 60);
         assert!(circle < 1e-5, "circle: {circle:e}");
         assert!(square > 1e-2, "square: {square:e}");
+        // The ellipse B̄ = 0.6's sea lies deeper, between its surface island and the wall.
+        let ellipse = separation(
+            &model(Shape::Ellipse { aspect: 0.6 }),
+            DVec2::new(0.2, -0.3),
+            60,
+        );
+        assert!(ellipse > 1e-2, "ellipse: {ellipse:e}");
     }
 
     #[test]
-    fn the_square_has_an_elliptic_period_one_point_at_the_centre_of_its_island() {
-        // Newton on P(p) − p from where the picture shows the island (kiln poincare --shape
-        // square): the fixed point exists, and the map's Jacobian there has |trace| < 2
-        // (elliptic: an island of regular orbits, the cold islands of Fig. 44).
-        let m = model(Shape::Rectangle { aspect: 1.0 });
-        let map = |p: DVec2| m.period_map(p, 0, STEPS_PER_PERIOD);
-        // Differences over 1e-4: the integrated map is exact to ~1e-7 (see the step test).
-        let e = 1e-4;
-        let jacobian = |p: DVec2| {
-            let dx = (map(p + DVec2::X * e) - map(p - DVec2::X * e)) / (2.0 * e);
-            let dy = (map(p + DVec2::Y * e) - map(p - DVec2::Y * e)) / (2.0 * e);
-            glam::DMat2::from_cols(dx, dy)
-        };
-        let mut p = DVec2::new(0.43, -0.48);
-        for _ in 0..12 {
-            let j = jacobian(p) - glam::DMat2::IDENTITY;
-            p -= j.inverse() * (map(p) - p);
+    fn each_island_has_an_elliptic_period_one_point_at_its_centre() {
+        // The fixed point exists, and the map's Jacobian there has |trace| < 2 (elliptic: an
+        // island of regular orbits, the cold islands of Fig. 44).
+        for (shape, seed) in ISLANDS {
+            let m = model(shape);
+            let (p, residual) = period_one_point(&m, seed, STEPS_PER_PERIOD);
+            assert!(
+                residual < 1e-8,
+                "{shape:?}: no fixed point near the island: {p}"
+            );
+            let j = jacobian(&m, p, STEPS_PER_PERIOD);
+            let trace = j.x_axis.x + j.y_axis.y;
+            assert!(
+                trace.abs() < 2.0,
+                "{shape:?}: trace {trace} at {p}: not elliptic"
+            );
+            // Area-preserving to the model's O(κ²) flux mismatch at the layer's boundary.
+            assert!(
+                (j.determinant() - 1.0).abs() < 0.05,
+                "{shape:?}: det {}",
+                j.determinant()
+            );
         }
-        assert!(
-            (map(p) - p).length() < 1e-8,
-            "no fixed point near the island: {p}"
-        );
-        let j = jacobian(p);
-        let trace = j.x_axis.x + j.y_axis.y;
-        assert!(trace.abs() < 2.0, "trace {trace} at {p}: not elliptic");
-        // Area-preserving to the model's O(κ²) flux mismatch at the layer's boundary.
-        assert!(
-            (j.determinant() - 1.0).abs() < 0.05,
-            "det {}",
-            j.determinant()
-        );
     }
 }
