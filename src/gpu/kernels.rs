@@ -103,8 +103,6 @@ const REDUCE: &str = include_str!("../../shaders/reduce.wgsl");
 use Access::{Read, ReadWrite, Uniform};
 use Buffer as B;
 
-/// The buffers of the two passes that visit each particle's neighbours (`visit_neighbors`
-/// counts, then fills).
 /// The position mirrors, read.
 const POSITION_MIRRORS: &[(Mirror, MirrorAccess)] = &[
     (Mirror::Pos, MirrorAccess::Read),
@@ -118,6 +116,8 @@ const CONTACT_MIRRORS: &[(Mirror, MirrorAccess)] = &[
     (Mirror::PairTable, MirrorAccess::Read),
 ];
 
+/// The buffers of the two passes that visit each particle's neighbours (`visit_neighbors`
+/// counts, then fills).
 const NEIGHBOR_VISIT: &[(Buffer, Access)] = &[
     (B::Params, Uniform),
     (B::CellStart, Read),

@@ -19,8 +19,6 @@ use super::buffers::{Buffer, GpuBuffers};
 pub const MIRROR_WIDTH: u32 = 2048;
 /// log2 of [`MIRROR_WIDTH`].
 pub const MIRROR_SHIFT: u32 = MIRROR_WIDTH.trailing_zeros();
-/// Bytes per particle of both position mirrors (two 16-byte texels).
-pub const MIRROR_BYTES_PER_PARTICLE: u64 = 32;
 /// Texels per entry of the pair table's mirror (`PairParams`: eight 4-byte words).
 pub const PAIR_TABLE_TEXELS: u64 = 2;
 
@@ -120,9 +118,9 @@ pub fn mirror_rows(n: u64) -> u64 {
 
 /// Bytes of the mirrors of `n` particles and a pair table of `entries` entries.
 pub fn mirror_bytes(n: u64, entries: u64) -> u64 {
+    // Rows of 16-byte texels: two position textures, then the pair table's.
     let row = MIRROR_WIDTH as u64 * 16;
-    (mirror_rows(n) * MIRROR_BYTES_PER_PARTICLE / 16 + mirror_rows(PAIR_TABLE_TEXELS * entries))
-        * row
+    (2 * mirror_rows(n) + mirror_rows(PAIR_TABLE_TEXELS * entries)) * row
 }
 
 /// The WGSL declaration of `mirror` with `access` at `binding`.
@@ -147,10 +145,9 @@ impl ParticleMirrors {
     /// against the adapter's limit by `memory::check_scene` or `GpuState`'s caller).
     pub fn new(device: &wgpu::Device, n: u32, entries: u32) -> Self {
         let texels = [n, n, PAIR_TABLE_TEXELS as u32 * entries];
-        let mut k = 0;
-        let textures = Mirror::ALL.map(|mirror| {
+        let textures: [wgpu::Texture; 3] = std::array::from_fn(|k| {
+            let mirror = Mirror::ALL[k];
             let rows = mirror_rows(texels[k] as u64) as u32;
-            k += 1;
             let format = mirror.format();
             device.create_texture(&wgpu::TextureDescriptor {
                 label: Some(mirror.name()),
@@ -169,7 +166,9 @@ impl ParticleMirrors {
                 view_formats: &[],
             })
         });
-        let views = [0, 1, 2].map(|k| textures[k].create_view(&Default::default()));
+        let views = textures
+            .each_ref()
+            .map(|t| t.create_view(&Default::default()));
         ParticleMirrors {
             textures,
             views,

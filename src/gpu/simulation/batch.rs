@@ -100,11 +100,11 @@ impl GpuSimulation<'_> {
 
     /// Stage `rebuild`, second half (after [`Self::count_pairs`] made room): the new pairs
     /// listed and linked, histories carried by pair, the pairs' effects zeroed, and the new
-    /// pairs made current. `pairs`: how many the count found.
+    /// pairs made current. `pairs`: how many the count found. `fill_neighbors` reads the
+    /// mirrors the count refreshed (of the state as it is, grown or not: `make_room` counts
+    /// again after a growth).
     pub(super) fn queue_rebuild(&self, encoder: &mut wgpu::CommandEncoder, pairs: u64) {
         encoder.push_debug_group("rebuild");
-        // A grown state's mirrors are new: `fill_neighbors` reads them.
-        self.state.mirrors.refresh(encoder, &self.state.buffers);
         // The old histories wait in the effect buffers while the new pairs are listed (see
         // `carry_history`).
         for (from, to) in [
@@ -150,12 +150,10 @@ impl GpuSimulation<'_> {
         encoder.pop_debug_group();
     }
 
-    /// Stage `steps`: the position mirrors refreshed, then `count` steps of `contact_forces`
-    /// then `integrate`, the latter reading its step's clock entry.
+    /// Stage `steps`: `count` steps of `contact_forces` then `integrate`, the latter reading
+    /// its step's clock entry (and keeping the mirrors as the buffers are).
     fn queue_steps(&self, encoder: &mut wgpu::CommandEncoder, count: u64) {
         encoder.push_debug_group("steps");
-        // The mirrors as the buffers are now; integrate keeps them so within the batch.
-        self.state.mirrors.refresh(encoder, &self.state.buffers);
         let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
             label: Some("steps"),
             timestamp_writes: None,
@@ -263,6 +261,12 @@ impl GpuSimulation<'_> {
             self.queue_rebuild(&mut encoder, pairs);
             self.counters.rebuilds += 1;
             self.counters.pairs = pairs;
+        } else {
+            // The mirrors as the buffers are now, whatever wrote them since the last batch
+            // (an upload, a new state); a rebuild's count has just done so.
+            self.state
+                .mirrors
+                .refresh(&mut encoder, &self.state.buffers);
         }
         self.queue_steps(&mut encoder, count);
         self.queue_reduction(&mut encoder);

@@ -75,14 +75,8 @@ impl GpuSimulation<'_> {
             host_s: submit_and_wait(encoder)?,
             device_s: None,
         });
+        // (The count refreshed the mirrors the kernels below read.)
         self.write_clock(1);
-        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
-            label: Some("mirrors"),
-        });
-        self.state
-            .mirrors
-            .refresh(&mut encoder, &self.state.buffers);
-        submit_and_wait(encoder)?;
         // Threads of a step's kernels; the reduction's workgroups are per replica.
         for (kernel, threads) in [
             (Kernel::ContactForces, Some(self.state.n_free)),
