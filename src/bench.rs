@@ -321,6 +321,7 @@ pub fn bench_render(ctx: &GpuContext) -> Result<(), Box<dyn std::error::Error>> 
 pub fn run_bench(args: &BenchArgs) -> Result<(), Box<dyn std::error::Error>> {
     let mut ctx = GpuContext::new()?;
     println!("kiln bench on {}", ctx.describe());
+    ctx.print_notes();
     if args.render {
         return bench_render(&ctx);
     }

@@ -1,10 +1,21 @@
-//! `kiln info`: the GPU adapter and the limits that bound a scene's size.
+//! `kiln info`: the GPU adapters found, the one kiln opens, and the limits that bound a scene's
+//! size.
 
+use kiln::gpu::context::{list_adapters, ADAPTER_VARIABLE};
 use kiln::gpu::GpuContext;
 
 pub fn info() -> Result<(), Box<dyn std::error::Error>> {
+    let all = list_adapters();
+    println!("adapters found ({ADAPTER_VARIABLE}=NAME picks one by part of its name):");
+    for a in &all {
+        println!(
+            "  {} ({:?}, {:?}, driver {} {})",
+            a.name, a.backend, a.device_type, a.driver, a.driver_info
+        );
+    }
     let ctx = GpuContext::new()?;
     println!("adapter: {}", ctx.describe());
+    ctx.print_notes();
     let l = &ctx.limits;
     println!(
         "max storage buffers per stage: {}",

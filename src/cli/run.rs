@@ -77,6 +77,7 @@ pub fn run(args: RunArgs) -> Result<ExitCode, Box<dyn std::error::Error>> {
     // the next batch and write the state.
     ctrlc::set_handler(move || flag.store(true, Ordering::Relaxed))?;
     eprintln!("kiln: {} on {}", scene.name, ctx.describe());
+    ctx.print_notes();
     let opts = RunOptions {
         resume: resume.map(|p| p.map_or(Resume::Latest, Resume::File)),
         stop_at_step,
