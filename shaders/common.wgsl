@@ -143,12 +143,15 @@ fn separation(ci: vec3<i32>, oi: vec3<f32>, cj: vec3<i32>, oj: vec3<f32>) -> vec
     return minimum_image(vec3<f32>(voxel_difference(ci, cj)) * voxel_size() + (oj - oi));
 }
 
-// The voxel index difference cj - ci, wrapped to the nearest image along the periodic axis.
+// The voxel index difference cj - ci, wrapped to the nearest image along the periodic axis:
+// dc - n round(dc / n) for voxels wrapped into [0, n) (|dc| < n; a half period, a tie, stays),
+// in integers. (A float-to-integer conversion saturates, and LLVM scalarises it on x86 without
+// AVX-512: eight conversions and NaN tests per vector, 5 % of contact_forces on lavapipe.)
 fn voxel_difference(ci: vec3<i32>, cj: vec3<i32>) -> vec3<i32> {
     var dc = cj - ci;
     if (params.periodic_z == 1u) {
         let n = periodic_voxels();
-        dc.z = dc.z - n * i32(round(f32(dc.z) / f32(n)));
+        dc.z = dc.z - select(0, n, 2 * dc.z > n) + select(0, n, 2 * dc.z < -n);
     }
     return dc;
 }
@@ -217,16 +220,26 @@ fn split_position(relative: vec3<f32>) -> PositionParts {
     return canonical_position(vec3<i32>(c), relative - c * voxel_size());
 }
 
+// An integral f32 of magnitude below 2^22 as an i32, exactly: adding 1.5 * 2^23 puts the
+// integer in the low mantissa bits. (`vec3<i32>(x)` saturates and is scalarised on x86, see
+// `voxel_difference`.) A step's whole voxels are far below the bound.
+fn small_integral_to_i32(x: vec3<f32>) -> vec3<i32> {
+    return bitcast<vec3<i32>>(x + vec3<f32>(12582912.0)) - vec3<i32>(0x4B400000);
+}
+
 // Adds a displacement to a position: into the offset, then whole voxels carried into the
 // index (the subtraction of one voxel is exact), wrapped along the periodic axis.
 fn displace(voxel: vec3<i32>, offset: vec3<f32>, step: vec3<f32>) -> PositionParts {
     let o = offset + step;
     let k = floor(o / voxel_size());
-    let parts = canonical_position(voxel + vec3<i32>(k), o - k * voxel_size());
+    let parts = canonical_position(voxel + small_integral_to_i32(k), o - k * voxel_size());
     var c = parts.voxel;
     if (params.periodic_z == 1u) {
+        // The voxel was in [0, n) and a step moves far less than a period: one add or subtract
+        // wraps it (an integer modulo is eight divisions per vector; and a branch around a
+        // fallback would not help: gallivm runs a block whose lanes are all off, masked).
         let n = periodic_voxels();
-        c.z = ((c.z % n) + n) % n;
+        c.z = c.z + select(0, n, c.z < 0) - select(0, n, c.z >= n);
     }
     return PositionParts(c, parts.offset);
 }

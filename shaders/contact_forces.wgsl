@@ -78,26 +78,39 @@ struct Owner {
     omega: vec3<f32>,
 }
 
-// One owned pair as the walk found it: its index, partner word and partner, the partner's
-// position and radius, the separation, and its history's `b` part.
+// Pairs a particle's walk takes in turn (32 bits of `marked` in contact_forces).
+const LAW_CHUNK: u32 = 32u;
+
+// One owned pair as the walk finds it: its index, partner word and partner, the partner's
+// position and radius, and the separation.
 struct ListedPair {
     index: u32,
     word: u32,
     partner: u32,
     pos: vec4<f32>,
     sep: PairSeparation,
-    hb: vec4<u32>,
 }
 
-// Evaluates an owned pair of `owner`: its history advanced, the partner's share left in the
-// pair's entries, the owner's added to `sum`.
-fn evaluate_pair(owner: Owner, listed: ListedPair, sum: OwnSum) -> OwnSum {
+// Owned pair p of the particle at voxel `ci` and (offset, radius) `pi`. The partner's position
+// from the mirrors: a texel fetch is a vector gather on lavapipe, a storage load a loop over
+// the lanes (contact_forces 13-30 % faster on Mesa 22.3, 3-5 % on Mesa 25).
+fn listed_pair(p: u32, ci: vec3<i32>, pi: vec4<f32>) -> ListedPair {
+    let word = pair_partner[p];
+    let j = partner_id(word);
+    let texel = mirror_texel(j);
+    let pj = textureLoad(pos_mirror, texel, 0);
+    let cj = textureLoad(pos_cell_mirror, texel, 0).xyz;
+    return ListedPair(p, word, j, pj, pair_separation(ci, pi.xyz, pi.w, cj, pj.xyz, pj.w));
+}
+
+// Evaluates an owned pair of `owner` whose history's `b` part is `hb`: its history advanced,
+// the partner's share left in the pair's entries, the owner's added to `sum`.
+fn evaluate_pair(owner: Owner, listed: ListedPair, hb: vec4<u32>, sum: OwnSum) -> OwnSum {
     var out = sum;
     let i = owner.id;
     let p = listed.index;
     let j = listed.partner;
     let word = listed.word;
-    let hb = listed.hb;
     let pi = owner.pos;
     let pj = listed.pos;
     let overlap = listed.sep.overlap;
@@ -183,28 +196,34 @@ fn contact_forces(@builtin(global_invocation_id) gid: vec3<u32>) {
     let pi = owner.pos;
     let ci = textureLoad(pos_cell_mirror, here, 0).xyz;
     let end = pair_start[i + 1u];
-    // Pairs in owner order, so the sums run in the same order every run. A pair apart now and
-    // apart after the last step is skipped on its partner word alone.
+    // Pairs in owner order, so the sums run in the same order every run, in chunks of
+    // LAW_CHUNK: first every pair's separation, marking the ones the law must see (touching,
+    // or an adhesive neck that may hold apart) and clearing contacts that ended; then the law
+    // over the marked ones only. gallivm runs a branch whose lanes are all off, masked, so in
+    // one walk the law ran for every listed pair any of the 8 lanes had; now for as many as the
+    // lane with the most marked pairs (d40adhesion 23 % faster on lavapipe, results the same).
     var sum = OwnSum(vec3<f32>(0.0), 0.0, vec3<f32>(0.0), 0.0, vec2<f32>(0.0), 0.0);
-    for (var p = pair_start[i]; p < end; p = p + 1u) {
-        let word = pair_partner[p];
-        let j = partner_id(word);
-        // The partner's position from the mirrors: a texel fetch is a vector gather on
-        // lavapipe, a storage load a loop over the lanes (contact_forces 13-30 % faster).
-        let texel = mirror_texel(j);
-        let pj = textureLoad(pos_mirror, texel, 0);
-        let cj = textureLoad(pos_cell_mirror, texel, 0).xyz;
-        let sep = pair_separation(ci, pi.xyz, pi.w, cj, pj.xyz, pj.w);
-        let touching = in_contact(sep.overlap);
-        if (!touching && word < PAIR_OPEN) {
-            continue;
+    for (var first = pair_start[i]; first < end; first = first + LAW_CHUNK) {
+        let last = min(first + LAW_CHUNK, end);
+        var marked = 0u; // bit k: pair first + k
+        for (var p = first; p < last; p = p + 1u) {
+            let listed = listed_pair(p, ci, pi);
+            if (in_contact(listed.sep.overlap)) {
+                marked = marked | (1u << (p - first));
+            } else if (listed.word >= PAIR_OPEN) {
+                // Apart after it was open: an adhesive neck may still hold at negative overlap.
+                let hb = hist_b[p];
+                if (MODEL_ADHESION && history_holds_neck(hb)) {
+                    marked = marked | (1u << (p - first));
+                } else {
+                    clear_contact(p, listed.partner, hb);
+                }
+            }
         }
-        let hb = hist_b[p];
-        // Touching, or an adhesive contact whose neck may still hold at negative overlap.
-        if (touching || (MODEL_ADHESION && history_holds_neck(hb))) {
-            sum = evaluate_pair(owner, ListedPair(p, word, j, pj, sep, hb), sum);
-        } else {
-            clear_contact(p, j, hb);
+        while (marked != 0u) {
+            let p = first + firstTrailingBit(marked);
+            marked = marked & (marked - 1u);
+            sum = evaluate_pair(owner, listed_pair(p, ci, pi), hist_b[p], sum);
         }
     }
     own_effect[3u * i] = vec4<f32>(sum.force, sum.deepest);

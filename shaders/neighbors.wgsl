@@ -40,7 +40,7 @@ fn visit_neighbors(i: u32, fill: bool) -> NeighborCounts {
     for (var dz = dz_lo; dz <= dz_hi; dz = dz + 1) {
         var cz = home.z + dz;
         if (params.periodic_z == 1u) {
-            cz = (cz + dims.z) % dims.z;
+            cz = cz + select(0, dims.z, cz < 0) - select(0, dims.z, cz >= dims.z); // |dz| <= 1
         } else if (cz < 0 || cz >= dims.z) {
             continue;
         }

@@ -3,6 +3,7 @@
 // of the reference text (JKR's central pressure in eq. 2.18, F_1 in eq. 2.19).
 
 const JKR_ITERATIONS: u32 = 12u;
+const JKR_TOLERANCE: f32 = 1e-6;
 const YIELD_ITERATIONS: u32 = 24u;
 
 fn pull_off_force(surface_energy: f32, r_star: f32) -> f32 {
@@ -44,7 +45,12 @@ fn jkr_normal(eta: f32, previous_radius: f32, e_star: f32, r_star: f32, surface_
     for (var k = 0u; k < JKR_ITERATIONS; k = k + 1u) {
         let g = jkr_overlap(a, e_star, r_star, surface_energy) - eta;
         let slope = 2.0 * a / r_star - sqrt(PI * surface_energy / (e_star * a));
-        a = max(a - g / max(slope, 1e-30), a_break);
+        let next = max(a - g / max(slope, 1e-30), a_break);
+        let done = abs(next - a) <= JKR_TOLERANCE * a;
+        a = next;
+        if (done) {
+            break;
+        }
     }
     return MaybeNormal(true, NormalContact(jkr_force(a, e_star, r_star, surface_energy), a));
 }
