@@ -189,6 +189,8 @@ pub struct BenchResult {
     pub pairs_per_particle: f64,
     /// Device memory of all buffers per free particle [bytes].
     pub bytes_per_particle: f64,
+    /// The cost model's bytes and flops per particle-step for this bed (`gpu::cost`).
+    pub model_cost: crate::gpu::cost::StepCost,
 }
 
 impl BenchResult {
@@ -231,6 +233,13 @@ pub fn bench_case(
         contacts_per_particle: 2.0 * sim.reduced().contacts as f64 / n_free as f64,
         pairs_per_particle: sim.counters().pairs as f64 / n_free as f64,
         bytes_per_particle: sim.device_bytes() as f64 / n_free as f64,
+        model_cost: crate::gpu::cost::step_cost(
+            sim.kernel_constants(),
+            crate::gpu::cost::BedShape {
+                listed: sim.counters().pairs as f64 / n_free as f64,
+                touching: sim.reduced().contacts as f64 / n_free as f64,
+            },
+        ),
     };
     if profile {
         for t in sim.profile_passes(200)? {
@@ -344,6 +353,9 @@ pub fn run_bench(args: &BenchArgs) -> Result<(), Box<dyn std::error::Error>> {
         "pairs/p",
         "bytes/p"
     );
+    // A real GPU's memory bandwidth, for the cost model's prediction (`gpu::cost`).
+    let bandwidth = crate::gpu::cost::known_bandwidth(&ctx.info.name)
+        .filter(|_| !crate::gpu::context::is_cpu_adapter(&ctx.info));
     let mut results: Vec<(&str, BenchResult)> = Vec::new();
     let checks: &[bool] = match args.shader_checks.as_str() {
         "off" => &[false],
@@ -381,6 +393,22 @@ pub fn run_bench(args: &BenchArgs) -> Result<(), Box<dyn std::error::Error>> {
             r.contacts_per_particle,
             r.pairs_per_particle,
             r.bytes_per_particle
+        );
+        let c = &r.model_cost;
+        let predicted = bandwidth.map_or(String::new(), |b| {
+            format!(
+                "; predicts {:.3e} p-steps/s at {:.0} GB/s",
+                crate::gpu::cost::predicted_rate(c, r.particles as f64, b),
+                b / 1e9
+            )
+        });
+        println!(
+            "{:<14} cost model: {:.0} B per particle-step (contact_forces {:.0}, integrate {:.0}), {:.0} flops{predicted}",
+            "",
+            c.bytes(),
+            c.contact_forces_bytes,
+            c.integrate_bytes,
+            c.flops
         );
         results.push((case.as_str(), r));
     }

@@ -7,6 +7,7 @@
 
 pub mod buffers;
 pub mod context;
+pub mod cost;
 pub mod kernels;
 pub mod memory;
 pub mod mirrors;

@@ -97,6 +97,8 @@ pub struct GpuSimulation<'a> {
     /// The batch's statistics per replica.
     per_replica: Vec<Reduced>,
     counters: ListCounters,
+    /// The sub-models its kernels were compiled with.
+    constants: KernelConstants,
 }
 
 impl<'a> GpuSimulation<'a> {
@@ -242,6 +244,7 @@ impl<'a> GpuSimulation<'a> {
         });
         let n_replicas = layout.len();
         Ok(GpuSimulation {
+            constants,
             ctx,
             kernels,
             state: gpu_state,
@@ -371,6 +374,11 @@ impl<'a> GpuSimulation<'a> {
     /// Neighbour-list counters.
     pub fn counters(&self) -> ListCounters {
         self.counters
+    }
+
+    /// The sub-models its kernels were compiled with.
+    pub fn kernel_constants(&self) -> &KernelConstants {
+        &self.constants
     }
 
     /// The derived run constants.
