@@ -30,7 +30,7 @@ fi
 installed_major() {
     local v
     v=$(dpkg-query -W -f='${Status} ${Version}\n' mesa-vulkan-drivers 2>/dev/null \
-        | awk '$3 == "installed" { print $4 }')
+        | awk '$3 == "installed" { print $4 }') || v=""
     [ -n "$v" ] || { echo 0; return; }
     v=${v#*:}
     echo "${v%%.*}"
@@ -38,7 +38,7 @@ installed_major() {
 # The major version apt would install, or 0.
 candidate_major() {
     local v
-    v=$(apt-cache policy "$@" mesa-vulkan-drivers 2>/dev/null | awk '/Candidate:/ { print $2 }')
+    v=$(apt-cache policy "$@" mesa-vulkan-drivers 2>/dev/null | awk '/Candidate:/ { print $2 }') || v=""
     case "$v" in ""|"(none)") echo 0; return ;; esac
     v=${v#*:}
     echo "${v%%.*}"
@@ -114,14 +114,16 @@ if [ -z "${KILN_LAVAPIPE_STOCK:-}" ] && [ "$(candidate_major)" -lt 24 ]; then
             written=$(derive_backports_entry /etc/apt/sources.list.d/kiln-backports.sources) || written=""
             if [ -z "$written" ]; then
                 say "found no apt source for $codename to derive $codename-backports from"
-            elif ! $SUDO apt-get update -qq; then
-                say "$codename-backports cannot be reached; removing $written"
-                $SUDO rm -f "$written"
+            else
                 $SUDO apt-get update -qq || true
             fi
         fi
         if [ "$(candidate_major -t "$codename-backports")" -ge 24 ]; then
             target=(-t "$codename-backports")
+        elif [ -n "$written" ]; then
+            say "$codename-backports could not be reached (or has no Mesa >= 24); removing $written"
+            $SUDO rm -f "$written"
+            $SUDO apt-get update -qq || true
         fi
     fi
     if [ ${#target[@]} = 0 ]; then
