@@ -127,6 +127,17 @@ fn heated_adhesive_drums_stepped_together_match_each_run_alone() {
 }
 
 #[test]
+fn free_flowing_and_adhesive_plastic_drums_share_a_state_and_match_each_run_alone() {
+    // The joint kernels adhere and yield; the free-flowing replica's pairs take the plain law.
+    let sticky = common::TinyDrum::new("replica")
+        .rpm(45.0)
+        .time(0.005, 0.015, 0.0025)
+        .material("surface_energy = 0.02\nyield_stress = 1.0e6")
+        .scene();
+    check_replicas_match_alone(&[drum(30.0, 0.35, 0.4, false), sticky], None);
+}
+
+#[test]
 fn replicas_that_outgrow_their_pair_buffers_still_match_each_run_alone() {
     check_replicas_match_alone(
         &[drum(30.0, 0.35, 0.4, true), drum(45.0, 0.5, 0.45, true)],

@@ -1,5 +1,6 @@
-//! `kiln study`: a mixing system's free-flowing, adhesive and Janus cases run one after
-//! another (resuming what was run before), their predicted states printed beside the measured
+//! `kiln study`: a mixing system's free-flowing, adhesive and Janus cases run as replicas of
+//! shared GPU states where they can (or one after another with `--separately`; resuming what
+//! was run before), their predicted states printed beside the measured
 //! asymptotic IS, the IS curves in one chart and the final snapshots side by side.
 
 use std::path::{Path, PathBuf};
@@ -26,6 +27,9 @@ pub struct StudyArgs {
     /// No progress bars.
     #[arg(long)]
     pub quiet: bool,
+    /// Run the cases one after another instead of as replicas of shared GPU states.
+    #[arg(long)]
+    pub separately: bool,
 }
 
 pub fn study(args: StudyArgs) -> Result<ExitCode, Box<dyn std::error::Error>> {
@@ -58,25 +62,73 @@ pub fn study(args: StudyArgs) -> Result<ExitCode, Box<dyn std::error::Error>> {
     std::fs::create_dir_all(&dir)?;
     let ctx = kiln::gpu::GpuContext::new()?;
     let interrupt = super::interrupt_flag()?;
-    for (k, (case, scene)) in scenes.iter().enumerate() {
+    let label = |k: usize| format!("[{}/{}] {}", k + 1, scenes.len(), scenes[k].0);
+    let mut pending = Vec::new();
+    for (k, (_, scene)) in scenes.iter().enumerate() {
         if super::finished(scene) {
-            println!("[{}/{}] {case}: done earlier", k + 1, scenes.len());
-            continue;
+            println!("{}: done earlier", label(k));
+        } else {
+            pending.push(k);
         }
-        let opts = super::continuing(scene, &interrupt, args.quiet);
-        let s = kiln::run::run_scene(&ctx, scene, &opts)?;
+    }
+    let report_run = |k: usize, s: &kiln::run::RunSummary| {
         println!(
-            "[{}/{}] {case}: {} steps, {} particles, {:.1} s wall",
-            k + 1,
-            scenes.len(),
+            "{}: {} steps, {} particles, {:.1} s wall",
+            label(k),
             s.steps,
             s.particles,
             s.wall_seconds
-        );
-        if s.interrupted {
-            eprintln!("kiln: study stopped; run the same command again to go on");
-            return Ok(ExitCode::from(super::run::INTERRUPTED));
+        )
+    };
+    let mut interrupted = false;
+    if args.separately || pending.len() < 2 {
+        for &k in &pending {
+            let scene = &scenes[k].1;
+            let opts = super::continuing(scene, &interrupt, args.quiet);
+            let s = kiln::run::run_scene(&ctx, scene, &opts)?;
+            report_run(k, &s);
+            if s.interrupted {
+                interrupted = true;
+                break;
+            }
         }
+    } else {
+        // Cases with the same time step, grid and particle models step together as replicas
+        // of one GPU state (the free-flowing and adhesive cases; a Janus case has faces of its
+        // own and runs beside them), each writing what its run alone would, bit for bit.
+        let to_run: Vec<kiln::scene::Scene> =
+            pending.iter().map(|&k| scenes[k].1.clone()).collect();
+        let runs = kiln::run::run_replicas(&ctx, &to_run, |scene| {
+            super::continuing(scene, &interrupt, args.quiet)
+        });
+        println!(
+            "study: {} cases in {} GPU state(s) of {} replica(s)",
+            pending.len(),
+            runs.groups.len(),
+            runs.groups
+                .iter()
+                .map(usize::to_string)
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+        let mut failed = None;
+        for (&k, r) in pending.iter().zip(runs.results) {
+            match r {
+                Ok(s) => report_run(k, &s),
+                Err(e) => {
+                    eprintln!("{}: failed: {e}", label(k));
+                    failed.get_or_insert(e);
+                }
+            }
+        }
+        interrupted = runs.interrupted;
+        if let (Some(e), false) = (failed, interrupted) {
+            return Err(e.into());
+        }
+    }
+    if interrupted {
+        eprintln!("kiln: study stopped; run the same command again to go on");
+        return Ok(ExitCode::from(super::run::INTERRUPTED));
     }
     report(&ctx, &dir, &scenes)?;
     Ok(ExitCode::SUCCESS)

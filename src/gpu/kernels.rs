@@ -410,6 +410,20 @@ pub struct KernelConstants {
 }
 
 impl KernelConstants {
+    /// Kernels with every sub-model either has (for replicas sharing a state).
+    pub fn union(self, other: Self) -> Self {
+        KernelConstants {
+            plastic: self.plastic || other.plastic,
+            damping: self.damping || other.damping,
+            heat: self.heat || other.heat,
+            companion: self.companion || other.companion,
+            adhesion: self.adhesion || other.adhesion,
+            orientation: self.orientation || other.orientation,
+            janus: self.janus || other.janus,
+            planes: self.planes.max(other.planes),
+        }
+    }
+
     /// The constants a pair table needs.
     pub fn for_pairs(
         pairs: &crate::materials::PairTable,

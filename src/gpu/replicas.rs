@@ -268,11 +268,21 @@ pub fn replica_key(scene: &Scene, model: &Model) -> Result<ReplicaKey, String> {
     if scene.companion().is_some() {
         return Err("a scene with a companion temperature field runs on its own".into());
     }
-    let constants = super::kernels::KernelConstants::for_pairs(
-        &model.pairs,
-        scene.heat.as_ref(),
-        scene.tracks_orientation(),
-    );
+    // Adhesion, plasticity and damping are chosen per pair inside the law (a pair without
+    // them takes the same arithmetic in kernels that have them), so scenes that differ only
+    // in them share a state, whose kernels have what any replica needs (`for_pairs` over the
+    // joint pair table): a study's free-flowing and adhesive cases, a sweep over the surface
+    // energy from 0. Heat, orientations and faces change what every particle carries.
+    let constants = super::kernels::KernelConstants {
+        adhesion: false,
+        plastic: false,
+        damping: false,
+        ..super::kernels::KernelConstants::for_pairs(
+            &model.pairs,
+            scene.heat.as_ref(),
+            scene.tracks_orientation(),
+        )
+    };
     let g = &model.grid;
     let bits = |v: glam::DVec3| [v.x.to_bits(), v.y.to_bits(), v.z.to_bits()];
     Ok(ReplicaKey(format!(

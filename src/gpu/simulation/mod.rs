@@ -199,11 +199,13 @@ impl<'a> GpuSimulation<'a> {
                 .map_or(0.0, |c| c.conductivity_factor as f32),
         };
         let device = &ctx.device;
-        let constants = KernelConstants::for_pairs(
-            &model.pairs,
-            scene.heat.as_ref(),
-            scene.tracks_orientation(),
-        );
+        // Replicas may differ in sub-models a pair chooses inside the law (`replica_key`): the
+        // kernels have what any of them needs.
+        let constants = scenes
+            .iter()
+            .map(|s| KernelConstants::for_pairs(&s.pairs, s.heat.as_ref(), s.tracks_orientation()))
+            .reduce(KernelConstants::union)
+            .expect("a simulation has a scene");
         let gpu_state = GpuState::new(
             device,
             &params,
