@@ -221,6 +221,11 @@ pub fn bench_case(
     sim.advance_to(scene.time.total_steps)?;
     let seconds = start.elapsed().as_secs_f64();
     let n_free = state.particles.n_free;
+    // Each touching pair is owned once and counted in the contacts of both its particles.
+    let shape = crate::gpu::cost::BedShape {
+        listed: sim.counters().pairs as f64 / n_free as f64,
+        touching: sim.reduced().contacts as f64 / n_free as f64,
+    };
     let result = BenchResult {
         case: scene.name.clone(),
         particles: n_free,
@@ -230,16 +235,10 @@ pub fn bench_case(
         seconds,
         rebuilds: sim.counters().rebuilds - before.rebuilds,
         batches: sim.counters().batches - before.batches,
-        contacts_per_particle: 2.0 * sim.reduced().contacts as f64 / n_free as f64,
-        pairs_per_particle: sim.counters().pairs as f64 / n_free as f64,
+        contacts_per_particle: 2.0 * shape.touching,
+        pairs_per_particle: shape.listed,
         bytes_per_particle: sim.device_bytes() as f64 / n_free as f64,
-        model_cost: crate::gpu::cost::step_cost(
-            sim.kernel_constants(),
-            crate::gpu::cost::BedShape {
-                listed: sim.counters().pairs as f64 / n_free as f64,
-                touching: sim.reduced().contacts as f64 / n_free as f64,
-            },
-        ),
+        model_cost: crate::gpu::cost::step_cost(sim.kernel_constants(), shape),
     };
     if profile {
         for t in sim.profile_passes(200)? {

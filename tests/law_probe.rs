@@ -508,16 +508,7 @@ fn wgsl_contact_law_matches_rust_on_every_branch() {
 
     // The production kernels of a plain elastic scene compile the optional models out: the
     // elastic families must give the same answers without them.
-    let plain = KernelConstants {
-        plastic: false,
-        damping: false,
-        heat: false,
-        companion: false,
-        adhesion: false,
-        orientation: false,
-        janus: false,
-        planes: 0,
-    };
+    let plain = KernelConstants::default();
     let elastic: Vec<usize> = (0..states.len())
         .filter(|&k| {
             let p = &fams[states[k].family].pair;

@@ -101,16 +101,7 @@ pub fn study(args: StudyArgs) -> Result<ExitCode, Box<dyn std::error::Error>> {
         let runs = kiln::run::run_replicas(&ctx, &to_run, |scene| {
             super::continuing(scene, &interrupt, args.quiet)
         });
-        println!(
-            "study: {} cases in {} GPU state(s) of {} replica(s)",
-            pending.len(),
-            runs.groups.len(),
-            runs.groups
-                .iter()
-                .map(usize::to_string)
-                .collect::<Vec<_>>()
-                .join(", ")
-        );
+        println!("study: {} cases {}", pending.len(), runs.sharing());
         let mut failed = None;
         for (&k, r) in pending.iter().zip(runs.results) {
             match r {

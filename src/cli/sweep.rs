@@ -136,16 +136,7 @@ pub fn sweep(args: SweepArgs) -> Result<ExitCode, Box<dyn std::error::Error>> {
         let pending_scenes: Vec<kiln::scene::Scene> =
             pending.iter().map(|&k| scenes[k].1.clone()).collect();
         let runs = kiln::run::run_replicas(&ctx, &pending_scenes, options);
-        println!(
-            "sweep: {} variants in {} GPU state(s) of {} replica(s)",
-            pending.len(),
-            runs.groups.len(),
-            runs.groups
-                .iter()
-                .map(usize::to_string)
-                .collect::<Vec<_>>()
-                .join(", ")
-        );
+        println!("sweep: {} variants {}", pending.len(), runs.sharing());
         for (&k, r) in pending.iter().zip(&runs.results) {
             tally(k, r);
         }

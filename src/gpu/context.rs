@@ -23,8 +23,9 @@ pub struct GpuContext {
     /// The device writes timestamps at the start and end of compute passes (`kiln bench
     /// --profile` times passes on the device where it can).
     pub timestamps: bool,
-    /// What a user should know about the adapter before a long run (an old lavapipe, a CPU
-    /// driver picked beside a real GPU): printed once by the commands that run simulations.
+    /// What a user should know about the adapter before a long run (an old lavapipe, a GPU
+    /// without a Vulkan driver, a GPU that refused a device): printed once by the commands that
+    /// run simulations.
     pub notes: Vec<String>,
 }
 
@@ -101,36 +102,40 @@ fn candidates(
 /// missing): NVIDIA's and AMD's compute nodes. (DRM render nodes are left out: virtual
 /// machines have them for display-only devices.)
 fn unused_gpu_devices() -> Vec<String> {
-    let mut found = Vec::new();
-    for dir in ["/dev"] {
-        let Ok(entries) = std::fs::read_dir(dir) else {
-            continue;
-        };
-        for e in entries.flatten() {
-            let name = e.file_name().to_string_lossy().to_string();
-            let nvidia = name.starts_with("nvidia")
-                && name[6..].chars().all(|c| c.is_ascii_digit())
-                && name.len() > 6;
-            if nvidia || name == "kfd" {
-                found.push(format!("{dir}/{name}"));
-            }
-        }
-    }
+    let Ok(entries) = std::fs::read_dir("/dev") else {
+        return Vec::new();
+    };
+    let mut found: Vec<String> = entries
+        .flatten()
+        .map(|e| e.file_name().to_string_lossy().to_string())
+        .filter(|name| {
+            let nvidia = name
+                .strip_prefix("nvidia")
+                .is_some_and(|n| !n.is_empty() && n.chars().all(|c| c.is_ascii_digit()));
+            nvidia || name == "kfd"
+        })
+        .map(|name| format!("/dev/{name}"))
+        .collect();
     found.sort();
     found
+}
+
+/// Every adapter the Vulkan, Metal or DX12 loaders offer (`WGPU_BACKEND` narrows them).
+fn enumerate_adapters() -> Vec<wgpu::Adapter> {
+    let instance =
+        wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle().with_env());
+    pollster::block_on(instance.enumerate_adapters(wgpu::Backends::all()))
 }
 
 impl GpuContext {
     /// Opens the adapter [`ADAPTER_VARIABLE`] names, else the fastest kind there is (a discrete
     /// GPU, then an integrated one, then a CPU driver), with its full limits.
     pub fn new() -> Result<Self, GpuError> {
-        let instance =
-            wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle().with_env());
-        let adapters = pollster::block_on(instance.enumerate_adapters(wgpu::Backends::all()));
+        let adapters = enumerate_adapters();
         let wanted = std::env::var(ADAPTER_VARIABLE)
             .ok()
             .filter(|w| !w.trim().is_empty());
-        let others: Vec<wgpu::AdapterInfo> = adapters.iter().map(|a| a.get_info()).collect();
+        let all: Vec<wgpu::AdapterInfo> = adapters.iter().map(|a| a.get_info()).collect();
         let mut refused = Vec::new();
         let mut opened = None;
         for adapter in candidates(adapters, wanted.as_deref())? {
@@ -156,7 +161,7 @@ impl GpuContext {
             return Err(GpuError::Device(format!("{}: {why}", info.name)));
         };
         let info = adapter.get_info();
-        let mut notes = adapter_notes(&info, &others, wanted.is_some());
+        let mut notes = adapter_notes(&info, &all, wanted.is_some());
         for (gpu, why) in &refused {
             notes.push(format!(
                 "\"{}\" ({:?}) refused a device ({why}); running on \"{}\" instead",
@@ -223,12 +228,7 @@ pub fn adapter_notes(
 
 /// Every adapter the instance finds (`kiln info`), as their descriptions.
 pub fn list_adapters() -> Vec<wgpu::AdapterInfo> {
-    let instance =
-        wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle().with_env());
-    pollster::block_on(instance.enumerate_adapters(wgpu::Backends::all()))
-        .iter()
-        .map(|a| a.get_info())
-        .collect()
+    enumerate_adapters().iter().map(|a| a.get_info()).collect()
 }
 
 #[cfg(test)]

@@ -121,16 +121,11 @@ pub fn known_bandwidth(adapter: &str) -> Option<f64> {
 mod tests {
     use super::*;
 
+    /// The peers' drum: elastic with damping.
     fn plain() -> KernelConstants {
         KernelConstants {
-            plastic: false,
             damping: true,
-            heat: false,
-            companion: false,
-            adhesion: false,
-            orientation: false,
-            janus: false,
-            planes: 0,
+            ..KernelConstants::default()
         }
     }
 

@@ -387,8 +387,8 @@ pub static KERNELS: [KernelSpec; 13] = [
 /// Compile-time constants of a simulation's kernels: which optional
 /// sub-models any pair of the scene uses. A scene that does not use a sub-model gets kernels
 /// without it (the shader compiler removes the code behind a false constant), not a runtime
-/// branch per contact.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+/// branch per contact. The default has every optional sub-model off.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub struct KernelConstants {
     /// Some pair yields (elastic–plastic normal law, eqs. 2.7–2.9).
     pub plastic: bool,

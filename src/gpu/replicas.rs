@@ -270,9 +270,9 @@ pub fn replica_key(scene: &Scene, model: &Model) -> Result<ReplicaKey, String> {
     }
     // Adhesion, plasticity and damping are chosen per pair inside the law (a pair without
     // them takes the same arithmetic in kernels that have them), so scenes that differ only
-    // in them share a state, whose kernels have what any replica needs (`for_pairs` over the
-    // joint pair table): a study's free-flowing and adhesive cases, a sweep over the surface
-    // energy from 0. Heat, orientations and faces change what every particle carries.
+    // in them share a state, whose kernels have what any replica needs
+    // (`KernelConstants::union`): a study's free-flowing and adhesive cases, a sweep over the
+    // surface energy from 0. Heat, orientations and faces change what every particle carries.
     let constants = super::kernels::KernelConstants {
         adhesion: false,
         plastic: false,

@@ -29,6 +29,18 @@ pub struct ReplicaRuns {
     pub interrupted: bool,
 }
 
+impl ReplicaRuns {
+    /// "in G GPU state(s) of a, b, … replica(s)": how the scenes shared states.
+    pub fn sharing(&self) -> String {
+        let sizes: Vec<String> = self.groups.iter().map(usize::to_string).collect();
+        format!(
+            "in {} GPU state(s) of {} replica(s)",
+            self.groups.len(),
+            sizes.join(", ")
+        )
+    }
+}
+
 /// How scenes divide into shared states.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct StatePlan {
