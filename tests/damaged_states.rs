@@ -68,8 +68,11 @@ fn damaged_state_files_are_refused_with_a_reason() {
         std::fs::write(&path, text).unwrap();
         path
     };
+    // Edited files drop their digest (else each would be refused as changed, below), so that
+    // the checks behind it are reached.
     let edited = |name: &str, edit: &dyn Fn(&mut serde_json::Value)| {
         let mut v = json.clone();
+        v.as_object_mut().unwrap().remove("checksum");
         edit(&mut v);
         write(name, &serde_json::to_string(&v).unwrap())
     };
@@ -201,6 +204,64 @@ fn damaged_state_files_are_refused_with_a_reason() {
         dir.path(),
         &scenario,
         &wall,
+    );
+
+    // One changed digit deep in the positions: a whole, valid file that the digest refuses.
+    let at = good.find("\"position\":[[").unwrap() + 500;
+    let digit = at + good[at..].find(|c: char| c.is_ascii_digit()).unwrap();
+    let mut changed = good.clone();
+    let d = changed.as_bytes()[digit];
+    changed.replace_range(digit..=digit, if d == b'7' { "3" } else { "7" });
+    let changed = write("changed.json", &changed);
+    refused(
+        "a changed digit",
+        "checksum mismatch",
+        dir.path(),
+        &scenario,
+        &changed,
+    );
+    // The digest also refuses the same file reformatted.
+    let reordered = write(
+        "reordered.json",
+        &serde_json::to_string_pretty(&json).unwrap(),
+    );
+    refused(
+        "a reformatted file",
+        "checksum mismatch",
+        dir.path(),
+        &scenario,
+        &reordered,
+    );
+
+    let far = edited("far.json", &|v| {
+        v["state"]["particles"]["position"][5][0] = 1e30.into();
+    });
+    refused(
+        "a particle far away",
+        "outside the run's grid",
+        dir.path(),
+        &scenario,
+        &far,
+    );
+    let fast = edited("fast.json", &|v| {
+        v["state"]["particles"]["velocity"][5][1] = (-1e30).into();
+    });
+    refused(
+        "a particle at -1e30 m/s",
+        "more than its radius",
+        dir.path(),
+        &scenario,
+        &fast,
+    );
+    let radius = edited("radius.json", &|v| {
+        v["state"]["particles"]["radius"][4] = 0.0031.into();
+    });
+    refused(
+        "a radius not its species'",
+        "particle 4 has radius",
+        dir.path(),
+        &scenario,
+        &radius,
     );
 
     let not_json = write("garbage.json", "\u{1}\u{2}binary");

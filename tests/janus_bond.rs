@@ -271,6 +271,27 @@ fn janus_janus_rows_of_table_5_keep_their_face_ratios_but_not_eq_3_1s_scale() {
     }
     let a = JanusSystem::from_row(TABLE_5[0].1).bond();
     assert!((a.bo_jaja - 117.5).abs() < 0.5, "{}", a.bo_jaja);
+    // Where the printed scale comes from, as far as the table shows it: for a, b and f (all
+    // β_J = 0.75, α_J 0.6, 3.8 and 0.2) the printed Bo_JAJA is Bo_22 φ_A² / (6 β_J²) to
+    // 0.2 % — the Janus bead's density left out; c, d and e fit no one factor.
+    use kiln::analysis::janus::TABLE_5_JANUS_JANUS;
+    for label in ["a", "b", "f"] {
+        let row = TABLE_5.iter().find(|r| r.0 == label).unwrap().1;
+        let s = JanusSystem::from_row(row);
+        let printed = TABLE_5_JANUS_JANUS.iter().find(|r| r.0 == label).unwrap().1[0];
+        let without_density = s.bo_22 * s.phi_a * s.phi_a / (6.0 * s.beta_j * s.beta_j);
+        assert!(
+            (printed / without_density - 1.0).abs() < 0.005,
+            "system {label}: printed {printed}, Bo22 phi_A^2/(6 beta_J^2) = {without_density}"
+        );
+    }
+    let ratios: Vec<f64> = TABLE_5
+        .iter()
+        .zip(TABLE_5_JANUS_JANUS)
+        .map(|((_, row), (_, printed))| printed[0] / JanusSystem::from_row(*row).bond().bo_jaja)
+        .collect();
+    let (lo, hi) = ratios.iter().fold((f64::MAX, 0.0f64), |(l, h), &r| (l.min(r), h.max(r)));
+    assert!(lo < 0.05 && hi > 1.0, "printed / eq. 3.1 over the table: {ratios:?}");
 }
 
 #[test]

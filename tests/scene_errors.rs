@@ -563,3 +563,70 @@ fn a_companion_field_needs_a_positive_factor_and_a_file_name_label() {
         "{msg}"
     );
 }
+
+#[test]
+fn schedules_that_cannot_be_meant_are_refused_before_anything_is_listed() {
+    for bad in ["-1.0", "0.0", "-inf", "nan"] {
+        let msg = refused_image("every = 0.005", &format!("every_revolutions = {bad}"));
+        assert!(
+            msg.contains("output.image[0].every_revolutions") && msg.contains("positive"),
+            "{bad}: {msg}"
+        );
+    }
+    // One image a step over 1e6 steps: refused with the count, not written for hours.
+    let text = format!("{GOOD}{IMAGE}")
+        .replacen("duration = 0.01", "duration = 10.0", 1)
+        .replacen("every = 0.005", "every = 1.0e-5", 1);
+    let msg = parse_scene(&text, Path::new("bad.toml"))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        msg.contains("output.image[0].every") && msg.contains("1000000 snapshots"),
+        "{msg}"
+    );
+    let msg = refused_image("color = \"species\"", "color = \"species\"\nname = \"a/b\"");
+    assert!(
+        msg.contains("output.image[0].name") && msg.contains("file name stem"),
+        "{msg}"
+    );
+}
+
+#[test]
+fn values_past_any_material_are_refused_with_the_reason() {
+    for (from, to, key) in [
+        (
+            "friction = 0.35",
+            "friction = 1e300",
+            "material[0].friction",
+        ),
+        (
+            "friction = 0.35",
+            "friction = 0.35\nsurface_energy = 1e300",
+            "material[0].surface_energy",
+        ),
+        (
+            "friction = 0.35",
+            "friction = 0.35\ndamping = 4e9",
+            "material[0].damping",
+        ),
+        ("young = 1.0e7", "young = 1.0e14", "material[0].young"),
+        (
+            "radius = 0.001",
+            "radius = 0.001\nshare = 1e300",
+            "species[0].share",
+        ),
+    ] {
+        let msg = refused(from, to);
+        assert!(
+            msg.contains(key) && (msg.contains("at most") || msg.contains("below")),
+            "{to}: {msg}"
+        );
+        assert!(
+            !msg.contains("00000000000"),
+            "{to}: the value is written out digit by digit: {msg}"
+        );
+    }
+    // A time step that would wrap the step counter.
+    let msg = refused("dt = 1.0e-5", "dt = 1.0e-30");
+    assert!(msg.contains("`time`") && msg.contains("steps"), "{msg}");
+}

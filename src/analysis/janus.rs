@@ -184,6 +184,22 @@ pub const TABLE_5: [(&str, [f64; 8]); 6] = [
     ("f", [1.92, 0.75, 0.75, 0.2, 0.75, 1.5, 1.1, 2.48]),
 ];
 
+/// Table 5's Janus–Janus rows as printed: (label, [Bo_JAJA, Bo_JAJB, Bo_JBJB]). They keep the
+/// faces' ratios φ_A² : φ_A φ_B : φ_B² (to 2 %), but their scale is no weight of the table's
+/// own α_J, β_J: eq. 3.1 (F_AA / W_J, as every other row of the table) gives system a 117.6
+/// where 11.7 is printed, and the ratio of printed to derived runs from 0.03 (f) to 1.3 (c).
+/// For the three systems with β_J = 0.75 (a, b, f) the printed Bo_JAJA is Bo_22 φ_A² / (6 β_J²)
+/// to 0.2 %, whatever their α_J (0.6, 3.8, 0.2): the Janus bead's density left out. kiln
+/// keeps eq. 3.1's values and prints these beside them.
+pub const TABLE_5_JANUS_JANUS: [(&str, [f64; 3]); 6] = [
+    ("a", [11.7, 11.7, 11.7]),
+    ("b", [2.29, 2.29, 2.29]),
+    ("c", [3.07, 3.07, 3.07]),
+    ("d", [10.5, 1.6, 0.27]),
+    ("e", [0.29, 0.67, 1.55]),
+    ("f", [1.65, 1.21, 0.89]),
+];
+
 impl JanusSystem {
     /// A row of [`TABLE_5`].
     pub fn from_row(v: [f64; 8]) -> Self {

@@ -148,7 +148,7 @@ pub fn bond(args: BondArgs) -> Result<(), Box<dyn std::error::Error>> {
     };
     match &system {
         System::FlowAid(s) => print_flow_aid(s, &s.bond()),
-        System::Janus(j) => print_janus(j),
+        System::Janus(j) => print_janus(j, args.table_5.as_deref()),
         System::None => {}
     }
     if let Some(path) = &args.diagram {
@@ -210,8 +210,15 @@ fn flow_aid_figure(
     Ok(())
 }
 
-fn print_janus(j: &JanusSystem) {
+/// A Janus system's Bond numbers; `table_5` names the Table 5 row it came from, whose printed
+/// Janus–Janus numbers are shown beside eq. 3.1's.
+fn print_janus(j: &JanusSystem, table_5: Option<&str>) {
     let b = j.bond();
+    let table_row = table_5.and_then(|label| {
+        kiln::analysis::janus::TABLE_5_JANUS_JANUS
+            .iter()
+            .find(|(l, _)| *l == label)
+    });
     let (r1, r2) = kiln::analysis::bond::binary_ratios(j.alpha, j.beta, j.phi);
     println!(
         "binary system alpha = {}, beta = {}, phi = {}: Bo_11 = {:.3}, Bo_22 = {:.3}, Bo_12 = {:.3}; R1 = {r1:.3}, R2 = {r2:.3} (eqs. 3.4-3.5): {}",
@@ -240,9 +247,17 @@ fn print_janus(j: &JanusSystem) {
         b.bo_1j1, b.bo_2j2, b.bo_1j2, b.bo_2j1
     );
     println!(
-        "  Bo_JAJA = {:.3}, Bo_JAJB = {:.3}, Bo_JBJB = {:.3} (Janus micelles)",
+        "  Bo_JAJA = {:.3}, Bo_JAJB = {:.3}, Bo_JBJB = {:.3} (Janus micelles, eq. 3.1: F_AA/W_J)",
         b.bo_jaja, b.bo_jajb, b.bo_jbjb
     );
+    if let Some((label, [aa, ab, bb])) = table_row {
+        println!(
+            "  Table 5 prints {aa}, {ab}, {bb} for system {label} ({:.3} of eq. 3.1's): its \
+             Janus-Janus rows keep the faces' ratios but no weight of its own alpha_J, beta_J \
+             gives their scale (kiln::analysis::janus::TABLE_5_JANUS_JANUS)",
+            aa / b.bo_jaja
+        );
+    }
     println!(
         "  R_J = {:.3} (eq. 4.4): {} (eq. 4.2); predicted: {}",
         b.ratio(),

@@ -218,15 +218,22 @@ pub fn run(args: RunArgs) -> Result<ExitCode, Box<dyn std::error::Error>> {
         );
     }
     if !s.complete {
-        let output = if output_overridden {
-            format!(" --output {}", scene.output.display())
-        } else {
-            String::new()
-        };
-        println!(
-            "resume with: kiln run {} --resume{output}",
-            scenario.display(),
+        // The line reproduces the run: its own --sets and folder, quoted for the shell.
+        use kiln::scene::overrides::shell_quote;
+        let mut line = format!(
+            "kiln run {} --resume",
+            shell_quote(&scenario.display().to_string())
         );
+        if output_overridden {
+            line += &format!(
+                " --output {}",
+                shell_quote(&scene.output.display().to_string())
+            );
+        }
+        for o in &set {
+            line += &format!(" --set {}", o.to_arg());
+        }
+        println!("resume with: {line}");
     }
     Ok(if s.interrupted {
         ExitCode::from(INTERRUPTED)

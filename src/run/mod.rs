@@ -21,7 +21,10 @@ use crate::gpu::{GpuContext, GpuSimulation, StepError};
 use crate::scene::Scene;
 use crate::stats::{Stats, CSV_HEADER};
 
+mod atomic_file;
 mod checkpoint;
+mod folder_lock;
+mod identity;
 mod observables;
 mod progress;
 mod record;
@@ -33,7 +36,10 @@ mod state_file;
 mod stats_log;
 mod vtk_series;
 
+pub use atomic_file::CRASH_BEFORE_RENAME;
 pub use checkpoint::{checkpoint_path, has_state, latest_state, CHECKPOINT_FILE, STATE_FILE};
+pub use folder_lock::{FolderLock, LOCK_FILE};
+pub use identity::{scenario_changes, Change, MAY_CHANGE_ON_RESUME};
 pub use observables::{Observables, SUMMARY_FILE};
 pub use progress::{clock, seconds, PROGRESS_LINE_SECONDS};
 pub use record::RunRecord;
@@ -61,6 +67,10 @@ pub enum RunError {
     },
     #[error(transparent)]
     Memory(#[from] crate::gpu::memory::MemoryError),
+    #[error("{path}: the run was made with another scenario: {}; resume it with the scenario and --set arguments it was started with{}, or start a new run in another folder (--output)", changes.iter().map(|c| c.to_string()).collect::<Vec<_>>().join("; "), restoring_sets(changes))]
+    ChangedScenario { path: PathBuf, changes: Vec<Change> },
+    #[error("{folder} is in use by another kiln run ({holder}); wait for it, or give this run its own --output")]
+    FolderInUse { folder: PathBuf, holder: String },
     #[error("{path}: cannot be used as a kiln state ({reason})")]
     BadState { path: PathBuf, reason: String },
     #[error("nothing to resume in {folder}: no whole state.json or checkpoint.json{}", if refused.is_empty() { String::new() } else { format!(" ({refused})") })]
@@ -77,6 +87,32 @@ pub enum RunError {
     Interrupted { scene: String },
     #[error("time step {dt:.3e} s exceeds the stability limit {limit:.3e} s (a tenth of the shortest Hertz contact time of the scene's materials); lower time.dt, use dt = \"auto\", or pass --unsafe-dt to run anyway at the risk of overlap runaway and NaN")]
     UnstableTimeStep { dt: f64, limit: f64 },
+}
+
+/// The `--set`s that bring a scenario back to the run's, as a clause of the message.
+fn restoring_sets(changes: &[Change]) -> String {
+    let sets: Vec<String> = changes
+        .iter()
+        .filter_map(Change::restoring_set)
+        .map(|s| format!("--set {}", crate::scene::overrides::shell_quote(&s)))
+        .collect();
+    let unset: Vec<&str> = changes
+        .iter()
+        .filter(|c| c.was.is_none())
+        .map(|c| c.key.as_str())
+        .collect();
+    let mut parts = Vec::new();
+    if !sets.is_empty() {
+        parts.push(sets.join(" "));
+    }
+    if !unset.is_empty() {
+        parts.push(format!("without {}", unset.join(", ")));
+    }
+    if parts.is_empty() {
+        String::new()
+    } else {
+        format!(" (here: {})", parts.join(", and "))
+    }
 }
 
 fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> RunError + '_ {

@@ -114,6 +114,8 @@ pub struct SceneRun<'c> {
     pub record: RunRecord,
     stats_log: stats_log::StatsLog,
     renderer: Option<crate::render::Renderer>,
+    /// Held for the life of the run: no second run writes this folder meanwhile.
+    _lock: super::FolderLock,
     first_step: u64,
     /// Snapshot steps still ahead (images and VTK frames), across all series.
     shots: Vec<(u64, usize)>,
@@ -140,12 +142,24 @@ impl<'c> SceneRun<'c> {
         checkpoint::check_writable(&scene.output)?;
         checkpoint::check_writable(checkpoint::checkpoint_folder(scene))?;
         crate::gpu::memory::check_scene(scene, Some(&ctx.limits))?;
+        let lock = super::FolderLock::take(&scene.output)?;
         let (resumed_from, initial, mut record) = match &opts.resume {
             Some(resume) => {
                 let (path, file) = match resume {
                     Resume::Latest => latest_state(scene)?,
                     Resume::File(path) => (path.clone(), read_state_file(path, Some(scene))?),
                 };
+                // The run goes on only as the run it was (its length and outputs aside).
+                let changes =
+                    super::scenario_changes(&file.scenario, &scene.source).map_err(|reason| {
+                        RunError::BadState {
+                            path: path.clone(),
+                            reason,
+                        }
+                    })?;
+                if !changes.is_empty() {
+                    return Err(RunError::ChangedScenario { path, changes });
+                }
                 (Some(path), file.state, file.record)
             }
             None => (
@@ -225,6 +239,7 @@ impl<'c> SceneRun<'c> {
             scene: scene.clone(),
             opts: opts.clone(),
             renderer: (!scene.images.is_empty()).then(|| crate::render::Renderer::new(ctx)),
+            _lock: lock,
             first_step,
             shots,
             frames,

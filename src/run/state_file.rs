@@ -2,11 +2,11 @@
 //! it bit for bit, and what the end-of-run analyses have gathered so far. Files are written
 //! atomically and checked on load, so a damaged or foreign file is refused with what is wrong.
 
-use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
+use super::atomic_file::write_atomically;
 use super::record::RunRecord;
 use super::{io_err, RunError};
 use crate::scene::Scene;
@@ -52,6 +52,7 @@ pub fn read_state_file(path: &Path, scene: Option<&Scene>) -> Result<StateFile, 
     #[derive(Deserialize)]
     struct Tag {
         format: Option<String>,
+        checksum: Option<String>,
     }
     let tag: Tag = serde_json::from_str(&text).map_err(|e| {
         let reason = if e.is_eof() {
@@ -70,6 +71,9 @@ pub fn read_state_file(path: &Path, scene: Option<&Scene>) -> Result<StateFile, 
             ))
         }
         None => return Err(bad(path, "no \"format\" field: not a kiln state file")),
+    }
+    if let Some(stated) = &tag.checksum {
+        check_digest(&text, stated).map_err(|reason| bad(path, reason))?;
     }
     let file: StateFile = serde_json::from_str(&text).map_err(|e| bad(path, e.to_string()))?;
     file.state.check().map_err(|reason| bad(path, reason))?;
@@ -113,6 +117,7 @@ pub fn check_belongs(path: &Path, file: &StateFile, scene: &Scene) -> Result<(),
             ),
         ));
     }
+    check_values(scene, &file.state).map_err(|reason| bad(path, reason))?;
     if let Some(c) = file
         .state
         .plane_contacts
@@ -155,29 +160,109 @@ pub fn check_belongs(path: &Path, file: &StateFile, scene: &Scene) -> Result<(),
     Ok(())
 }
 
-/// Writes a state file atomically: a temporary file beside it, synced, renamed over the old one
-/// (which stays whole until then), and the folder synced so that the rename survives a crash.
-pub fn write_state_file(path: &Path, file: &StateFile) -> Result<(), RunError> {
-    let tmp: PathBuf = path.with_extension("json.tmp");
-    {
-        let mut out = std::io::BufWriter::new(std::fs::File::create(&tmp).map_err(io_err(&tmp))?);
-        serde_json::to_writer(&mut out, file).map_err(|e| RunError::Io {
-            path: tmp.clone(),
-            source: e.into(),
-        })?;
-        out.flush().map_err(io_err(&tmp))?;
-        let f = out.into_inner().map_err(|e| RunError::Io {
-            path: tmp.clone(),
-            source: e.into_error(),
-        })?;
-        f.sync_all().map_err(io_err(&tmp))?;
+/// A state's particles against its scene, as a packing's are: each free particle's radius is
+/// its species', no particle moves more than its radius in one step (it would pass through
+/// contacts), and every particle lies in the state's grid (a far particle is a damaged file:
+/// the run would hash it nowhere).
+fn check_values(scene: &Scene, state: &SimState) -> Result<(), String> {
+    use crate::setup::packing::RADIUS_TOLERANCE;
+    let p = &state.particles;
+    for i in 0..p.n_free {
+        let want = scene.species[p.body[i] as usize].radius;
+        if ((p.radius[i] - want) / want).abs() > RADIUS_TOLERANCE {
+            return Err(format!(
+                "particle {i} has radius {:e} m, its species \"{}\" {want:e} m",
+                p.radius[i], scene.species[p.body[i] as usize].name
+            ));
+        }
+        let dt = scene.time.dt;
+        if p.velocity[i].length() * dt > p.radius[i] || p.omega[i].length() * dt > 1.0 {
+            return Err(format!(
+                "particle {i} moves {:e} m/s and spins {:e} rad/s: more than its radius (or a radian) in one step of {dt:e} s",
+                p.velocity[i].length(),
+                p.omega[i].length()
+            ));
+        }
     }
-    std::fs::rename(&tmp, path).map_err(io_err(path))?;
-    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-        // Best effort: not every file system lets a folder be opened for syncing.
-        if let Ok(d) = std::fs::File::open(dir) {
-            let _ = d.sync_all();
+    if let Some(grid) = &state.grid {
+        let size = grid.cell_size;
+        let cells = grid.dims.iter().map(|&d| d as f64).product::<f64>();
+        if !(size.is_finite() && size.min_element() > 0.0) || cells > u32::MAX as f64 {
+            return Err(format!(
+                "its grid ({:?} cells of {size} m) is not one kiln builds",
+                grid.dims
+            ));
+        }
+        let periodic = scene.container.periodic_length().is_some();
+        let lo = grid.origin - 2.0 * size;
+        let hi = grid.origin
+            + size
+                * glam::DVec3::new(
+                    grid.dims[0] as f64,
+                    grid.dims[1] as f64,
+                    grid.dims[2] as f64,
+                )
+            + 2.0 * size;
+        let outside = |x: glam::DVec3| {
+            x.x < lo.x
+                || x.x > hi.x
+                || x.y < lo.y
+                || x.y > hi.y
+                || (!periodic && (x.z < lo.z || x.z > hi.z))
+        };
+        if let Some(i) = (0..p.len()).find(|&i| outside(p.position[i])) {
+            let x = p.position[i];
+            return Err(format!(
+                "particle {i} at ({:e}, {:e}, {:e}) m lies outside the run's grid ({lo} to {hi} m)",
+                x.x, x.y, x.z
+            ));
         }
     }
     Ok(())
+}
+
+/// Writes a state file atomically ([`write_atomically`]), its digest last.
+pub fn write_state_file(path: &Path, file: &StateFile) -> Result<(), RunError> {
+    let json = serde_json::to_vec(file).map_err(|e| RunError::Io {
+        path: path.to_owned(),
+        source: e.into(),
+    })?;
+    write_atomically(path, |out| {
+        use std::io::Write;
+        // `{...}` becomes `{...,"checksum":"sha256:<hex>"}`: the digest covers every byte
+        // before it, so a reader checks the bytes it read, not a re-serialisation.
+        let body = &json[..json.len() - 1];
+        out.write_all(body)?;
+        write!(out, "{CHECKSUM_KEY}sha256:{}\"}}", sha256_hex(body))
+    })
+}
+
+/// What precedes a state file's digest, at its very end.
+const CHECKSUM_KEY: &str = ",\"checksum\":\"";
+
+fn sha256_hex(bytes: &[u8]) -> String {
+    use sha2::Digest;
+    sha2::Sha256::digest(bytes)
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect()
+}
+
+/// Checks the digest `stated` in a state file: kiln writes it as the file's last key, over
+/// every byte before it (files written before kiln wrote digests have none, and are read as
+/// they are). A file reformatted or edited since fails it.
+fn check_digest(text: &str, stated: &str) -> Result<(), String> {
+    let end = text.trim_end();
+    let tail = format!("{CHECKSUM_KEY}{stated}\"}}");
+    let actual = end
+        .strip_suffix(&tail)
+        .map(|body| sha256_hex(body.as_bytes()));
+    if stated
+        .strip_prefix("sha256:")
+        .is_some_and(|d| actual.as_deref() == Some(d))
+    {
+        Ok(())
+    } else {
+        Err("checksum mismatch: the file was changed after kiln wrote it; use an earlier checkpoint, or restart the run".into())
+    }
 }

@@ -1,6 +1,7 @@
 //! `stats.csv`: one row per statistics interval, flushed row by row so that a crash leaves
 //! every complete row readable; on resume, the rows up to the resumed step are kept and the
-//! rest (written after the state the run resumes from) dropped, so none is duplicated.
+//! rest (written after the state the run resumes from) dropped, so none is duplicated; the
+//! kept rows replace the file atomically.
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -27,18 +28,23 @@ impl StatsLog {
             Some(step) => kept_rows(path, header, step),
             None => Vec::new(),
         };
-        let mut out = std::io::BufWriter::new(std::fs::File::create(path).map_err(io_err(path))?);
-        writeln!(out, "{header}").map_err(io_err(path))?;
-        let mut last_step = None;
-        for (step, row) in &kept {
-            writeln!(out, "{row}").map_err(io_err(path))?;
-            last_step = Some(*step);
-        }
-        out.flush().map_err(io_err(path))?;
+        // The kept rows replace the file in one rename: a kill at any point leaves either the
+        // old file or the new one, never fewer rows than the resumed state had.
+        super::atomic_file::write_atomically(path, |out| {
+            writeln!(out, "{header}")?;
+            for (_, row) in &kept {
+                writeln!(out, "{row}")?;
+            }
+            Ok(())
+        })?;
+        let file = std::fs::OpenOptions::new()
+            .append(true)
+            .open(path)
+            .map_err(io_err(path))?;
         Ok(StatsLog {
             path: path.to_owned(),
-            out,
-            last_step,
+            out: std::io::BufWriter::new(file),
+            last_step: kept.last().map(|(step, _)| *step),
         })
     }
 

@@ -24,6 +24,23 @@ impl fmt::Display for Override {
     }
 }
 
+impl Override {
+    /// The `--set` value that gives this override, quoted for a POSIX shell.
+    pub fn to_arg(&self) -> String {
+        shell_quote(&format!("{}={}", self.path.join("."), self.value))
+    }
+}
+
+/// `arg` as one word of a POSIX shell: as it is where that is safe, else in single quotes.
+pub fn shell_quote(arg: &str) -> String {
+    let plain = |c: char| c.is_ascii_alphanumeric() || "_-./=:,+@%".contains(c);
+    if !arg.is_empty() && arg.chars().all(plain) {
+        arg.to_owned()
+    } else {
+        format!("'{}'", arg.replace('\'', "'\\''"))
+    }
+}
+
 impl std::str::FromStr for Override {
     type Err = String;
 

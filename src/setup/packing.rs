@@ -423,6 +423,20 @@ fn check_packing(
                 "a position, velocity, spin or orientation is not finite",
             ));
         }
+        // Faster than a radius a step, a particle passes through its contacts (and huge
+        // finite values overflow to inf within a step).
+        let dt = scene.time.dt;
+        if p.velocity.length() * dt > radius(p) || p.omega.length() * dt > 1.0 {
+            return Err(refuse(
+                path,
+                at(),
+                format!(
+                    "velocity {:e} m/s or spin {:e} rad/s moves the particle more than its radius (or a radian) in one step of {dt:e} s",
+                    p.velocity.length(),
+                    p.omega.length()
+                ),
+            ));
+        }
         if let Some(q) = p.orientation.filter(|q| (q.length() - 1.0).abs() > 1e-6) {
             return Err(refuse(
                 path,

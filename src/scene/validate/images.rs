@@ -102,8 +102,10 @@ impl Checker<'_> {
             time,
             container,
         )?;
+        let name = im.name.clone().unwrap_or_else(|| format!("image{k}"));
+        self.file_stem(&key("name"), &name)?;
         Ok(ImageSeries {
-            name: im.name.clone().unwrap_or_else(|| format!("image{k}")),
+            name,
             steps,
             options,
         })

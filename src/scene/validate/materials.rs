@@ -5,6 +5,20 @@ use crate::materials::{FaceSurface, JanusFaces};
 use crate::scene::file::{FaceFile, JanusFile, SceneFile};
 use crate::scene::{JanusSpecies, Material, Species};
 
+/// Upper bounds of material properties: beyond each no real material goes (with the
+/// dissertation's scaled-up adhesion included), and a value past it is a typo or a unit slip.
+/// Density, conductivity and heat capacity have none: a bead a billion times too heavy (held
+/// still) or too conductive is a test rig's honest trick.
+/// Young's modulus: diamond is 1.2e12 Pa.
+const MAX_YOUNG: f64 = 1e13;
+/// Friction coefficients: measured pairs stay below about 1.5.
+const MAX_FRICTION: f64 = 10.0;
+/// Surface energy: metals about 1 J/m2; chapter 3's beads scaled to 4 mm use up to 1.5, and
+/// 1e4 is a granular Bond number of about 1e7 for them.
+const MAX_SURFACE_ENERGY: f64 = 1e4;
+/// Contact damping time: contacts last micro- to milliseconds; a second damps nothing real.
+const MAX_DAMPING: f64 = 1.0;
+
 impl Checker<'_> {
     /// Every material, each property in range.
     pub(super) fn materials(&self, f: &SceneFile) -> Result<Vec<Material>, SceneError> {
@@ -20,8 +34,8 @@ impl Checker<'_> {
                     &k("young"),
                     m.young,
                     0.0,
-                    f64::INFINITY,
-                    "a positive modulus in Pa",
+                    MAX_YOUNG * (1.0 + 1e-12),
+                    "a positive modulus in Pa, at most 1e13 (diamond: 1.2e12)",
                 )?,
                 poisson: self.range(&k("poisson"), m.poisson, -1.0, 0.5, "in (-1, 0.5)")?,
                 density: self.range(
@@ -31,7 +45,13 @@ impl Checker<'_> {
                     f64::INFINITY,
                     "a positive density in kg/m3",
                 )?,
-                friction: self.range(&k("friction"), m.friction, -1e-300, f64::INFINITY, ">= 0")?,
+                friction: self.range(
+                    &k("friction"),
+                    m.friction,
+                    -1e-300,
+                    MAX_FRICTION * (1.0 + 1e-12),
+                    ">= 0 and at most 10 (measured pairs stay below about 1.5)",
+                )?,
                 yield_stress: match m.yield_stress {
                     Some(y) => Some(self.range(
                         &k("yield_stress"),
@@ -44,13 +64,25 @@ impl Checker<'_> {
                 },
                 damping: match m.damping {
                     Some(c) => {
-                        self.range(&k("damping"), c, -1e-300, f64::INFINITY, ">= 0 seconds")?
+                        self.range(
+                            &k("damping"),
+                            c,
+                            -1e-300,
+                            MAX_DAMPING * (1.0 + 1e-12),
+                            ">= 0 and at most 1 s (a damping time; contacts last micro- to milliseconds)",
+                        )?
                     }
                     None => 0.0,
                 },
                 surface_energy: match m.surface_energy {
                     Some(g) => {
-                        self.range(&k("surface_energy"), g, -1e-300, f64::INFINITY, ">= 0 J/m2")?
+                        self.range(
+                            &k("surface_energy"),
+                            g,
+                            -1e-300,
+                            MAX_SURFACE_ENERGY * (1.0 + 1e-12),
+                            ">= 0 and at most 1e4 J/m2 (metals: about 1)",
+                        )?
                     }
                     None => 0.0,
                 },
@@ -107,8 +139,8 @@ impl Checker<'_> {
                         &k("share"),
                         v,
                         0.0,
-                        f64::INFINITY,
-                        "a positive share of the bed volume",
+                        1e9,
+                        "a positive share of the bed volume (shares are normalised: their ratios count), below 1e9",
                     )?,
                     None => 1.0,
                 },
@@ -169,13 +201,17 @@ impl Checker<'_> {
                     &format!("{k}.surface_energy"),
                     g,
                     -1e-300,
-                    f64::INFINITY,
-                    ">= 0 J/m2",
+                    MAX_SURFACE_ENERGY * (1.0 + 1e-12),
+                    ">= 0 and at most 1e4 J/m2 (metals: about 1)",
                 )?,
                 friction: match f.friction {
-                    Some(mu) => {
-                        self.range(&format!("{k}.friction"), mu, -1e-300, f64::INFINITY, ">= 0")?
-                    }
+                    Some(mu) => self.range(
+                        &format!("{k}.friction"),
+                        mu,
+                        -1e-300,
+                        MAX_FRICTION * (1.0 + 1e-12),
+                        ">= 0 and at most 10 (measured pairs stay below about 1.5)",
+                    )?,
                     None => material.friction,
                 },
             })

@@ -212,7 +212,7 @@ impl Checker<'_> {
         if value.is_finite() && value > lo && value < hi {
             Ok(value)
         } else {
-            Err(self.bad(key, value, format!("must be {what}")))
+            Err(self.bad(key, number(value), format!("must be {what}")))
         }
     }
 
@@ -331,5 +331,15 @@ impl Checker<'_> {
             mixing_scale,
             source: String::new(),
         })
+    }
+}
+
+/// A number as a user would write it: 0.35, 4e9, 1e-30 (not 300 digits of 1e300).
+fn number(value: f64) -> String {
+    let a = value.abs();
+    if a != 0.0 && a.is_finite() && !(1e-4..1e6).contains(&a) {
+        format!("{value:e}")
+    } else {
+        value.to_string()
     }
 }

@@ -8,7 +8,25 @@ use crate::scene::file::OutputFile;
 use crate::scene::output::{Checkpoints, VtkSeries, DEFAULT_CHECKPOINT_MINUTES};
 use crate::scene::{Container, TimeControl};
 
+/// The most snapshots (images or VTK frames) one series may write: beyond it, a folder of
+/// files no one opens, and gigabytes.
+pub const MAX_SNAPSHOTS: u64 = 100_000;
+
 impl Checker<'_> {
+    /// A series' name, the stem of its files (`<name>_<step>.png`): letters, digits, `_` and
+    /// `-`, short enough that every file name fits any file system (255 bytes).
+    pub(super) fn file_stem(&self, key: &str, name: &str) -> Result<(), SceneError> {
+        let plain = |c: char| c.is_ascii_alphanumeric() || c == '_' || c == '-';
+        if name.is_empty() || name.len() > 200 || !name.chars().all(plain) {
+            return Err(self.bad(
+                key,
+                format!("\"{name}\""),
+                "a file name stem: 1 to 200 letters, digits, _ and - only",
+            ));
+        }
+        Ok(())
+    }
+
     /// The steps of a snapshot schedule: `every` [s], `every_revolutions` (tumblers, counted
     /// from the end of settling) or `at` = [times in s]; `prefix` names the table in messages.
     pub(super) fn schedule(
@@ -21,14 +39,29 @@ impl Checker<'_> {
         let key = |field: &str| format!("{prefix}.{field}");
         let dt = time.dt;
         let end = time.total_steps;
+        // Counted before anything is listed: an interval of one step over a long run would
+        // be millions of files.
+        let too_many = |what: &str, value: f64, count: u64| {
+            self.bad(
+                key(what),
+                value,
+                format!(
+                    "writes {count} snapshots over the run, more than {MAX_SNAPSHOTS}; raise the interval"
+                ),
+            )
+        };
         let every_steps = |every: f64, what: &str| -> Result<Vec<u64>, SceneError> {
-            let n = (every / dt).round() as u64;
-            if !(every.is_finite() && n >= 1) {
+            let n = (every / dt).round();
+            if !(every.is_finite() && n >= 1.0) {
                 return Err(self.bad(
                     key(what),
                     every,
                     "must be a positive interval of at least one time step",
                 ));
+            }
+            let n = n as u64;
+            if end / n > MAX_SNAPSHOTS {
+                return Err(too_many(what, every, end / n));
             }
             Ok((1..=end / n).map(|m| m * n).collect())
         };
@@ -38,7 +71,19 @@ impl Checker<'_> {
                 Container::Tumbler { omega, .. } if *omega > 0.0 => {
                     // Revolutions count from the end of settling.
                     let per = r * std::f64::consts::TAU / omega;
-                    let n = (per / dt).round().max(1.0) as u64;
+                    let n = (per / dt).round();
+                    if !(r.is_finite() && n >= 1.0) {
+                        return Err(self.bad(
+                            key("every_revolutions"),
+                            r,
+                            "must be a positive number of revolutions, at least one time step",
+                        ));
+                    }
+                    let n = n as u64;
+                    let count = end.saturating_sub(time.settle_steps) / n;
+                    if count > MAX_SNAPSHOTS {
+                        return Err(too_many("every_revolutions", r, count));
+                    }
                     (1..)
                         .map(|m| time.settle_steps + m * n)
                         .take_while(|&s| s <= end)
@@ -53,6 +98,9 @@ impl Checker<'_> {
                 }
             },
             (None, None, Some(at)) => {
+                if at.len() as u64 > MAX_SNAPSHOTS {
+                    return Err(too_many("at", at.len() as f64, at.len() as u64));
+                }
                 let mut steps = Vec::new();
                 for &t in at {
                     let s = (t / dt).round();
@@ -100,17 +148,7 @@ impl Checker<'_> {
                     format!("particles{k}")
                 }
             });
-            if name.is_empty()
-                || !name
-                    .chars()
-                    .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
-            {
-                return Err(self.bad(
-                    format!("{prefix}.name"),
-                    format!("\"{name}\""),
-                    "a file name stem: letters, digits, _ and - only",
-                ));
-            }
+            self.file_stem(&format!("{prefix}.name"), &name)?;
             if series.iter().any(|s| s.name == name) {
                 return Err(self.bad(
                     format!("{prefix}.name"),

@@ -11,6 +11,10 @@ use crate::materials::{Conduction, PairTable};
 use crate::scene::file::{DtFile, SceneFile};
 use crate::scene::{Container, Heat, Material, Species, TimeControl};
 
+/// The most steps a run may ask for: 1e11 steps of a thousand particles is some three years
+/// at 10^9 particle-steps per second.
+const MAX_STEPS: f64 = 1e11;
+
 impl Checker<'_> {
     pub(super) fn time(
         &self,
@@ -122,6 +126,17 @@ impl Checker<'_> {
             "> 0 s",
         )?;
         let steps = |s: f64| (s / dt).round() as u64;
+        // Counted in floating point first: 1e-30 s steps would wrap a u64.
+        let total = (settle + run) / dt;
+        if total > MAX_STEPS {
+            return Err(self.bad(
+                "time",
+                format!("{total:.3e} steps of {dt:e} s"),
+                format!(
+                    "more than {MAX_STEPS:e} steps (years on any machine); shorten time.duration or time.revolutions, or raise time.dt (or dt_fraction)"
+                ),
+            ));
+        }
         Ok(TimeControl {
             dt,
             dt_limit,
