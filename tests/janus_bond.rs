@@ -290,8 +290,13 @@ fn janus_janus_rows_of_table_5_keep_their_face_ratios_but_not_eq_3_1s_scale() {
         .zip(TABLE_5_JANUS_JANUS)
         .map(|((_, row), (_, printed))| printed[0] / JanusSystem::from_row(*row).bond().bo_jaja)
         .collect();
-    let (lo, hi) = ratios.iter().fold((f64::MAX, 0.0f64), |(l, h), &r| (l.min(r), h.max(r)));
-    assert!(lo < 0.05 && hi > 1.0, "printed / eq. 3.1 over the table: {ratios:?}");
+    let (lo, hi) = ratios
+        .iter()
+        .fold((f64::MAX, 0.0f64), |(l, h), &r| (l.min(r), h.max(r)));
+    assert!(
+        lo < 0.05 && hi > 1.0,
+        "printed / eq. 3.1 over the table: {ratios:?}"
+    );
 }
 
 #[test]
