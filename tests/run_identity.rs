@@ -259,3 +259,73 @@ fn a_resume_killed_while_replacing_its_statistics_loses_no_row() {
         "stats.csv differs from the uninterrupted run's"
     );
 }
+
+#[test]
+fn a_messagepack_state_resumes_bit_for_bit_and_converts_to_json_and_back() {
+    let dir = tempfile::tempdir().unwrap();
+    let scenario = dir.path().join("identity.toml");
+    std::fs::write(
+        &scenario,
+        scene_text() + "[output]\nstate_format = \"msgpack\"\n",
+    )
+    .unwrap();
+    let straight = dir.path().join("straight");
+    let (code, _, err) = kiln(&["run", s(&scenario), "--quiet", "--output", s(&straight)]);
+    assert_eq!(code, Some(0), "{err}");
+    let end = std::fs::read(straight.join("state.msgpack")).unwrap();
+    assert!(end.starts_with(kiln::run::MSGPACK_MAGIC));
+    let stopped = dir.path().join("stopped");
+    let (code, _, err) = kiln(&[
+        "run",
+        s(&scenario),
+        "--quiet",
+        "--output",
+        s(&stopped),
+        "--stop-at-step",
+        "1500",
+    ]);
+    assert_eq!(code, Some(0), "{err}");
+    // Through JSON and back: floats exact both ways, so the run goes on as if never stopped.
+    let json = dir.path().join("at1500.json");
+    let back = dir.path().join("at1500.msgpack");
+    let (code, _, err) = kiln(&[
+        "export",
+        s(&stopped.join("state.msgpack")),
+        "--state-to",
+        s(&json),
+    ]);
+    assert_eq!(code, Some(0), "{err}");
+    let (code, _, err) = kiln(&["export", s(&json), "--state-to", s(&back)]);
+    assert_eq!(code, Some(0), "{err}");
+    assert!(
+        std::fs::read(&back).unwrap() == std::fs::read(stopped.join("state.msgpack")).unwrap(),
+        "MessagePack -> JSON -> MessagePack changed the state"
+    );
+    std::fs::remove_file(stopped.join("state.msgpack")).unwrap();
+    let (code, _, err) = kiln(&[
+        "run",
+        s(&scenario),
+        "--quiet",
+        "--output",
+        s(&stopped),
+        "--resume",
+        s(&json),
+    ]);
+    assert_eq!(code, Some(0), "{err}");
+    for name in ["stats.csv", "state.msgpack"] {
+        assert!(
+            std::fs::read(straight.join(name)).unwrap()
+                == std::fs::read(stopped.join(name)).unwrap(),
+            "{name} differs from the uninterrupted run's"
+        );
+    }
+    // One flipped byte deep in the MessagePack: refused by its digest.
+    let mut damaged = end.clone();
+    let k = damaged.len() / 2;
+    damaged[k] ^= 0x01;
+    let path = dir.path().join("damaged.msgpack");
+    std::fs::write(&path, damaged).unwrap();
+    let (code, _, err) = kiln(&["render", s(&path)]);
+    assert_eq!(code, Some(1), "{err}");
+    assert!(err.contains("checksum mismatch"), "{err}");
+}

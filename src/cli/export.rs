@@ -6,8 +6,12 @@ use std::path::PathBuf;
 /// The options of `kiln export`.
 #[derive(clap::Args)]
 pub struct ExportArgs {
-    /// State file (state.json or checkpoint.json).
+    /// State file (state.json, checkpoint.json, or their .msgpack forms).
     pub state: PathBuf,
+    /// Write the whole state again, as MessagePack where FILE ends in .msgpack, else as JSON
+    /// (a large run's checkpoint to JSON for other tools, or the reverse); it resumes alike.
+    #[arg(long, value_name = "FILE")]
+    pub state_to: Option<PathBuf>,
     /// Write the free particles as packing CSV.
     #[arg(long)]
     pub csv: Option<PathBuf>,
@@ -23,13 +27,23 @@ pub struct ExportArgs {
 }
 
 pub fn export(args: ExportArgs) -> Result<(), Box<dyn std::error::Error>> {
-    if args.csv.is_none() && args.vtk.is_none() {
-        return Err("nothing to write: give --csv FILE and/or --vtk FILE".into());
+    if args.csv.is_none() && args.vtk.is_none() && args.state_to.is_none() {
+        return Err("nothing to write: give --csv FILE, --vtk FILE and/or --state-to FILE".into());
     }
     let file = kiln::run::read_state_file(&args.state, None)?;
     let scene = kiln::scene::parse_scene(&file.scenario, &args.state)?;
     kiln::run::check_belongs(&args.state, &file, &scene)?;
     let p = &file.state.particles;
+    if let Some(to) = &args.state_to {
+        kiln::run::write_state_file(to, &file)?;
+        println!(
+            "wrote {} ({} particles, step {}, {} bytes)",
+            to.display(),
+            p.len(),
+            file.state.step,
+            std::fs::metadata(to).map_or(0, |m| m.len())
+        );
+    }
     if let Some(csv) = &args.csv {
         let text =
             kiln::setup::packing::repeated_packing_csv(&scene, &file.state, args.repeat_axial)?;

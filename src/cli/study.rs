@@ -150,8 +150,9 @@ fn report(
             asymptotic.map_or(String::new(), |v| format!("{v:?}"))
         ));
         curves.push((case.to_string(), curve));
-        let state_path = scene.output.join(kiln::run::STATE_FILE);
-        if let Ok(file) = kiln::run::read_state_file(&state_path, Some(scene)) {
+        let state = kiln::run::final_state_path(scene)
+            .and_then(|path| kiln::run::read_state_file(&path, Some(scene)).ok());
+        if let Some(file) = state {
             let opts = kiln::scene::output::RenderOptions {
                 width: 560,
                 height: 420,

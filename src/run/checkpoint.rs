@@ -7,14 +7,55 @@ use super::state_file::{read_state_file, StateFile};
 use super::RunError;
 use crate::scene::Scene;
 
-/// File name of the checkpoint in the scene's checkpoint folder.
+/// File name of the checkpoint in the scene's checkpoint folder (JSON).
 pub const CHECKPOINT_FILE: &str = "checkpoint.json";
-/// File name of the state at the end (or interruption) of a run, in the output folder.
+/// File name of the state at the end (or interruption) of a run, in the output folder (JSON).
 pub const STATE_FILE: &str = "state.json";
 
-/// Where the run's checkpoint goes.
-pub fn checkpoint_path(scene: &Scene) -> PathBuf {
-    checkpoint_folder(scene).join(CHECKPOINT_FILE)
+/// `name` (`state.json`, `checkpoint.json`) as the scene writes it for `particles` particles:
+/// `.msgpack` where its `state_format` picks MessagePack.
+fn named_for(scene: &Scene, name: &str, particles: usize) -> String {
+    if scene.checkpoints.format.msgpack_for(particles) {
+        name.replace(".json", ".msgpack")
+    } else {
+        name.to_owned()
+    }
+}
+
+/// Where the run's checkpoint goes, for a state of `particles` particles.
+pub fn checkpoint_path(scene: &Scene, particles: usize) -> PathBuf {
+    checkpoint_folder(scene).join(named_for(scene, CHECKPOINT_FILE, particles))
+}
+
+/// Where the run's final (or interrupted) state goes, for a state of `particles` particles.
+pub fn state_path(scene: &Scene, particles: usize) -> PathBuf {
+    scene.output.join(named_for(scene, STATE_FILE, particles))
+}
+
+/// Every file a run of `scene` may have left a state in: the final state and the checkpoint,
+/// each as JSON and as MessagePack.
+fn state_candidates(scene: &Scene) -> [PathBuf; 4] {
+    let msgpack = |p: PathBuf| p.with_extension("msgpack");
+    let (state, checkpoint) = (
+        scene.output.join(STATE_FILE),
+        checkpoint_folder(scene).join(CHECKPOINT_FILE),
+    );
+    [
+        msgpack(state.clone()),
+        state,
+        msgpack(checkpoint.clone()),
+        checkpoint,
+    ]
+}
+
+/// The run's final state file, where one exists (the newer, were both formats there).
+pub fn final_state_path(scene: &Scene) -> Option<PathBuf> {
+    let [msgpack, json, ..] = state_candidates(scene);
+    let modified = |p: &Path| std::fs::metadata(p).and_then(|m| m.modified()).ok();
+    [msgpack, json]
+        .into_iter()
+        .filter(|p| p.exists())
+        .max_by_key(|p| modified(p))
 }
 
 /// The scene's checkpoint folder: its own, or the output folder.
@@ -64,11 +105,11 @@ impl CheckpointClock {
 /// whichever has taken more steps. A damaged candidate is reported and passed over.
 /// Whether the scene's output (or checkpoint) folder holds a state to resume from.
 pub fn has_state(scene: &Scene) -> bool {
-    scene.output.join(STATE_FILE).exists() || checkpoint_path(scene).exists()
+    state_candidates(scene).iter().any(|p| p.exists())
 }
 
 pub fn latest_state(scene: &Scene) -> Result<(PathBuf, StateFile), RunError> {
-    let candidates = [scene.output.join(STATE_FILE), checkpoint_path(scene)];
+    let candidates = state_candidates(scene);
     let mut best: Option<(PathBuf, StateFile)> = None;
     let mut refused = Vec::new();
     for path in candidates.iter().filter(|p| p.exists()) {

@@ -16,6 +16,7 @@ pub const MAY_CHANGE_ON_RESUME: &[&str] = &[
     "output.checkpoint_every",
     "output.checkpoint_every_minutes",
     "output.checkpoint_folder",
+    "output.state_format",
 ];
 
 /// A key whose value differs between the recorded scenario and the current one.

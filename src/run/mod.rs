@@ -37,7 +37,10 @@ mod stats_log;
 mod vtk_series;
 
 pub use atomic_file::CRASH_BEFORE_RENAME;
-pub use checkpoint::{checkpoint_path, has_state, latest_state, CHECKPOINT_FILE, STATE_FILE};
+pub use checkpoint::{
+    checkpoint_path, final_state_path, has_state, latest_state, state_path, CHECKPOINT_FILE,
+    STATE_FILE,
+};
 pub use folder_lock::{FolderLock, LOCK_FILE};
 pub use identity::{scenario_changes, Change, MAY_CHANGE_ON_RESUME};
 pub use observables::{Observables, SUMMARY_FILE};
@@ -51,7 +54,9 @@ pub use report::{
 pub use run_time::WALL_TIME_FILE;
 pub use session::RunView;
 use session::{ReplicaStates, ReplicaView, SceneRun};
-pub use state_file::{check_belongs, read_state_file, write_state_file, StateFile, STATE_FORMAT};
+pub use state_file::{
+    check_belongs, read_state_file, write_state_file, StateFile, MSGPACK_MAGIC, STATE_FORMAT,
+};
 
 /// Why a run stopped early.
 #[derive(Debug, thiserror::Error)]

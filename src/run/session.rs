@@ -11,7 +11,7 @@ use std::path::PathBuf;
 use super::{
     checkpoint, checkpoint_path, io_err, latest_state, progress::Position, read_state_file, report,
     run_time, stats_log, vtk_series, write_state_file, Observables, Resume, RunError, RunOptions,
-    RunRecord, RunSummary, StateFile, CSV_HEADER, STATE_FILE, STATE_FORMAT, SUMMARY_FILE,
+    RunRecord, RunSummary, StateFile, CSV_HEADER, STATE_FORMAT, SUMMARY_FILE,
 };
 use crate::gpu::{GpuContext, GpuSimulation, ListCounters, StepError};
 use crate::scene::{Container, Scene};
@@ -336,7 +336,8 @@ impl<'c> SceneRun<'c> {
         if step < self.end() && self.checkpoints.due(step) {
             let file = self.state_file(view.read_state()?, false, self.session_record(view)?);
             if file.state.particles.is_finite() {
-                write_state_file(&checkpoint_path(&self.scene), &file)?;
+                let path = checkpoint_path(&self.scene, file.state.particles.len());
+                write_state_file(&path, &file)?;
                 self.checkpoints.written(step);
                 self.run_time.written(step, None)?;
             }
@@ -406,11 +407,11 @@ impl<'c> SceneRun<'c> {
             self.stats_log.write(&self.last)?;
             record_row(&mut self.record, &self.last);
         }
-        let state_path = scene.output.join(STATE_FILE);
         // Keep the state even when the step failed (it shows where), unless it went
         // non-finite: no output holds NaN (statistics rows are written only after a batch
         // passed its checks).
         let state = view.read_state()?;
+        let state_path = super::state_path(&scene, state.particles.len());
         let complete = (state.step >= t.total_steps || self.flow_stopped) && !interrupted;
         if !state.particles.is_finite() {
             eprintln!("{}: not written, the state holds non-finite values; stats.csv ends at the last good batch", state_path.display());

@@ -43,39 +43,14 @@ fn bad(path: &Path, reason: impl Into<String>) -> RunError {
     }
 }
 
-/// Reads a state file, checks that it is whole and consistent, and, given a scene, that it
-/// belongs to that scene.
+/// Reads a state file (JSON or MessagePack, told apart by their first bytes), checks that it
+/// is whole and consistent, and, given a scene, that it belongs to that scene.
 pub fn read_state_file(path: &Path, scene: Option<&Scene>) -> Result<StateFile, RunError> {
-    let text = std::fs::read_to_string(path).map_err(io_err(path))?;
-    // The format tag first, so that another version is named as such rather than as a
-    // missing field.
-    #[derive(Deserialize)]
-    struct Tag {
-        format: Option<String>,
-        checksum: Option<String>,
-    }
-    let tag: Tag = serde_json::from_str(&text).map_err(|e| {
-        let reason = if e.is_eof() {
-            format!("truncated ({e}); use an earlier checkpoint or restart the run")
-        } else {
-            format!("not JSON ({e})")
-        };
-        bad(path, reason)
-    })?;
-    match tag.format.as_deref() {
-        Some(STATE_FORMAT) => {}
-        Some(other) => {
-            return Err(bad(
-                path,
-                format!("format \"{other}\", this kiln reads \"{STATE_FORMAT}\" (written by another version of kiln)"),
-            ))
-        }
-        None => return Err(bad(path, "no \"format\" field: not a kiln state file")),
-    }
-    if let Some(stated) = &tag.checksum {
-        check_digest(&text, stated).map_err(|reason| bad(path, reason))?;
-    }
-    let file: StateFile = serde_json::from_str(&text).map_err(|e| bad(path, e.to_string()))?;
+    let bytes = std::fs::read(path).map_err(io_err(path))?;
+    let file = match bytes.strip_prefix(MSGPACK_MAGIC) {
+        Some(rest) => decode_msgpack(rest).map_err(|reason| bad(path, reason))?,
+        None => decode_json(&bytes).map_err(|reason| bad(path, reason))?,
+    };
     file.state.check().map_err(|reason| bad(path, reason))?;
     if !(file.dt.is_finite() && file.dt > 0.0) {
         return Err(bad(path, format!("dt = {}: not a time step", file.dt)));
@@ -84,6 +59,55 @@ pub fn read_state_file(path: &Path, scene: Option<&Scene>) -> Result<StateFile, 
         check_belongs(path, &file, scene)?;
     }
     Ok(file)
+}
+
+/// The format tag, so that another version is named as such rather than as a missing field.
+fn check_format(format: Option<&str>) -> Result<(), String> {
+    match format {
+        Some(STATE_FORMAT) => Ok(()),
+        Some(other) => Err(format!(
+            "format \"{other}\", this kiln reads \"{STATE_FORMAT}\" (written by another version of kiln)"
+        )),
+        None => Err("no \"format\" field: not a kiln state file".into()),
+    }
+}
+
+fn decode_json(bytes: &[u8]) -> Result<StateFile, String> {
+    let text = std::str::from_utf8(bytes).map_err(|e| format!("not JSON (not UTF-8 text: {e})"))?;
+    #[derive(Deserialize)]
+    struct Tag {
+        format: Option<String>,
+        checksum: Option<String>,
+    }
+    let tag: Tag = serde_json::from_str(text).map_err(|e| {
+        if e.is_eof() {
+            format!("truncated ({e}); use an earlier checkpoint or restart the run")
+        } else {
+            format!("not JSON ({e})")
+        }
+    })?;
+    check_format(tag.format.as_deref())?;
+    if let Some(stated) = &tag.checksum {
+        check_digest(text, stated)?;
+    }
+    serde_json::from_str(text).map_err(|e| e.to_string())
+}
+
+/// A MessagePack state after its magic line: the sha256 of the rest (32 bytes), then the
+/// [`StateFile`] as a MessagePack map with the JSON's keys.
+fn decode_msgpack(rest: &[u8]) -> Result<StateFile, String> {
+    let truncated = "truncated; use an earlier checkpoint or restart the run";
+    let (digest, body) = rest.split_at_checked(32).ok_or(truncated)?;
+    if sha256(body) != digest {
+        return Err(CHECKSUM_MISMATCH.into());
+    }
+    #[derive(Deserialize)]
+    struct Tag {
+        format: Option<String>,
+    }
+    let tag: Tag = rmp_serde::from_slice(body).map_err(|e| format!("not a kiln state ({e})"))?;
+    check_format(tag.format.as_deref())?;
+    rmp_serde::from_slice(body).map_err(|e| e.to_string())
 }
 
 /// Refuses a state file written by another scene (name, time step, species).
@@ -221,31 +245,50 @@ fn check_values(scene: &Scene, state: &SimState) -> Result<(), String> {
     Ok(())
 }
 
-/// Writes a state file atomically ([`write_atomically`]), its digest last.
+/// Writes a state file atomically ([`write_atomically`]): MessagePack where the path ends in
+/// `.msgpack` ([`MSGPACK_MAGIC`], the digest, the map), else JSON with its digest last.
 pub fn write_state_file(path: &Path, file: &StateFile) -> Result<(), RunError> {
-    let json = serde_json::to_vec(file).map_err(|e| RunError::Io {
+    let encode_error = |e: String| RunError::Io {
         path: path.to_owned(),
-        source: e.into(),
-    })?;
+        source: std::io::Error::other(e),
+    };
+    if path.extension().is_some_and(|e| e == "msgpack") {
+        let body = rmp_serde::to_vec_named(file).map_err(|e| encode_error(e.to_string()))?;
+        return write_atomically(path, |out| {
+            use std::io::Write;
+            out.write_all(MSGPACK_MAGIC)?;
+            out.write_all(&sha256(&body))?;
+            out.write_all(&body)
+        });
+    }
+    let json = serde_json::to_vec(file).map_err(|e| encode_error(e.to_string()))?;
     write_atomically(path, |out| {
         use std::io::Write;
         // `{...}` becomes `{...,"checksum":"sha256:<hex>"}`: the digest covers every byte
         // before it, so a reader checks the bytes it read, not a re-serialisation.
         let body = &json[..json.len() - 1];
         out.write_all(body)?;
-        write!(out, "{CHECKSUM_KEY}sha256:{}\"}}", sha256_hex(body))
+        write!(out, "{CHECKSUM_KEY}sha256:{}\"}}", hex(&sha256(body)))
     })
 }
+
+/// The first bytes of a MessagePack state file; a reader skips them and the 32-byte digest
+/// that follows (`msgpack.unpackb(data[len(MAGIC) + 32:])` in Python).
+pub const MSGPACK_MAGIC: &[u8] = b"kiln-state msgpack\n";
+
+const CHECKSUM_MISMATCH: &str =
+    "checksum mismatch: the file was changed after kiln wrote it; use an earlier checkpoint, or restart the run";
 
 /// What precedes a state file's digest, at its very end.
 const CHECKSUM_KEY: &str = ",\"checksum\":\"";
 
-fn sha256_hex(bytes: &[u8]) -> String {
+fn sha256(bytes: &[u8]) -> [u8; 32] {
     use sha2::Digest;
-    sha2::Sha256::digest(bytes)
-        .iter()
-        .map(|b| format!("{b:02x}"))
-        .collect()
+    sha2::Sha256::digest(bytes).into()
+}
+
+fn hex(bytes: &[u8]) -> String {
+    bytes.iter().map(|b| format!("{b:02x}")).collect()
 }
 
 /// Checks the digest `stated` in a state file: kiln writes it as the file's last key, over
@@ -256,13 +299,13 @@ fn check_digest(text: &str, stated: &str) -> Result<(), String> {
     let tail = format!("{CHECKSUM_KEY}{stated}\"}}");
     let actual = end
         .strip_suffix(&tail)
-        .map(|body| sha256_hex(body.as_bytes()));
+        .map(|body| hex(&sha256(body.as_bytes())));
     if stated
         .strip_prefix("sha256:")
         .is_some_and(|d| actual.as_deref() == Some(d))
     {
         Ok(())
     } else {
-        Err("checksum mismatch: the file was changed after kiln wrote it; use an earlier checkpoint, or restart the run".into())
+        Err(CHECKSUM_MISMATCH.into())
     }
 }

@@ -266,6 +266,9 @@ pub struct OutputFile {
     pub checkpoint_every_minutes: Option<f64>,
     /// Where checkpoints go; default the output folder.
     pub checkpoint_folder: Option<String>,
+    /// State files as "json", "msgpack" or "auto" (default: MessagePack from 100 000
+    /// particles).
+    pub state_format: Option<String>,
     /// Mixing measures' scale of scrutiny: sampling cell edge in diameters of the largest
     /// species; default 4.
     pub mixing_cell_d: Option<f64>,

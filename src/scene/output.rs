@@ -162,4 +162,32 @@ pub struct Checkpoints {
     pub wall_seconds: Option<f64>,
     /// `None`: the output folder (wherever `--output` puts it).
     pub folder: Option<std::path::PathBuf>,
+    /// How state files (checkpoints and the final state) are written.
+    pub format: StateFormat,
+}
+
+/// `[output] state_format`: JSON (`state.json`, readable anywhere, ~840 bytes a particle) or
+/// MessagePack (`state.msgpack`, the same keys, ~590 bytes a particle and 40 % less time to
+/// write and read at 10⁶ particles; floats exact either way); `auto` picks MessagePack from
+/// [`MSGPACK_FROM_PARTICLES`] particles.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum StateFormat {
+    #[default]
+    Auto,
+    Json,
+    MessagePack,
+}
+
+/// Particles from which `state_format = "auto"` writes MessagePack.
+pub const MSGPACK_FROM_PARTICLES: usize = 100_000;
+
+impl StateFormat {
+    /// Whether a state of `particles` particles is written as MessagePack.
+    pub fn msgpack_for(self, particles: usize) -> bool {
+        match self {
+            StateFormat::Auto => particles >= MSGPACK_FROM_PARTICLES,
+            StateFormat::Json => false,
+            StateFormat::MessagePack => true,
+        }
+    }
 }

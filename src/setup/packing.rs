@@ -63,13 +63,13 @@ pub fn read_packing(scene: &Scene, path: &Path) -> Result<Vec<PackedParticle>, P
         .to_ascii_lowercase();
     let (particles, rows) = match ext.as_str() {
         "csv" => read_csv(scene, path)?,
-        "json" => read_state(scene, path)?,
+        "json" | "msgpack" => read_state(scene, path)?,
         "vtp" => read_vtp(scene, path)?,
         other => {
             return Err(refuse(
                 path,
                 None,
-                format!("unknown packing format \".{other}\"; kiln reads .csv, .json (a kiln state file) and .vtp"),
+                format!("unknown packing format \".{other}\"; kiln reads .csv, .json or .msgpack (a kiln state file) and .vtp"),
             ))
         }
     };

@@ -239,10 +239,23 @@ impl Checker<'_> {
             None if every_steps.is_none() => Some(60.0 * DEFAULT_CHECKPOINT_MINUTES),
             None => None,
         };
+        use crate::scene::output::StateFormat;
+        let format =
+            match out.state_format.as_deref() {
+                None | Some("auto") => StateFormat::Auto,
+                Some("json") => StateFormat::Json,
+                Some("msgpack") => StateFormat::MessagePack,
+                Some(other) => return Err(self.bad(
+                    "output.state_format",
+                    format!("\"{other}\""),
+                    "one of \"json\", \"msgpack\" or \"auto\" (MessagePack from 100 000 particles)",
+                )),
+            };
         Ok(Checkpoints {
             every_steps,
             wall_seconds,
             folder: out.checkpoint_folder.as_ref().map(PathBuf::from),
+            format,
         })
     }
 }
