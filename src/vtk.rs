@@ -145,9 +145,14 @@ pub fn write_contacts(path: &Path, scene: &Scene, state: &SimState) -> Result<()
             d.z -= l * (d.z / l).round();
         }
         let eta = p.radius[i] + p.radius[j] - d.length();
-        let pair = scene.pairs.pair(p.body[i] as usize, p.body[j] as usize);
-        let r_star = effective_radius(p.radius[i], p.radius[j]);
         let h = c.history();
+        // The faces the contact formed with (Janus particles), as the step evaluates it.
+        let table = &scene.pairs;
+        let pair = table.face_pair(
+            table.face(p.body[i] as usize, h.faces[0]),
+            table.face(p.body[j] as usize, h.faces[1]),
+        );
+        let r_star = effective_radius(p.radius[i], p.radius[j]);
         let normal = if pair.surface_energy > 0.0 {
             thornton_ning_normal(
                 eta,

@@ -201,7 +201,7 @@ fn damaged_state_values_are_refused_or_read_and_never_panic() {
     let good: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(scene.output.join("state.json")).unwrap())
             .unwrap();
-    let mut rng = Rng(0x7374_6174_65);
+    let mut rng = Rng(0x0073_7461_7465);
     let hostile: Vec<serde_json::Value> = [
         "-1",
         "0",

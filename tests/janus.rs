@@ -250,3 +250,75 @@ fn a_segregated_start_disperses_the_janus_helpers_through_both_halves() {
         "Janus {j_left} left, {j_right} right"
     );
 }
+
+#[test]
+fn vtk_contacts_of_janus_particles_are_evaluated_by_the_faces_they_touch_with() {
+    use kiln::laws::adhesion::thornton_ning_normal;
+    let scene = scene("2.0e-10");
+    let dir = tempfile::tempdir().unwrap();
+    let mut forces = Vec::new();
+    for face in [Face::A, Face::B] {
+        // Into the contact and 300 steps on, still loading.
+        let mut sim = CpuSimulation::new(&scene, &start(&scene, face, face));
+        while sim.pair_history(0, 1).is_none() {
+            sim.step();
+        }
+        sim.advance_to(sim.state().step + 300);
+        let state = sim.snapshot();
+        let path = dir.path().join(format!("contacts_{face:?}.vtp"));
+        kiln::vtk::write_contacts(&path, &scene, &state).unwrap();
+        let written = contact_normal_force(&path);
+        // The law with the touching faces' pair constants.
+        let c = &state.contacts[0];
+        let p = &state.particles;
+        let table = &scene.pairs;
+        let pair = table.face_pair(
+            table.face(p.body[0] as usize, face),
+            table.face(p.body[1] as usize, face),
+        );
+        let eta = p.radius[0] + p.radius[1] - (p.position[1] - p.position[0]).length();
+        let expected = thornton_ning_normal(
+            eta,
+            &c.history().normal,
+            pair.e_star,
+            r_star(),
+            pair.surface_energy,
+            pair.yield_pressure,
+        )
+        .unwrap()
+        .normal
+        .force;
+        assert!(
+            (written - expected).abs() <= 1e-9 * expected.abs(),
+            "faces {face:?}: VTK normal_force {written:e} N, the {face:?}-{face:?} law {expected:e} N"
+        );
+        forces.push(written);
+    }
+    // The faces differ in surface energy, so the two written forces must too.
+    assert!(
+        (forces[0] - forces[1]).abs() > 1e-3 * forces[0].abs(),
+        "A-A and B-B contacts written alike: {forces:?}"
+    );
+}
+
+/// The `normal_force` cell array of a one-contact line set.
+fn contact_normal_force(path: &std::path::Path) -> f64 {
+    use vtkio::model::{Attribute, DataSet, IOBuffer};
+    let vtk = vtkio::Vtk::import(path).unwrap();
+    let DataSet::PolyData { pieces, .. } = vtk.data else {
+        panic!("not PolyData")
+    };
+    let piece = pieces[0]
+        .load_piece_data(Some(path.parent().unwrap()))
+        .unwrap();
+    for a in &piece.data.cell {
+        if let Attribute::DataArray(d) = a {
+            if d.name == "normal_force" {
+                if let IOBuffer::F64(v) = &d.data {
+                    return v[0];
+                }
+            }
+        }
+    }
+    panic!("no normal_force array")
+}
