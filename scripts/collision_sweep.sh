@@ -7,8 +7,7 @@
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 work=$(mktemp -d)
-cargo build --release -q --manifest-path "$here/Cargo.toml"
-kiln="$here/target/release/kiln"
+source "$(dirname "$0")/kiln_binary.sh"
 for gamma in 0.0 0.2; do
   for angle in 15 30 45 60 75; do
     name="oblique_${angle}deg_gamma${gamma}"

@@ -13,10 +13,7 @@ set -euo pipefail
 settle=${1:-20000}
 steps=${2:-5000}
 cd "$(dirname "$0")/.."
-if [ -z "${KILN:-}" ]; then
-    cargo build --release -q
-fi
-kiln=${KILN:-target/release/kiln}
+source scripts/kiln_binary.sh
 "$kiln" info
 "$kiln" bench --cases d40,d40full,d80l16 --settle "$settle" --steps "$steps" --profile
 "$kiln" bench --cases d240l40,d240l40full,d520l80,d520l80full --settle "$settle" --steps "$steps"

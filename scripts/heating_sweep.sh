@@ -9,8 +9,7 @@ rotate=${1:-0.5}
 settle=${2:-0.2}
 here=$(cd "$(dirname "$0")/.." && pwd)
 work=$(mktemp -d)
-cargo build --release -q --manifest-path "$here/Cargo.toml"
-kiln="$here/target/release/kiln"
+source "$(dirname "$0")/kiln_binary.sh"
 for k in 1.0 1000.0; do
   for fill in 0.5 0.25; do
     for rpm in 5 18; do

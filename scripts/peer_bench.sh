@@ -10,6 +10,7 @@ nsettle=${2:-30000}
 nprod=${3:-100000}
 ranks=${4:-2}
 here=$(cd "$(dirname "$0")/.." && pwd)
+source "$here/scripts/kiln_binary.sh"
 peers=${PEERS:-$here/bench/peers}
 length=4
 case $case_name in
@@ -31,7 +32,7 @@ m = re.search(r'Loop time of ([0-9.eE+-]+) on \d+ procs for (\d+) steps with (\d
 print(float(m.group(3)) * int(m.group(2)) / float(m.group(1)))" "$loop")
 echo "LIGGGHTS ($ranks ranks): $loop"
 echo "LIGGGHTS: $(printf '%.3e' "$peer_rate") particle-steps/s"
-kiln_line=$(cd "$here" && cargo run --release -q -- bench --cases "$case_name" --settle "$nsettle" --steps "$nprod" 2>/dev/null | grep "^$case_name ")
+kiln_line=$("$kiln" bench --cases "$case_name" --settle "$nsettle" --steps "$nprod" 2>/dev/null | grep "^$case_name ")
 echo "kiln: $kiln_line"
 kiln_rate=$(echo "$kiln_line" | awk '{print $7}')
 python3 -c "print('ratio kiln / LIGGGHTS = %.2f' % ($kiln_rate / $peer_rate))"

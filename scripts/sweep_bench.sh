@@ -12,7 +12,7 @@ out=${1:-out/sweep_bench}
 revolutions=${REVOLUTIONS:-0.05}
 diameter=${DIAMETER_D:-20}
 length=${LENGTH_D:-4}
-cargo build --release --quiet
+source "$(dirname "$0")/kiln_binary.sh"
 mkdir -p "$out"
 sed -e "s/^revolutions = 0.25/revolutions = $revolutions/" -e 's/^at = \[0.15, 0.65\]/at = [0.15]/' \
     -e "s/^diameter_d = 20 /diameter_d = $diameter /" -e "s/^length_d = 4/length_d = $length/" \
@@ -27,7 +27,7 @@ for mode in replicas separately; do
     rm -rf "$out/$mode"
     flag=$([ "$mode" = separately ] && echo --separately || true)
     echo "== $mode"
-    target/release/kiln sweep "$out/drum_small_sweep.toml" --out "$out/$mode" $flag --quiet 2>/dev/null \
+    "$kiln" sweep "$out/drum_small_sweep.toml" --out "$out/$mode" $flag --quiet 2>/dev/null \
         | grep -E '^(sweep|collected)'
 done
 same=0
