@@ -264,6 +264,19 @@ fn damaged_state_files_are_refused_with_a_reason() {
         &radius,
     );
 
+    // A whole state of an unheated run has no temperatures to colour by.
+    let (code, err) = kiln(&[
+        "render".as_ref(),
+        out.join("state.json").as_os_str(),
+        "--color".as_ref(),
+        "temperature".as_ref(),
+        "--out".as_ref(),
+        dir.path().join("t.png").as_os_str(),
+    ]);
+    assert_eq!(code, Some(1), "{err}");
+    assert!(err.contains("holds no temperatures"), "{err}");
+    assert!(!dir.path().join("t.png").exists(), "nothing written");
+
     let not_json = write("garbage.json", "\u{1}\u{2}binary");
     refused("garbage", "not JSON", dir.path(), &scenario, &not_json);
 }

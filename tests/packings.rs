@@ -312,3 +312,38 @@ fn bad_packings_are_refused_with_row_and_reason() {
         "{err}"
     );
 }
+
+/// Packings as spreadsheets and pandas write them: a byte-order mark, CRLF line ends, quoted
+/// fields and a leading index column are read as the plain file.
+#[test]
+fn spreadsheet_and_pandas_csv_read_as_the_plain_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let plain = "x,y,z,radius,species\n0,0,0.001,0.001,small\n0.003,0,0.001,0.001,small\n";
+    let variants = [
+        ("plain.csv", plain.to_owned()),
+        ("bom.csv", format!("\u{feff}{}", plain.replace('\n', "\r\n"))),
+        (
+            "pandas.csv",
+            ",x,y,z,radius,species\n0,0,0,0.001,0.001,small\n1,0.003,0,0.001,0.001,small\n".into(),
+        ),
+        (
+            "quoted.csv",
+            "\"x\",\"y\",\"z\",\"radius\",\"species\"\n0,0,0.001,0.001,\"small\"\n0.003,0,0.001,0.001,\"small\"\n".into(),
+        ),
+    ];
+    let mut read = Vec::new();
+    for (file, text) in &variants {
+        std::fs::write(dir.path().join(file), text).unwrap();
+        let scene = scene_in(
+            dir.path(),
+            &format!("{file}.toml"),
+            &drum_text(&format!("file = \"{file}\"")),
+            "out",
+        );
+        let p = kiln::setup::initial_particles(&scene).unwrap_or_else(|e| panic!("{file}: {e}"));
+        read.push((p.position[..p.n_free].to_vec(), p.body[..p.n_free].to_vec()));
+    }
+    for (k, r) in read.iter().enumerate().skip(1) {
+        assert_eq!(r, &read[0], "{} differs from the plain file", variants[k].0);
+    }
+}

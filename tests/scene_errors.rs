@@ -630,3 +630,30 @@ fn values_past_any_material_are_refused_with_the_reason() {
     let msg = refused("dt = 1.0e-5", "dt = 1.0e-30");
     assert!(msg.contains("`time`") && msg.contains("steps"), "{msg}");
 }
+
+#[test]
+fn a_set_that_breaks_the_scenario_is_named_not_a_line_of_the_rewritten_text() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("good.toml");
+    std::fs::write(&path, GOOD).unwrap();
+    let set = |s: &str| s.parse::<kiln::scene::Override>().unwrap();
+    let err = kiln::scene::load_scene_with(
+        &path,
+        &[set("container.rpm=5"), set("material.m.friction=abc")],
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(
+        err.contains("--set material.m.friction = \"abc\"")
+            && err.contains("expected f64")
+            && !err.contains("line"),
+        "{err}"
+    );
+    let err = kiln::scene::load_scene_with(&path, &[set("container.rpmm=5")])
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("--set container.rpmm") && err.contains("unknown field"),
+        "{err}"
+    );
+}

@@ -12,7 +12,7 @@ pub struct RenderArgs {
     /// Output PNG; default beside the state file, named after the colouring.
     #[arg(long)]
     pub out: Option<PathBuf>,
-    /// species | speed | orientation
+    /// species | speed | orientation | temperature (heated runs)
     #[arg(long, default_value = "species")]
     pub color: String,
     /// axial | oblique
@@ -103,6 +103,15 @@ pub fn render(args: RenderArgs) -> Result<(), Box<dyn std::error::Error>> {
     }
     if opts.field_map && opts.view != kiln::render::View::Axial {
         return Err("--field-map draws a cross-section: use --view axial".into());
+    }
+    if opts.coloring == kiln::render::Coloring::Temperature
+        && file.state.particles.temperature.is_empty()
+    {
+        return Err(format!(
+            "--color temperature: {} holds no temperatures (its scene has no [heat] table); use species, speed or orientation",
+            state.display()
+        )
+        .into());
     }
     if opts.coloring == kiln::render::Coloring::Orientation && !scene.tracks_orientation() {
         eprintln!("note: this run did not advance orientations (its scene has no orientation image), so faces show the initial orientation; add an [[output.image]] with color = \"orientation\" to track them");

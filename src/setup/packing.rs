@@ -127,26 +127,35 @@ const CSV_COLUMNS: [&str; 16] = [
 ];
 
 fn read_csv(scene: &Scene, path: &Path) -> Result<(Vec<PackedParticle>, Rows), PackingError> {
-    let text = std::fs::read_to_string(path).map_err(|e| refuse(path, None, e.to_string()))?;
-    let mut lines = text
-        .lines()
-        .enumerate()
-        .filter(|(_, l)| !l.trim().is_empty());
-    let Some((_, header)) = lines.next() else {
+    // The csv crate: a UTF-8 byte-order mark, quoted fields and CRLF line ends as spreadsheets
+    // and pandas write them.
+    let mut reader = csv::ReaderBuilder::new()
+        .trim(csv::Trim::All)
+        .flexible(true)
+        .from_path(path)
+        .map_err(|e| refuse(path, None, e.to_string()))?;
+    let header = reader
+        .headers()
+        .map_err(|e| refuse(path, Some("row 1".into()), e.to_string()))?
+        .clone();
+    if header.is_empty() {
         return Err(refuse(
             path,
             None,
             "empty: expected a header row and one row per particle",
         ));
-    };
-    let names: Vec<&str> = header.split(',').map(str::trim).collect();
-    for name in &names {
-        if !CSV_COLUMNS.contains(name) {
+    }
+    let names: Vec<&str> = header.iter().collect();
+    // A leading index column (pandas' to_csv writes one, named "" or "Unnamed: 0"; others
+    // "index" or "id") numbers the rows and is passed over.
+    let is_index = |k: usize, n: &str| k == 0 && ["", "Unnamed: 0", "index", "id"].contains(&n);
+    for (k, name) in names.iter().enumerate() {
+        if !CSV_COLUMNS.contains(name) && !is_index(k, name) {
             return Err(refuse(
                 path,
                 Some("row 1".into()),
                 format!(
-                    "unknown column \"{name}\"; known: {}",
+                    "unknown column \"{name}\"; known: {} (and a first column of row numbers named \"\", \"Unnamed: 0\", \"index\" or \"id\")",
                     CSV_COLUMNS.join(", ")
                 ),
             ));
@@ -184,9 +193,14 @@ fn read_csv(scene: &Scene, path: &Path) -> Result<(Vec<PackedParticle>, Rows), P
         column("temperature"),
     );
     let mut out = Vec::new();
-    for (line, row) in lines {
-        let at = || Some(format!("row {}", line + 1));
-        let fields: Vec<&str> = row.split(',').map(str::trim).collect();
+    for record in reader.records() {
+        let record = record.map_err(|e| {
+            let row = e.position().map(|p| format!("row {}", p.line()));
+            refuse(path, row, e.to_string())
+        })?;
+        let line = record.position().map_or(0, |p| p.line());
+        let at = || Some(format!("row {line}"));
+        let fields: Vec<&str> = record.iter().collect();
         if fields.len() != names.len() {
             return Err(refuse(
                 path,

@@ -63,8 +63,44 @@ pub fn load_scene_with(path: &Path, overrides: &[Override]) -> Result<Scene, Sce
         path: path.to_owned(),
         message,
     })?;
-    // Line numbers would point into the rewritten text, not the user's file.
-    parse(&text, path, false)
+    // Line numbers would point into the rewritten text, not the user's file: a file that
+    // reads alone but not with the --sets is reported against the first --set that breaks it.
+    match parse(&text, path, false) {
+        Err(SceneError::Parse { .. }) => Err(blame_override(path, overrides)),
+        other => other,
+    }
+}
+
+/// The parse error of the first `--set` that turns the scenario at `path` unreadable, named
+/// by that `--set` (the file alone is read first, so its own errors keep their lines).
+fn blame_override(path: &Path, overrides: &[Override]) -> SceneError {
+    let text = match std::fs::read_to_string(path) {
+        Ok(t) => t,
+        Err(source) => {
+            return SceneError::Io {
+                path: path.to_owned(),
+                source,
+            }
+        }
+    };
+    if let Err(e) = parse(&text, path, true) {
+        return e;
+    }
+    for k in 0..overrides.len() {
+        let Ok(t) = super::overrides::apply(&text, &overrides[..=k]) else {
+            continue;
+        };
+        if let Err(e) = toml::from_str::<SceneFile>(&t) {
+            return SceneError::Parse {
+                path: path.to_owned(),
+                message: format!("--set {}: {}", overrides[k], e.message().trim()),
+            };
+        }
+    }
+    SceneError::Parse {
+        path: path.to_owned(),
+        message: "the --set arguments together make the scenario unreadable".into(),
+    }
 }
 
 /// Parses and validates scenario text; `path` is used in messages and to resolve the output folder.
