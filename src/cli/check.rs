@@ -27,6 +27,27 @@ pub fn check(
         particles.n_free,
         particles.len() - particles.n_free
     );
+    // Shares are ratios: say what they come to, and what the fill made of them.
+    let total: f64 = scene.species.iter().map(|s| s.share).sum();
+    if scene.species.len() > 1 && total > 0.0 {
+        let parts: Vec<String> = scene
+            .species
+            .iter()
+            .enumerate()
+            .map(|(k, s)| {
+                let count = particles.body[..particles.n_free]
+                    .iter()
+                    .filter(|&&b| b as usize == k)
+                    .count();
+                format!(
+                    "{} {:.1} % of the bed volume ({count} particles)",
+                    s.name,
+                    100.0 * s.share / total
+                )
+            })
+            .collect();
+        println!("species (shares normalised): {}", parts.join(", "));
+    }
     if !scene.planes.is_empty() {
         let names: Vec<String> = scene
             .planes
