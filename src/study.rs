@@ -142,3 +142,61 @@ pub fn measured(folder: &Path) -> (Option<f64>, Vec<(f64, f64)>) {
         .unwrap_or_default();
     (asymptotic, curve)
 }
+
+/// How close to its asymptote a mixing curve (revolutions, IS) has come: the mean IS over its
+/// last revolution and over the revolution before (section 3.2 runs "5–12 revolutions,
+/// depending on the time required to reach its asymptotic state"; kiln calls a curve
+/// asymptotic when the two means differ by less than [`ASYMPTOTE_TOLERANCE`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Asymptote {
+    pub last: f64,
+    pub before: f64,
+}
+
+/// Largest change of the per-revolution mean IS that counts as asymptotic.
+pub const ASYMPTOTE_TOLERANCE: f64 = 0.01;
+
+impl Asymptote {
+    /// The two means, where the curve spans at least two revolutions (with samples in each).
+    pub fn of(curve: &[(f64, f64)]) -> Option<Asymptote> {
+        let end = curve.last()?.0;
+        let mean = |from: f64, to: f64| {
+            let v: Vec<f64> = curve
+                .iter()
+                .filter(|(r, _)| *r > from && *r <= to)
+                .map(|(_, is)| *is)
+                .collect();
+            (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
+        };
+        if end < 2.0 {
+            return None;
+        }
+        Some(Asymptote {
+            last: mean(end - 1.0, end)?,
+            before: mean(end - 2.0, end - 1.0)?,
+        })
+    }
+
+    pub fn reached(&self) -> bool {
+        (self.last - self.before).abs() < ASYMPTOTE_TOLERANCE
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_curve_is_asymptotic_when_its_last_two_revolutions_agree() {
+        let falling: Vec<(f64, f64)> = (1..=300)
+            .map(|k| (k as f64 / 100.0, 0.5 - 0.05 * k as f64 / 100.0))
+            .collect();
+        let a = Asymptote::of(&falling).unwrap();
+        assert!(!a.reached(), "{a:?}");
+        let flat: Vec<(f64, f64)> = (1..=300)
+            .map(|k| (k as f64 / 100.0, 0.3 + 0.004 * ((k % 7) as f64 - 3.0)))
+            .collect();
+        assert!(Asymptote::of(&flat).unwrap().reached());
+        assert_eq!(Asymptote::of(&flat[..150]), None, "under two revolutions");
+    }
+}

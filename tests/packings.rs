@@ -347,3 +347,67 @@ fn spreadsheet_and_pandas_csv_read_as_the_plain_file() {
         assert_eq!(r, &read[0], "{} differs from the plain file", variants[k].0);
     }
 }
+
+/// A state exported after the drum turned seeds a new run (README: exports read back): a
+/// circle's walls start where they stood, so the bed nests between them as it did; a turned
+/// square is refused with how to get a packing it takes.
+#[test]
+fn a_turned_drums_state_seeds_a_new_run_with_its_walls_where_they_stood() {
+    let dir = tempfile::tempdir().unwrap();
+    // 30 rpm for 0.01 s after settling: the walls turn by 1.8 degrees, several times the
+    // overlap the import accepts at the wall.
+    let first = scene_in(
+        dir.path(),
+        "first.toml",
+        &drum_text("arrangement = \"left_right\""),
+        "first",
+    );
+    let ctx = common::gpu();
+    run_scene(&ctx, &first, &RunOptions::default()).unwrap();
+    let state_path = first.output.join("state.json");
+    let turned = kiln::run::read_state_file(&state_path, None)
+        .unwrap()
+        .state
+        .particles;
+    let second = scene_in(
+        dir.path(),
+        "second.toml",
+        &drum_text(&format!("file = \"{}\"", state_path.display())),
+        "second",
+    );
+    let start = kiln::setup::initial_particles(&second).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(start.n_free, turned.n_free);
+    assert_eq!(
+        start.position[start.n_free..],
+        turned.position[turned.n_free..]
+    );
+    assert_eq!(
+        start.wall_reference,
+        start.position[start.n_free..].to_vec()
+    );
+    // The same drum square, turned: refused, saying why.
+    let square = |fill: &str| drum_text(fill).replace("shape = \"circle\"", "shape = \"square\"");
+    let first = scene_in(
+        dir.path(),
+        "sq.toml",
+        &square("arrangement = \"left_right\""),
+        "sq",
+    );
+    run_scene(&ctx, &first, &RunOptions::default()).unwrap();
+    let second = scene_in(
+        dir.path(),
+        "sq2.toml",
+        &square(&format!(
+            "file = \"{}\"",
+            first.output.join("state.json").display()
+        )),
+        "sq2",
+    );
+    let err = kiln::setup::initial_particles(&second)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("a drum that turned") && err.contains("--resume"),
+        "{err}"
+    );
+}

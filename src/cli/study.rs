@@ -131,12 +131,14 @@ fn report(
     dir: &Path,
     scenes: &[(&str, kiln::scene::Scene)],
 ) -> Result<(), Box<dyn std::error::Error>> {
-    let mut csv = String::from("case,predicted,asymptotic_is,revolutions\n");
+    let mut csv = String::from(
+        "case,predicted,asymptotic_is,revolutions,is_last_revolution,is_revolution_before,asymptotic\n",
+    );
     let mut curves = Vec::new();
     let mut panels = Vec::new();
     let renderer = kiln::render::Renderer::new(ctx);
     println!(
-        "{:<13} {:<44} {:>15} {:>12}",
+        "{:<13} {:<44} {:>15} {:>12}  asymptote (mean IS, last revolution / the one before)",
         "case", "predicted (Bond numbers)", "asymptotic IS", "revolutions"
     );
     for (case, scene) in scenes {
@@ -144,10 +146,26 @@ fn report(
         let (asymptotic, curve) = measured(&scene.output);
         let revolutions = curve.last().map_or(0.0, |c| c.0);
         let is = asymptotic.map_or("-".to_owned(), |v| format!("{v:.3}"));
-        println!("{case:<13} {predicted:<44} {is:>15} {revolutions:>12.2}");
+        let asymptote = kiln::study::Asymptote::of(&curve);
+        let verdict = asymptote.map_or("under two revolutions: not judged".to_owned(), |a| {
+            format!(
+                "{:.3} / {:.3}: {}",
+                a.last,
+                a.before,
+                if a.reached() {
+                    "reached"
+                } else {
+                    "still moving"
+                }
+            )
+        });
+        println!("{case:<13} {predicted:<44} {is:>15} {revolutions:>12.2}  {verdict}");
         csv.push_str(&format!(
-            "{case},\"{predicted}\",{},{revolutions:?}\n",
-            asymptotic.map_or(String::new(), |v| format!("{v:?}"))
+            "{case},\"{predicted}\",{},{revolutions:?},{},{},{}\n",
+            asymptotic.map_or(String::new(), |v| format!("{v:?}")),
+            asymptote.map_or(String::new(), |a| format!("{:?}", a.last)),
+            asymptote.map_or(String::new(), |a| format!("{:?}", a.before)),
+            asymptote.is_some_and(|a| a.reached()),
         ));
         curves.push((case.to_string(), curve));
         let state = kiln::run::final_state_path(scene)

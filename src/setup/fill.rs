@@ -178,8 +178,8 @@ pub fn initial_particles(scene: &Scene) -> Result<Particles, FillError> {
     };
     let (free, species) = match (&packed, &scene.container) {
         (Some(packed), _) => (
-            packed.iter().map(|p| p.position).collect(),
-            packed.iter().map(|p| p.species).collect(),
+            packed.particles.iter().map(|p| p.position).collect(),
+            packed.particles.iter().map(|p| p.species).collect(),
         ),
         (None, &Container::Collision { speed, angle, gap }) => {
             let mut pair = collision_pair(scene, speed, angle, gap);
@@ -191,7 +191,11 @@ pub fn initial_particles(scene: &Scene) -> Result<Particles, FillError> {
         (None, c) if scene.fill.random => random_fill(scene, c, present_diameter(scene))?,
         (None, c) => lattice_fill(scene, c, present_diameter(scene))?,
     };
-    let walls = wall_centres(scene);
+    // A turned drum's state keeps its walls where they stood (its angle 0 from now on).
+    let walls = packed
+        .as_ref()
+        .and_then(|p| p.walls.clone())
+        .unwrap_or_else(|| wall_centres(scene));
     let n_free = free.len();
     let mut radius: Vec<f64> = species
         .iter()
@@ -231,7 +235,7 @@ pub fn initial_particles(scene: &Scene) -> Result<Particles, FillError> {
     };
     check_planes(scene, &particles)?;
     initial_orientations(scene, &mut particles);
-    for (i, p) in packed.iter().flatten().enumerate() {
+    for (i, p) in packed.iter().flat_map(|p| &p.particles).enumerate() {
         particles.velocity[i] = p.velocity;
         particles.omega[i] = p.omega;
         if let Some(q) = p.orientation {

@@ -36,6 +36,15 @@ pub struct PackedParticle {
     pub temperature: Option<f64>,
 }
 
+/// A packing file read and checked: its free particles, and where it is a state of a drum that
+/// turned, its wall particles at their recorded pose (the new run starts with the walls
+/// there, so the bed nests between them as it did).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Packing {
+    pub particles: Vec<PackedParticle>,
+    pub walls: Option<Vec<DVec3>>,
+}
+
 /// Why a packing was refused: the file, the row (1-based, the header is row 1) or particle,
 /// and what is wrong.
 #[derive(Debug, thiserror::Error)]
@@ -55,16 +64,16 @@ fn refuse(path: &Path, at: Option<String>, reason: impl Into<String>) -> Packing
 }
 
 /// Reads the packing named by the scene's `fill.file` and checks it against the scene.
-pub fn read_packing(scene: &Scene, path: &Path) -> Result<Vec<PackedParticle>, PackingError> {
+pub fn read_packing(scene: &Scene, path: &Path) -> Result<Packing, PackingError> {
     let ext = path
         .extension()
         .and_then(|e| e.to_str())
         .unwrap_or("")
         .to_ascii_lowercase();
-    let (particles, rows) = match ext.as_str() {
-        "csv" => read_csv(scene, path)?,
+    let (particles, rows, walls) = match ext.as_str() {
+        "csv" => with_no_walls(read_csv(scene, path)?),
         "json" | "msgpack" => read_state(scene, path)?,
-        "vtp" => read_vtp(scene, path)?,
+        "vtp" => with_no_walls(read_vtp(scene, path)?),
         other => {
             return Err(refuse(
                 path,
@@ -73,8 +82,17 @@ pub fn read_packing(scene: &Scene, path: &Path) -> Result<Vec<PackedParticle>, P
             ))
         }
     };
-    check_packing(scene, path, &particles, rows)?;
-    Ok(particles)
+    let wall_centres = walls
+        .clone()
+        .unwrap_or_else(|| super::fill::wall_centres(scene));
+    check_packing(scene, path, &particles, rows, &wall_centres)?;
+    Ok(Packing { particles, walls })
+}
+
+type Read = (Vec<PackedParticle>, Rows, Option<Vec<DVec3>>);
+
+fn with_no_walls((particles, rows): (Vec<PackedParticle>, Rows)) -> Read {
+    (particles, rows, None)
 }
 
 /// How each particle is named in messages: a CSV row, or a particle index.
@@ -283,10 +301,11 @@ fn check_radius(
     Ok(())
 }
 
-fn read_state(scene: &Scene, path: &Path) -> Result<(Vec<PackedParticle>, Rows), PackingError> {
+fn read_state(scene: &Scene, path: &Path) -> Result<Read, PackingError> {
     let file =
         crate::run::read_state_file(path, None).map_err(|e| refuse(path, None, e.to_string()))?;
     let p = &file.state.particles;
+    let walls = recorded_walls(scene, path, p)?;
     let mut out = Vec::with_capacity(p.n_free);
     for i in 0..p.n_free {
         let at = || Some(format!("particle {i}"));
@@ -308,7 +327,47 @@ fn read_state(scene: &Scene, path: &Path) -> Result<(Vec<PackedParticle>, Rows),
             temperature: p.temperature.get(i).copied(),
         });
     }
-    Ok((out, Rows::Index))
+    Ok((out, Rows::Index, walls))
+}
+
+/// The wall particles of a state whose drum turned, where they are the scene's own lattice (the
+/// same drum) turned about its axis: a circle looks the same at any angle, so the new run
+/// starts with its walls at the recorded pose. A turned square or ellipse would start turned,
+/// which the scene's outline does not follow: refused with how to get a packing it takes.
+fn recorded_walls(
+    scene: &Scene,
+    path: &Path,
+    p: &crate::state::Particles,
+) -> Result<Option<Vec<DVec3>>, PackingError> {
+    let reference = super::fill::wall_centres(scene);
+    // The GPU frames positions in f32 offsets: a state's walls sit within ~1e-9 m of the
+    // lattice; a thousandth of the wall radius tells "the same" from "moved".
+    let tolerance = 1e-3 * scene.max_radius();
+    let near = |a: &DVec3, b: &DVec3| (*a - *b).length() <= tolerance;
+    let same_lattice = p.wall_reference.len() == reference.len()
+        && p.wall_reference
+            .iter()
+            .zip(&reference)
+            .all(|(a, b)| near(a, b));
+    let walls = &p.position[p.n_free..];
+    let turned = walls
+        .iter()
+        .zip(&p.wall_reference)
+        .any(|(a, b)| !near(a, b));
+    if !(same_lattice && turned) {
+        return Ok(None);
+    }
+    match scene.container {
+        crate::scene::Container::Tumbler {
+            shape: crate::scene::Shape::Circle,
+            ..
+        } => Ok(Some(walls.to_vec())),
+        _ => Err(refuse(
+            path,
+            None,
+            "a state of a drum that turned: a square or elliptical drum's walls would start turned away from its outline; continue the run with --resume, or export the bed with kiln export --csv from a state at a whole turn",
+        )),
+    }
 }
 
 fn read_vtp(scene: &Scene, path: &Path) -> Result<(Vec<PackedParticle>, Rows), PackingError> {
@@ -401,6 +460,7 @@ fn check_packing(
     path: &Path,
     particles: &[PackedParticle],
     rows: Rows,
+    walls: &[DVec3],
 ) -> Result<(), PackingError> {
     if particles.is_empty() {
         return Err(refuse(path, None, "holds no particles"));
@@ -423,7 +483,6 @@ fn check_packing(
         }
     }
     let radius = |p: &PackedParticle| scene.species[p.species as usize].radius;
-    let walls = super::fill::wall_centres(scene);
     for (k, p) in particles.iter().enumerate() {
         let at = || Some(rows.name(k));
         let finite = p.position.is_finite()
