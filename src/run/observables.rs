@@ -57,7 +57,41 @@ pub struct Observables {
     pub bond_ratio_1: Option<f64>,
     pub bond_ratio_2: Option<f64>,
     pub predicted_state: Option<String>,
+    /// The unit of every number above, by key ("1" for a pure number), so that a reader need
+    /// not know the suffixes (the keys stay as they are for the readers that do).
+    #[serde(default)]
+    pub units: std::collections::BTreeMap<String, String>,
 }
+
+/// The units of `summary.json`'s numbers (the companion block's keys share the top level's).
+pub const UNITS: [(&str, &str); 26] = [
+    ("steps", "1"),
+    ("simulated_s", "s"),
+    ("wall_s", "s"),
+    ("run_wall_s", "s"),
+    ("particles", "1"),
+    ("particle_steps_per_s", "1/s"),
+    ("revolutions", "1"),
+    ("h_t", "W/(m2 K)"),
+    ("h_t_r_squared", "1"),
+    ("wall_conductance", "W/(m2 K)"),
+    ("final_mean_temperature", "K"),
+    ("peclet", "1"),
+    ("nusselt", "1"),
+    ("k_mix", "1/s"),
+    ("intensity_of_segregation", "1"),
+    ("asymptotic_is", "1"),
+    ("wall_contact_mean_s", "s"),
+    ("wall_contact_median_s", "s"),
+    ("dynamic_angle_deg", "degree"),
+    ("dynamic_angle_sd_deg", "degree"),
+    ("static_angle_deg", "degree"),
+    ("heap_face_deg", "degree"),
+    ("discharged", "fraction of the hopper's mass"),
+    ("flow_stopped_s", "s"),
+    ("bond_ratio_1", "1"),
+    ("bond_ratio_2", "1"),
+];
 
 /// The heat numbers of one temperature field (in `summary.json` as keys of the enclosing
 /// object).
@@ -151,6 +185,10 @@ impl Observables {
                     "segregated".to_owned()
                 }
             }),
+            units: UNITS
+                .iter()
+                .map(|(k, u)| (k.to_string(), u.to_string()))
+                .collect(),
         }
     }
 
@@ -199,5 +237,20 @@ mod tests {
             );
         }
         assert_eq!(serde_json::from_str::<Observables>(&text).unwrap(), read);
+        // Every number has its unit, and every unit its number.
+        let units: Vec<&str> = UNITS.iter().map(|(k, _)| *k).collect();
+        for (key, _) in value.as_object().unwrap() {
+            let text_only = ["scene", "complete", "predicted_state", "companion", "units"];
+            assert!(
+                text_only.contains(&key.as_str()) || units.contains(&key.as_str()),
+                "{key} has no unit in UNITS"
+            );
+        }
+        for key in units {
+            assert!(
+                value.get(key).is_some(),
+                "UNITS names {key}, summary.json has none"
+            );
+        }
     }
 }

@@ -101,7 +101,7 @@ pub fn collect(dir: &Path, observable: Option<&str>) -> Result<Collected, String
         let summary = std::fs::read_to_string(&path)
             .ok()
             .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
-            .and_then(|j| j.as_object().cloned());
+            .and_then(|j| j.as_object().map(flat_columns));
         rows.push((v, summary));
     }
     let columns: Vec<String> = rows
@@ -345,4 +345,26 @@ fn map_png(
     }
     text::draw_text(&mut img, 8, 10, 2, [0, 0, 0], &title);
     img.save(path)
+}
+
+/// A summary's numbers as CSV columns: a nested block (the companion field's) as
+/// `companion.<key>`, the units table left out (it is the same for every row).
+fn flat_columns(
+    summary: &serde_json::Map<String, serde_json::Value>,
+) -> serde_json::Map<String, serde_json::Value> {
+    let mut out = serde_json::Map::new();
+    for (key, value) in summary {
+        match value {
+            _ if key == "units" => {}
+            serde_json::Value::Object(inner) => {
+                for (k, v) in inner {
+                    out.insert(format!("{key}.{k}"), v.clone());
+                }
+            }
+            v => {
+                out.insert(key.clone(), v.clone());
+            }
+        }
+    }
+    out
 }
