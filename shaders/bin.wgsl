@@ -20,7 +20,7 @@ fn bin_count(@builtin(global_invocation_id) gid: vec3<u32>) {
 
 // One workgroup: each thread sums a contiguous chunk of cells, the chunk sums are scanned in
 // shared memory (grid.wgsl), then each thread writes its chunk's exclusive prefix.
-@compute @workgroup_size(256)
+@compute @workgroup_size(SCAN_THREADS)
 fn bin_scan(@builtin(local_invocation_id) lid: vec3<u32>) {
     let t = lid.x;
     let n = params.n_cells;

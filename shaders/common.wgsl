@@ -90,8 +90,7 @@ struct Reduced {
 // open after the last step (its history and effect entries not zero), so that contact_forces
 // skips the many listed pairs that are apart without loading their history. The bit changes
 // only when a contact forms or ends; a rebuild carries it with the history. Mirrored by
-// `PAIR_OPEN` in src/gpu/state.rs.
-const PAIR_OPEN: u32 = 0x80000000u;
+// `PAIR_OPEN` in src/gpu/state.rs, emitted into the prelude.
 
 fn partner_id(word: u32) -> u32 {
     return word & ~PAIR_OPEN;
@@ -117,8 +116,7 @@ fn minimum_image(d: vec3<f32>) -> vec3<f32> {
 // step adds v dt to the offset, so it is resolved to the f32 spacing of the voxel (a 256th of
 // the cell), not of the absolute coordinate; a carry moves whole voxels (exact: Sterbenz).
 // Along a periodic axis the voxel index wraps and the period is grid_dims.z * cell_size.z.
-const POSITION_SUBCELLS: i32 = 256;
-const POSITION_SUBCELL_BITS: u32 = 8u;
+// POSITION_SUBCELLS and POSITION_SUBCELL_BITS come from the prelude (src/gpu/state.rs).
 
 // Voxel edges [m] (a power-of-two fraction of the cell size: exact).
 fn voxel_size() -> vec3<f32> {

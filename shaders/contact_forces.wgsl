@@ -22,8 +22,8 @@ fn clear_contact(p: u32, j: u32, hb: vec4<u32>) {
     if (MODEL_HEAT && j >= params.n_free) {
         // Wall contact durations, in steps, binned by powers of two, per replica (the wall's).
         let replica = u32(wall_ref[j - params.n_free].w);
-        let bin = min(firstLeadingBit(max(history_age(hb), 1u)), 31u);
-        atomicAdd(&contact_times[32u * replica + bin], 1u);
+        let bin = min(firstLeadingBit(max(history_age(hb), 1u)), CONTACT_TIME_BINS - 1u);
+        atomicAdd(&contact_times[CONTACT_TIME_BINS * replica + bin], 1u);
     }
     store_history(p, PackedHistory(vec4<f32>(0.0), vec4<u32>(0u), vec2<f32>(0.0)));
 }

@@ -16,8 +16,7 @@ fn cell_index(c: vec3<i32>) -> u32 {
 // The scans of a rebuild (bin_scan, scan_neighbors) run as one workgroup of SCAN_THREADS:
 // each thread sums a contiguous chunk, and the chunk sums (two counts at once) are scanned
 // here in shared memory. Returns the inclusive prefix of thread t's chunk sums.
-const SCAN_THREADS: u32 = 256u;
-var<workgroup> scan_partial: array<vec2<u32>, 256>;
+var<workgroup> scan_partial: array<vec2<u32>, SCAN_THREADS>;
 
 fn scan_chunk_sums(t: u32, sum: vec2<u32>) -> vec2<u32> {
     scan_partial[t] = sum;

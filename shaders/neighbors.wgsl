@@ -110,7 +110,7 @@ fn count_neighbors(@builtin(global_invocation_id) gid: vec3<u32>) {
 // One workgroup: exclusive prefix sums of the owned and the lower counts into pair_start_new
 // and ref_start (each thread a contiguous chunk; chunk sums scanned in shared memory,
 // grid.wgsl), and their totals into flags[2] and flags[3], which the host reads to make room.
-@compute @workgroup_size(256)
+@compute @workgroup_size(SCAN_THREADS)
 fn scan_neighbors(@builtin(local_invocation_id) lid: vec3<u32>) {
     let t = lid.x;
     let n = params.n_free;

@@ -92,7 +92,7 @@ fn clear_plane_contact(slot: u32, hb: vec4<u32>) {
         return;
     }
     if (MODEL_HEAT) {
-        atomicAdd(&contact_times[min(firstLeadingBit(max(history_age(hb), 1u)), 31u)], 1u);
+        atomicAdd(&contact_times[min(firstLeadingBit(max(history_age(hb), 1u)), CONTACT_TIME_BINS - 1u)], 1u);
     }
     store_plane_history(slot, PackedHistory(vec4<f32>(0.0), vec4<u32>(0u), vec2<f32>(0.0)));
 }

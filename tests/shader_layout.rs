@@ -232,3 +232,49 @@ fn render_shader_validates_and_mirrors() {
         }
     );
 }
+
+/// The constants Rust and WGSL share are written once, in Rust, and emitted into the prelude:
+/// no shader defines one again or spells its value as a literal.
+#[test]
+fn shared_constants_are_spelled_only_in_rust() {
+    let mut files = Vec::new();
+    for dir in ["shaders", "shaders/laws", "tests/shaders"] {
+        for entry in std::fs::read_dir(dir).unwrap() {
+            let path = entry.unwrap().path();
+            if path.extension().is_some_and(|e| e == "wgsl") {
+                files.push((path.clone(), std::fs::read_to_string(&path).unwrap()));
+            }
+        }
+    }
+    assert!(files.len() >= 15, "found {} shaders", files.len());
+    let shared = kiln::gpu::kernels::shared_constants();
+    for (path, text) in &files {
+        for (name, _, value) in &shared {
+            assert!(
+                !text.contains(&format!("const {name}")),
+                "{} defines {name}, which the prelude emits from Rust",
+                path.display()
+            );
+            // Values distinctive enough to search for (small integers are everywhere).
+            let distinctive = value.len() > 4 && !value.starts_with("0.");
+            assert!(
+                !distinctive || !text.contains(value.as_str()),
+                "{} spells {name}'s value {value} as a literal",
+                path.display()
+            );
+        }
+        for literal in [
+            "0x80000000u",
+            "0x0fffffffu",
+            "@workgroup_size(256)",
+            ", 31u)",
+            "32u * replica",
+        ] {
+            assert!(
+                !text.contains(literal),
+                "{} spells {literal}",
+                path.display()
+            );
+        }
+    }
+}

@@ -2,9 +2,7 @@
 // Mirror of src/laws/adhesion.rs: same names, same order. See its header for the two readings
 // of the reference text (JKR's central pressure in eq. 2.18, F_1 in eq. 2.19).
 
-const JKR_ITERATIONS: u32 = 12u;
-const JKR_TOLERANCE: f32 = 1e-6;
-const YIELD_ITERATIONS: u32 = 24u;
+// JKR_ITERATIONS, JKR_TOLERANCE and YIELD_ITERATIONS come from the prelude (src/laws/adhesion.rs).
 
 fn pull_off_force(surface_energy: f32, r_star: f32) -> f32 {
     return 3.0 * PI * surface_energy * r_star;

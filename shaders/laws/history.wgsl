@@ -2,12 +2,7 @@
 // Mirror of src/laws/history.rs: same names, same order; see its header for the layout.
 // `tests/history_packing.rs` checks that both pack and unpack alike.
 
-const AGE_SHIFT: u32 = 4u;         // b.y: the age [steps] above the four flag bits
-const AGE_LIMIT: u32 = 0x0fffffffu; // largest age b.y holds
-const FLAG_INCREASING: u32 = 1u;   // b.y bit: the tangential force was last increasing
-const FLAG_PEELED: u32 = 2u;       // b.y bit: peeling has completed (eq. 2.25)
-const FLAG_OWNER_FACE_B: u32 = 4u;   // b.y bit: the owner touches with its face B (Janus)
-const FLAG_PARTNER_FACE_B: u32 = 8u; // b.y bit: the partner touches with its face B
+// AGE_SHIFT, AGE_LIMIT and the FLAG_* bits of b.y come from the prelude (src/laws/history.rs).
 
 struct ContactHistory {
     normal: NormalHistory,        // largest overlap; adhesive radii and plastic state

@@ -500,7 +500,50 @@ fn mirror_bindings(spec: &KernelSpec) -> Vec<(Mirror, MirrorAccess, u32)> {
 }
 
 /// The generated prelude: workgroup size and the `MODEL_*` switches.
+/// The constants Rust and WGSL share, written once here (from their Rust homes) and emitted
+/// into every kernel's prelude: (name, WGSL type, value). No shader defines or spells them
+/// (`shared_constants_are_spelled_only_in_rust`).
+pub fn shared_constants() -> Vec<(&'static str, &'static str, String)> {
+    use crate::laws::adhesion::{JKR_ITERATIONS, JKR_TOLERANCE, YIELD_ITERATIONS};
+    use crate::laws::history::{
+        AGE_LIMIT, AGE_SHIFT, FLAG_INCREASING, FLAG_OWNER_FACE_B, FLAG_PARTNER_FACE_B, FLAG_PEELED,
+    };
+    let subcells = super::state::POSITION_SUBCELLS as u32;
+    let u = |v: u32| format!("{v}u");
+    vec![
+        ("PAIR_OPEN", "u32", u(super::state::PAIR_OPEN)),
+        ("POSITION_SUBCELLS", "i32", subcells.to_string()),
+        ("POSITION_SUBCELL_BITS", "u32", u(subcells.trailing_zeros())),
+        ("AGE_SHIFT", "u32", u(AGE_SHIFT)),
+        ("AGE_LIMIT", "u32", u(AGE_LIMIT)),
+        ("FLAG_INCREASING", "u32", u(FLAG_INCREASING)),
+        ("FLAG_PEELED", "u32", u(FLAG_PEELED)),
+        ("FLAG_OWNER_FACE_B", "u32", u(FLAG_OWNER_FACE_B)),
+        ("FLAG_PARTNER_FACE_B", "u32", u(FLAG_PARTNER_FACE_B)),
+        ("JKR_ITERATIONS", "u32", u(JKR_ITERATIONS)),
+        ("JKR_TOLERANCE", "f32", format!("{JKR_TOLERANCE:e}")),
+        ("YIELD_ITERATIONS", "u32", u(YIELD_ITERATIONS)),
+        (
+            "CONTACT_TIME_BINS",
+            "u32",
+            u(super::buffers::CONTACT_TIME_BINS as u32),
+        ),
+        ("SCAN_THREADS", "u32", u(SCAN_THREADS)),
+    ]
+}
+
+/// Threads of the one workgroup that runs a rebuild's scans (bin_scan, scan_neighbors).
+pub const SCAN_THREADS: u32 = 256;
+
 fn prelude(entry: &str, c: KernelConstants) -> String {
+    let shared: String = shared_constants()
+        .iter()
+        .map(|(name, ty, value)| format!("const {name}: {ty} = {value};\n"))
+        .collect();
+    shared_prelude(entry, c) + &shared
+}
+
+fn shared_prelude(entry: &str, c: KernelConstants) -> String {
     format!(
         "// Generated prelude for `{entry}`.\n\
          const WORKGROUP_SIZE: u32 = {WORKGROUP_SIZE}u;\n\
