@@ -196,12 +196,12 @@ pub fn run(args: RunArgs) -> Result<ExitCode, Box<dyn std::error::Error>> {
     }
     if let Some(r) = &s.repose {
         println!(
-            "repose:     dynamic angle {:.1} deg (sd {:.1} deg over {} samples, t = {} to {} s) -> {}",
+            "repose:     dynamic angle {:.1} deg (sd {:.1} deg over {} samples, t = {:.3} to {:.3} s) -> {}",
             r.mean_deg,
             r.std_deg,
             r.samples,
-            seconds(r.window.0),
-            seconds(r.window.1),
+            r.window.0,
+            r.window.1,
             r.path.display()
         );
         if let Some(p) = &r.snapshot {

@@ -523,6 +523,62 @@ pub(super) fn pair_mixing_csv(
     std::fs::write(path, out).map_err(io_err(path))
 }
 
+/// `mixing_indices.png`: the three measures of the same samples side by side — IS (eq. 2.43)
+/// and Lacey's index on 0..1 (0 segregated, 1 random for Lacey; the reverse for IS), Poole's
+/// (σ over the random mixture's σ: 1 when random) on its own axis.
+fn indices_plot(
+    scene: &Scene,
+    rows: &[(f64, crate::analysis::mixing::Mixing)],
+    path: &Path,
+) -> Result<(), RunError> {
+    let of = |f: fn(&crate::analysis::mixing::Mixing) -> f64| -> Vec<(f64, f64)> {
+        rows.iter().map(|(t, m)| (*t, f(m))).collect()
+    };
+    let (is, lacey, poole) = (
+        of(|m| m.intensity_of_segregation),
+        of(|m| m.lacey),
+        of(|m| m.poole),
+    );
+    let poole_path = path.with_file_name("mixing_poole.png");
+    let plotted = line_plot(
+        path,
+        &format!("{}: IS and Lacey's index", scene.name),
+        "time [s]",
+        "index",
+        &[
+            Series {
+                name: "IS (eq. 2.43): 0 mixed",
+                points: &is,
+                markers: false,
+            },
+            Series {
+                name: "Lacey: 1 random",
+                points: &lacey,
+                markers: false,
+            },
+        ],
+    )
+    .map_err(|e| (path, e))
+    .and_then(|()| {
+        line_plot(
+            &poole_path,
+            &format!("{}: Poole's index", scene.name),
+            "time [s]",
+            "Poole (1 random)",
+            &[Series {
+                name: "Poole",
+                points: &poole,
+                markers: false,
+            }],
+        )
+        .map_err(|e| (poole_path.as_path(), e))
+    });
+    plotted.map_err(|(path, e)| RunError::Io {
+        path: path.to_owned(),
+        source: std::io::Error::other(e),
+    })
+}
+
 /// Fits the mixing rate, writes mixing.csv and mixing.png, and forms Pe and Nu when heated.
 pub(super) fn mixing_summary(
     scene: &Scene,
@@ -553,6 +609,7 @@ pub(super) fn mixing_summary(
         ));
     }
     std::fs::write(path, out).map_err(io_err(path))?;
+    indices_plot(scene, rows, &path.with_file_name("mixing_indices.png"))?;
     let settle = scene.time.settle_steps as f64 * scene.time.dt;
     let series: Vec<(f64, f64)> = rows
         .iter()

@@ -493,11 +493,11 @@ impl<'c> SceneRun<'c> {
             }
             if let (Some(r), Some(fit)) = (repose.as_mut(), &drum_fit) {
                 let label = format!(
-                    "surface {:.1} deg; mean {:.1} deg over t = {} to {} s",
+                    "surface {:.1} deg; mean {:.1} deg over t = {:.3} to {:.3} s",
                     fit.angle_deg.abs(),
                     r.mean_deg,
-                    super::seconds(r.window.0),
-                    super::seconds(r.window.1)
+                    r.window.0,
+                    r.window.1
                 );
                 r.snapshot = Some(draw(fit, label, "surface")?);
             }
