@@ -10,14 +10,7 @@ use crate::state::Particles;
 /// Neighbour-list skin as a fraction of the largest diameter (LIGGGHTS/LAMMPS drums use d/4).
 pub const SKIN_FRACTION: f64 = 0.25;
 
-/// The cell grid for neighbour search. It also frames the GPU's positions (voxel + offset),
-/// so a run keeps the grid it started with: state files carry it, and a resumed run reuses it.
-#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct Grid {
-    pub origin: DVec3,
-    pub cell_size: DVec3,
-    pub dims: [u32; 3],
-}
+pub use crate::state::Grid;
 
 /// Derived constants of a run.
 #[derive(Clone, Debug)]

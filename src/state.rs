@@ -278,7 +278,7 @@ pub struct SimState {
     /// The neighbour grid the run started with (it frames the GPU's positions); `None` for a
     /// state that has not run yet.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub grid: Option<crate::model::Grid>,
+    pub grid: Option<Grid>,
 }
 
 impl SimState {
@@ -333,4 +333,13 @@ impl SimState {
         }
         Ok(())
     }
+}
+
+/// The cell grid for neighbour search. It also frames the GPU's positions (voxel + offset),
+/// so a run keeps the grid it started with: state files carry it, and a resumed run reuses it.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Grid {
+    pub origin: DVec3,
+    pub cell_size: DVec3,
+    pub dims: [u32; 3],
 }

@@ -13,30 +13,7 @@
 
 use crate::state::Particles;
 
-/// The scale of scrutiny: the sampling cells and which of them count.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct SampleScale {
-    /// Edge of the square sampling cells over the x–y cross-section [m] (all depths together).
-    pub cell: f64,
-    /// Cells holding fewer of the pair's particles are not sampled (a concentration of one or
-    /// two particles is noise, not mixing).
-    pub min_particles: usize,
-}
-
-/// Default scale of scrutiny: cells of 4 largest-particle diameters.
-pub const CELL_DIAMETERS: f64 = 4.0;
-/// Default least particles per sampled cell.
-pub const MIN_PER_CELL: usize = 5;
-
-impl SampleScale {
-    /// Cells of `diameters` particle diameters `d`.
-    pub fn of_diameters(diameters: f64, d: f64, min_particles: usize) -> Self {
-        SampleScale {
-            cell: diameters * d,
-            min_particles,
-        }
-    }
-}
+pub use crate::scene::output::{SampleScale, CELL_DIAMETERS, MIN_PER_CELL};
 
 /// Mixing of one species of a pair at one instant.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]

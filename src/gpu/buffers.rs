@@ -142,3 +142,16 @@ impl Index<Buffer> for GpuBuffers {
         &self.buffers[b as usize]
     }
 }
+
+/// Longest batch: steps recorded into one submission and read back once (the wall-clock
+/// buffer holds one entry a step of a batch).
+pub const MAX_BATCH: u64 = 256;
+
+/// The top bit of a pair's partner word (`pair_partner`): the pair's contact was open after the
+/// last step (mirror of `PAIR_OPEN` in common.wgsl). The partner's id is the word without it.
+pub const PAIR_OPEN: u32 = 1 << 31;
+
+/// The partner's id in a partner word.
+pub fn partner_id(word: u32) -> u32 {
+    word & !PAIR_OPEN
+}

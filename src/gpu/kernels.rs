@@ -508,10 +508,10 @@ pub fn shared_constants() -> Vec<(&'static str, &'static str, String)> {
     use crate::laws::history::{
         AGE_LIMIT, AGE_SHIFT, FLAG_INCREASING, FLAG_OWNER_FACE_B, FLAG_PARTNER_FACE_B, FLAG_PEELED,
     };
-    let subcells = super::state::POSITION_SUBCELLS as u32;
+    let subcells = super::frame::POSITION_SUBCELLS as u32;
     let u = |v: u32| format!("{v}u");
     vec![
-        ("PAIR_OPEN", "u32", u(super::state::PAIR_OPEN)),
+        ("PAIR_OPEN", "u32", u(super::buffers::PAIR_OPEN)),
         ("POSITION_SUBCELLS", "i32", subcells.to_string()),
         ("POSITION_SUBCELL_BITS", "u32", u(subcells.trailing_zeros())),
         ("AGE_SHIFT", "u32", u(AGE_SHIFT)),

@@ -100,7 +100,7 @@ impl Buffer {
             Buffer::Pairs => pair_stride * l.n_faces * l.n_faces,
             Buffer::BodyFaces => 4 * l.n_faces,
             Buffer::Replicas => 16 * l.n_replicas,
-            Buffer::WallClock => 16 * crate::gpu::simulation::MAX_BATCH * l.n_replicas,
+            Buffer::WallClock => 16 * super::buffers::MAX_BATCH * l.n_replicas,
             Buffer::Planes => plane_stride * l.n_planes,
             Buffer::PlanePairs => pair_stride * l.n_faces * l.n_planes,
             Buffer::PlaneHistA | Buffer::PlaneHistB => 16 * plane_slots,

@@ -8,6 +8,7 @@
 pub mod buffers;
 pub mod context;
 pub mod cost;
+pub mod frame;
 pub mod kernels;
 pub mod memory;
 pub mod mirrors;

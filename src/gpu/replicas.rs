@@ -98,7 +98,7 @@ impl ReplicaLayout {
     /// `replica_shift` in common.wgsl).
     pub fn replica_shift(&self, r: usize) -> IVec3 {
         let cells = r as i32 * self.cells_x as i32;
-        IVec3::new(cells * super::state::POSITION_SUBCELLS as i32, 0, 0)
+        IVec3::new(cells * super::frame::POSITION_SUBCELLS as i32, 0, 0)
     }
 
     /// Particle `k` of replica r (its own scene's numbering) in the joint state.

@@ -3,15 +3,17 @@
 
 use glam::{DQuat, DVec3, IVec3, IVec4, Vec2, Vec4};
 
+use super::buffers::MAX_BATCH;
+pub use super::buffers::{partner_id, PAIR_OPEN};
 use super::buffers::{Buffer, GpuBuffers, CONTACT_TIME_BINS};
 use super::context::{GpuContext, GpuError};
+pub use super::frame::{PositionFrame, POSITION_SUBCELLS};
 use super::mirrors::ParticleMirrors;
 use super::params::{
     storage_bytes, uniform_bytes, PairParams, Plane as GpuPlane, Reduced, StepParams,
 };
 use super::readback::read_buffer;
 use super::replicas::ReplicaLayout;
-use super::simulation::MAX_BATCH;
 use crate::laws::history::{
     history_age, history_is_open, pack_history, unpack_history, PackedHistory,
 };
@@ -73,48 +75,6 @@ pub struct GpuState {
     pub replicas: ReplicaLayout,
     /// Texture copies of `pos` and `pos_cell` for the partners' reads (`mirrors.rs`).
     pub mirrors: ParticleMirrors,
-}
-
-/// Position voxels per grid cell edge (`POSITION_SUBCELLS` in `common.wgsl`).
-pub const POSITION_SUBCELLS: f64 = 256.0;
-
-/// The frame of the GPU's positions: x = origin + voxel ⊙ voxel_size + offset (`common.wgsl`),
-/// origin and voxel size f32 values, so that composing a position in f64 is exact.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct PositionFrame {
-    pub origin: DVec3,
-    pub voxel_size: DVec3,
-}
-
-impl PositionFrame {
-    /// The frame of a grid: its origin, and voxels of a 256th of its cells.
-    pub fn of_grid(grid: &crate::model::Grid) -> Self {
-        PositionFrame {
-            origin: grid.origin,
-            voxel_size: grid.cell_size / POSITION_SUBCELLS,
-        }
-    }
-
-    /// The voxel of x and its offset within it (in [0, voxel size), f64 to round once).
-    pub fn split(&self, x: DVec3) -> (IVec3, DVec3) {
-        let relative = x - self.origin;
-        let voxel = (relative / self.voxel_size).floor();
-        (voxel.as_ivec3(), relative - voxel * self.voxel_size)
-    }
-
-    /// The position of a voxel and an offset.
-    pub fn compose(&self, voxel: IVec3, offset: glam::Vec3) -> DVec3 {
-        self.origin + voxel.as_dvec3() * self.voxel_size + offset.as_dvec3()
-    }
-}
-
-/// The top bit of a pair's partner word (`pair_partner`): the pair's contact was open after the
-/// last step (mirror of `PAIR_OPEN` in common.wgsl). The partner's id is the word without it.
-pub const PAIR_OPEN: u32 = 1 << 31;
-
-/// The partner's id in a partner word.
-pub fn partner_id(word: u32) -> u32 {
-    word & !PAIR_OPEN
 }
 
 fn bytes<T: bytemuck::Pod>(items: &[T]) -> Vec<u8> {

@@ -34,6 +34,7 @@ mod run_time;
 mod session;
 mod state_file;
 mod stats_log;
+mod view;
 mod vtk_series;
 
 pub use atomic_file::CRASH_BEFORE_RENAME;
@@ -52,11 +53,11 @@ pub use report::{
     HopperSummary, MixingSummary, ReposeSummary, FLOW_STOPPED, FLOW_WINDOW,
 };
 pub use run_time::WALL_TIME_FILE;
-pub use session::RunView;
 use session::{ReplicaStates, ReplicaView, SceneRun};
 pub use state_file::{
     check_belongs, read_state_file, write_state_file, StateFile, MSGPACK_MAGIC, STATE_FORMAT,
 };
+pub use view::RunView;
 
 /// Why a run stopped early.
 #[derive(Debug, thiserror::Error)]

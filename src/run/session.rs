@@ -8,6 +8,7 @@
 use std::cell::RefCell;
 use std::path::PathBuf;
 
+use super::view::RunView;
 use super::{
     checkpoint, checkpoint_path, io_err, latest_state, progress::Position, read_state_file, report,
     run_time, stats_log, vtk_series, write_state_file, Observables, Resume, RunError, RunOptions,
@@ -18,20 +19,6 @@ use crate::scene::{Container, Scene};
 use crate::setup::initial_particles;
 use crate::state::SimState;
 use crate::stats::Stats;
-
-/// What a run reads of the simulation that advances it.
-pub trait RunView {
-    /// Steps taken.
-    fn step(&self) -> u64;
-    /// The statistics row of the current step.
-    fn stats(&self) -> Stats;
-    /// The scene's state at the current step.
-    fn read_state(&self) -> Result<SimState, StepError>;
-    /// The wall-contact histogram since the simulation was built.
-    fn wall_contact_durations(&self) -> Result<Vec<u32>, StepError>;
-    /// Neighbour-list counters (shared by all replicas of a state).
-    fn counters(&self) -> ListCounters;
-}
 
 /// Every replica's state at one step, downloaded once for all the reads of a stop and all
 /// replicas.

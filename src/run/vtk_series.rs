@@ -4,7 +4,7 @@
 //! steps, each series indexed by its `.pvd`, rewritten after every frame so that a stopped run
 //! leaves collections that open (listing the frames the output folder holds).
 
-use super::session::RunView;
+use super::view::RunView;
 use super::{RunError, RunRecord};
 use crate::scene::Scene;
 use crate::vtk::{write_collection, write_contacts, write_particles, write_planes, Part};

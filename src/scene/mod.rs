@@ -212,6 +212,32 @@ impl Plane {
 }
 
 impl Container {
+    /// Whether `p` (container frame) lies inside the cross-section with `margin` to spare.
+    pub fn contains(&self, p: glam::DVec3, margin: f64) -> bool {
+        match *self {
+            Container::Tumbler {
+                shape, diameter, ..
+            } => {
+                let h = diameter / 2.0 - margin;
+                match shape {
+                    Shape::Circle => p.x * p.x + p.y * p.y <= h * h,
+                    Shape::Square => p.x.abs() <= h && p.y.abs() <= h,
+                    Shape::Ellipse { aspect } => {
+                        let b = aspect * diameter / 2.0 - margin;
+                        (p.x / h).powi(2) + (p.y / b).powi(2) <= 1.0
+                    }
+                }
+            }
+            Container::Box { width, height, .. } => {
+                p.x.abs() <= width / 2.0 - margin && p.y >= margin && p.y <= height - margin
+            }
+            Container::Hopper { width, height, .. } => {
+                p.x >= margin && p.x <= width - margin && p.y >= margin && p.y <= height - margin
+            }
+            Container::Collision { .. } => true,
+        }
+    }
+
     /// Length of the periodic z axis [m]; `None` where z is not periodic.
     pub fn periodic_length(&self) -> Option<f64> {
         match *self {
@@ -309,7 +335,7 @@ pub struct Scene {
     /// When and where checkpoints are written.
     pub checkpoints: output::Checkpoints,
     /// The mixing measures' scale of scrutiny (tumblers with two plain species).
-    pub mixing_scale: crate::analysis::mixing::SampleScale,
+    pub mixing_scale: output::SampleScale,
     /// The scenario text this scene was built from (state files carry it, so that a state can
     /// be rendered or inspected without the original file).
     pub source: String,

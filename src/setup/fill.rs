@@ -3,7 +3,7 @@
 
 use glam::{DQuat, DVec3};
 
-use super::walls::{box_wall, tumbler_wall};
+use super::walls::wall_centres;
 use super::SplitMix;
 use crate::scene::{Arrangement, Container, Scene, Shape};
 use crate::state::Particles;
@@ -24,32 +24,6 @@ pub enum FillError {
         percent: f64,
         limit: f64,
     },
-}
-
-/// Whether `p` (container frame) lies inside the cross-section with `margin` to spare.
-pub(super) fn inside(container: &Container, p: DVec3, margin: f64) -> bool {
-    match *container {
-        Container::Tumbler {
-            shape, diameter, ..
-        } => {
-            let h = diameter / 2.0 - margin;
-            match shape {
-                Shape::Circle => p.x * p.x + p.y * p.y <= h * h,
-                Shape::Square => p.x.abs() <= h && p.y.abs() <= h,
-                Shape::Ellipse { aspect } => {
-                    let b = aspect * diameter / 2.0 - margin;
-                    (p.x / h).powi(2) + (p.y / b).powi(2) <= 1.0
-                }
-            }
-        }
-        Container::Box { width, height, .. } => {
-            p.x.abs() <= width / 2.0 - margin && p.y >= margin && p.y <= height - margin
-        }
-        Container::Hopper { width, height, .. } => {
-            p.x >= margin && p.x <= width - margin && p.y >= margin && p.y <= height - margin
-        }
-        Container::Collision { .. } => true,
-    }
 }
 
 /// Volume of the container's interior [m³].
@@ -249,27 +223,6 @@ pub fn initial_particles(scene: &Scene) -> Result<Particles, FillError> {
     Ok(particles)
 }
 
-/// The centres of a container's wall particles (radius: the largest species'), container frame:
-/// tumblers and boxes are walled by particles, hoppers and rigs by planes.
-pub(super) fn wall_centres(scene: &Scene) -> Vec<DVec3> {
-    let r_max = scene.max_radius();
-    match scene.container {
-        Container::Tumbler {
-            shape,
-            diameter,
-            length,
-            ..
-        } => tumbler_wall(shape, diameter, length, r_max),
-        Container::Box {
-            width,
-            height,
-            length,
-            ..
-        } => box_wall(width, height, length, r_max),
-        Container::Hopper { .. } | Container::Collision { .. } => Vec::new(),
-    }
-}
-
 /// The cross-section's bounding box (z = 0) and the periodic length of a container that is
 /// filled.
 fn fill_bounds(container: &Container) -> (DVec3, DVec3, f64) {
@@ -374,7 +327,7 @@ fn random_fill(
                 lo.y + unit(&mut rng) * (hi.y - lo.y),
                 unit(&mut rng) * length,
             );
-            if !inside(container, p, 1.05 * r) {
+            if !container.contains(p, 1.05 * r) {
                 continue;
             }
             // Poured grains start clear of the planar walls too.
@@ -613,7 +566,7 @@ fn lattice_sites(container: &Container, d: f64) -> Vec<DVec3> {
                     && p.x <= hi.x
                     && p.y >= lo.y
                     && p.y <= hi.y
-                    && inside(container, p, 0.55 * d)
+                    && container.contains(p, 0.55 * d)
                 {
                     sites.push(p);
                 }

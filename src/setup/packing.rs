@@ -84,7 +84,7 @@ pub fn read_packing(scene: &Scene, path: &Path) -> Result<Packing, PackingError>
     };
     let wall_centres = walls
         .clone()
-        .unwrap_or_else(|| super::fill::wall_centres(scene));
+        .unwrap_or_else(|| super::walls::wall_centres(scene));
     check_packing(scene, path, &particles, rows, &wall_centres)?;
     Ok(Packing { particles, walls })
 }
@@ -339,7 +339,7 @@ fn recorded_walls(
     path: &Path,
     p: &crate::state::Particles,
 ) -> Result<Option<Vec<DVec3>>, PackingError> {
-    let reference = super::fill::wall_centres(scene);
+    let reference = super::walls::wall_centres(scene);
     // The GPU frames positions in f32 offsets: a state's walls sit within ~1e-9 m of the
     // lattice; a thousandth of the wall radius tells "the same" from "moved".
     let tolerance = 1e-3 * scene.max_radius();
@@ -541,7 +541,7 @@ fn check_packing(
         } else {
             0.0
         };
-        if !super::fill::inside(&scene.container, p.position, margin) {
+        if !scene.container.contains(p.position, margin) {
             return Err(refuse(
                 path,
                 at(),

@@ -3,7 +3,7 @@
 
 use glam::DVec3;
 
-use crate::scene::Shape;
+use crate::scene::{Container, Scene, Shape};
 
 /// Points along a closed outline at arc-length spacing close to `spacing`, with outward unit
 /// normals. `outline(t)` for t in [0, 1) traces the curve.
@@ -105,4 +105,25 @@ pub fn box_wall(width: f64, height: f64, length: f64, wall_radius: f64) -> Vec<D
         }
     }
     out
+}
+
+/// The centres of a container's wall particles (radius: the largest species'), container frame:
+/// tumblers and boxes are walled by particles, hoppers and rigs by planes.
+pub(super) fn wall_centres(scene: &Scene) -> Vec<DVec3> {
+    let r_max = scene.max_radius();
+    match scene.container {
+        Container::Tumbler {
+            shape,
+            diameter,
+            length,
+            ..
+        } => tumbler_wall(shape, diameter, length, r_max),
+        Container::Box {
+            width,
+            height,
+            length,
+            ..
+        } => box_wall(width, height, length, r_max),
+        Container::Hopper { .. } | Container::Collision { .. } => Vec::new(),
+    }
 }

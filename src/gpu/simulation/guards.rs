@@ -139,7 +139,7 @@ impl GpuSimulation<'_> {
         let i = start.partition_point(|&s| s <= pair).saturating_sub(1);
         let j = partner
             .get(pair as usize)
-            .map_or(u32::MAX, |&w| crate::gpu::state::partner_id(w));
+            .map_or(u32::MAX, |&w| crate::gpu::buffers::partner_id(w));
         let packed = state
             .read_histories(ctx, [Buffer::HistA, Buffer::HistB, Buffer::HistC])
             .map(|h| h.get(pair as usize))

@@ -48,8 +48,7 @@ struct Motion {
     max_displacement: f32,
 }
 
-/// Longest batch of steps recorded into one submission.
-pub const MAX_BATCH: u64 = 256;
+pub use super::buffers::MAX_BATCH;
 /// Shortest batch worth running on old lists; below it the lists are rebuilt first.
 const MIN_BATCH: u64 = 8;
 /// Bytes of the reduced statistics in their buffer.

@@ -176,8 +176,8 @@ impl Checker<'_> {
         &self,
         out: &OutputFile,
         d: f64,
-    ) -> Result<crate::analysis::mixing::SampleScale, SceneError> {
-        use crate::analysis::mixing::{SampleScale, CELL_DIAMETERS, MIN_PER_CELL};
+    ) -> Result<crate::scene::output::SampleScale, SceneError> {
+        use crate::scene::output::{SampleScale, CELL_DIAMETERS, MIN_PER_CELL};
         let cells =
             match out.mixing_cell_d {
                 Some(c) if c.is_finite() && c >= 1.0 => c,
