@@ -657,3 +657,13 @@ fn a_set_that_breaks_the_scenario_is_named_not_a_line_of_the_rewritten_text() {
         "{err}"
     );
 }
+
+#[test]
+fn a_value_of_the_wrong_type_in_a_tagged_table_is_named_by_its_key_and_line() {
+    // [container] is a tagged table: the TOML reader reports at its header, without the key.
+    let msg = refused("rpm = 10", "rpm = \"fast\"");
+    assert!(
+        msg.contains("`rpm` = \"fast\"") && msg.contains("line 18") && msg.contains("expected f64"),
+        "{msg}"
+    );
+}

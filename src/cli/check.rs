@@ -8,6 +8,9 @@ pub fn check(
     scenario: &Path,
     set: &[kiln::scene::Override],
 ) -> Result<(), Box<dyn std::error::Error>> {
+    if has_sweep(scenario) {
+        return check_sweep(scenario, set);
+    }
     let scene = load_scene_with(scenario, set)?;
     // Memory first: a scene too large for this machine is refused before anything is built.
     let ctx = kiln::gpu::GpuContext::new().ok();
@@ -128,4 +131,40 @@ fn print_memory(e: &kiln::gpu::memory::MemoryEstimate, ctx: Option<&kiln::gpu::G
         ),
         None => println!("no GPU adapter found: the adapter's limits were not checked"),
     }
+}
+
+/// Whether the scenario file has a `[sweep]` table (an unreadable file is left to the loader).
+fn has_sweep(path: &Path) -> bool {
+    std::fs::read_to_string(path)
+        .ok()
+        .and_then(|t| t.parse::<toml::Table>().ok())
+        .is_some_and(|t| t.contains_key("sweep"))
+}
+
+/// `kiln check` of a sweep: every variant validated and sized (what `kiln sweep` would run),
+/// one line each.
+fn check_sweep(
+    path: &Path,
+    set: &[kiln::scene::Override],
+) -> Result<(), Box<dyn std::error::Error>> {
+    if !set.is_empty() {
+        return Err("--set with a [sweep] scenario: put the key in the sweep's table (or [sweep] base keys) instead".into());
+    }
+    let plan = kiln::sweep::SweepPlan::load(path)?;
+    let scenes = plan.scenes(Path::new("out"))?;
+    println!("{}: a sweep of {} variants", path.display(), scenes.len());
+    for (variant, scene, _) in &scenes {
+        kiln::gpu::memory::check_scene(scene, None)?;
+        let (free, walls) = kiln::setup::planned_counts(scene);
+        let t = &scene.time;
+        println!(
+            "  {}: {} free particles, {walls} wall particles, dt = {:.3e} s, {} steps",
+            variant.name,
+            free.map_or("?".to_owned(), |n| n.to_string()),
+            t.dt,
+            t.total_steps
+        );
+    }
+    println!("run them with: kiln sweep {}", path.display());
+    Ok(())
 }

@@ -135,6 +135,9 @@ fn parse(text: &str, path: &Path, locate_lines: bool) -> Result<Scene, SceneErro
 /// An unknown key inside a tagged table (`[container]`) is reported by the TOML reader at the
 /// table's header; this finds the key's own line, when exactly one line sets it.
 fn locate_unknown_key(text: &str, message: &str) -> Option<String> {
+    if message.contains("invalid type: ") {
+        return locate_wrong_type(text, message);
+    }
     let rest = message.split("unknown field `").nth(1)?;
     let key = &rest[..rest.find('`')?];
     let expected = rest.split_once(", expected ").map(|(_, e)| e.trim());
@@ -154,6 +157,45 @@ fn locate_unknown_key(text: &str, message: &str) -> Option<String> {
         expected
             .map(|e| format!("; expected {e}"))
             .unwrap_or_default()
+    ))
+}
+
+/// A value of the wrong type inside a tagged table (`[container]`) is also reported at the
+/// table's header, without its key: this finds the one line that assigns that value
+/// (`rpm = "fast"` for `invalid type: string "fast", expected f64`) and names its key.
+fn locate_wrong_type(text: &str, message: &str) -> Option<String> {
+    let detail = message
+        .lines()
+        .rev()
+        .find(|l| l.contains("invalid type: "))?
+        .trim();
+    let what = detail.split("invalid type: ").nth(1)?;
+    let (found, expected) = what.split_once(", expected ")?;
+    // The value as the file spells it: `string "fast"`, `floating point `5.5``, `integer `3``.
+    let literal = if let Some(v) = found.strip_prefix("string ") {
+        v.to_owned()
+    } else {
+        found.split('`').nth(1)?.to_owned()
+    };
+    let numeric = literal.parse::<f64>().ok();
+    let lines: Vec<(usize, &str)> = text
+        .lines()
+        .enumerate()
+        .filter_map(|(n, l)| {
+            let l = l.split('#').next().unwrap_or("");
+            let (key, value) = l.split_once('=')?;
+            let value = value.trim();
+            let same =
+                value == literal || numeric.is_some_and(|x| value.parse::<f64>().ok() == Some(x));
+            same.then(|| (n + 1, key.trim()))
+        })
+        .collect();
+    let [(line, key)] = lines[..] else {
+        return None;
+    };
+    Some(format!(
+        "line {line}: `{key}` = {literal}: expected {}",
+        expected.trim()
     ))
 }
 
