@@ -329,3 +329,86 @@ fn a_messagepack_state_resumes_bit_for_bit_and_converts_to_json_and_back() {
     assert_eq!(code, Some(1), "{err}");
     assert!(err.contains("checksum mismatch"), "{err}");
 }
+
+#[test]
+fn a_restart_from_a_state_runs_the_changed_scenario_afresh_and_says_what_changed() {
+    let dir = tempfile::tempdir().unwrap();
+    let scenario = dir.path().join("identity.toml");
+    std::fs::write(&scenario, scene_text()).unwrap();
+    let first = dir.path().join("first");
+    let (code, _, err) = kiln(&[
+        "run",
+        s(&scenario),
+        "--quiet",
+        "--output",
+        s(&first),
+        "--stop-at-step",
+        "1500",
+    ]);
+    assert_eq!(code, Some(0), "{err}");
+    let state = first.join("state.json");
+    // Resuming with a change is refused and points at the restart.
+    let (code, _, err) = kiln(&[
+        "run",
+        s(&scenario),
+        "--quiet",
+        "--output",
+        s(&first),
+        "--resume",
+        "--set",
+        "container.rpm=10",
+    ]);
+    assert_eq!(code, Some(1), "{err}");
+    assert!(err.contains("--restart-from"), "{err}");
+    // Into the state's own folder: refused.
+    let (code, _, err) = kiln(&[
+        "run",
+        s(&scenario),
+        "--quiet",
+        "--output",
+        s(&first),
+        "--restart-from",
+        s(&state),
+    ]);
+    assert_eq!(code, Some(1), "{err}");
+    assert!(err.contains("own --output"), "{err}");
+    let second = dir.path().join("second");
+    let (code, _, err) = kiln(&[
+        "run",
+        s(&scenario),
+        "--quiet",
+        "--output",
+        s(&second),
+        "--restart-from",
+        s(&state),
+        "--set",
+        "container.rpm=10",
+    ]);
+    assert_eq!(code, Some(0), "{err}");
+    assert!(
+        err.contains("a new run from") && err.contains("container.rpm = 30.0 in the run, 10 now"),
+        "{err}"
+    );
+    // Statistics from step 0 again, the particles the state's.
+    let stats = std::fs::read_to_string(second.join("stats.csv")).unwrap();
+    let first_row: u64 = stats
+        .lines()
+        .nth(1)
+        .unwrap()
+        .split(',')
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!(
+        first_row <= 100,
+        "the restart's statistics start at step {first_row}"
+    );
+    let a = kiln::run::read_state_file(&state, None).unwrap();
+    let b = kiln::run::read_state_file(&second.join("state.json"), None).unwrap();
+    assert_eq!(a.state.particles.n_free, b.state.particles.n_free);
+    assert!(
+        b.scenario.contains("rpm = 10"),
+        "the change is recorded in the new run's scenario"
+    );
+}

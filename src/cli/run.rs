@@ -30,6 +30,11 @@ pub struct RunArgs {
     /// scripts that may be run again after a kill).
     #[arg(long = "continue")]
     pub continue_run: bool,
+    /// Start a new run from this state file: its particles (and a turned circular drum's walls
+    /// where they stood), statistics from step 0, the scenario and --sets as given now; the
+    /// keys that differ from the state's run are listed. Give it its own --output.
+    #[arg(long, value_name = "STATE", conflicts_with_all = ["resume", "continue_run"])]
+    pub restart_from: Option<PathBuf>,
     /// Stop after this many steps in total (the state is written, and can be resumed).
     #[arg(long)]
     pub stop_at_step: Option<u64>,
@@ -53,13 +58,17 @@ pub fn run(args: RunArgs) -> Result<ExitCode, Box<dyn std::error::Error>> {
         scenario,
         resume,
         continue_run,
+        restart_from,
         stop_at_step,
         output,
         set,
         unsafe_dt,
         quiet,
     } = args;
-    let mut scene = load_scene_with(&scenario, &set)?;
+    let mut scene = match &restart_from {
+        None => load_scene_with(&scenario, &set)?,
+        Some(state) => restarted_scene(&scenario, &set, state, output.as_deref())?,
+    };
     let output_overridden = output.is_some();
     if let Some(out) = output {
         scene.output = out;
@@ -251,4 +260,70 @@ fn poor_fit(what: &str, curve: &str, fit: &kiln::analysis::heating::LineFit) {
             fit.r_squared, fit.points
         );
     }
+}
+
+/// `--restart-from STATE`: the scenario with its fill taken from the state (the lattice keys
+/// left out, the `--set`s applied), the keys in which it differs from the state's own run
+/// printed, refused where it would write over the state's run.
+fn restarted_scene(
+    scenario: &std::path::Path,
+    set: &[kiln::scene::Override],
+    state: &std::path::Path,
+    output: Option<&std::path::Path>,
+) -> Result<kiln::scene::Scene, Box<dyn std::error::Error>> {
+    use kiln::scene::overrides;
+    let file = kiln::run::read_state_file(state, None)?;
+    let at = state
+        .canonicalize()
+        .map_err(|e| format!("{}: {e}", state.display()))?;
+    let text =
+        std::fs::read_to_string(scenario).map_err(|e| format!("{}: {e}", scenario.display()))?;
+    let text = overrides::without(
+        &text,
+        &["fill.arrangement", "fill.placement", "fill.jitter"],
+    )
+    .map_err(|e| format!("{}: {e}", scenario.display()))?;
+    let mut sets = set.to_vec();
+    sets.push(kiln::scene::Override {
+        path: vec!["fill".into(), "file".into()],
+        value: toml::Value::String(at.display().to_string()),
+    });
+    let text =
+        overrides::apply(&text, &sets).map_err(|e| format!("{}: {e}", scenario.display()))?;
+    let mut scene = kiln::scene::parse_scene(&text, scenario)?;
+    if let Some(out) = output {
+        scene.output = out.to_owned();
+    }
+    let same_folder = |a: &std::path::Path, b: &std::path::Path| {
+        a.canonicalize()
+            .ok()
+            .is_some_and(|a| b.canonicalize().ok() == Some(a))
+    };
+    if at
+        .parent()
+        .is_some_and(|dir| same_folder(dir, &scene.output))
+    {
+        return Err(format!(
+            "--restart-from {}: the new run would write over the run that state belongs to; give it its own --output",
+            state.display()
+        )
+        .into());
+    }
+    let changes = kiln::run::scenario_changes(&file.scenario, &scene.source)?;
+    let changes: Vec<String> = changes
+        .iter()
+        .filter(|c| !c.key.starts_with("fill."))
+        .map(|c| c.to_string())
+        .collect();
+    eprintln!(
+        "kiln: a new run from {} (step {}){}",
+        state.display(),
+        file.state.step,
+        if changes.is_empty() {
+            String::new()
+        } else {
+            format!(", changed: {}", changes.join("; "))
+        }
+    );
+    Ok(scene)
 }

@@ -73,7 +73,7 @@ pub enum RunError {
     },
     #[error(transparent)]
     Memory(#[from] crate::gpu::memory::MemoryError),
-    #[error("{path}: the run was made with another scenario: {}; resume it with the scenario and --set arguments it was started with{}, or start a new run in another folder (--output)", changes.iter().map(|c| c.to_string()).collect::<Vec<_>>().join("; "), restoring_sets(changes))]
+    #[error("{path}: the run was made with another scenario: {}; resume it with the scenario and --set arguments it was started with{}, or start a new run from it with the changes (kiln run SCENARIO --restart-from {path} --output NEW_FOLDER)", changes.iter().map(|c| c.to_string()).collect::<Vec<_>>().join("; "), restoring_sets(changes))]
     ChangedScenario { path: PathBuf, changes: Vec<Change> },
     #[error("{folder} is in use by another kiln run ({holder}); wait for it, or give this run its own --output")]
     FolderInUse { folder: PathBuf, holder: String },

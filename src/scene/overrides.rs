@@ -84,6 +84,28 @@ pub fn apply(text: &str, overrides: &[Override]) -> Result<String, String> {
     ))
 }
 
+/// The scenario `text` without the dotted `keys` (absent ones are no error), as TOML.
+pub fn without(text: &str, keys: &[&str]) -> Result<String, String> {
+    fn remove(table: &mut toml::Table, path: &[&str]) {
+        match path {
+            [] => {}
+            [last] => {
+                table.remove(*last);
+            }
+            [head, rest @ ..] => {
+                if let Some(toml::Value::Table(inner)) = table.get_mut(*head) {
+                    remove(inner, rest);
+                }
+            }
+        }
+    }
+    let mut doc: toml::Table = toml::from_str(text).map_err(|e| e.to_string())?;
+    for key in keys {
+        remove(&mut doc, &key.split('.').collect::<Vec<_>>());
+    }
+    toml::to_string(&doc).map_err(|e| e.to_string())
+}
+
 fn set(table: &mut toml::Table, path: &[String], value: toml::Value) -> Result<(), String> {
     let (head, rest) = path.split_first().ok_or("empty key")?;
     if rest.is_empty() {
