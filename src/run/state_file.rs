@@ -200,7 +200,7 @@ fn check_values(scene: &Scene, state: &SimState) -> Result<(), String> {
             ));
         }
         let dt = scene.time.dt;
-        if p.velocity[i].length() * dt > p.radius[i] || p.omega[i].length() * dt > 1.0 {
+        if crate::setup::packing::moves_too_far(p.velocity[i], p.omega[i], p.radius[i], dt) {
             return Err(format!(
                 "particle {i} moves {:e} m/s and spins {:e} rad/s: more than its radius (or a radian) in one step of {dt:e} s",
                 p.velocity[i].length(),

@@ -45,6 +45,13 @@ pub struct Packing {
     pub walls: Option<Vec<DVec3>>,
 }
 
+/// Whether a particle of `radius` at `velocity` and spin `omega` moves more than its radius
+/// (or turns more than a radian) in one step of `dt`: it would pass through its contacts.
+/// Packings and loaded states are held to it alike.
+pub fn moves_too_far(velocity: DVec3, omega: DVec3, radius: f64, dt: f64) -> bool {
+    velocity.length() * dt > radius || omega.length() * dt > 1.0
+}
+
 /// Why a packing was refused: the file, the row (1-based, the header is row 1) or particle,
 /// and what is wrong.
 #[derive(Debug, thiserror::Error)]
@@ -499,7 +506,7 @@ fn check_packing(
         // Faster than a radius a step, a particle passes through its contacts (and huge
         // finite values overflow to inf within a step).
         let dt = scene.time.dt;
-        if p.velocity.length() * dt > radius(p) || p.omega.length() * dt > 1.0 {
+        if moves_too_far(p.velocity, p.omega, radius(p), dt) {
             return Err(refuse(
                 path,
                 at(),
