@@ -57,6 +57,17 @@ enum Command {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    // A command ends quietly when its reader goes (`kiln check | head`), as Unix tools do;
+    // Rust ignores SIGPIPE, which turns the next print into a panic. `run` prints to stdout
+    // only once its files are written; sweeps and studies print between runs and keep
+    // ignoring it.
+    #[cfg(unix)]
+    if !matches!(cli.command, Command::Sweep(_) | Command::Study(_)) {
+        // SAFETY: called before any other thread exists; restores the default disposition.
+        unsafe {
+            libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+        }
+    }
     match execute(cli.command) {
         Ok(code) => code,
         Err(e) => {

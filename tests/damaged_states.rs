@@ -243,6 +243,19 @@ fn damaged_state_files_are_refused_with_a_reason() {
         &scenario,
         &far,
     );
+    // Particle 5 set down on particle 4: a whole, plausible file, but no run leaves a pair a
+    // radius deep in each other.
+    let stacked = edited("stacked.json", &|v| {
+        let on = v["state"]["particles"]["position"][4].clone();
+        v["state"]["particles"]["position"][5] = on;
+    });
+    refused(
+        "a particle set on another",
+        "particle 5 overlaps particle 4 by 200.0 %",
+        dir.path(),
+        &scenario,
+        &stacked,
+    );
     let fast = edited("fast.json", &|v| {
         v["state"]["particles"]["velocity"][5][1] = (-1e30).into();
     });

@@ -12,6 +12,7 @@ pub fn check(
         return check_sweep(scenario, set);
     }
     let scene = load_scene_with(scenario, set)?;
+    kiln::run::check_path_lengths(&scene)?;
     // Memory first: a scene too large for this machine is refused before anything is built.
     let ctx = kiln::gpu::GpuContext::new().ok();
     let estimate = kiln::gpu::memory::check_scene(&scene, ctx.as_ref().map(|c| &c.limits))?;

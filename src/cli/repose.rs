@@ -15,7 +15,7 @@ pub struct ReposeArgs {
 
 pub fn repose(args: ReposeArgs) -> Result<(), Box<dyn std::error::Error>> {
     let file = kiln::run::read_state_file(&args.state, None)?;
-    let mut scene = kiln::scene::parse_scene(&file.scenario, &args.state)?;
+    let scene = kiln::scene::parse_scene(&file.scenario, &args.state)?;
     kiln::run::check_belongs(&args.state, &file, &scene)?;
     let Some(fit) = kiln::run::fitted_surface(&scene, &file.state) else {
         if let Some(face) = kiln::run::heap_range(&scene).and_then(|range| {
@@ -48,24 +48,19 @@ pub fn repose(args: ReposeArgs) -> Result<(), Box<dyn std::error::Error>> {
     let out = args
         .out
         .unwrap_or_else(|| args.state.with_file_name("surface.png"));
-    let (Some(folder), Some(name)) = (out.parent(), out.file_stem().and_then(|n| n.to_str()))
-    else {
+    if out.extension().and_then(|e| e.to_str()) != Some("png") {
         return Err(format!(
             "--out {}: expected a file name ending in .png",
             out.display()
         )
         .into());
-    };
-    scene.output = if folder.as_os_str().is_empty() {
-        ".".into()
-    } else {
-        folder.to_owned()
-    };
+    }
     let ctx = kiln::gpu::GpuContext::new()?;
     let renderer = kiln::render::Renderer::new(&ctx);
     let label = format!("{what} {:.1} deg", fit.angle_deg.abs());
-    let path =
-        kiln::run::surface_snapshot(&ctx, &renderer, &scene, &file.state, &fit, label, name)?;
-    println!("wrote {}", path.display());
+    let img = kiln::run::surface_image(&ctx, &renderer, &scene, &file.state, &fit, label)?;
+    img.save(&out)
+        .map_err(|e| format!("{}: {e}", out.display()))?;
+    println!("wrote {}", out.display());
     Ok(())
 }

@@ -149,3 +149,69 @@ pub(super) fn check_writable(folder: &Path) -> Result<(), RunError> {
     let _ = std::fs::remove_file(&probe);
     Ok(())
 }
+
+/// The longest path a file name may have on Linux, its terminating NUL aside (PATH_MAX 4096).
+pub const MAX_PATH_BYTES: usize = 4095;
+/// The longest name one component of a path may have (NAME_MAX on Linux, most file systems).
+pub const MAX_NAME_BYTES: usize = 255;
+
+/// The longest files a run of `scene` writes, relative to their folder (the output folder,
+/// and the checkpoint folder last): its image and VTK series at its last step, its end-of-run
+/// files as staged, its states' temporary files.
+fn longest_output_names(scene: &Scene) -> (Vec<String>, Vec<String>) {
+    let step = format!("{:08}", scene.time.total_steps);
+    let mut names: Vec<String> = scene
+        .images
+        .iter()
+        .map(|s| format!("{}_{step}.png", s.name))
+        .collect();
+    for v in &scene.vtk {
+        names.push(format!("{}_contacts_{step}.vtp", v.name));
+        names.push(format!("{}.pvd.tmp", v.name));
+    }
+    let staged = |name: &str| format!("{}/{name}", super::end_files::STAGING_FOLDER);
+    names.push(staged("mixing_indices.png"));
+    if let Some(c) = scene.companion() {
+        names.push(staged(&format!("heating_{}.png", c.label)));
+    }
+    let states = vec!["checkpoint.msgpack.tmp".to_string()];
+    names.push("state.msgpack.tmp".into());
+    (names, states)
+}
+
+/// Refuses output and checkpoint folders under which the run's files would have paths or
+/// names too long to create (found now, not at the first image hours in).
+pub fn check_path_lengths(scene: &Scene) -> Result<(), RunError> {
+    let (outputs, states) = longest_output_names(scene);
+    let folders = [
+        (&scene.output, outputs),
+        (&checkpoint_folder(scene).to_owned(), states),
+    ];
+    for (folder, names) in folders {
+        let folder = std::path::absolute(folder).unwrap_or_else(|_| folder.to_owned());
+        for name in names {
+            let path = folder.join(&name);
+            let too_long = |reason: String| RunError::PathTooLong {
+                path: path.clone(),
+                reason,
+            };
+            if let Some(part) = path
+                .components()
+                .map(|c| c.as_os_str())
+                .find(|c| c.len() > MAX_NAME_BYTES)
+            {
+                return Err(too_long(format!(
+                    "a part of it is {} bytes, over the {MAX_NAME_BYTES} a file or folder name may have",
+                    part.len()
+                )));
+            }
+            let bytes = path.as_os_str().len();
+            if bytes > MAX_PATH_BYTES {
+                return Err(too_long(format!(
+                    "{bytes} bytes, over the {MAX_PATH_BYTES} a path may have"
+                )));
+            }
+        }
+    }
+    Ok(())
+}

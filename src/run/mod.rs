@@ -12,6 +12,9 @@
 //! * `state.json` — the state file ([`StateFile`]) at the end of the run and when it is
 //!   interrupted. Both are written atomically and carry the [`RunRecord`], so the end-of-run
 //!   analyses of a resumed run cover the whole run.
+//!
+//! The end-of-run files (analyses, plots, `summary.json`) are written after the final state,
+//! all or none ([`end_files`]).
 
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -23,6 +26,7 @@ use crate::stats::{Stats, CSV_HEADER};
 
 mod atomic_file;
 mod checkpoint;
+mod end_files;
 mod folder_lock;
 mod identity;
 mod observables;
@@ -39,9 +43,10 @@ mod vtk_series;
 
 pub use atomic_file::CRASH_BEFORE_RENAME;
 pub use checkpoint::{
-    checkpoint_path, final_state_path, has_state, latest_state, state_path, CHECKPOINT_FILE,
-    STATE_FILE,
+    check_path_lengths, checkpoint_path, final_state_path, has_state, latest_state, state_path,
+    CHECKPOINT_FILE, STATE_FILE,
 };
+pub use end_files::STAGING_FOLDER;
 pub use folder_lock::{FolderLock, LOCK_FILE};
 pub use identity::{scenario_changes, Change, MAY_CHANGE_ON_RESUME};
 pub use observables::{Observables, SUMMARY_FILE};
@@ -49,7 +54,7 @@ pub use progress::{clock, seconds, PROGRESS_LINE_SECONDS};
 pub use record::RunRecord;
 pub use replicas::{plan_states, run_replicas, ReplicaRuns, StatePlan};
 pub use report::{
-    fitted_surface, flow_stopped, heap_range, surface_snapshot, CollisionRecorder, HeatingSummary,
+    fitted_surface, flow_stopped, heap_range, surface_image, CollisionRecorder, HeatingSummary,
     HopperSummary, MixingSummary, ReposeSummary, FLOW_STOPPED, FLOW_WINDOW,
 };
 pub use run_time::WALL_TIME_FILE;
@@ -66,6 +71,14 @@ pub enum RunError {
     Step(#[from] StepError),
     #[error("cannot build the initial fill: {0}")]
     Fill(#[from] crate::setup::FillError),
+    #[error("{path}: {source}; no end-of-run file was written or changed (the analyses, plots and summary.json are written all or none), and the final state {state} is whole: make room and run the same command again with --resume to write them")]
+    EndOfRunFiles {
+        path: PathBuf,
+        source: std::io::Error,
+        state: PathBuf,
+    },
+    #[error("{}: a file the run writes would have a path it cannot create ({reason}); choose a shorter output folder (--output, output.folder) or shorter series names", shortened(path))]
+    PathTooLong { path: PathBuf, reason: String },
     #[error("{path}: {source}")]
     Io {
         path: PathBuf,
@@ -119,6 +132,18 @@ fn restoring_sets(changes: &[Change]) -> String {
     } else {
         format!(" (here: {})", parts.join(", and "))
     }
+}
+
+/// A path for a message: whole up to 160 characters, else its ends around an ellipsis.
+fn shortened(path: &Path) -> String {
+    let text = path.display().to_string();
+    let chars: Vec<char> = text.chars().collect();
+    if chars.len() <= 160 {
+        return text;
+    }
+    let head: String = chars[..60].iter().collect();
+    let tail: String = chars[chars.len() - 60..].iter().collect();
+    format!("{head}…{tail}")
 }
 
 fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> RunError + '_ {

@@ -3,7 +3,8 @@
 
 use std::path::{Path, PathBuf};
 
-use super::{io_err, RunError};
+use super::end_files::EndOfRunFiles;
+use super::RunError;
 use crate::gpu::simulation::LeadingParticles;
 use crate::render::plot::{line_plot, Series};
 use crate::scene::Scene;
@@ -45,18 +46,24 @@ pub struct ReposeSummary {
 }
 
 /// A two-column CSV of (time, value) rows, floats written to round-trip.
-fn write_series(path: &Path, header: &str, rows: &[(f64, f64)]) -> Result<(), RunError> {
+fn write_series(
+    files: &EndOfRunFiles,
+    path: &Path,
+    header: &str,
+    rows: &[(f64, f64)],
+) -> Result<(), RunError> {
     let mut out = format!("{header}\n");
     for (t, v) in rows {
         out.push_str(&format!("{t:?},{v:?}\n"));
     }
-    std::fs::write(path, out).map_err(io_err(path))
+    files.write(path, out)
 }
 
 /// Writes repose.csv and repose.png and averages the angle over the last revolution, or over
 /// the last half of the rotating part when that is shorter (the bed's surface needs the
 /// first part to tilt up from rest).
 pub(super) fn repose_summary(
+    files: &EndOfRunFiles,
     scene: &Scene,
     angles: &[(f64, f64)],
 ) -> Result<Option<ReposeSummary>, RunError> {
@@ -67,7 +74,7 @@ pub(super) fn repose_summary(
         return Ok(None);
     };
     let path = scene.output.join("repose.csv");
-    write_series(&path, "time_s,dynamic_angle_of_repose_deg", angles)?;
+    write_series(files, &path, "time_s,dynamic_angle_of_repose_deg", angles)?;
     let settle = scene.time.settle_steps as f64 * scene.time.dt;
     let revolution = std::f64::consts::TAU / omega;
     let start = if end - settle >= revolution {
@@ -88,31 +95,29 @@ pub(super) fn repose_summary(
     let std = (window.iter().map(|a| (a - mean).powi(2)).sum::<f64>() / n).sqrt();
     let plot_path = path.with_extension("png");
     let band = [(start, mean), (end, mean)];
-    line_plot(
-        &plot_path,
-        &format!("{}: dynamic angle of repose", scene.name),
-        "time [s]",
-        "free-surface angle [deg]",
-        &[
-            Series {
-                name: "fitted over the middle half of the drum",
-                points: angles,
-                markers: true,
-            },
-            Series {
-                name: &if start > settle {
-                    format!("mean over the last revolution {mean:.1} deg")
-                } else {
-                    format!("mean after settling (under a revolution) {mean:.1} deg")
+    files.write_with(&plot_path, |p| {
+        line_plot(
+            p,
+            &format!("{}: dynamic angle of repose", scene.name),
+            "time [s]",
+            "free-surface angle [deg]",
+            &[
+                Series {
+                    name: "fitted over the middle half of the drum",
+                    points: angles,
+                    markers: true,
                 },
-                points: &band,
-                markers: false,
-            },
-        ],
-    )
-    .map_err(|e| RunError::Io {
-        path: plot_path.clone(),
-        source: std::io::Error::other(e),
+                Series {
+                    name: &if start > settle {
+                        format!("mean over the last revolution {mean:.1} deg")
+                    } else {
+                        format!("mean after settling (under a revolution) {mean:.1} deg")
+                    },
+                    points: &band,
+                    markers: false,
+                },
+            ],
+        )
     })?;
     Ok(Some(ReposeSummary {
         mean_deg: mean,
@@ -181,6 +186,7 @@ pub struct HopperSummary {
 
 /// Writes discharge.csv and discharge.png and fits the heap's surface.
 pub(super) fn hopper_summary(
+    files: &EndOfRunFiles,
     scene: &Scene,
     discharge: &[(f64, f64)],
     state: &SimState,
@@ -190,23 +196,21 @@ pub(super) fn hopper_summary(
         return Ok(None);
     };
     let path = scene.output.join("discharge.csv");
-    write_series(&path, "time_s,discharged_mass_fraction", discharge)?;
+    write_series(files, &path, "time_s,discharged_mass_fraction", discharge)?;
     if discharge.len() >= 2 {
         let plot = path.with_extension("png");
-        line_plot(
-            &plot,
-            &format!("{}: hopper discharge", scene.name),
-            "time [s]",
-            "discharged fraction of the mass",
-            &[Series {
-                name: "below the floor",
-                points: discharge,
-                markers: false,
-            }],
-        )
-        .map_err(|e| RunError::Io {
-            path: plot.clone(),
-            source: std::io::Error::other(e),
+        files.write_with(&plot, |p| {
+            line_plot(
+                p,
+                &format!("{}: hopper discharge", scene.name),
+                "time [s]",
+                "discharged fraction of the mass",
+                &[Series {
+                    name: "below the floor",
+                    points: discharge,
+                    markers: false,
+                }],
+            )
         })?;
     }
     let surface = fitted_surface(scene, state);
@@ -261,24 +265,23 @@ pub fn fitted_surface(
     }
 }
 
-/// The final state drawn with a fitted free surface over it, as `name`.png in the output
-/// folder: the line spans the fit range, at the fit's height.
-pub fn surface_snapshot(
+/// The final state drawn with a fitted free surface over it: the line spans the fit range, at
+/// the fit's height.
+pub fn surface_image(
     ctx: &crate::gpu::GpuContext,
     renderer: &crate::render::Renderer,
     scene: &Scene,
     state: &SimState,
     fit: &crate::analysis::repose::SurfaceFit,
     label: String,
-    name: &str,
-) -> Result<PathBuf, RunError> {
+) -> Result<image::RgbaImage, RunError> {
     let at = |x: f64| glam::DVec3::new(x, fit.line.slope * x + fit.line.intercept, 0.0);
     let overlay = crate::render::Overlay {
         from: at(fit.range.0),
         to: at(fit.range.1),
         label,
     };
-    let img = renderer
+    Ok(renderer
         .render_with(
             ctx,
             scene,
@@ -286,13 +289,7 @@ pub fn surface_snapshot(
             &crate::render::RenderOptions::default(),
             &[overlay],
         )
-        .map_err(crate::gpu::StepError::from)?;
-    let path = scene.output.join(format!("{name}.png"));
-    img.save(&path).map_err(|e| RunError::Io {
-        path: path.clone(),
-        source: std::io::Error::other(e),
-    })?;
-    Ok(path)
+        .map_err(crate::gpu::StepError::from)?)
 }
 
 /// The apparent heat transfer coefficient of a heated tumbler run (eq. 6.3).
@@ -313,39 +310,42 @@ pub struct HeatingSummary {
 }
 
 /// Kinetic energies of the run's statistics rows, as stats.png.
-pub(super) fn energy_plot(scene: &Scene, energies: &[(f64, f64, f64)]) -> Result<(), RunError> {
+pub(super) fn energy_plot(
+    files: &EndOfRunFiles,
+    scene: &Scene,
+    energies: &[(f64, f64, f64)],
+) -> Result<(), RunError> {
     if energies.len() < 2 {
         return Ok(());
     }
     let translational: Vec<(f64, f64)> = energies.iter().map(|e| (e.0, e.1)).collect();
     let rotational: Vec<(f64, f64)> = energies.iter().map(|e| (e.0, e.2)).collect();
     let path = scene.output.join("stats.png");
-    line_plot(
-        &path,
-        &format!("{}: kinetic energy", scene.name),
-        "time [s]",
-        "kinetic energy [J]",
-        &[
-            Series {
-                name: "translational",
-                points: &translational,
-                markers: false,
-            },
-            Series {
-                name: "rotational",
-                points: &rotational,
-                markers: false,
-            },
-        ],
-    )
-    .map_err(|e| RunError::Io {
-        path: path.clone(),
-        source: std::io::Error::other(e),
+    files.write_with(&path, |p| {
+        line_plot(
+            p,
+            &format!("{}: kinetic energy", scene.name),
+            "time [s]",
+            "kinetic energy [J]",
+            &[
+                Series {
+                    name: "translational",
+                    points: &translational,
+                    markers: false,
+                },
+                Series {
+                    name: "rotational",
+                    points: &rotational,
+                    markers: false,
+                },
+            ],
+        )
     })
 }
 
 /// Durations of the wall contacts that ended during the run, as wall_contacts.csv.
 pub(super) fn wall_contacts(
+    files: &EndOfRunFiles,
     scene: &Scene,
     histogram: &[u32],
 ) -> Result<Option<crate::analysis::contacts::ContactTimes>, RunError> {
@@ -357,7 +357,7 @@ pub(super) fn wall_contacts(
     for (lo, hi, n) in &c.bins {
         out.push_str(&format!("{lo:?},{hi:?},{n}\n"));
     }
-    std::fs::write(&path, out).map_err(io_err(&path))?;
+    files.write(&path, out)?;
     Ok(Some(c))
 }
 
@@ -373,6 +373,7 @@ pub struct CompanionSummary {
 
 /// The companion field's heating curve (`heating_<label>.csv`) and numbers, if the scene has one.
 pub(super) fn companion_summary(
+    files: &EndOfRunFiles,
     scene: &Scene,
     initial: &SimState,
     wall_conductance: &dyn Fn() -> f64,
@@ -383,7 +384,15 @@ pub(super) fn companion_summary(
         return Ok(None);
     };
     let path = scene.output.join(format!("heating_{}.csv", c.label));
-    let heating = heating_summary(scene, initial, wall_conductance, rows, &path, Some(c))?;
+    let heating = heating_summary(
+        files,
+        scene,
+        initial,
+        wall_conductance,
+        rows,
+        &path,
+        Some(c),
+    )?;
     let (peclet, nusselt) = heat_numbers(
         scene,
         mixing.map(|m| m.k_mix).filter(|&k| k > 0.0),
@@ -404,6 +413,7 @@ pub(super) fn companion_summary(
 /// its factor times the scene's). `wall_conductance` gives Σ Hc of the final state's wall
 /// contacts [W/K], asked only when there is a curve to fit.
 pub(super) fn heating_summary(
+    files: &EndOfRunFiles,
     scene: &Scene,
     initial: &SimState,
     wall_conductance: &dyn Fn() -> f64,
@@ -435,7 +445,7 @@ pub(super) fn heating_summary(
 "
         ));
     }
-    std::fs::write(path, out).map_err(io_err(path))?;
+    files.write(path, out)?;
     let settle = scene.time.settle_steps as f64 * scene.time.dt;
     let rotating: Vec<(f64, f64)> = curve
         .iter()
@@ -450,37 +460,35 @@ pub(super) fn heating_summary(
         .map(|&(t, _)| (t, fit.intercept + fit.slope * t))
         .collect();
     let plot_path = path.with_extension("png");
-    line_plot(
-        &plot_path,
-        &format!(
-            "{}{}: heating curve (eq. 6.3)",
-            scene.name,
-            companion.map_or(String::new(), |c| format!(
-                ", {} (k x {})",
-                c.label, c.conductivity_factor
-            ))
-        ),
-        "time [s]",
-        "ln((T_W - T_0) / (T_W - <T>))",
-        &[
-            Series {
-                name: "simulated",
-                points: &curve,
-                markers: true,
-            },
-            Series {
-                name: &format!(
-                    "fit after settling, slope {:.3e} 1/s, R2 {:.3}",
-                    fit.slope, fit.r_squared
-                ),
-                points: &line,
-                markers: false,
-            },
-        ],
-    )
-    .map_err(|e| RunError::Io {
-        path: plot_path.clone(),
-        source: std::io::Error::other(e),
+    files.write_with(&plot_path, |p| {
+        line_plot(
+            p,
+            &format!(
+                "{}{}: heating curve (eq. 6.3)",
+                scene.name,
+                companion.map_or(String::new(), |c| format!(
+                    ", {} (k x {})",
+                    c.label, c.conductivity_factor
+                ))
+            ),
+            "time [s]",
+            "ln((T_W - T_0) / (T_W - <T>))",
+            &[
+                Series {
+                    name: "simulated",
+                    points: &curve,
+                    markers: true,
+                },
+                Series {
+                    name: &format!(
+                        "fit after settling, slope {:.3e} 1/s, R2 {:.3}",
+                        fit.slope, fit.r_squared
+                    ),
+                    points: &line,
+                    markers: false,
+                },
+            ],
+        )
     })?;
     let model = crate::model::Model::new(scene, &initial.particles);
     let capacity: f64 = model.inverse_heat_capacity[..initial.particles.n_free]
@@ -501,6 +509,7 @@ pub(super) fn heating_summary(
 /// `mixing_pairs.csv`: the IS of every species pair i < j (the tracer i among i and j) at the
 /// mixing samples.
 pub(super) fn pair_mixing_csv(
+    files: &EndOfRunFiles,
     scene: &Scene,
     rows: &[(f64, Vec<f64>)],
     path: &Path,
@@ -520,13 +529,14 @@ pub(super) fn pair_mixing_csv(
         }
         out.push('\n');
     }
-    std::fs::write(path, out).map_err(io_err(path))
+    files.write(path, out)
 }
 
 /// `mixing_indices.png`: the three measures of the same samples side by side — IS (eq. 2.43)
 /// and Lacey's index on 0..1 (0 segregated, 1 random for Lacey; the reverse for IS), Poole's
 /// (σ over the random mixture's σ: 1 when random) on its own axis.
 fn indices_plot(
+    files: &EndOfRunFiles,
     scene: &Scene,
     rows: &[(f64, crate::analysis::mixing::Mixing)],
     path: &Path,
@@ -539,29 +549,29 @@ fn indices_plot(
         of(|m| m.lacey),
         of(|m| m.poole),
     );
-    let poole_path = path.with_file_name("mixing_poole.png");
-    let plotted = line_plot(
-        path,
-        &format!("{}: IS and Lacey's index", scene.name),
-        "time [s]",
-        "index",
-        &[
-            Series {
-                name: "IS (eq. 2.43): 0 mixed",
-                points: &is,
-                markers: false,
-            },
-            Series {
-                name: "Lacey: 1 random",
-                points: &lacey,
-                markers: false,
-            },
-        ],
-    )
-    .map_err(|e| (path, e))
-    .and_then(|()| {
+    files.write_with(path, |p| {
         line_plot(
-            &poole_path,
+            p,
+            &format!("{}: IS and Lacey's index", scene.name),
+            "time [s]",
+            "index",
+            &[
+                Series {
+                    name: "IS (eq. 2.43): 0 mixed",
+                    points: &is,
+                    markers: false,
+                },
+                Series {
+                    name: "Lacey: 1 random",
+                    points: &lacey,
+                    markers: false,
+                },
+            ],
+        )
+    })?;
+    files.write_with(&path.with_file_name("mixing_poole.png"), |p| {
+        line_plot(
+            p,
             &format!("{}: Poole's index", scene.name),
             "time [s]",
             "Poole (1 random)",
@@ -571,16 +581,12 @@ fn indices_plot(
                 markers: false,
             }],
         )
-        .map_err(|e| (poole_path.as_path(), e))
-    });
-    plotted.map_err(|(path, e)| RunError::Io {
-        path: path.to_owned(),
-        source: std::io::Error::other(e),
     })
 }
 
 /// Fits the mixing rate, writes mixing.csv and mixing.png, and forms Pe and Nu when heated.
 pub(super) fn mixing_summary(
+    files: &EndOfRunFiles,
     scene: &Scene,
     rows: &[(f64, crate::analysis::mixing::Mixing)],
     heating: Option<&HeatingSummary>,
@@ -608,8 +614,13 @@ pub(super) fn mixing_summary(
             m.cells
         ));
     }
-    std::fs::write(path, out).map_err(io_err(path))?;
-    indices_plot(scene, rows, &path.with_file_name("mixing_indices.png"))?;
+    files.write(path, out)?;
+    indices_plot(
+        files,
+        scene,
+        rows,
+        &path.with_file_name("mixing_indices.png"),
+    )?;
     let settle = scene.time.settle_steps as f64 * scene.time.dt;
     let series: Vec<(f64, f64)> = rows
         .iter()
@@ -630,30 +641,28 @@ pub(super) fn mixing_summary(
         .map(|&(t, _)| (t, (fit.intercept + fit.slope * t).exp()))
         .collect();
     let plot_path = path.with_extension("png");
-    line_plot(
-        &plot_path,
-        &format!(
-            "{}: Intensity of Segregation of {}",
-            scene.name, scene.species[0].name
-        ),
-        "time [s]",
-        "IS (eq. 2.43)",
-        &[
-            Series {
-                name: "simulated",
-                points: &series,
-                markers: true,
-            },
-            Series {
-                name: &format!("IS = C0 exp(-2 pi k_mix t), k_mix = {k_mix:.3e} 1/s"),
-                points: &line,
-                markers: false,
-            },
-        ],
-    )
-    .map_err(|e| RunError::Io {
-        path: plot_path.clone(),
-        source: std::io::Error::other(e),
+    files.write_with(&plot_path, |p| {
+        line_plot(
+            p,
+            &format!(
+                "{}: Intensity of Segregation of {}",
+                scene.name, scene.species[0].name
+            ),
+            "time [s]",
+            "IS (eq. 2.43)",
+            &[
+                Series {
+                    name: "simulated",
+                    points: &series,
+                    markers: true,
+                },
+                Series {
+                    name: &format!("IS = C0 exp(-2 pi k_mix t), k_mix = {k_mix:.3e} 1/s"),
+                    points: &line,
+                    markers: false,
+                },
+            ],
+        )
     })?;
     let (peclet, nusselt) = heat_numbers(scene, decays.then_some(k_mix), heating, 1.0);
     let last = rows[rows.len() - 1].1;
@@ -714,7 +723,11 @@ fn heat_numbers(
 
 /// Temperature along radial planes at the scene's profile angles to the free surface, as
 /// profiles.csv and profiles.png.
-pub(super) fn write_profiles(scene: &Scene, state: &SimState) -> Result<(), RunError> {
+pub(super) fn write_profiles(
+    files: &EndOfRunFiles,
+    scene: &Scene,
+    state: &SimState,
+) -> Result<(), RunError> {
     let d = 2.0 * scene.max_radius();
     let crate::scene::Container::Tumbler { diameter, .. } = scene.container else {
         return Ok(());
@@ -739,7 +752,7 @@ pub(super) fn write_profiles(scene: &Scene, state: &SimState) -> Result<(), RunE
             out.push_str(&format!("{:?},{s:?},{temp:?},{n}\n", p.angle_deg));
         }
     }
-    std::fs::write(&path, out).map_err(io_err(&path))?;
+    files.write(&path, out)?;
     let curves: Vec<(String, Vec<(f64, f64)>)> = profiles
         .iter()
         .map(|p| {
@@ -758,20 +771,18 @@ pub(super) fn write_profiles(scene: &Scene, state: &SimState) -> Result<(), RunE
         })
         .collect();
     let plot = scene.output.join("profiles.png");
-    line_plot(
-        &plot,
-        &format!(
-            "{}: temperature along radial planes, t = {:.3} s",
-            scene.name,
-            state.step as f64 * scene.time.dt
-        ),
-        "distance from the axis [m]",
-        "mean temperature [K]",
-        &series,
-    )
-    .map_err(|e| RunError::Io {
-        path: plot.clone(),
-        source: std::io::Error::other(e),
+    files.write_with(&plot, |p| {
+        line_plot(
+            p,
+            &format!(
+                "{}: temperature along radial planes, t = {:.3} s",
+                scene.name,
+                state.step as f64 * scene.time.dt
+            ),
+            "distance from the axis [m]",
+            "mean temperature [K]",
+            &series,
+        )
     })
 }
 
@@ -824,13 +835,13 @@ impl CollisionRecorder {
     }
 
     /// collision.csv and collision.png (normal force against overlap; forces against time).
-    pub(super) fn write(&self, scene: &Scene) -> Result<(), RunError> {
+    pub(super) fn write(&self, files: &EndOfRunFiles, scene: &Scene) -> Result<(), RunError> {
         let path = scene.output.join("collision.csv");
         let mut out = String::from("time_s,overlap_m,normal_force_N,tangential_force_N\n");
         for (t, o, f_n, f_t) in &self.rows {
             out.push_str(&format!("{t:?},{o:?},{f_n:?},{f_t:?}\n"));
         }
-        std::fs::write(&path, out).map_err(io_err(&path))?;
+        files.write(&path, out)?;
         // Only the stretch where the particles interact (forces come from f32 velocity
         // differences, so rounding noise of free flight is cut at 1e-4 of the peak).
         let peak = self
@@ -853,10 +864,8 @@ impl CollisionRecorder {
                     y: &str,
                     series: &[Series<'_>]|
          -> Result<(), RunError> {
-            let p = scene.output.join(name);
-            line_plot(&p, title, x, y, series).map_err(|e| RunError::Io {
-                path: p.clone(),
-                source: std::io::Error::other(e),
+            files.write_with(&scene.output.join(name), |p| {
+                line_plot(p, title, x, y, series)
             })
         };
         plot(

@@ -8,9 +8,10 @@
 use std::cell::RefCell;
 use std::path::PathBuf;
 
+use super::end_files::EndOfRunFiles;
 use super::view::RunView;
 use super::{
-    checkpoint, checkpoint_path, io_err, latest_state, progress::Position, read_state_file, report,
+    checkpoint, checkpoint_path, latest_state, progress::Position, read_state_file, report,
     run_time, stats_log, vtk_series, write_state_file, Observables, Resume, RunError, RunOptions,
     RunRecord, RunSummary, StateFile, CSV_HEADER, STATE_FORMAT, SUMMARY_FILE,
 };
@@ -120,16 +121,27 @@ pub struct SceneRun<'c> {
     pub flow_stopped: bool,
 }
 
+/// How a session ended, for its summary.
+struct Ending {
+    step: u64,
+    complete: bool,
+    interrupted: bool,
+    wall_seconds: f64,
+    state_path: PathBuf,
+}
+
 impl<'c> SceneRun<'c> {
     /// Checks the scene and its folders, and finds the state to start from (the initial fill,
     /// or the state to resume). Nothing is simulated yet.
     pub fn open(ctx: &'c GpuContext, scene: &Scene, opts: &RunOptions) -> Result<Self, RunError> {
         super::check_time_step(scene, opts.allow_unsafe_dt)?;
         // Refuse unwritable folders now, not hours into the run.
+        checkpoint::check_path_lengths(scene)?;
         checkpoint::check_writable(&scene.output)?;
         checkpoint::check_writable(checkpoint::checkpoint_folder(scene))?;
         crate::gpu::memory::check_scene(scene, Some(&ctx.limits))?;
         let lock = super::FolderLock::take(&scene.output)?;
+        super::end_files::remove_leftover(&scene.output);
         let (resumed_from, initial, mut record) = match &opts.resume {
             Some(resume) => {
                 let (path, file) = match resume {
@@ -405,14 +417,55 @@ impl<'c> SceneRun<'c> {
             result?;
             return Err(RunError::NonFiniteState { step: state.step });
         }
-        if scene.heat.is_some() && matches!(scene.container, Container::Tumbler { .. }) {
-            report::write_profiles(&scene, &state)?;
-        }
         let record = self.session_record(view)?;
         let file = self.state_file(state, complete, record);
         write_state_file(&state_path, &file)?;
         self.run_time.written(file.state.step, Some(wall_seconds))?;
         result?;
+        // The analyses, all or none beside the state just written.
+        let ending = Ending {
+            step,
+            complete,
+            interrupted,
+            wall_seconds,
+            state_path: state_path.clone(),
+        };
+        EndOfRunFiles::new(&scene.output)
+            .and_then(|files| {
+                let summary = self.end_of_run_files(&files, view, &file, ending)?;
+                files.commit()?;
+                Ok(summary)
+            })
+            .map_err(|e| match e {
+                RunError::Io { path, source } => RunError::EndOfRunFiles {
+                    path,
+                    source,
+                    state: state_path,
+                },
+                e => e,
+            })
+    }
+
+    /// The end-of-run analyses of the run that ended in `file`, written through `files`, and
+    /// the run's summary (summary.json last).
+    fn end_of_run_files(
+        &mut self,
+        files: &EndOfRunFiles,
+        view: &dyn RunView,
+        file: &StateFile,
+        ending: Ending,
+    ) -> Result<RunSummary, RunError> {
+        let Ending {
+            step,
+            complete,
+            interrupted,
+            wall_seconds,
+            state_path,
+        } = ending;
+        let scene = self.scene.clone();
+        if scene.heat.is_some() && matches!(scene.container, Container::Tumbler { .. }) {
+            report::write_profiles(files, &scene, &file.state)?;
+        }
         let record = &file.record;
         let counters = view.counters();
         // Σ Hc of the final wall contacts, from the CPU reference's laws: built once, for
@@ -424,6 +477,7 @@ impl<'c> SceneRun<'c> {
             })
         };
         let heating = report::heating_summary(
+            files,
             &scene,
             &self.initial,
             &wall_conductance,
@@ -432,12 +486,14 @@ impl<'c> SceneRun<'c> {
             None,
         )?;
         let mixing = report::mixing_summary(
+            files,
             &scene,
             &record.mixing,
             heating.as_ref(),
             &scene.output.join("mixing.csv"),
         )?;
         let companion = report::companion_summary(
+            files,
             &scene,
             &self.initial,
             &wall_conductance,
@@ -446,20 +502,26 @@ impl<'c> SceneRun<'c> {
         )?;
         if !record.pair_mixing.is_empty() {
             report::pair_mixing_csv(
+                files,
                 &scene,
                 &record.pair_mixing,
                 &scene.output.join("mixing_pairs.csv"),
             )?;
         }
         let wall_contacts = if scene.heat.is_some() {
-            report::wall_contacts(&scene, &record.wall_contact_durations)?
+            report::wall_contacts(files, &scene, &record.wall_contact_durations)?
         } else {
             None
         };
-        report::energy_plot(&scene, &record.energies)?;
-        let mut repose = report::repose_summary(&scene, &record.surface_angles)?;
-        let mut hopper =
-            report::hopper_summary(&scene, &record.discharge, &file.state, self.flow_stopped)?;
+        report::energy_plot(files, &scene, &record.energies)?;
+        let mut repose = report::repose_summary(files, &scene, &record.surface_angles)?;
+        let mut hopper = report::hopper_summary(
+            files,
+            &scene,
+            &record.discharge,
+            &file.state,
+            self.flow_stopped,
+        )?;
         // The fitted surfaces drawn on the final state (the reference's auxiliary lines).
         let heap_fit = hopper.as_ref().and_then(|h| h.surface.clone());
         let drum_fit = repose
@@ -472,7 +534,9 @@ impl<'c> SceneRun<'c> {
                 .take()
                 .unwrap_or_else(|| crate::render::Renderer::new(ctx));
             let draw = |fit, label, name| {
-                report::surface_snapshot(ctx, &renderer, &scene, &file.state, fit, label, name)
+                let path = scene.output.join(format!("{name}.png"));
+                let img = report::surface_image(ctx, &renderer, &scene, &file.state, fit, label)?;
+                files.write_with(&path, |p| img.save(p)).map(|()| path)
             };
             if let (Some(h), Some(fit)) = (hopper.as_mut(), &heap_fit) {
                 let label = format!("static angle of repose {:.1} deg", fit.angle_deg.abs());
@@ -490,7 +554,7 @@ impl<'c> SceneRun<'c> {
             }
         }
         if let Some(recorder) = &record.collision {
-            recorder.write(&scene)?;
+            recorder.write(files, &scene)?;
         }
         let summary = RunSummary {
             steps: step,
@@ -536,7 +600,7 @@ impl<'c> SceneRun<'c> {
             path: path.clone(),
             source: std::io::Error::other(e),
         })?;
-        std::fs::write(&path, json + "\n").map_err(io_err(&path))?;
+        files.write(&path, json + "\n")?;
         Ok(summary)
     }
 

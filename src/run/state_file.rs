@@ -184,10 +184,16 @@ pub fn check_belongs(path: &Path, file: &StateFile, scene: &Scene) -> Result<(),
     Ok(())
 }
 
+/// Deepest overlap of two particles of a loaded state, as a fraction of the smaller radius.
+/// The contact laws are small-strain laws: runs keep overlaps of a few percent (chapter 3's
+/// case b, adhesive, 5 rpm: at most 1.8 %), packings are read up to 5 %; a quarter of a radius
+/// is a particle set on another, an edited or damaged file.
+pub const MAX_STATE_OVERLAP: f64 = 0.25;
+
 /// A state's particles against its scene, as a packing's are: each free particle's radius is
 /// its species', no particle moves more than its radius in one step (it would pass through
-/// contacts), and every particle lies in the state's grid (a far particle is a damaged file:
-/// the run would hash it nowhere).
+/// contacts), every particle lies in the state's grid (a far particle is a damaged file:
+/// the run would hash it nowhere), and no two overlap by more than [`MAX_STATE_OVERLAP`].
 fn check_values(scene: &Scene, state: &SimState) -> Result<(), String> {
     use crate::setup::packing::RADIUS_TOLERANCE;
     let p = &state.particles;
@@ -241,6 +247,22 @@ fn check_values(scene: &Scene, state: &SimState) -> Result<(), String> {
                 x.x, x.y, x.z
             ));
         }
+    }
+    let period = scene.container.periodic_length();
+    if let Some((i, j, depth)) = crate::setup::packing::first_deep_overlap(
+        &p.position,
+        &p.radius,
+        p.n_free,
+        period,
+        MAX_STATE_OVERLAP,
+    ) {
+        let wall = if j >= p.n_free { "wall " } else { "" };
+        return Err(format!(
+            "particle {i} overlaps {wall}particle {j} by {:.1} % of the smaller radius: \
+             deeper than any contact a run keeps (at most {} %); the file was changed",
+            100.0 * depth,
+            100.0 * MAX_STATE_OVERLAP
+        ));
     }
     Ok(())
 }

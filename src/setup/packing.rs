@@ -574,11 +574,55 @@ fn check_packing(
             }
         }
     }
-    // Overlaps, with each other and with the wall particles, through a hash of cells at least
-    // one largest diameter wide (along a periodic axis the last cell takes the remainder, so
-    // that the cells close the period).
-    let cell = 2.0 * scene.max_radius();
+    // Overlaps, with each other and with the wall particles (sized as the largest species).
+    let n = particles.len();
+    let mut centres: Vec<DVec3> = particles.iter().map(|p| p.position).collect();
+    centres.extend_from_slice(walls);
+    let mut radii: Vec<f64> = particles.iter().map(radius).collect();
+    radii.resize(centres.len(), scene.max_radius());
     let period = scene.container.periodic_length();
+    if let Some((at, other, depth)) =
+        first_deep_overlap(&centres, &radii, n, period, MAX_IMPORT_OVERLAP)
+    {
+        let other = if other < n {
+            rows.name(other)
+        } else {
+            let w = centres[other];
+            format!(
+                "the wall particle at ({:.6}, {:.6}, {:.6}) m",
+                w.x, w.y, w.z
+            )
+        };
+        return Err(refuse(
+            path,
+            Some(rows.name(at)),
+            format!(
+                "overlaps {other} by {:.3} % of the smaller radius (at most {} % is accepted)",
+                100.0 * depth,
+                100.0 * MAX_IMPORT_OVERLAP
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// The first pair whose overlap passes `limit` of the smaller radius, among the first `free`
+/// of `centres` and between them and the rest (wall particles, not checked against each
+/// other): (the later free particle of the pair, the other one, the overlap as a fraction of
+/// the smaller radius). Found through a hash of cells one largest diameter wide; along a
+/// periodic axis of length `period` (z) the last cell takes the remainder, so the cells close
+/// the period.
+pub fn first_deep_overlap(
+    centres: &[DVec3],
+    radii: &[f64],
+    free: usize,
+    period: Option<f64>,
+    limit: f64,
+) -> Option<(usize, usize, f64)> {
+    let cell = 2.0 * radii.iter().copied().fold(0.0, f64::max);
+    if !(cell > 0.0 && cell.is_finite()) {
+        return None;
+    }
     let nz = period.map(|l| ((l / cell).floor() as i64).max(1));
     let key = |x: DVec3| {
         let z = (x.z / cell).floor() as i64;
@@ -588,39 +632,12 @@ fn check_packing(
             nz.map_or(z, |nz| z.clamp(0, nz - 1)),
         )
     };
-    let n = particles.len();
-    let centre = |k: usize| {
-        if k < n {
-            particles[k].position
-        } else {
-            walls[k - n]
-        }
-    };
-    let size = |k: usize| {
-        if k < n {
-            radius(&particles[k])
-        } else {
-            scene.max_radius()
-        }
-    };
-    let name = |k: usize| {
-        if k < n {
-            rows.name(k)
-        } else {
-            format!(
-                "the wall particle at ({:.6}, {:.6}, {:.6}) m",
-                walls[k - n].x,
-                walls[k - n].y,
-                walls[k - n].z
-            )
-        }
-    };
     let mut cells: HashMap<(i64, i64, i64), Vec<usize>> = HashMap::new();
-    for k in 0..n + walls.len() {
-        cells.entry(key(centre(k))).or_default().push(k);
+    for (k, &x) in centres.iter().enumerate() {
+        cells.entry(key(x)).or_default().push(k);
     }
-    for k in 0..n {
-        let (cx, cy, cz) = key(centre(k));
+    for k in 0..free {
+        let (cx, cy, cz) = key(centres[k]);
         for dx in -1..=1 {
             for dy in -1..=1 {
                 for dz in -1..=1 {
@@ -629,32 +646,23 @@ fn check_packing(
                         continue;
                     };
                     for &m in list.iter().filter(|&&m| m > k) {
-                        let mut d = centre(m) - centre(k);
+                        let mut d = centres[m] - centres[k];
                         if let Some(l) = period {
                             d.z -= l * (d.z / l).round();
                         }
-                        let (ri, rj) = (size(k), size(m));
-                        let overlap = ri + rj - d.length();
-                        if overlap > MAX_IMPORT_OVERLAP * ri.min(rj) {
+                        let smaller = radii[k].min(radii[m]);
+                        let overlap = radii[k] + radii[m] - d.length();
+                        if overlap > limit * smaller {
                             // Named at the later free particle, against the other one.
-                            let (at, other) = if m < n { (m, k) } else { (k, m) };
-                            return Err(refuse(
-                                path,
-                                Some(rows.name(at)),
-                                format!(
-                                    "overlaps {} by {:.3} % of the smaller radius (at most {} % is accepted)",
-                                    name(other),
-                                    100.0 * overlap / ri.min(rj),
-                                    100.0 * MAX_IMPORT_OVERLAP
-                                ),
-                            ));
+                            let (at, other) = if m < free { (m, k) } else { (k, m) };
+                            return Some((at, other, overlap / smaller));
                         }
                     }
                 }
             }
         }
     }
-    Ok(())
+    None
 }
 
 /// The free particles of a state as packing CSV (every column; floats written shortest
