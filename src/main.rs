@@ -43,6 +43,9 @@ enum Command {
         #[arg(long = "set", value_name = "KEY=VALUE")]
         set: Vec<kiln::scene::Override>,
     },
+    /// Every scenario key (table, value, required or not, meaning with unit, default and
+    /// range) as Markdown: the reference docs/SCENARIO.md keeps.
+    Keys,
     /// Granular Bond numbers of a scenario or of ratios α, β, φ: binary mixtures, Janus
     /// systems (Table 3), flow aids (Table 6), and the phase diagrams (Figs. 13, 22-24, 31).
     Bond(cli::bond::BondArgs),
@@ -89,6 +92,7 @@ fn execute(command: Command) -> Result<ExitCode, Box<dyn std::error::Error>> {
         Command::Check { scenario, set } => cli::check::check(&scenario, &set)?,
         Command::Bond(args) => cli::bond::bond(args)?,
         Command::Info => cli::info::info()?,
+        Command::Keys => print!("{}", kiln::scene::keys::markdown()?),
         Command::Bench(args) => kiln::bench::run_bench(&args)?,
         Command::Accuracy(args) => kiln::accuracy::run_accuracy(&args)?,
     }

@@ -4,6 +4,7 @@
 //! (`crate::setup`) → a simulation.
 
 pub mod file;
+pub mod keys;
 pub mod output;
 pub mod overrides;
 mod validate;
