@@ -411,3 +411,223 @@ fn a_turned_drums_state_seeds_a_new_run_with_its_walls_where_they_stood() {
         "{err}"
     );
 }
+
+/// A LAMMPS dump of a state's free particles: `snapshots` copies (only the last counts),
+/// atoms listed last to first, the columns in LIGGGHTS' order or without `radius`.
+fn dump_text(scene: &Scene, state: &kiln::state::SimState, with_radius: bool) -> String {
+    let p = &state.particles;
+    let l = scene.container.periodic_length().unwrap();
+    let mut out = String::new();
+    for snapshot in 0..2 {
+        out.push_str(&format!(
+            "ITEM: TIMESTEP\n{}\nITEM: NUMBER OF ATOMS\n{}\nITEM: BOX BOUNDS ff ff pp\n-0.02 0.02\n-0.02 0.02\n0 {l:?}\n",
+            snapshot * 1000,
+            p.n_free
+        ));
+        out.push_str(if with_radius {
+            "ITEM: ATOMS id type x y z vx vy vz omegax omegay omegaz radius\n"
+        } else {
+            "ITEM: ATOMS id type x y z vx vy vz omegax omegay omegaz\n"
+        });
+        for i in (0..p.n_free).rev() {
+            let (x, v, w) = (p.position[i], p.velocity[i], p.omega[i]);
+            // The first snapshot is elsewhere: only the last one is read.
+            let shift = if snapshot == 0 { 1e-4 } else { 0.0 };
+            out.push_str(&format!(
+                "{} {} {:?} {:?} {:?} {:?} {:?} {:?} {:?} {:?} {:?}",
+                i + 1,
+                p.body[i] + 1,
+                x.x + shift,
+                x.y,
+                x.z,
+                v.x,
+                v.y,
+                v.z,
+                w.x,
+                w.y,
+                w.z
+            ));
+            if with_radius {
+                out.push_str(&format!(" {:?}", p.radius[i]));
+            }
+            out.push('\n');
+        }
+    }
+    out
+}
+
+#[test]
+fn lammps_data_files_and_dumps_read_as_packings_and_kiln_writes_what_they_read() {
+    use kiln::setup::lammps::lammps_data;
+    use kiln::setup::packing::read_packing;
+    let dir = tempfile::tempdir().unwrap();
+    let original = scene_in(
+        dir.path(),
+        "a.toml",
+        &drum_text("arrangement = \"left_right\""),
+        "a",
+    );
+    let mut state = common::initial_state(&original);
+    // Moving particles, so that velocities and spins are carried too.
+    for i in 0..state.particles.n_free {
+        state.particles.velocity[i] = glam::DVec3::new(0.01 * i as f64, -0.02, 0.003);
+        state.particles.omega[i] = glam::DVec3::new(1.0, 2.0, -0.5 * i as f64);
+    }
+    let p = &state.particles;
+    let same = |scene_file: &str, fill: &str, file_text: &str, file: &str| {
+        std::fs::write(dir.path().join(file), file_text).unwrap();
+        let scene = scene_in(dir.path(), scene_file, &drum_text(fill), "b");
+        read_packing(&scene, scene.fill.file.as_ref().unwrap())
+    };
+
+    // kiln's data file, read back: every value exact (floats written to round-trip).
+    let data = lammps_data(&original, &state);
+    assert!(data.contains("Atoms # granular") && data.contains("2 atom types"));
+    let read = same("b.toml", "file = \"bed.data\"", &data, "bed.data").unwrap();
+    assert_eq!(read.particles.len(), p.n_free);
+    for (i, q) in read.particles.iter().enumerate() {
+        assert_eq!(q.position, p.position[i], "atom {}", i + 1);
+        assert_eq!(q.species, p.body[i]);
+        assert_eq!((q.velocity, q.omega), (p.velocity[i], p.omega[i]));
+    }
+
+    // A dump (the last of two snapshots, atoms in any order): the same particles.
+    let read = same(
+        "c.toml",
+        "file = \"bed.dump\"",
+        &dump_text(&original, &state, true),
+        "bed.dump",
+    )
+    .unwrap();
+    for (i, q) in read.particles.iter().enumerate() {
+        assert_eq!(q.position, p.position[i], "atom {}", i + 1);
+        assert_eq!(
+            (q.species, q.velocity, q.omega),
+            (p.body[i], p.velocity[i], p.omega[i])
+        );
+    }
+
+    // Types numbered the other way round, mapped by fill.types; without the map the radii
+    // are the wrong species' and the file is refused.
+    let swapped: String = data
+        .lines()
+        .map(|l| {
+            let w: Vec<&str> = l.split(' ').collect();
+            if w.len() == 7 && l.contains(" 1000.0 ") {
+                let t = if w[1] == "1" { "2" } else { "1" };
+                format!("{} {t} {}\n", w[0], w[2..].join(" "))
+            } else {
+                format!("{l}\n")
+            }
+        })
+        .collect();
+    let read = same(
+        "d.toml",
+        "file = \"swapped.data\"\ntypes = [\"large\", \"small\"]",
+        &swapped,
+        "swapped.data",
+    )
+    .unwrap();
+    assert!(read
+        .particles
+        .iter()
+        .zip(&p.body)
+        .all(|(q, &b)| q.species == b));
+    let e = same(
+        "e.toml",
+        "file = \"swapped.data\"",
+        &swapped,
+        "swapped.data",
+    )
+    .unwrap_err();
+    assert!(
+        e.to_string().contains("but species \"large\" has radius"),
+        "{e}"
+    );
+
+    // Refused, naming the file, the line and atom where there is one, and the reason.
+    let refused = |fill: &str, text: &str, file: &str, expect: &str| {
+        let e = same("f.toml", fill, text, file).unwrap_err().to_string();
+        assert!(
+            e.contains(file) && e.contains(expect),
+            "expected \"{expect}\":\n{e}"
+        );
+    };
+    refused(
+        "file = \"r.dump\"",
+        &dump_text(&original, &state, false),
+        "r.dump",
+        "have no radius or diameter",
+    );
+    let third_type = data.replacen("\n1 1 ", "\n1 3 ", 1);
+    refused(
+        "file = \"t.data\"",
+        &third_type,
+        "t.data",
+        "(atom 1): atom type 3, but the scene maps types 1 to 2",
+    );
+    let narrow = data.replacen(" xlo xhi", " xlo xhi_", 1);
+    let narrow = narrow
+        .lines()
+        .map(|l| {
+            if l.ends_with("xlo xhi_") {
+                "-0.001 0.001 xlo xhi".to_string()
+            } else {
+                l.to_string()
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n");
+    refused(
+        "file = \"n.data\"",
+        &narrow,
+        "n.data",
+        "which does not hold the container",
+    );
+    let short = data
+        .lines()
+        .map(|l| {
+            if l.ends_with("zlo zhi") {
+                "0.0 0.001 zlo zhi".to_string()
+            } else {
+                l.to_string()
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n");
+    refused(
+        "file = \"s.data\"",
+        &short,
+        "s.data",
+        "the container's periodic length",
+    );
+    refused(
+        "file = \"c.data\"",
+        &data.replacen(" atoms\n", " atoms_\n", 1).replacen(
+            &format!("{} atoms_", p.n_free),
+            &format!("{} atoms", p.n_free + 1),
+            1,
+        ),
+        "c.data",
+        &format!(
+            "its header says {} atoms, its Atoms section has {}",
+            p.n_free + 1,
+            p.n_free
+        ),
+    );
+
+    // The map itself is checked with the scene.
+    std::fs::write(dir.path().join("bed2.data"), &data).unwrap();
+    for (fill, expect) in [
+        ("file = \"bed2.data\"\ntypes = [\"huge\"]", "fill.types[0]"),
+        (
+            "arrangement = \"mixed\"\ntypes = [\"small\"]",
+            "LAMMPS/LIGGGHTS fill.file",
+        ),
+    ] {
+        let path = dir.path().join("g.toml");
+        std::fs::write(&path, drum_text(fill)).unwrap();
+        let e = load_scene(&path).unwrap_err().to_string();
+        assert!(e.contains(expect), "expected \"{expect}\":\n{e}");
+    }
+}

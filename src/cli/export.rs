@@ -24,11 +24,22 @@ pub struct ExportArgs {
     /// <stem>_walls.vtp, the contacts as lines in <stem>_contacts.vtp).
     #[arg(long)]
     pub vtk: Option<PathBuf>,
+    /// Write the free particles as a LAMMPS data file (atom style granular: LIGGGHTS'
+    /// `read_data`; type k is the k-th species; velocities and spins included).
+    #[arg(long, value_name = "FILE")]
+    pub lammps_data: Option<PathBuf>,
 }
 
 pub fn export(args: ExportArgs) -> Result<(), Box<dyn std::error::Error>> {
-    if args.csv.is_none() && args.vtk.is_none() && args.state_to.is_none() {
-        return Err("nothing to write: give --csv FILE, --vtk FILE and/or --state-to FILE".into());
+    if args.csv.is_none()
+        && args.vtk.is_none()
+        && args.state_to.is_none()
+        && args.lammps_data.is_none()
+    {
+        return Err(
+            "nothing to write: give --csv FILE, --vtk FILE, --lammps-data FILE and/or --state-to FILE"
+                .into(),
+        );
     }
     let file = kiln::run::read_state_file(&args.state, None)?;
     let scene = kiln::scene::parse_scene(&file.scenario, &args.state)?;
@@ -62,6 +73,24 @@ pub fn export(args: ExportArgs) -> Result<(), Box<dyn std::error::Error>> {
                 args.repeat_axial,
                 length_d * args.repeat_axial as f64,
                 csv.display()
+            );
+        }
+    }
+    if let Some(data) = &args.lammps_data {
+        let text = kiln::setup::lammps::lammps_data(&scene, &file.state);
+        std::fs::write(data, text).map_err(|e| format!("{}: {e}", data.display()))?;
+        println!(
+            "wrote {} ({} atoms of {} types, step {})",
+            data.display(),
+            p.n_free,
+            scene.species.len(),
+            file.state.step
+        );
+        if let kiln::scene::Container::Tumbler { diameter, .. } = scene.container {
+            println!(
+                "the bed reaches {:.6} m from the drum's axis (its wall particles, {:.6} m inner radius, let it nest between them): a smooth cylinder wall needs at least that radius",
+                kiln::setup::lammps::reach_from_axis(&file.state),
+                diameter / 2.0
             );
         }
     }

@@ -218,9 +218,14 @@ pub struct FillFile {
     /// "lattice" (default) or "random": particles placed at random over the whole container,
     /// without overlaps, to be poured and settled (the reference's "randomly placed").
     pub placement: Option<String>,
-    /// Free particles from a file instead of the lattice: .csv, .json (kiln state) or .vtp,
-    /// relative to the scenario file.
+    /// Free particles from a file instead of the lattice, relative to the scenario file: .csv,
+    /// .json or .msgpack (a kiln state), .vtp, or LAMMPS/LIGGGHTS files (.data: a data file of
+    /// atom style granular or sphere; .dump: a custom dump with id, type, x, y, z and radius or
+    /// diameter, its last snapshot).
     pub file: Option<String>,
+    /// LAMMPS/LIGGGHTS files: the species of atom type 1, 2, … by name; default type k is the
+    /// k-th species.
+    pub types: Option<Vec<String>>,
 }
 
 /// The time step and the run's length: settling with the container at rest, then `duration`

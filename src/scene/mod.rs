@@ -286,6 +286,8 @@ pub struct Fill {
     /// A packing file (CSV, kiln state, VTK) that gives the free particles instead of the
     /// lattice; resolved against the scenario file's folder.
     pub file: Option<std::path::PathBuf>,
+    /// A LAMMPS file's atom types: type k + 1 is species `types[k]`; empty = the k-th species.
+    pub types: Vec<u32>,
 }
 
 /// Time control of a run.

@@ -2,6 +2,7 @@
 //! wall particles.
 
 mod fill;
+pub mod lammps;
 pub mod packing;
 mod walls;
 

@@ -62,7 +62,7 @@ pub struct PackingError {
     pub reason: String,
 }
 
-fn refuse(path: &Path, at: Option<String>, reason: impl Into<String>) -> PackingError {
+pub(super) fn refuse(path: &Path, at: Option<String>, reason: impl Into<String>) -> PackingError {
     PackingError {
         path: path.to_owned(),
         at,
@@ -81,11 +81,13 @@ pub fn read_packing(scene: &Scene, path: &Path) -> Result<Packing, PackingError>
         "csv" => with_no_walls(read_csv(scene, path)?),
         "json" | "msgpack" => read_state(scene, path)?,
         "vtp" => with_no_walls(read_vtp(scene, path)?),
+        "data" => with_no_walls(atoms(super::lammps::read_data(scene, path)?)),
+        "dump" => with_no_walls(atoms(super::lammps::read_dump(scene, path)?)),
         other => {
             return Err(refuse(
                 path,
                 None,
-                format!("unknown packing format \".{other}\"; kiln reads .csv, .json or .msgpack (a kiln state file) and .vtp"),
+                format!("unknown packing format \".{other}\"; kiln reads .csv, .json or .msgpack (a kiln state file), .vtp, and LAMMPS/LIGGGHTS .data and .dump"),
             ))
         }
     };
@@ -102,18 +104,27 @@ fn with_no_walls((particles, rows): (Vec<PackedParticle>, Rows)) -> Read {
     (particles, rows, None)
 }
 
-/// How each particle is named in messages: a CSV row, or a particle index.
-#[derive(Clone, Copy)]
+/// LAMMPS atoms as particles, named by their line and id.
+fn atoms(atoms: Vec<super::lammps::Atom>) -> (Vec<PackedParticle>, Rows) {
+    let names = atoms.iter().map(|(id, line, _)| (*id, *line)).collect();
+    (atoms.into_iter().map(|a| a.2).collect(), Rows::Atoms(names))
+}
+
+/// How each particle is named in messages: a CSV row, a particle index, or a LAMMPS atom
+/// (its id and line).
+#[derive(Clone)]
 enum Rows {
     Csv,
     Index,
+    Atoms(Vec<(u64, usize)>),
 }
 
 impl Rows {
-    fn name(self, k: usize) -> String {
+    fn name(&self, k: usize) -> String {
         match self {
             Rows::Csv => format!("row {}", k + 2),
             Rows::Index => format!("particle {k}"),
+            Rows::Atoms(names) => format!("line {} (atom {})", names[k].1, names[k].0),
         }
     }
 }
@@ -280,7 +291,7 @@ fn read_csv(scene: &Scene, path: &Path) -> Result<(Vec<PackedParticle>, Rows), P
     Ok((out, Rows::Csv))
 }
 
-fn check_radius(
+pub(super) fn check_radius(
     scene: &Scene,
     path: &Path,
     at: Option<String>,

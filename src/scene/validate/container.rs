@@ -200,7 +200,31 @@ impl Checker<'_> {
         &self,
         f: &crate::scene::file::FillFile,
         container: &Container,
+        species: &[crate::scene::Species],
     ) -> Result<Fill, SceneError> {
+        let mut types = Vec::new();
+        for (k, name) in f.types.iter().flatten().enumerate() {
+            let Some(s) = species.iter().position(|s| &s.name == name) else {
+                let known: Vec<&str> = species.iter().map(|s| s.name.as_str()).collect();
+                return Err(self.bad(
+                    format!("fill.types[{k}]"),
+                    format!("\"{name}\""),
+                    format!("no such species; defined: {}", known.join(", ")),
+                ));
+            };
+            types.push(s as u32);
+        }
+        let lammps = f.file.as_deref().is_some_and(|n| {
+            let n = n.to_ascii_lowercase();
+            n.ends_with(".data") || n.ends_with(".dump")
+        });
+        if f.types.is_some() && !lammps {
+            return Err(self.bad(
+                "fill.types",
+                format!("{:?}", f.types.as_deref().unwrap_or_default()),
+                "maps the atom types of a LAMMPS/LIGGGHTS fill.file (.data or .dump); there is none",
+            ));
+        }
         let needs_level = !matches!(container, Container::Collision { .. });
         let level = match (f.level, needs_level) {
             (Some(l), true) => self.range("fill.level", l, 0.0, 1.0, "in (0, 1)")?,
@@ -294,6 +318,7 @@ impl Checker<'_> {
                 }
                 None => None,
             },
+            types,
         })
     }
 }

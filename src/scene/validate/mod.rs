@@ -322,7 +322,7 @@ impl Checker<'_> {
         self.diameter = d;
 
         let container = self.container(&f.container, d, &materials)?;
-        let fill = self.fill(&f.fill, &container)?;
+        let fill = self.fill(&f.fill, &container, &species)?;
         let gravity = match f.gravity {
             Some(g) if g.iter().all(|c| c.is_finite()) => DVec3::from(g),
             Some(g) => {
