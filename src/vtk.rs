@@ -32,7 +32,9 @@ pub enum Part {
     Walls,
 }
 
-/// Writes the particles of `state` (the free ones or the walls) as a `.vtp` file.
+/// Writes the particles of `state` (the free ones or the walls) as a `.vtp` file, or as a
+/// `.vtu` (an unstructured grid of vertex cells, with the same arrays) where `path` ends so:
+/// readers without PolyData, meshio among them, read that.
 pub fn write_particles(path: &Path, state: &SimState, part: Part) -> Result<(), String> {
     let p = &state.particles;
     let range = match part {
@@ -90,7 +92,29 @@ pub fn write_particles(path: &Path, state: &SimState, part: Part) -> Result<(), 
             cell: Vec::new(),
         },
     };
-    export(path, piece)
+    if path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("vtu"))
+    {
+        return export(path, DataSet::from(as_unstructured(piece)));
+    }
+    export(path, DataSet::from(piece))
+}
+
+/// Particles (PolyData vertices) as an unstructured grid of vertex cells.
+fn as_unstructured(piece: PolyDataPiece) -> vtkio::model::UnstructuredGridPiece {
+    let n = piece.num_points();
+    vtkio::model::UnstructuredGridPiece {
+        points: piece.points,
+        cells: vtkio::model::Cells {
+            cell_verts: VertexNumbers::XML {
+                connectivity: (0..n as u64).collect(),
+                offsets: (1..=n as u64).collect(),
+            },
+            types: vec![vtkio::model::CellType::Vertex; n],
+        },
+        data: piece.data,
+    }
 }
 
 /// Writes a `.pvd` collection: (time [s], file name relative to the collection) per frame.
@@ -210,7 +234,7 @@ pub fn write_contacts(path: &Path, scene: &Scene, state: &SimState) -> Result<()
             cell,
         },
     };
-    export(path, piece)
+    export(path, DataSet::from(piece))
 }
 
 fn vector(name: &str, data: Vec<f64>) -> Attribute {
@@ -232,12 +256,12 @@ fn scalar(name: &str, data: IOBuffer) -> Attribute {
     })
 }
 
-fn export(path: &Path, piece: PolyDataPiece) -> Result<(), String> {
+fn export(path: &Path, data: DataSet) -> Result<(), String> {
     let vtk = Vtk {
         version: Version::XML { major: 1, minor: 0 },
         title: String::new(),
         byte_order: ByteOrder::LittleEndian,
-        data: DataSet::from(piece),
+        data,
         file_path: None,
     };
     let xml = vtk
@@ -299,5 +323,5 @@ pub fn write_planes(path: &Path, scene: &Scene, state: &SimState, t: f64) -> Res
             ],
         },
     };
-    export(path, piece)
+    export(path, DataSet::from(piece))
 }

@@ -143,3 +143,19 @@ def test_heated_scenes_give_temperatures(tmp_path):
 def test_the_key_reference_is_kilns():
     assert "## [[material]]" in kiln.keys() and "`young`" in kiln.keys()
     assert "lavapipe" in kiln.adapter().lower() or kiln.adapter()
+
+
+def test_meshio_reads_a_vtu_frame(scenario, tmp_path):
+    import meshio
+
+    text = DRUM + '\n[[output.vtk]]\nname = "bed"\nat = [0.01]\nformat = "vtu"\n'
+    path = tmp_path / "vtu.toml"
+    path.write_text(text)
+    out = tmp_path / "vtu"
+    kiln.run(kiln.Scenario.load(path), out=out, progress=False)
+    frame = meshio.read(out / "bed_00001000.vtu")
+    ran = kiln.Simulation(scenario, state=out / "state.json")
+    assert frame.points.shape == (ran.particles, 3)
+    assert np.array_equal(frame.points, ran.positions())
+    assert np.array_equal(frame.point_data["radius"], ran.radii())
+    assert "bed_00001000.vtu" in (out / "bed.pvd").read_text()

@@ -20,8 +20,9 @@ pub struct ExportArgs {
     /// `--set container.length_d=<N x its length_d> --set fill.file=<the CSV>`).
     #[arg(long, value_name = "N", default_value_t = 1, requires = "csv")]
     pub repeat_axial: usize,
-    /// Write the free particles as VTK PolyData (and beside it the wall particles as
-    /// <stem>_walls.vtp, the contacts as lines in <stem>_contacts.vtp).
+    /// Write the free particles as VTK PolyData (.vtp), or as an unstructured grid of vertices
+    /// where FILE ends in .vtu (meshio reads that); beside it the wall particles as
+    /// <stem>_walls.<ext>, the contacts as lines in <stem>_contacts.vtp.
     #[arg(long)]
     pub vtk: Option<PathBuf>,
     /// Write the free particles as a LAMMPS data file (atom style granular: LIGGGHTS'
@@ -103,7 +104,8 @@ pub fn export(args: ExportArgs) -> Result<(), Box<dyn std::error::Error>> {
             .and_then(|s| s.to_str())
             .unwrap_or("particles");
         if p.len() > p.n_free {
-            let walls = vtp.with_file_name(format!("{stem}_walls.vtp"));
+            let ext = vtp.extension().and_then(|e| e.to_str()).unwrap_or("vtp");
+            let walls = vtp.with_file_name(format!("{stem}_walls.{ext}"));
             write_particles(&walls, &file.state, Part::Walls)?;
             println!(
                 "wrote {} ({} wall particles)",

@@ -32,7 +32,7 @@ pub(super) fn write_due(
             if part == Part::Walls && !has_walls {
                 continue;
             }
-            let file = format!("{}{suffix}_{step:08}.vtp", series.name);
+            let file = format!("{}{suffix}_{step:08}.{}", series.name, series.extension);
             let path = scene.output.join(&file);
             write_particles(&path, &state, part).map_err(|e| io(&path, e))?;
             record

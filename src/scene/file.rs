@@ -327,6 +327,10 @@ pub struct VtkFile {
     pub at: Option<Vec<f64>>,
     /// Also write the open contacts (overlap, forces, heat flow) as line sets; default false.
     pub contacts: Option<bool>,
+    /// The particles' files as "vtp" (PolyData, default) or "vtu" (an unstructured grid of
+    /// vertex cells with the same arrays, which meshio reads); walls, planes and contacts stay
+    /// `.vtp`.
+    pub format: Option<String>,
 }
 
 /// One image series: give `every` [s], `every_revolutions`, or `at` [s].

@@ -149,6 +149,9 @@ pub struct VtkSeries {
     pub steps: Vec<u64>,
     /// Also write the contacts as line sets, `<name>_contacts_<step>.vtp`.
     pub contacts: bool,
+    /// The particles' file extension: "vtp" (PolyData) or "vtu" (an unstructured grid of
+    /// vertices, for readers without PolyData such as meshio).
+    pub extension: &'static str,
 }
 
 /// Checkpoint interval when the scene sets none [wall-clock minutes].

@@ -162,10 +162,21 @@ impl Checker<'_> {
                 time,
                 container,
             )?;
+            let extension =
+                match v.format.as_deref() {
+                    None | Some("vtp") => "vtp",
+                    Some("vtu") => "vtu",
+                    Some(other) => return Err(self.bad(
+                        format!("{prefix}.format"),
+                        format!("\"{other}\""),
+                        "must be \"vtp\" (PolyData) or \"vtu\" (an unstructured grid, for meshio)",
+                    )),
+                };
             series.push(VtkSeries {
                 name,
                 steps,
                 contacts: v.contacts.unwrap_or(false),
+                extension,
             });
         }
         Ok(series)
