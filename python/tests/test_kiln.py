@@ -159,3 +159,26 @@ def test_meshio_reads_a_vtu_frame(scenario, tmp_path):
     assert np.array_equal(frame.points, ran.positions())
     assert np.array_equal(frame.point_data["radius"], ran.radii())
     assert "bed_00001000.vtu" in (out / "bed.pvd").read_text()
+
+
+def test_the_summary_is_what_kiln_run_writes(scenario, tmp_path):
+    import os
+    import subprocess
+
+    binary = os.environ.get("KILN") or os.path.join(
+        os.path.dirname(__file__), "..", "..", "target", "release", "kiln"
+    )
+    if not os.path.exists(binary):
+        pytest.fail(f"no kiln binary at {binary} (cargo build --release, or KILN=...)")
+    scenario.set("container.rpm", 60)
+    from_python = kiln.run(scenario, out=tmp_path / "py", progress=False)
+    subprocess.run(
+        [binary, "run", str(tmp_path / "py_drum.toml"),
+         "--set", "container.rpm=60", "--quiet", "--output", str(tmp_path / "cli")],
+        check=True,
+        capture_output=True,
+    )
+    from_cli = kiln.read_summary(tmp_path / "cli")
+    assert from_python["asymptotic_is"] is not None
+    for key in ("asymptotic_is", "k_mix", "steps", "particles", "complete"):
+        assert from_python[key] == from_cli[key], key
