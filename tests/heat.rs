@@ -735,3 +735,66 @@ fn companion_field_resumes_bit_for_bit() {
     assert_eq!(a.companion_temperature, b.companion_temperature);
     assert_eq!(a.temperature, b.temperature);
 }
+
+/// Fig. 45's profiles: a heated drum writes θ = (T − T0)/(TW − T0) against r/R at the first
+/// statistics row where the bed's ⟨θ⟩ reached 0.1, and a run stopped before that row or after
+/// it and resumed writes the same file (the profiles travel in the state's record).
+#[test]
+fn profiles_at_a_tenth_of_the_heating_are_written_dimensionless_and_survive_a_resume() {
+    use kiln::run::{run_scene, Resume, RunOptions};
+    let ctx = common::gpu();
+    let dir = tempfile::tempdir().unwrap();
+    // Conductive, light beads: ⟨θ⟩ passes 0.1 near t = 0.017 s of the 0.04 s run.
+    let text = common::TinyDrum::new("theta")
+        .material("conductivity = 40.0\nheat_capacity = 2.0")
+        .heated(400.0, 300.0)
+        .time(0.0, 0.04, 0.001)
+        .text();
+    let scene_at = |out: &str| {
+        let mut s = common::scene(&text);
+        s.output = dir.path().join(out);
+        s
+    };
+    let straight = scene_at("straight");
+    run_scene(&ctx, &straight, &RunOptions::default()).unwrap();
+    let csv = std::fs::read_to_string(straight.output.join("profiles_theta.csv")).unwrap();
+    let rows: Vec<Vec<f64>> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    assert!(rows.len() >= 10, "{csv}");
+    for r in &rows {
+        assert!(r[1] > 0.0 && r[1] < 1.0, "r/R in (0, 1): {r:?}");
+        assert!(r[2] >= 0.0 && r[2] <= 1.0, "θ in [0, 1]: {r:?}");
+    }
+    // Hotter towards the wall along the deepest plane, as heat enters there.
+    let deep: Vec<&Vec<f64>> = rows.iter().filter(|r| r[0] == 90.0).collect();
+    assert!(deep.last().unwrap()[2] > deep[0][2], "{deep:?}");
+    let summary = kiln::run::read_state_file(&straight.output.join("state.json"), None).unwrap();
+    let theta = summary.record.theta_profiles.unwrap();
+    assert!(
+        theta.mean_theta >= 0.1 && theta.mean_theta < 0.15,
+        "{}",
+        theta.mean_theta
+    );
+
+    for stop in [1000, 3000] {
+        let split = scene_at(&format!("stopped_{stop}"));
+        let opts = RunOptions {
+            stop_at_step: Some(stop),
+            ..Default::default()
+        };
+        run_scene(&ctx, &split, &opts).unwrap();
+        let opts = RunOptions {
+            resume: Some(Resume::Latest),
+            ..Default::default()
+        };
+        run_scene(&ctx, &split, &opts).unwrap();
+        assert_eq!(
+            std::fs::read_to_string(split.output.join("profiles_theta.csv")).unwrap(),
+            csv,
+            "stopped at step {stop}"
+        );
+    }
+}

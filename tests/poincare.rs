@@ -21,7 +21,8 @@ fn a_section_is_written_as_png_and_csv() {
         String::from_utf8_lossy(&status.stderr)
     );
     let img = image::open(&out).unwrap();
-    assert_eq!((img.width(), img.height()), (900, 928));
+    // The 900 px plot with its title band and axes' margins.
+    assert_eq!((img.width(), img.height()), (96 + 900 + 16, 28 + 900 + 76));
     let csv = std::fs::read_to_string(dir.path().join("ellipse.csv")).unwrap();
     let rows: Vec<&str> = csv.lines().skip(1).collect();
     let tracers: std::collections::BTreeSet<&str> =
@@ -87,5 +88,10 @@ fn a_heated_half_full_state_gives_fig_44s_panel_set() {
         String::from_utf8_lossy(&panels.stderr)
     );
     let img = image::open(&out).unwrap();
-    assert_eq!((img.width(), img.height()), (572 + 800 + 800, 600));
+    // The section's plot sized so that its image, axes included, is as tall as the others.
+    let plot = 600 - 28 - 76;
+    assert_eq!(
+        (img.width(), img.height()),
+        (96 + plot + 16 + 800 + 800, 600)
+    );
 }

@@ -200,7 +200,12 @@ fn panels(args: &PoincareArgs, path: &std::path::Path) -> Result<(), Box<dyn std
         seeds.len(),
         args.periods
     );
-    let poincare = kiln::render::poincare::poincare_image(&section, chi, height - 28, &title);
+    let poincare = kiln::render::poincare::poincare_image(
+        &section,
+        chi,
+        height - kiln::render::poincare::image_height(0),
+        &title,
+    );
     let opts = RenderOptions {
         width: 800,
         height,

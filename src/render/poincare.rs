@@ -13,9 +13,15 @@ use crate::analysis::khakhar::PoincareSection;
 
 /// Pixels of the title band.
 const TITLE_BAND: u32 = 28;
+/// Pixels left of the plot (the y ticks and label) and below it (the x ticks and label), and
+/// right of it.
+const LEFT: u32 = 96;
+const BOTTOM: u32 = 76;
+const RIGHT: u32 = 16;
 
-/// Writes `section` as a `size` × `size` PNG (plus the title band), the model frame turned by
-/// `tilt` [rad] clockwise (kiln's rolling beds fall to the right: pass the dynamic angle).
+/// Writes `section` as a `size` × `size` plot with axes (plus the title band and margins), the
+/// model frame turned by `tilt` [rad] clockwise (kiln's rolling beds fall to the right: pass
+/// the dynamic angle).
 pub fn poincare_png(
     path: &Path,
     section: &PoincareSection,
@@ -26,9 +32,15 @@ pub fn poincare_png(
     poincare_image(section, tilt, size, title).save(path)
 }
 
-/// The image of [`poincare_png`].
+/// The height of a section's image whose plot is `size` pixels square.
+pub fn image_height(size: u32) -> u32 {
+    TITLE_BAND + size + BOTTOM
+}
+
+/// The image of [`poincare_png`]: lengths in the drum's largest half-width a (the model's
+/// unit), x right and y up in the image's frame.
 pub fn poincare_image(section: &PoincareSection, tilt: f64, size: u32, title: &str) -> RgbaImage {
-    let (w, h) = (size, size + TITLE_BAND);
+    let (w, h) = (LEFT + size + RIGHT, TITLE_BAND + size + BOTTOM);
     let mut img = RgbaImage::from_pixel(w, h, Rgba([255, 255, 255, 255]));
     let (c, s) = (tilt.cos(), tilt.sin());
     // Model frame → pixels: turned clockwise by the tilt, the turned outline's widest extent
@@ -40,12 +52,13 @@ pub fn poincare_image(section: &PoincareSection, tilt: f64, size: u32, title: &s
         .map(|&p| turn(p).abs().max_element())
         .fold(0.0, f64::max);
     let scale = 0.5 * size as f64 / (1.05 * reach);
+    let centre = (
+        LEFT as f64 + 0.5 * size as f64,
+        TITLE_BAND as f64 + 0.5 * size as f64,
+    );
     let px = |p: DVec2| {
         let q = turn(p);
-        (
-            0.5 * size as f64 + scale * q.x,
-            TITLE_BAND as f64 + 0.5 * size as f64 - scale * q.y,
-        )
+        (centre.0 + scale * q.x, centre.1 - scale * q.y)
     };
     for k in 0..outline.len() {
         let (a, b) = (outline[k], outline[(k + 1) % outline.len()]);
@@ -66,8 +79,43 @@ pub fn poincare_image(section: &PoincareSection, tilt: f64, size: u32, title: &s
             text::fill(&mut img, x.round() as i64, y.round() as i64, 2, 2, colour);
         }
     }
+    axes(&mut img, size, centre, scale, 1.05 * reach);
     text::draw_text(&mut img, 8, 6, 2, [0, 0, 0], title);
     img
+}
+
+/// The plot's frame with ticks every half unit, their values, and the axes' names.
+fn axes(img: &mut RgbaImage, size: u32, centre: (f64, f64), scale: f64, half_span: f64) {
+    let black = [0, 0, 0];
+    let (x0, y0) = (LEFT as i64, TITLE_BAND as i64);
+    let side = size as i64;
+    text::fill(img, x0, y0, size, 1, black);
+    text::fill(img, x0, y0 + side, size + 1, 1, black);
+    text::fill(img, x0, y0, 1, size, black);
+    text::fill(img, x0 + side, y0, 1, size, black);
+    let last = (half_span / 0.5).floor() as i64;
+    for k in -last..=last {
+        let v = 0.5 * k as f64;
+        let label = format!("{v:.1}");
+        let x = (centre.0 + scale * v).round() as i64;
+        text::fill(img, x, y0 + side - 6, 1, 6, black);
+        let width = text::text_width(&label, 2) as i64;
+        text::draw_text(img, x - width / 2, y0 + side + 6, 2, black, &label);
+        let y = (centre.1 - scale * v).round() as i64;
+        text::fill(img, x0, y, 6, 1, black);
+        text::draw_text(img, x0 - 8 - width, y - 11, 2, black, &label);
+    }
+    let name = "x / a (a: the drum's largest half-width)";
+    let width = text::text_width(name, 2) as i64;
+    text::draw_text(
+        img,
+        x0 + side / 2 - width / 2,
+        y0 + side + 38,
+        2,
+        black,
+        name,
+    );
+    text::draw_text(img, 6, y0 + side / 2 - 40, 2, black, "y / a");
 }
 
 /// Fig. 44's panel set: the Poincaré image beside the temperature snapshot and the

@@ -1,50 +1,72 @@
-//! Text, lines and colour bars drawn into the image on the host, with the public-domain 8×8
-//! bitmap font of the `font8x8` crate (no system fonts needed on a headless machine).
+//! Text, lines and colour bars drawn into the image on the host. Text is DejaVu Sans, the
+//! font compiled in for the plots ([`super::plot`]), so that snapshots, rasters and charts
+//! share one typography and no system font is needed on a headless machine.
 
-use font8x8::UnicodeFonts;
+use ab_glyph::{Font, FontRef, PxScale, ScaleFont};
 use image::{Rgba, RgbaImage};
 
-/// Draws `text` with its top-left corner at (x, y), each font pixel `scale` pixels wide.
-pub fn draw_text(img: &mut RgbaImage, x: i64, y: i64, scale: u32, colour: [u8; 3], text: &str) {
-    let mut cx = x;
-    for ch in text.chars() {
-        let glyph = glyph(ch);
-        for (row, bits) in glyph.iter().enumerate() {
-            for col in 0..8 {
-                if bits & (1 << col) != 0 {
-                    fill(
-                        img,
-                        cx + (col * scale) as i64,
-                        y + (row as u32 * scale) as i64,
-                        scale,
-                        scale,
-                        colour,
-                    );
-                }
-            }
-        }
-        cx += 8 * scale as i64;
-    }
+/// The compiled-in font (parsing it reads only its table directory: cheap per call).
+fn font() -> FontRef<'static> {
+    FontRef::try_from_slice(super::plot::FONT).expect("the compiled-in DejaVu Sans parses")
 }
 
-/// A lower-case l whose foot turns right: the font's own differs from its "1" only in the
-/// base serif, so "wall" read as "wa11". Rows top to bottom, bit 0 the leftmost column.
-const LOWER_L: [u8; 8] = [0x0E, 0x0C, 0x0C, 0x0C, 0x0C, 0x0C, 0x38, 0x00];
+/// The pixel height of text at `scale` (1: small print, 2: labels and titles): the line
+/// heights of the 8 px bitmap font it replaced, ascent to descent.
+fn px(scale: u32) -> PxScale {
+    PxScale::from(10.0 * scale as f32 + 1.0)
+}
 
-/// The 8×8 glyph of a character (blank when the font has none).
-fn glyph(ch: char) -> [u8; 8] {
-    if ch == 'l' {
-        return LOWER_L;
+/// Draws `text` with its top-left corner at (x, y), blended by coverage onto the image.
+pub fn draw_text(img: &mut RgbaImage, x: i64, y: i64, scale: u32, colour: [u8; 3], text: &str) {
+    let font = font();
+    let scaled = font.as_scaled(px(scale));
+    let baseline = y as f32 + scaled.ascent();
+    let mut pen = x as f32;
+    let mut last = None;
+    for ch in text.chars() {
+        let id = scaled.glyph_id(ch);
+        if let Some(prev) = last {
+            pen += scaled.kern(prev, id);
+        }
+        let glyph = id.with_scale_and_position(px(scale), ab_glyph::point(pen, baseline));
+        pen += scaled.h_advance(id);
+        last = Some(id);
+        let Some(outline) = font.outline_glyph(glyph) else {
+            continue;
+        };
+        let bounds = outline.px_bounds();
+        outline.draw(|gx, gy, coverage| {
+            let (px, py) = (
+                bounds.min.x as i64 + gx as i64,
+                bounds.min.y as i64 + gy as i64,
+            );
+            if px < 0 || py < 0 || px >= img.width() as i64 || py >= img.height() as i64 {
+                return;
+            }
+            let pixel = img.get_pixel_mut(px as u32, py as u32);
+            let a = coverage.clamp(0.0, 1.0);
+            for c in 0..3 {
+                pixel[c] = (pixel[c] as f32 * (1.0 - a) + colour[c] as f32 * a).round() as u8;
+            }
+        });
     }
-    font8x8::BASIC_FONTS
-        .get(ch)
-        .or_else(|| font8x8::LATIN_FONTS.get(ch))
-        .unwrap_or([0; 8])
 }
 
 /// Width in pixels of `text` at `scale`.
 pub fn text_width(text: &str, scale: u32) -> u32 {
-    text.chars().count() as u32 * 8 * scale
+    let font = font();
+    let scaled = font.as_scaled(px(scale));
+    let mut width = 0.0;
+    let mut last = None;
+    for ch in text.chars() {
+        let id = scaled.glyph_id(ch);
+        if let Some(prev) = last {
+            width += scaled.kern(prev, id);
+        }
+        width += scaled.h_advance(id);
+        last = Some(id);
+    }
+    width.ceil() as u32
 }
 
 /// Fills a rectangle, clipped to the image.

@@ -33,6 +33,25 @@ pub struct RunRecord {
     pub collision: Option<CollisionRecorder>,
     /// (series, step, file name) of the VTK frames written, for the `.pvd` collections.
     pub vtk_frames: Vec<(String, u64, String)>,
+    /// Heated tumblers with a wall temperature: the radial temperature profiles, dimensionless,
+    /// at the first statistics row where the bed's ⟨θ⟩ reached [`THETA_PROFILES`].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub theta_profiles: Option<ThetaProfiles>,
+}
+
+/// The bed's mean scaled temperature ⟨θ⟩ = (⟨T⟩ − T0)/(TW − T0) at which the reference draws
+/// its radial profiles (Fig. 45).
+pub const THETA_PROFILES: f64 = 0.1;
+
+/// Radial profiles of θ = (T − T0)/(TW − T0) against the distance from the axis over the
+/// drum's radius, at the moment ⟨θ⟩ reached [`THETA_PROFILES`].
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ThetaProfiles {
+    /// Simulated time [s] and the bed's ⟨θ⟩ then.
+    pub time: f64,
+    pub mean_theta: f64,
+    /// (angle from the free surface [degrees], (r/R, θ, particles) along it).
+    pub profiles: Vec<(f64, Vec<(f64, f64, usize)>)>,
 }
 
 impl RunRecord {

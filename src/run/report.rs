@@ -786,6 +786,89 @@ pub(super) fn write_profiles(
     })
 }
 
+/// The radial profiles of a heated tumbler's state as θ = (T − T0)/(TW − T0) against r/R, with
+/// the bed's ⟨θ⟩ (for [`super::record::RunRecord::theta_profiles`]).
+pub(super) fn theta_profiles(
+    scene: &Scene,
+    state: &SimState,
+) -> Option<super::record::ThetaProfiles> {
+    let crate::scene::Container::Tumbler { diameter, .. } = scene.container else {
+        return None;
+    };
+    let heat = scene.heat.as_ref()?;
+    let tw = heat.wall_temperature?;
+    let t0 = heat.initial_temperature;
+    let theta = |t: f64| (t - t0) / (tw - t0);
+    let d = 2.0 * scene.max_radius();
+    let p = &state.particles;
+    let profiles =
+        crate::analysis::profiles::radial_profiles(p, diameter, &heat.profile_angles, d, d)?;
+    let n = p.n_free.max(1) as f64;
+    let mean = p.temperature[..p.n_free].iter().sum::<f64>() / n;
+    Some(super::record::ThetaProfiles {
+        time: state.step as f64 * scene.time.dt,
+        mean_theta: theta(mean),
+        profiles: profiles
+            .iter()
+            .map(|pr| {
+                let points = pr
+                    .points
+                    .iter()
+                    .map(|&(s, t, k)| (s / (0.5 * diameter), theta(t), k))
+                    .collect();
+                (pr.angle_deg, points)
+            })
+            .collect(),
+    })
+}
+
+/// `profiles_theta.csv` and `profiles_theta.png`: the profiles at ⟨θ⟩ = 0.1, dimensionless (the
+/// reference's Fig. 45).
+pub(super) fn write_theta_profiles(
+    files: &EndOfRunFiles,
+    scene: &Scene,
+    theta: &super::record::ThetaProfiles,
+) -> Result<(), RunError> {
+    let path = scene.output.join("profiles_theta.csv");
+    let mut out = String::from("angle_from_surface_deg,r_over_R,theta,particles\n");
+    for (angle, points) in &theta.profiles {
+        for (r, th, n) in points {
+            out.push_str(&format!("{angle:?},{r:?},{th:?},{n}\n"));
+        }
+    }
+    files.write(&path, out)?;
+    let curves: Vec<(String, Vec<(f64, f64)>)> = theta
+        .profiles
+        .iter()
+        .map(|(angle, points)| {
+            (
+                format!("{angle} deg"),
+                points.iter().map(|&(r, th, _)| (r, th)).collect(),
+            )
+        })
+        .collect();
+    let series: Vec<Series> = curves
+        .iter()
+        .map(|(name, pts)| Series {
+            name,
+            points: pts,
+            markers: false,
+        })
+        .collect();
+    files.write_with(&scene.output.join("profiles_theta.png"), |p| {
+        line_plot(
+            p,
+            &format!(
+                "{}: theta along radial planes at <theta> = {:.3} (t = {:.3} s)",
+                scene.name, theta.mean_theta, theta.time
+            ),
+            "distance from the axis r / R",
+            "theta = (T - T0) / (TW - T0)",
+            &series,
+        )
+    })
+}
+
 /// The contact force history of a two-particle collision rig: each step's contact force on
 /// particle 0 as `contact_forces` evaluated it (its first contact slot), with the overlap it
 /// was evaluated at, so each row is one evaluation of the law. Rows start at first contact.

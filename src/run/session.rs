@@ -330,6 +330,10 @@ impl<'c> SceneRun<'c> {
             {
                 self.sample(&view.read_state()?);
             }
+            if self.record.theta_profiles.is_none() && self.theta_reached() {
+                let state = view.read_state()?;
+                self.record.theta_profiles = report::theta_profiles(&self.scene, &state);
+            }
         }
         self.snapshots(view)?;
         if step < self.end() && self.checkpoints.due(step) {
@@ -342,6 +346,21 @@ impl<'c> SceneRun<'c> {
             }
         }
         Ok(())
+    }
+
+    /// Whether the last statistics row's ⟨θ⟩ reached [`super::record::THETA_PROFILES`] (heated
+    /// tumblers with a wall temperature).
+    fn theta_reached(&self) -> bool {
+        let Some(heat) = &self.scene.heat else {
+            return false;
+        };
+        let (Some(tw), Some(mean), Some(_)) =
+            (heat.wall_temperature, self.last.mean_temperature, self.drum)
+        else {
+            return false;
+        };
+        let t0 = heat.initial_temperature;
+        tw != t0 && (mean - t0) / (tw - t0) >= super::record::THETA_PROFILES
     }
 
     /// Mixing and surface samples of a statistics row.
@@ -465,6 +484,9 @@ impl<'c> SceneRun<'c> {
         let scene = self.scene.clone();
         if scene.heat.is_some() && matches!(scene.container, Container::Tumbler { .. }) {
             report::write_profiles(files, &scene, &file.state)?;
+        }
+        if let Some(theta) = &file.record.theta_profiles {
+            report::write_theta_profiles(files, &scene, theta)?;
         }
         let record = &file.record;
         let counters = view.counters();

@@ -283,6 +283,28 @@ pub fn keys() -> Result<Vec<Key>, String> {
     Ok(tables()?.into_iter().flat_map(|t| t.keys).collect())
 }
 
+/// The unit of the key at a `--set` path (`container.rpm` → "rpm",
+/// `material.glass.surface_energy` → "J/m²"): the first bracketed word of its doc comment;
+/// `None` for keys without one, or dimensionless ("-").
+pub fn unit_of(path: &str) -> Option<String> {
+    let parts: Vec<&str> = path.split('.').collect();
+    let (first, name) = (parts.first()?, parts.last()?);
+    let name = name.split('[').next()?;
+    let key = keys().ok()?.into_iter().find(|k| {
+        k.name == name
+            && k.table
+                .trim_start_matches('[')
+                .starts_with(&format!("{first}]"))
+            || k.name == name
+                && k.table
+                    .trim_start_matches('[')
+                    .starts_with(&format!("{first}."))
+    })?;
+    let start = key.doc.find('[')? + 1;
+    let unit = &key.doc[start..start + key.doc[start..].find(']')?];
+    (unit != "-" && !unit.contains(' ')).then(|| unit.to_string())
+}
+
 /// The reference as Markdown (`docs/SCENARIO.md`).
 pub fn markdown() -> Result<String, String> {
     let mut out = String::from(
@@ -365,5 +387,13 @@ mod tests {
                 .unwrap()
                 .required
         );
+        assert_eq!(unit_of("container.rpm").as_deref(), Some("rpm"));
+        assert_eq!(
+            unit_of("material.glass.surface_energy").as_deref(),
+            Some("J/m²")
+        );
+        assert_eq!(unit_of("time.stats_interval").as_deref(), Some("s"));
+        assert_eq!(unit_of("material.glass.poisson"), None);
+        assert_eq!(unit_of("fill.level"), None);
     }
 }

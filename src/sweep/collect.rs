@@ -248,7 +248,15 @@ fn map_png(
         }
     }
     let (cw, ch, left, top) = (120u32, 60u32, 150u32, 40u32);
-    let footer = format!("{} (up) x {} (across)", keys[0], keys[1]);
+    let with_unit = |key: &str| match crate::scene::keys::unit_of(key) {
+        Some(unit) => format!("{key} [{unit}]"),
+        None => key.to_string(),
+    };
+    let footer = format!(
+        "{} (up) x {} (across)",
+        with_unit(&keys[0]),
+        with_unit(&keys[1])
+    );
     let title = format!("sweep: {observable}");
     let w = (left + cw * cols.len() as u32 + 20)
         .max(text::text_width(&footer, 1) + 16)
