@@ -50,9 +50,12 @@ pub struct ThetaProfiles {
     /// Simulated time [s] and the bed's ⟨θ⟩ then.
     pub time: f64,
     pub mean_theta: f64,
-    /// (angle from the free surface [degrees], (r/R, θ, particles) along it).
-    pub profiles: Vec<(f64, Vec<(f64, f64, usize)>)>,
+    /// (angle from the free surface [degrees], the profile along it).
+    pub profiles: Vec<(f64, ThetaProfile)>,
 }
+
+/// (r/R, θ, particles) at each distance along one radial plane.
+pub type ThetaProfile = Vec<(f64, f64, usize)>;
 
 impl RunRecord {
     /// The wall-contact histogram of the whole run: this record's plus `session`'s, the

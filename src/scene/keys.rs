@@ -291,14 +291,9 @@ pub fn unit_of(path: &str) -> Option<String> {
     let (first, name) = (parts.first()?, parts.last()?);
     let name = name.split('[').next()?;
     let key = keys().ok()?.into_iter().find(|k| {
+        let table = k.table.trim_start_matches('[');
         k.name == name
-            && k.table
-                .trim_start_matches('[')
-                .starts_with(&format!("{first}]"))
-            || k.name == name
-                && k.table
-                    .trim_start_matches('[')
-                    .starts_with(&format!("{first}."))
+            && (table.starts_with(&format!("{first}]")) || table.starts_with(&format!("{first}.")))
     })?;
     let start = key.doc.find('[')? + 1;
     let unit = &key.doc[start..start + key.doc[start..].find(']')?];
