@@ -721,6 +721,29 @@ fn heat_numbers(
     )
 }
 
+/// Radial profiles, (angle from the surface [degrees], points), as a plot at `path`, a curve
+/// for each angle.
+fn profile_plot(
+    files: &EndOfRunFiles,
+    path: &Path,
+    labels: [&str; 3],
+    curves: &[(f64, Vec<(f64, f64)>)],
+) -> Result<(), RunError> {
+    let names: Vec<String> = curves.iter().map(|(a, _)| format!("{a} deg")).collect();
+    let series: Vec<Series> = names
+        .iter()
+        .zip(curves)
+        .map(|(name, (_, points))| Series {
+            name,
+            points,
+            markers: false,
+        })
+        .collect();
+    files.write_with(path, |p| {
+        line_plot(p, labels[0], labels[1], labels[2], &series)
+    })
+}
+
 /// Temperature along radial planes at the scene's profile angles to the free surface, as
 /// profiles.csv and profiles.png.
 pub(super) fn write_profiles(
@@ -753,37 +776,24 @@ pub(super) fn write_profiles(
         }
     }
     files.write(&path, out)?;
-    let curves: Vec<(String, Vec<(f64, f64)>)> = profiles
+    let curves: Vec<(f64, Vec<(f64, f64)>)> = profiles
         .iter()
         .map(|p| {
-            (
-                format!("{} deg", p.angle_deg),
-                p.points.iter().map(|&(s, temp, _)| (s, temp)).collect(),
-            )
+            let points = p.points.iter().map(|&(s, temp, _)| (s, temp)).collect();
+            (p.angle_deg, points)
         })
         .collect();
-    let series: Vec<Series> = curves
-        .iter()
-        .map(|(name, pts)| Series {
-            name,
-            points: pts,
-            markers: false,
-        })
-        .collect();
-    let plot = scene.output.join("profiles.png");
-    files.write_with(&plot, |p| {
-        line_plot(
-            p,
-            &format!(
-                "{}: temperature along radial planes, t = {:.3} s",
-                scene.name,
-                state.step as f64 * scene.time.dt
-            ),
-            "distance from the axis [m]",
-            "mean temperature [K]",
-            &series,
-        )
-    })
+    let title = format!(
+        "{}: temperature along radial planes, t = {:.3} s",
+        scene.name,
+        state.step as f64 * scene.time.dt
+    );
+    profile_plot(
+        files,
+        &scene.output.join("profiles.png"),
+        [&title, "distance from the axis [m]", "mean temperature [K]"],
+        &curves,
+    )
 }
 
 /// The radial profiles of a heated tumbler's state as θ = (T − T0)/(TW − T0) against r/R, with
@@ -837,36 +847,25 @@ pub(super) fn write_theta_profiles(
         }
     }
     files.write(&path, out)?;
-    let curves: Vec<(String, Vec<(f64, f64)>)> = theta
+    let curves: Vec<(f64, Vec<(f64, f64)>)> = theta
         .profiles
         .iter()
-        .map(|(angle, points)| {
-            (
-                format!("{angle} deg"),
-                points.iter().map(|&(r, th, _)| (r, th)).collect(),
-            )
-        })
+        .map(|(angle, points)| (*angle, points.iter().map(|&(r, th, _)| (r, th)).collect()))
         .collect();
-    let series: Vec<Series> = curves
-        .iter()
-        .map(|(name, pts)| Series {
-            name,
-            points: pts,
-            markers: false,
-        })
-        .collect();
-    files.write_with(&scene.output.join("profiles_theta.png"), |p| {
-        line_plot(
-            p,
-            &format!(
-                "{}: theta along radial planes at <theta> = {:.3} (t = {:.3} s)",
-                scene.name, theta.mean_theta, theta.time
-            ),
+    let title = format!(
+        "{}: theta along radial planes at <theta> = {:.3} (t = {:.3} s)",
+        scene.name, theta.mean_theta, theta.time
+    );
+    profile_plot(
+        files,
+        &scene.output.join("profiles_theta.png"),
+        [
+            &title,
             "distance from the axis r / R",
             "theta = (T - T0) / (TW - T0)",
-            &series,
-        )
-    })
+        ],
+        &curves,
+    )
 }
 
 /// The contact force history of a two-particle collision rig: each step's contact force on

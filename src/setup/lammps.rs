@@ -40,6 +40,17 @@ fn number(path: &Path, line: usize, text: &str, what: &str) -> Result<f64, Packi
         })
 }
 
+/// An atom's id.
+fn atom_id(path: &Path, line: usize, text: &str) -> Result<u64, PackingError> {
+    text.parse().map_err(|_| {
+        refuse(
+            path,
+            Some(format!("line {line}")),
+            format!("atom id \"{text}\" is not an integer"),
+        )
+    })
+}
+
 /// The species of atom type `t` (1-based).
 fn species_of(
     scene: &Scene,
@@ -213,13 +224,7 @@ pub(super) fn read_data(scene: &Scene, path: &Path) -> Result<Vec<Atom>, Packing
                         format!("{} values; an atom of style granular is id type diameter density x y z [ix iy iz]", words.len()),
                     ));
                 }
-                let id: u64 = words[0].parse().map_err(|_| {
-                    refuse(
-                        path,
-                        Some(format!("line {line}")),
-                        format!("atom id \"{}\" is not an integer", words[0]),
-                    )
-                })?;
+                let id = atom_id(path, line, words[0])?;
                 let species = species_of(scene, path, line, id, words[1])?;
                 let radius = 0.5 * num(2, "the diameter")?;
                 check_radius(
@@ -260,13 +265,7 @@ pub(super) fn read_data(scene: &Scene, path: &Path) -> Result<Vec<Atom>, Packing
                         ),
                     ));
                 }
-                let id: u64 = words[0].parse().map_err(|_| {
-                    refuse(
-                        path,
-                        Some(format!("line {line}")),
-                        format!("atom id \"{}\" is not an integer", words[0]),
-                    )
-                })?;
+                let id = atom_id(path, line, words[0])?;
                 velocities.push((
                     id,
                     line,
@@ -434,13 +433,7 @@ pub(super) fn read_dump(scene: &Scene, path: &Path) -> Result<Vec<Atom>, Packing
             ));
         }
         let num = |c: usize, what: &str| number(path, line, words[c], what);
-        let atom: u64 = words[id].parse().map_err(|_| {
-            refuse(
-                path,
-                Some(format!("line {line}")),
-                format!("atom id \"{}\" is not an integer", words[id]),
-            )
-        })?;
+        let atom = atom_id(path, line, words[id])?;
         let species = species_of(scene, path, line, atom, words[ty])?;
         let size_value = num(size, "the radius")?;
         let radius = if diameter {
