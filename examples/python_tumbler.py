@@ -21,7 +21,7 @@ import kiln
 
 revolutions = float(sys.argv[1]) if len(sys.argv) > 1 else 0.25
 scenario = kiln.Scenario.load("scenarios/drum_small.toml")
-scenario.set("output.image", []).set("time.revolutions", revolutions)
+scenario.update({"time.revolutions": revolutions, "output.image": []})
 print(f"{scenario.name} on {kiln.adapter()}, {revolutions} revolutions")
 
 out = "out/python_tumbler"

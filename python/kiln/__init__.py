@@ -40,6 +40,8 @@ def _literal(value):
         return json.dumps(value)  # a TOML basic string: the same escapes
     if isinstance(value, (list, tuple)):
         return "[" + ", ".join(_literal(v) for v in value) + "]"
+    if isinstance(value, dict):  # an inline table (an array of them for [[output.image]])
+        return "{" + ", ".join(f"{json.dumps(str(k))} = {_literal(v)}" for k, v in value.items()) + "}"
     raise TypeError(f"cannot write {type(value).__name__} {value!r} as a TOML value")
 
 
@@ -59,6 +61,13 @@ class Scenario:
         `"output.image[0].every"`) to `value` (number, string, bool or list); returns the
         scenario. A value the scenario refuses raises ValueError and changes nothing."""
         self._inner.set_literal(key, _literal(value))
+        return self
+
+    def update(self, values):
+        """Sets every key of the dict `values` and validates once (for keys that only make
+        sense together: `{"time.revolutions": 0.1, "output.image": []}`); returns the
+        scenario. Nothing changes if the result is refused."""
+        self._inner.set_literals([(k, _literal(v)) for k, v in values.items()])
         return self
 
     def to_toml(self):

@@ -59,12 +59,21 @@ impl Scenario {
     /// `output.image[0].every`) to `value`, a TOML literal (`"10"`, `"\"left_right\""`); the
     /// scenario with it must validate (else it is left as it was).
     fn set_literal(&mut self, key: &str, value: &str) -> PyResult<()> {
-        let o: Override = format!("{key}={value}")
-            .parse()
-            .map_err(|e: String| PyValueError::new_err(e))?;
+        self.set_literals(vec![(key.to_string(), value.to_string())])
+    }
+
+    /// Sets every (key, TOML literal) pair, then validates once: keys that only make sense
+    /// together (a shorter run and its image times) go in one call. Nothing changes if the
+    /// result is refused.
+    fn set_literals(&mut self, pairs: Vec<(String, String)>) -> PyResult<()> {
         let mut next = self.clone();
-        next.overrides.retain(|x| x.path != o.path);
-        next.overrides.push(o);
+        for (key, value) in pairs {
+            let o: Override = format!("{key}={value}")
+                .parse()
+                .map_err(|e: String| PyValueError::new_err(e))?;
+            next.overrides.retain(|x| x.path != o.path);
+            next.overrides.push(o);
+        }
         next.scene()?;
         *self = next;
         Ok(())

@@ -68,7 +68,16 @@ def test_keys_are_set_checked_and_written_back(scenario):
     with pytest.raises(ValueError, match="colour"):
         scenario.set("container.colour", 3)
     with pytest.raises(TypeError):
+        scenario.set("container.rpm", object())
+    with pytest.raises(ValueError, match="rpm"):
         scenario.set("container.rpm", {"a": 1})
+    # Keys that only make sense together: an image at 0.009 s outlives a run cut to 0.005 s
+    # set alone, and not set with it.
+    scenario.set("output.image", [{"name": "late", "at": [0.009]}])
+    with pytest.raises(ValueError, match="within the run"):
+        scenario.set("time.duration", 0.005)
+    scenario.update({"time.duration": 0.005, "output.image": []})
+    assert "duration = 0.005" in scenario.to_toml()
 
 
 def test_a_missing_file_is_an_error_naming_it(tmp_path):
