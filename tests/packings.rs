@@ -566,35 +566,20 @@ fn lammps_data_files_and_dumps_read_as_packings_and_kiln_writes_what_they_read()
         "t.data",
         "(atom 1): atom type 3, but the scene maps types 1 to 2",
     );
-    let narrow = data.replacen(" xlo xhi", " xlo xhi_", 1);
-    let narrow = narrow
-        .lines()
-        .map(|l| {
-            if l.ends_with("xlo xhi_") {
-                "-0.001 0.001 xlo xhi".to_string()
-            } else {
-                l.to_string()
-            }
-        })
-        .collect::<Vec<_>>()
-        .join("\n");
+    // The data file with the header line ending in `ending` replaced by `line`.
+    let with_header = |ending: &str, line: &str| -> String {
+        data.lines()
+            .map(|l| if l.ends_with(ending) { line } else { l })
+            .collect::<Vec<_>>()
+            .join("\n")
+    };
     refused(
         "file = \"n.data\"",
-        &narrow,
+        &with_header("xlo xhi", "-0.001 0.001 xlo xhi"),
         "n.data",
         "which does not hold the container",
     );
-    let short = data
-        .lines()
-        .map(|l| {
-            if l.ends_with("zlo zhi") {
-                "0.0 0.001 zlo zhi".to_string()
-            } else {
-                l.to_string()
-            }
-        })
-        .collect::<Vec<_>>()
-        .join("\n");
+    let short = with_header("zlo zhi", "0.0 0.001 zlo zhi");
     refused(
         "file = \"s.data\"",
         &short,
